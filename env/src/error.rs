@@ -1,0 +1,100 @@
+//! The core's single error type. Every message names the field, the offending value and what is allowed.
+
+use thiserror::Error;
+
+/// Errors raised by the simulation core. None of them is a panic; every public entry point that takes
+/// user input returns `Result<_, EnvError>`.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum EnvError {
+    /// A field holds a value outside its allowed set.
+    #[error("invalid value for `{field}`: {value} (allowed: {allowed})")]
+    InvalidValue {
+        field: String,
+        value: String,
+        allowed: String,
+    },
+    /// A scenario or config document could not be parsed.
+    #[error("could not parse {what}: {message}")]
+    Parse { what: String, message: String },
+    /// A file could not be read or written.
+    #[error("i/o error on `{path}`: {message}")]
+    Io { path: String, message: String },
+    /// A name (policy, preset, suite, case) is not known.
+    #[error("unknown {kind} `{name}` (known: {known})")]
+    Unknown {
+        kind: String,
+        name: String,
+        known: String,
+    },
+}
+
+impl EnvError {
+    /// Shorthand for [`EnvError::InvalidValue`].
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> Self {
+        EnvError::InvalidValue {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, EnvError>;
+
+/// Small validation helpers shared by every config struct.
+pub mod check {
+    use super::{EnvError, Result};
+
+    /// `value` must be finite.
+    pub fn finite(field: &str, value: f64) -> Result<()> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(field, value, "a finite number"))
+        }
+    }
+
+    /// `value` must be finite and `> 0`.
+    pub fn positive(field: &str, value: f64) -> Result<()> {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(field, value, "a finite number > 0"))
+        }
+    }
+
+    /// `value` must be finite and `≥ 0`.
+    pub fn non_negative(field: &str, value: f64) -> Result<()> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(field, value, "a finite number >= 0"))
+        }
+    }
+
+    /// `value` must be finite and `≤ 0` (hydrodynamic damping coefficients).
+    pub fn non_positive(field: &str, value: f64) -> Result<()> {
+        if value.is_finite() && value <= 0.0 {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(field, value, "a finite number <= 0"))
+        }
+    }
+
+    /// `value` must lie in the closed interval `[lo, hi]`.
+    pub fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
+        if value.is_finite() && value >= lo && value <= hi {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(
+                field,
+                value,
+                format!("a number in [{lo}, {hi}]"),
+            ))
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! The one place where the reference frame and angle conventions are defined.
+//!
+//! * Frame: planar NED. `x` points north, `y` points east, positions in metres `[m]`.
+//! * Heading `ψ` and course `χ`: clockwise from north, radians `[rad]`, wrapped to `(−π, π]`.
+//! * Body frame: `u` forward (surge), `v` to starboard (sway), `r` yaw rate clockwise `[rad/s]`.
+//!
+//! Every other module uses these helpers rather than re-deriving a wrap or a rotation.
+
+use std::f64::consts::PI;
+
+/// A planar NED vector `[north, east]`.
+pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// `2π`.
+pub const TAU: f64 = 2.0 * PI;
+
+/// Wraps an angle to `(−π, π]` (the thesis's `Γ`, used in eq. 5.3).
+#[inline]
+pub fn wrap_pi(angle: f64) -> f64 {
+    let w = angle.rem_euclid(TAU);
+    if w > PI {
+        w - TAU
+    } else {
+        w
+    }
+}
+
+/// Wraps an angle to `[0, 2π)`.
+#[inline]
+pub fn wrap_2pi(angle: f64) -> f64 {
+    let w = angle.rem_euclid(TAU);
+    // rem_euclid may return TAU itself for tiny negative inputs because of rounding.
+    if w >= TAU {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Wraps an angle in degrees to `(−180°, 180°]`.
+#[inline]
+pub fn wrap_180(deg: f64) -> f64 {
+    let w = deg.rem_euclid(360.0);
+    if w > 180.0 {
+        w - 360.0
+    } else {
+        w
+    }
+}
+
+/// Wraps an angle in degrees to `[0°, 360°)`.
+#[inline]
+pub fn wrap_360(deg: f64) -> f64 {
+    let w = deg.rem_euclid(360.0);
+    if w >= 360.0 {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Compass bearing `[rad]` of the vector `to − from`: `atan2(Δy, Δx)` (north = 0, east = π/2).
+#[inline]
+pub fn bearing(from: Vec2, to: Vec2) -> f64 {
+    let d = to - from;
+    d.y.atan2(d.x)
+}
+
+/// Unit vector of a compass direction `[rad]`: `[cos χ, sin χ]`.
+#[inline]
+pub fn unit(angle: f64) -> Vec2 {
+    let (s, c) = angle.sin_cos();
+    Vec2::new(c, s)
+}
+
+/// Rotates a body-frame vector `[u, v]` into NED by heading `ψ` (eq. 3.12, planar part).
+#[inline]
+pub fn body_to_ned(psi: f64, body: Vec2) -> Vec2 {
+    let (s, c) = psi.sin_cos();
+    Vec2::new(c * body.x - s * body.y, s * body.x + c * body.y)
+}
+
+/// Rotates an NED vector into the body frame of a vessel with heading `ψ`.
+#[inline]
+pub fn ned_to_body(psi: f64, ned: Vec2) -> Vec2 {
+    let (s, c) = psi.sin_cos();
+    Vec2::new(c * ned.x + s * ned.y, -s * ned.x + c * ned.y)
+}
+
+/// The 2-D cross product `a × b` (its z-component). Positive when `b` lies clockwise of `a` in NED,
+/// i.e. to starboard of `a`.
+#[inline]
+pub fn cross(a: Vec2, b: Vec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_pi_range_is_half_open_at_minus_pi() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
+        assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_pi(-0.5) + 0.5).abs() < 1e-15);
+        assert!((wrap_pi(TAU + 0.25) - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_degrees() {
+        assert_eq!(wrap_180(-180.0), 180.0);
+        assert_eq!(wrap_180(270.0), -90.0);
+        assert_eq!(wrap_360(-90.0), 270.0);
+        assert_eq!(wrap_360(360.0), 0.0);
+    }
+
+    #[test]
+    fn east_is_ninety_degrees_clockwise_from_north() {
+        let b = bearing(Vec2::zeros(), Vec2::new(0.0, 5.0));
+        assert!((b - PI / 2.0).abs() < 1e-15);
+        // A vessel heading east moving forward goes east.
+        let v = body_to_ned(PI / 2.0, Vec2::new(1.0, 0.0));
+        assert!((v.y - 1.0).abs() < 1e-15 && v.x.abs() < 1e-15);
+        // Starboard of a north-heading vessel is east.
+        let s = body_to_ned(0.0, Vec2::new(0.0, 1.0));
+        assert!((s.y - 1.0).abs() < 1e-15);
+        let back = ned_to_body(0.7, body_to_ned(0.7, Vec2::new(3.0, -2.0)));
+        assert!((back - Vec2::new(3.0, -2.0)).norm() < 1e-12);
+        assert!(cross(Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)) > 0.0);
+    }
+}

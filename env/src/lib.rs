@@ -1,0 +1,37 @@
+//! # colregs-env
+//!
+//! The pure-Rust simulation core of colregs-gym, after the master's thesis "Velocity Obstacle and
+//! Set-Based Guidance for COLREGs-compliant collision avoidance" (Viknes 830 ASV):
+//!
+//! * [`frame`]: the NED frame and angle conventions, defined once.
+//! * [`vessel`]: the 3-DOF Fossen model (thesis §3.2) and its RK4/Euler integration.
+//! * [`control`]: the low-level speed and heading controllers (eqs. 5.2-5.3).
+//! * [`guidance`]: LOS path following (eqs. 3.22-3.25).
+//! * [`cpa`], [`encounter`]: CPA/TCPA (eqs. 3.27-3.28) and COLREGs situation classifiers.
+//! * [`collision`]: hull contact between oriented hull rectangles.
+//! * [`scenario`], [`presets`]: scenario documents and the built-in scenarios.
+//! * [`world`], [`sim`], [`pilot`]: the multi-vessel world, episodes, and the steering interface.
+
+pub mod collision;
+pub mod control;
+pub mod cpa;
+pub mod encounter;
+pub mod error;
+pub mod frame;
+pub mod guidance;
+pub mod pilot;
+pub mod presets;
+pub mod scenario;
+pub mod sim;
+pub mod vessel;
+pub mod world;
+
+pub use control::{ControllerParams, SetPoint};
+pub use encounter::{Classifier, Situation};
+pub use error::{EnvError, Result};
+pub use frame::Vec2;
+pub use pilot::{CoreFactory, Observed, PathFollowing, Pilot, PilotFactory, PilotInput};
+pub use scenario::{Behaviour, Scenario};
+pub use sim::{simulate, Episode, Outcome};
+pub use vessel::{Integrator, VesselParams, VesselState};
+pub use world::World;

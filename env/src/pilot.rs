@@ -1,0 +1,131 @@
+//! The interface between the world and whatever steers a vessel: a [`Pilot`] sees the vessel's own
+//! state and path and the other vessels' observed states, and returns a [`SetPoint`] for the
+//! low-level controller. Path following, VO, SBG and RL policies are all pilots.
+
+use crate::control::SetPoint;
+use crate::error::{EnvError, Result};
+use crate::frame::Vec2;
+use crate::guidance::{LosOutput, LosParams, Path};
+use crate::vessel::{VesselParams, VesselState};
+
+/// What a vessel observes of another vessel (the thesis's assumption 2: position, course, speed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observed {
+    /// World index of the vessel: 0 is the own ship, `i + 1` is target `i`.
+    pub id: usize,
+    pub position: Vec2,
+    /// Velocity over ground `[m/s]`.
+    pub velocity: Vec2,
+    /// Heading `[rad]`.
+    pub heading: f64,
+    /// Course over ground `[rad]`.
+    pub course: f64,
+    /// Speed over ground `[m/s]`.
+    pub speed: f64,
+    /// Hull length `[m]`.
+    pub length: f64,
+    /// Hull beam `[m]`.
+    pub beam: f64,
+}
+
+/// Everything a pilot is given each step.
+#[derive(Debug, Clone, Copy)]
+pub struct PilotInput<'a> {
+    /// Simulation time `[s]`.
+    pub t: f64,
+    /// Step length `[s]`.
+    pub dt: f64,
+    /// The steered vessel's state.
+    pub state: &'a VesselState,
+    /// Its model parameters.
+    pub vessel: &'a VesselParams,
+    /// Its nominal path.
+    pub path: &'a Path,
+    /// The LOS parameters in force.
+    pub los_params: &'a LosParams,
+    /// Path-following guidance output for the current position along `path`.
+    pub los: LosOutput,
+    /// Its cruise speed `u_d` `[m/s]`.
+    pub cruise_speed: f64,
+    /// Every other vessel.
+    pub others: &'a [Observed],
+}
+
+/// A steering policy. Called once per simulation step; a pilot that decides less often keeps its
+/// last set-point itself.
+pub trait Pilot: Send {
+    /// A short name, e.g. `los`, `vo:thesis`.
+    fn name(&self) -> String;
+    /// The set-point for this step.
+    fn decide(&mut self, input: &PilotInput) -> SetPoint;
+    /// Forget any internal state (called at episode start).
+    fn reset(&mut self) {}
+    /// A copy with the same parameters and state.
+    fn clone_box(&self) -> Box<dyn Pilot>;
+    /// Optional internal state for plots and debugging (VO cones, SBG waypoints...), as JSON.
+    fn debug_state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+}
+
+impl Clone for Box<dyn Pilot> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// Pure LOS path following at cruise speed: the reference method.
+#[derive(Debug, Clone, Default)]
+pub struct PathFollowing;
+
+impl Pilot for PathFollowing {
+    fn name(&self) -> String {
+        "los".into()
+    }
+
+    fn decide(&mut self, input: &PilotInput) -> SetPoint {
+        SetPoint::new(input.cruise_speed, input.los.psi_d)
+    }
+
+    fn clone_box(&self) -> Box<dyn Pilot> {
+        Box::new(self.clone())
+    }
+}
+
+/// Builds pilots by name (for reactive targets in scenarios and for the front ends).
+pub trait PilotFactory: Sync {
+    /// `name` such as `los`, `vo`, `vo:improved`; `params` a JSON object of overrides (or null).
+    fn make(&self, name: &str, params: &serde_json::Value) -> Result<Box<dyn Pilot>>;
+    /// The names this factory knows, for error messages.
+    fn known(&self) -> Vec<String>;
+}
+
+/// The core's own factory: knows only `los`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CoreFactory;
+
+impl PilotFactory for CoreFactory {
+    fn make(&self, name: &str, params: &serde_json::Value) -> Result<Box<dyn Pilot>> {
+        match name {
+            "los" => {
+                if !(params.is_null() || params.as_object().is_some_and(|o| o.is_empty())) {
+                    return Err(EnvError::invalid(
+                        "policy.params",
+                        params,
+                        "no parameters for `los`",
+                    ));
+                }
+                Ok(Box::new(PathFollowing))
+            }
+            _ => Err(EnvError::Unknown {
+                kind: "policy".into(),
+                name: name.into(),
+                known: self.known().join(", "),
+            }),
+        }
+    }
+
+    fn known(&self) -> Vec<String> {
+        vec!["los".into()]
+    }
+}

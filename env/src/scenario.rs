@@ -1,0 +1,233 @@
+//! Scenario documents: serde types, JSON I/O and validation.
+//!
+//! ```json
+//! {"name": "head_on", "dt_s": 0.1, "duration_s": 300,
+//!  "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 9.5,
+//!               "waypoints_m": [[0, 0], [800, 0]], "cruise_speed_mps": 10},
+//!  "targets": [{"position_m": [600, 0], "heading_deg": 180, "speed_mps": 5,
+//!               "behaviour": {"type": "constant"}}]}
+//! ```
+//! Optional top-level sections (`vessel`, `controller`, `los`, `integrator`, `stop_at_goal`,
+//! `description`) default to the thesis's values. Unknown keys are rejected.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::ControllerParams;
+use crate::error::{check, EnvError, Result};
+use crate::guidance::{LosParams, Path};
+use crate::vessel::{Integrator, VesselParams};
+
+fn default_dt() -> f64 {
+    0.1
+}
+fn default_duration() -> f64 {
+    300.0
+}
+fn default_true() -> bool {
+    true
+}
+
+/// A complete scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A name for reports.
+    pub name: String,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Step length `[s]`. Default 0.1.
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// Episode length `[s]`; the episode is truncated there. Default 300.
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// End the episode when the own ship reaches its last waypoint. Default true.
+    #[serde(default = "default_true")]
+    pub stop_at_goal: bool,
+    pub own_ship: OwnShip,
+    #[serde(default)]
+    pub targets: Vec<Target>,
+    /// Vessel model shared by every ship. Default: Viknes 830.
+    #[serde(default)]
+    pub vessel: VesselParams,
+    /// Low-level controller gains. Default: thesis Table 5.3.
+    #[serde(default)]
+    pub controller: ControllerParams,
+    /// LOS guidance parameters. Default: Δ = 40 m, acceptance 20 m.
+    #[serde(default)]
+    pub los: LosParams,
+    /// Integration scheme. Default RK4.
+    #[serde(default)]
+    pub integrator: Integrator,
+}
+
+/// The own ship's initial state and mission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OwnShip {
+    /// `[north, east]` `[m]`.
+    pub position_m: [f64; 2],
+    /// Initial heading, compass `[deg]`.
+    pub heading_deg: f64,
+    /// Initial surge speed `[m/s]`.
+    pub speed_mps: f64,
+    /// The path, at least two waypoints `[[north, east], ...]` `[m]`.
+    pub waypoints_m: Vec<[f64; 2]>,
+    /// Desired speed `u_d` `[m/s]`.
+    pub cruise_speed_mps: f64,
+}
+
+/// A target ship.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// `[north, east]` `[m]`.
+    pub position_m: [f64; 2],
+    /// Initial heading (and course), compass `[deg]`.
+    pub heading_deg: f64,
+    /// Initial speed `[m/s]`.
+    pub speed_mps: f64,
+    /// How it moves. Default constant course and speed.
+    #[serde(default)]
+    pub behaviour: Behaviour,
+    /// An optional label for reports (e.g. the encounter type it was generated for).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+}
+
+/// A target's behaviour.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Behaviour {
+    /// Constant course and speed (the thesis's assumption), integrated exactly: the target moves on a
+    /// straight line at its initial velocity whatever its hull dynamics would do.
+    #[default]
+    Constant,
+    /// LOS path following along its own waypoints with the low-level controller and full dynamics.
+    Waypoints {
+        waypoints_m: Vec<[f64; 2]>,
+        cruise_speed_mps: f64,
+    },
+    /// Driven by a named pilot (`los`, `vo`, `sbg`, with an optional `:preset`), reacting to every
+    /// other vessel. Without waypoints the path runs 100 km straight ahead; without a cruise speed
+    /// the initial speed is kept.
+    Policy {
+        name: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        waypoints_m: Option<Vec<[f64; 2]>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cruise_speed_mps: Option<f64>,
+        #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+        params: serde_json::Value,
+    },
+}
+
+/// The longest scenario accepted, in steps (a guard against accidental huge allocations).
+pub const MAX_STEPS: f64 = 10_000_000.0;
+
+impl Scenario {
+    /// Parses JSON text (unknown keys, missing fields and wrong types are errors).
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        let s: Scenario = serde_json::from_str(text).map_err(|e| EnvError::Parse {
+            what: "scenario".into(),
+            message: e.to_string(),
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: &std::path::Path) -> Result<Scenario> {
+        let text = std::fs::read_to_string(path).map_err(|e| EnvError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Scenario::from_json(&text)
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a scenario always serialises")
+    }
+
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a scenario always serialises")
+    }
+
+    /// Number of steps in the episode.
+    pub fn n_steps(&self) -> usize {
+        (self.duration_s / self.dt_s).round() as usize
+    }
+
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<()> {
+        check::positive("dt_s", self.dt_s)?;
+        check::in_range("dt_s", self.dt_s, 1e-4, 10.0)?;
+        check::positive("duration_s", self.duration_s)?;
+        if self.duration_s / self.dt_s > MAX_STEPS {
+            return Err(EnvError::invalid(
+                "duration_s",
+                self.duration_s,
+                format!("at most {MAX_STEPS} steps of dt_s"),
+            ));
+        }
+        self.vessel.validate("vessel")?;
+        self.controller.validate("controller")?;
+        self.los.validate("los")?;
+        let o = &self.own_ship;
+        check_point("own_ship.position_m", o.position_m)?;
+        check::finite("own_ship.heading_deg", o.heading_deg)?;
+        check::non_negative("own_ship.speed_mps", o.speed_mps)?;
+        check::non_negative("own_ship.cruise_speed_mps", o.cruise_speed_mps)?;
+        Path::new("own_ship.waypoints_m", &o.waypoints_m)?;
+        for (i, t) in self.targets.iter().enumerate() {
+            let f = |name: &str| format!("targets[{i}].{name}");
+            check_point(&f("position_m"), t.position_m)?;
+            check::finite(&f("heading_deg"), t.heading_deg)?;
+            check::non_negative(&f("speed_mps"), t.speed_mps)?;
+            match &t.behaviour {
+                Behaviour::Constant => {}
+                Behaviour::Waypoints {
+                    waypoints_m,
+                    cruise_speed_mps,
+                } => {
+                    Path::new(&f("behaviour.waypoints_m"), waypoints_m)?;
+                    check::non_negative(&f("behaviour.cruise_speed_mps"), *cruise_speed_mps)?;
+                }
+                Behaviour::Policy {
+                    name,
+                    waypoints_m,
+                    cruise_speed_mps,
+                    ..
+                } => {
+                    if name.is_empty() {
+                        return Err(EnvError::invalid(
+                            f("behaviour.name"),
+                            "\"\"",
+                            "a policy name",
+                        ));
+                    }
+                    if let Some(w) = waypoints_m {
+                        Path::new(&f("behaviour.waypoints_m"), w)?;
+                    }
+                    if let Some(c) = cruise_speed_mps {
+                        check::non_negative(&f("behaviour.cruise_speed_mps"), *c)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_point(field: &str, p: [f64; 2]) -> Result<()> {
+    if p[0].is_finite() && p[1].is_finite() {
+        Ok(())
+    } else {
+        Err(EnvError::invalid(
+            field,
+            format!("[{}, {}]", p[0], p[1]),
+            "finite coordinates",
+        ))
+    }
+}

@@ -1,0 +1,411 @@
+//! The multi-vessel world: one own ship driven by an external set-point each step, and any number of
+//! target ships, each with its behaviour. Collision is hull contact between the own ship and a target.
+
+use crate::collision::{hulls_touch, HullBox};
+use crate::control::{control, ControllerParams, SetPoint};
+use crate::error::Result;
+use crate::frame::{unit, Vec2};
+use crate::guidance::{Los, LosOutput, LosParams, Path};
+use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
+use crate::scenario::{Behaviour, Scenario};
+use crate::vessel::{step as integrate, Integrator, VesselParams, VesselState};
+
+/// Length `[m]` of the straight path given to a policy-driven target without waypoints.
+pub const DEFAULT_TARGET_PATH_M: f64 = 100_000.0;
+
+/// Numerical settings shared by every vessel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldConfig {
+    pub dt: f64,
+    pub vessel: VesselParams,
+    pub controller: ControllerParams,
+    pub los: LosParams,
+    pub integrator: Integrator,
+}
+
+/// A vessel steered along a path: the own ship, or a guided target.
+#[derive(Clone)]
+pub struct Guided {
+    pub path: Path,
+    pub los: Los,
+    /// The latest LOS output for the current position.
+    pub los_out: LosOutput,
+    pub cruise_speed: f64,
+}
+
+impl Guided {
+    fn new(path: Path, cruise_speed: f64, params: &LosParams, pos: Vec2) -> Guided {
+        let mut los = Los::default();
+        let los_out = los.update(&path, params, pos);
+        Guided {
+            path,
+            los,
+            los_out,
+            cruise_speed,
+        }
+    }
+}
+
+/// How a target moves.
+#[derive(Clone)]
+pub enum Motion {
+    /// Straight line at a fixed NED velocity `[m/s]`.
+    Constant { velocity: Vec2 },
+    /// Full dynamics; the set-point comes from LOS along its path, or from its pilot.
+    Guided {
+        guide: Box<Guided>,
+        pilot: Option<Box<dyn Pilot>>,
+    },
+}
+
+/// One vessel's kinematic record.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ship {
+    pub state: VesselState,
+    /// The set-point in force over the last step.
+    pub setpoint: SetPoint,
+    /// The force vector applied over the last step `[N, N, N·m]`.
+    pub tau: [f64; 3],
+}
+
+/// A target ship.
+#[derive(Clone)]
+pub struct TargetShip {
+    pub ship: Ship,
+    pub motion: Motion,
+}
+
+/// The first hull contact of the episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Index of the step that first made contact (1 = the first step).
+    pub step: usize,
+    /// Time at the end of that step `[s]`.
+    pub t: f64,
+    /// Target index.
+    pub target: usize,
+}
+
+/// The world.
+#[derive(Clone)]
+pub struct World {
+    pub config: WorldConfig,
+    /// Time `[s]`.
+    pub t: f64,
+    /// Steps taken.
+    pub step_count: usize,
+    pub own: Ship,
+    pub own_guide: Guided,
+    pub targets: Vec<TargetShip>,
+    /// The first own-ship/target contact, if any.
+    pub contact: Option<Contact>,
+    /// Scratch buffer for observations, reused every step.
+    scratch: Vec<Observed>,
+}
+
+impl World {
+    /// Builds the world of a scenario. Policy-driven targets are built by `factory`.
+    pub fn from_scenario(s: &Scenario, factory: &dyn PilotFactory) -> Result<World> {
+        s.validate()?;
+        let config = WorldConfig {
+            dt: s.dt_s,
+            vessel: s.vessel,
+            controller: s.controller,
+            los: s.los,
+            integrator: s.integrator,
+        };
+        let o = &s.own_ship;
+        let own_state = VesselState {
+            x: o.position_m[0],
+            y: o.position_m[1],
+            psi: crate::frame::wrap_pi(o.heading_deg.to_radians()),
+            u: o.speed_mps,
+            v: 0.0,
+            r: 0.0,
+        };
+        let own_path = Path::new("own_ship.waypoints_m", &o.waypoints_m)?;
+        let own_guide = Guided::new(own_path, o.cruise_speed_mps, &s.los, own_state.position());
+        let mut targets = Vec::with_capacity(s.targets.len());
+        for (i, t) in s.targets.iter().enumerate() {
+            let psi = crate::frame::wrap_pi(t.heading_deg.to_radians());
+            let state = VesselState {
+                x: t.position_m[0],
+                y: t.position_m[1],
+                psi,
+                u: t.speed_mps,
+                v: 0.0,
+                r: 0.0,
+            };
+            let motion = match &t.behaviour {
+                Behaviour::Constant => Motion::Constant {
+                    velocity: unit(psi) * t.speed_mps,
+                },
+                Behaviour::Waypoints {
+                    waypoints_m,
+                    cruise_speed_mps,
+                } => {
+                    let path =
+                        Path::new(&format!("targets[{i}].behaviour.waypoints_m"), waypoints_m)?;
+                    Motion::Guided {
+                        guide: Box::new(Guided::new(
+                            path,
+                            *cruise_speed_mps,
+                            &s.los,
+                            state.position(),
+                        )),
+                        pilot: None,
+                    }
+                }
+                Behaviour::Policy {
+                    name,
+                    waypoints_m,
+                    cruise_speed_mps,
+                    params,
+                } => {
+                    let path = match waypoints_m {
+                        Some(w) => Path::new(&format!("targets[{i}].behaviour.waypoints_m"), w)?,
+                        None => {
+                            let p = state.position();
+                            let end = p + unit(psi) * DEFAULT_TARGET_PATH_M;
+                            Path::new("targets.default_path", &[[p.x, p.y], [end.x, end.y]])?
+                        }
+                    };
+                    let mut pilot = factory.make(name, params)?;
+                    pilot.reset();
+                    let cruise = cruise_speed_mps.unwrap_or(t.speed_mps);
+                    Motion::Guided {
+                        guide: Box::new(Guided::new(path, cruise, &s.los, state.position())),
+                        pilot: Some(pilot),
+                    }
+                }
+            };
+            targets.push(TargetShip {
+                ship: Ship {
+                    state,
+                    setpoint: SetPoint::new(t.speed_mps, psi),
+                    tau: [0.0; 3],
+                },
+                motion,
+            });
+        }
+        let mut w = World {
+            config,
+            t: 0.0,
+            step_count: 0,
+            own: Ship {
+                state: own_state,
+                setpoint: SetPoint::new(o.cruise_speed_mps, own_state.psi),
+                tau: [0.0; 3],
+            },
+            own_guide,
+            targets,
+            contact: None,
+            scratch: Vec::new(),
+        };
+        w.check_contact();
+        Ok(w)
+    }
+
+    /// Whether the own ship has reached its last waypoint.
+    pub fn goal_reached(&self) -> bool {
+        self.own_guide.los.finished
+    }
+
+    /// The observed state of vessel `id` (0 own ship, `i + 1` target `i`).
+    pub fn observe(&self, id: usize) -> Observed {
+        let s = if id == 0 {
+            &self.own.state
+        } else {
+            &self.targets[id - 1].ship.state
+        };
+        observed(id, s, &self.config.vessel)
+    }
+
+    /// Observations of every target, as the own ship's pilot sees them.
+    pub fn observe_targets(&self) -> Vec<Observed> {
+        (1..=self.targets.len())
+            .map(|id| self.observe(id))
+            .collect()
+    }
+
+    /// The input for the own ship's pilot. `others` must come from [`World::observe_targets`] (or a
+    /// buffer refilled by [`World::fill_target_observations`]).
+    pub fn own_input<'a>(&'a self, others: &'a [Observed]) -> PilotInput<'a> {
+        PilotInput {
+            t: self.t,
+            dt: self.config.dt,
+            state: &self.own.state,
+            vessel: &self.config.vessel,
+            path: &self.own_guide.path,
+            los_params: &self.config.los,
+            los: self.own_guide.los_out,
+            cruise_speed: self.own_guide.cruise_speed,
+            others,
+        }
+    }
+
+    /// Refills `buf` with the targets' observations without allocating once it has grown.
+    pub fn fill_target_observations(&self, buf: &mut Vec<Observed>) {
+        buf.clear();
+        buf.extend((1..=self.targets.len()).map(|id| self.observe(id)));
+    }
+
+    /// The force vector the controller would apply for `sp` in the own ship's present state.
+    pub fn own_tau_for(&self, sp: SetPoint) -> [f64; 3] {
+        control(
+            &self.config.vessel,
+            &self.config.controller,
+            &self.own.state,
+            sp,
+        )
+    }
+
+    /// Advances the world by one step, with the own ship steered to `own_sp`. Non-finite set-point
+    /// components are replaced by path following (cruise speed, LOS heading) so the state stays finite.
+    pub fn step(&mut self, own_sp: SetPoint) {
+        let cfg = self.config;
+        let own_sp = SetPoint::new(
+            if own_sp.u_d.is_finite() {
+                own_sp.u_d
+            } else {
+                self.own_guide.cruise_speed
+            },
+            if own_sp.psi_d.is_finite() {
+                own_sp.psi_d
+            } else {
+                self.own_guide.los_out.psi_d
+            },
+        );
+        // 1. Every target decides from the pre-step world.
+        let mut scratch = std::mem::take(&mut self.scratch);
+        for i in 0..self.targets.len() {
+            let sp = match &self.targets[i].motion {
+                Motion::Constant { .. } => continue,
+                Motion::Guided { pilot: None, guide } => {
+                    SetPoint::new(guide.cruise_speed, guide.los_out.psi_d)
+                }
+                Motion::Guided { pilot: Some(_), .. } => {
+                    scratch.clear();
+                    scratch.push(self.observe(0));
+                    for j in 0..self.targets.len() {
+                        if j != i {
+                            scratch.push(self.observe(j + 1));
+                        }
+                    }
+                    let t = self.t;
+                    let tgt = &mut self.targets[i];
+                    let Motion::Guided {
+                        guide,
+                        pilot: Some(pilot),
+                    } = &mut tgt.motion
+                    else {
+                        unreachable!()
+                    };
+                    let input = PilotInput {
+                        t,
+                        dt: cfg.dt,
+                        state: &tgt.ship.state,
+                        vessel: &cfg.vessel,
+                        path: &guide.path,
+                        los_params: &cfg.los,
+                        los: guide.los_out,
+                        cruise_speed: guide.cruise_speed,
+                        others: &scratch,
+                    };
+                    pilot.decide(&input)
+                }
+            };
+            let ship = &mut self.targets[i].ship;
+            ship.setpoint = sanitize(sp, ship.state.u, ship.state.psi);
+        }
+        self.scratch = scratch;
+
+        // 2. Integrate every vessel.
+        self.own.setpoint = own_sp;
+        advance(&cfg, &mut self.own);
+        for tgt in &mut self.targets {
+            match &tgt.motion {
+                Motion::Constant { velocity } => {
+                    tgt.ship.state.x += velocity.x * cfg.dt;
+                    tgt.ship.state.y += velocity.y * cfg.dt;
+                }
+                Motion::Guided { .. } => advance(&cfg, &mut tgt.ship),
+            }
+        }
+        self.step_count += 1;
+        self.t = self.step_count as f64 * cfg.dt;
+
+        // 3. Guidance bookkeeping for the new positions.
+        self.own_guide.los_out =
+            self.own_guide
+                .los
+                .update(&self.own_guide.path, &cfg.los, self.own.state.position());
+        for tgt in &mut self.targets {
+            if let Motion::Guided { guide, .. } = &mut tgt.motion {
+                let pos = tgt.ship.state.position();
+                guide.los_out = guide.los.update(&guide.path, &cfg.los, pos);
+            }
+        }
+
+        // 4. Contact.
+        self.check_contact();
+    }
+
+    fn check_contact(&mut self) {
+        if self.contact.is_some() {
+            return;
+        }
+        let v = &self.config.vessel;
+        let own = HullBox::new(
+            self.own.state.position(),
+            self.own.state.psi,
+            v.length,
+            v.beam,
+        );
+        for (i, t) in self.targets.iter().enumerate() {
+            let b = HullBox::new(t.ship.state.position(), t.ship.state.psi, v.length, v.beam);
+            if hulls_touch(&own, &b) {
+                self.contact = Some(Contact {
+                    step: self.step_count,
+                    t: self.t,
+                    target: i,
+                });
+                return;
+            }
+        }
+    }
+}
+
+fn sanitize(sp: SetPoint, u: f64, psi: f64) -> SetPoint {
+    SetPoint::new(
+        if sp.u_d.is_finite() { sp.u_d } else { u },
+        if sp.psi_d.is_finite() { sp.psi_d } else { psi },
+    )
+}
+
+#[inline]
+fn advance(cfg: &WorldConfig, ship: &mut Ship) {
+    ship.tau = control(&cfg.vessel, &cfg.controller, &ship.state, ship.setpoint);
+    ship.state = integrate(&cfg.vessel, &ship.state, &ship.tau, cfg.dt, cfg.integrator);
+}
+
+/// The observation of a vessel state.
+#[inline]
+pub fn observed(id: usize, s: &VesselState, v: &VesselParams) -> Observed {
+    let velocity = s.velocity();
+    let speed = velocity.norm();
+    Observed {
+        id,
+        position: s.position(),
+        velocity,
+        heading: s.psi,
+        course: if speed < 1e-9 {
+            s.psi
+        } else {
+            velocity.y.atan2(velocity.x)
+        },
+        speed,
+        length: v.length,
+        beam: v.beam,
+    }
+}
