@@ -1,1 +1,17 @@
+//! `colregs_gym._core`: the thin PyO3 binding over the pure-Rust core. Python-facing conveniences
+//! live in the `colregs_gym` package; everything here converts types and maps errors.
 
+use pyo3::prelude::*;
+
+mod errors;
+mod geometry;
+mod sim;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    sim::register(m)?;
+    geometry::register(m)?;
+    Ok(())
+}

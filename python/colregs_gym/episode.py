@@ -1,0 +1,117 @@
+"""The recorded result of :func:`colregs_gym.simulate`."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any, Optional, Union
+
+import numpy as np
+
+from .scenarios import Scenario
+
+__all__ = ["Episode"]
+
+
+@dataclass(frozen=True, eq=False)
+class Episode:
+    """One episode, sampled every ``dt`` seconds (``n`` samples, ``k`` targets).
+
+    Attributes:
+        t: ``(n,)`` time [s].
+        own: ``(n, 6)`` own-ship state ``[x, y, psi, u, v, r]`` (NED [m], heading [rad], body
+            velocities [m/s, m/s, rad/s]).
+        targets: ``(k, n, 6)`` target states.
+        tau: ``(n, 3)`` own-ship force vector ``[Fx, Fy, l_r Fy]`` applied from each sample to the next.
+        setpoint: ``(n, 2)`` own-ship set-points ``[u_d, psi_d]``.
+        cross_track: ``(n,)`` cross-track error to the nominal path [m].
+        progress: ``(n,)`` distance travelled along the nominal path [m].
+        collision: whether the own ship touched a target (hull contact).
+        contact: ``{"step", "t", "target"}`` of the first contact, or None.
+        outcome: ``"collision"``, ``"goal"`` or ``"time_limit"``.
+        colregs: the COLREGs compliance report, or None when it was not computed.
+    """
+
+    scenario: Scenario
+    policy: str
+    dt: float
+    t: np.ndarray
+    own: np.ndarray
+    targets: np.ndarray
+    tau: np.ndarray
+    setpoint: np.ndarray
+    cross_track: np.ndarray
+    progress: np.ndarray
+    collision: bool
+    contact: Optional[dict]
+    outcome: str
+    colregs: Optional[dict] = field(default=None)
+
+    @classmethod
+    def _from_core(cls, scenario: Scenario, d: dict) -> "Episode":
+        report = d.get("colregs")
+        return cls(
+            scenario=scenario,
+            policy=d["policy"],
+            dt=d["dt"],
+            t=d["t"],
+            own=d["own"],
+            targets=d["targets"],
+            tau=d["tau"],
+            setpoint=d["setpoint"],
+            cross_track=d["cross_track"],
+            progress=d["progress"],
+            collision=bool(d["collision"]),
+            contact=d["contact"],
+            outcome=d["outcome"],
+            colregs=json.loads(report) if isinstance(report, str) else report,
+        )
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def min_range(self) -> np.ndarray:
+        """``(k,)`` minimum centre-to-centre distance to each target over the episode [m]."""
+        if self.targets.shape[0] == 0:
+            return np.zeros(0)
+        d = np.linalg.norm(self.targets[:, :, :2] - self.own[None, :, :2], axis=2)
+        return d.min(axis=1)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict (arrays as nested lists)."""
+        return {
+            "scenario": self.scenario.data,
+            "policy": self.policy,
+            "dt": self.dt,
+            "t": self.t.tolist(),
+            "own": self.own.tolist(),
+            "targets": self.targets.tolist(),
+            "tau": self.tau.tolist(),
+            "setpoint": self.setpoint.tolist(),
+            "cross_track": self.cross_track.tolist(),
+            "progress": self.progress.tolist(),
+            "collision": self.collision,
+            "contact": self.contact,
+            "outcome": self.outcome,
+            "colregs": self.colregs,
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def save(self, path: Union[str, os.PathLike]) -> None:
+        """Writes :meth:`to_json` to ``path``."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.to_json())
+
+    def summary(self) -> str:
+        mr = ", ".join(f"{x:.1f}" for x in self.min_range)
+        return (
+            f"{self.scenario.name} [{self.policy}]: {self.outcome} after {self.t[-1]:.1f} s, "
+            f"collision={self.collision}, min range to targets [m]: [{mr}]"
+        )
+
+    def __repr__(self) -> str:
+        return f"Episode({self.summary()})"

@@ -1,0 +1,223 @@
+"""Scenarios: load them from JSON, build the presets, and validate them in the Rust core.
+
+A scenario is a JSON document (see ``docs/scenarios.md``)::
+
+    {"name": "head_on", "dt_s": 0.1, "duration_s": 300,
+     "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 9.5,
+                  "waypoints_m": [[0, 0], [800, 0]], "cruise_speed_mps": 10},
+     "targets": [{"position_m": [600, 0], "heading_deg": 180, "speed_mps": 5,
+                  "behaviour": {"type": "constant"}}]}
+
+Frame: NED, ``x`` north, ``y`` east, headings in compass degrees (clockwise from north).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Mapping, Union
+
+from . import _core
+from ._core import ColregsError, InvalidValueError, ParseError
+
+__all__ = [
+    "Scenario",
+    "ScenarioLike",
+    "load",
+    "thesis",
+    "thesis_names",
+    "imazu",
+    "random",
+    "random_defaults",
+    "from_spec",
+    "IMAZU_CASES",
+]
+
+IMAZU_CASES = 22
+
+
+def _find_non_finite(value: Any, path: str = "") -> str | None:
+    """The path of the first NaN or infinite number in a JSON-like value, or None."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return path or "<root>"
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            found = _find_non_finite(v, f"{path}.{k}" if path else str(k))
+            if found:
+                return found
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            found = _find_non_finite(v, f"{path}[{i}]")
+            if found:
+                return found
+    return None
+
+
+def _to_plain(value: Any) -> Any:
+    """Converts numpy scalars/arrays inside a JSON-like value to plain Python types."""
+    if isinstance(value, Mapping):
+        return {str(k): _to_plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_to_plain(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        return _to_plain(value.tolist())
+    return value
+
+
+def dumps_checked(value: Any, what: str) -> str:
+    """JSON text of ``value``; a NaN or infinity anywhere raises InvalidValueError naming its path."""
+    value = _to_plain(value)
+    bad = _find_non_finite(value)
+    if bad is not None:
+        raise InvalidValueError(f"invalid value for `{bad}` in {what}: not finite (allowed: a finite number)")
+    return json.dumps(value, allow_nan=False)
+
+
+class Scenario:
+    """A validated scenario. ``Scenario(x)`` accepts a dict, a JSON string, a path, or a Scenario.
+
+    The scenario is checked by the Rust core on construction (unknown keys, missing fields, wrong
+    types and out-of-range values raise a :class:`colregs_gym.ColregsError` naming the field), and
+    every default is filled in: ``scenario.data`` is the complete document.
+    """
+
+    __slots__ = ("_json", "_data")
+
+    def __init__(self, source: "ScenarioLike"):
+        if isinstance(source, Scenario):
+            self._json, self._data = source._json, source._data
+            return
+        if isinstance(source, os.PathLike) or (
+            isinstance(source, str) and not source.lstrip().startswith("{")
+        ):
+            path = os.fspath(source)
+            try:
+                with open(path, encoding="utf-8") as f:
+                    text = f.read()
+            except OSError as e:
+                raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
+        elif isinstance(source, str):
+            text = source
+        elif isinstance(source, Mapping):
+            text = dumps_checked(source, "scenario")
+        else:
+            raise ColregsError(
+                f"invalid value for `scenario`: a {type(source).__name__} "
+                "(allowed: a dict, a JSON string, a path, or a Scenario)"
+            )
+        self._json = _core.validate_scenario(text)
+        self._data = json.loads(self._json)
+
+    @property
+    def data(self) -> dict:
+        """The complete scenario document (a copy)."""
+        return json.loads(self._json)
+
+    @property
+    def name(self) -> str:
+        return self._data["name"]
+
+    @property
+    def n_targets(self) -> int:
+        return len(self._data["targets"])
+
+    def to_json(self, indent: int | None = None) -> str:
+        return self._json if indent is None else json.dumps(self._data, indent=indent)
+
+    def save(self, path: Union[str, os.PathLike]) -> None:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.to_json(indent=1))
+
+    def replace(self, **changes: Any) -> "Scenario":
+        """A copy with top-level fields replaced, e.g. ``scenario.replace(duration_s=60)``."""
+        d = self.data
+        d.update(changes)
+        return Scenario(d)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self._data == other._data
+
+    def __hash__(self) -> int:
+        return hash(self._json)
+
+    def __repr__(self) -> str:
+        return f"Scenario(name={self.name!r}, targets={self.n_targets}, duration_s={self._data['duration_s']})"
+
+    def __reduce__(self):
+        return (Scenario, (self._json,))
+
+
+ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
+
+
+def load(path: Union[str, os.PathLike]) -> Scenario:
+    """Reads and validates a scenario file."""
+    return Scenario(os.fspath(path) if not isinstance(path, str) else path)
+
+
+def thesis_names() -> list[str]:
+    """The thesis presets: head_on, overtaking, crossing_left, crossing_right, combined."""
+    return list(_core.thesis_names())
+
+
+def thesis(name: str) -> Scenario:
+    """A thesis situation (Chapter 6); see :func:`thesis_names`."""
+    return Scenario(_core.thesis_scenario(name))
+
+
+def imazu(case: int, own_speed: float = 8.0, meeting_time: float = 150.0) -> Scenario:
+    """Imazu case 1-22, rescaled so the own ship meets every target at the origin after
+    ``meeting_time`` seconds at ``own_speed`` m/s if nobody manoeuvres."""
+    if isinstance(case, bool) or not isinstance(case, int):
+        raise InvalidValueError(f"invalid value for `case`: {case!r} (allowed: an integer in 1..=22)")
+    return Scenario(_core.imazu_scenario(case, float(own_speed), float(meeting_time)))
+
+
+def random_defaults() -> dict:
+    """The random generator's default settings."""
+    return json.loads(_core.random_config_defaults())
+
+
+def random(seed: int, **config: Any) -> Scenario:
+    """A seeded random encounter with 1..K targets; ``config`` overrides :func:`random_defaults`
+    (e.g. ``max_targets=2, situations=["HO", "CR-GW"]``). Same seed, same scenario."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:
+        raise InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer in [0, 2**64))")
+    text = dumps_checked(config, "random scenario config") if config else None
+    return Scenario(_core.random_scenario(seed, text))
+
+
+def from_spec(spec: str, seed: int = 0) -> Scenario:
+    """A preset from a short spec: ``thesis:NAME``, ``imazu:N``, ``random:SEED`` or ``random``
+    (uses ``seed``)."""
+    kind, _, arg = spec.partition(":")
+    if kind == "thesis" and arg:
+        return thesis(arg)
+    if kind == "imazu" and arg:
+        try:
+            case = int(arg)
+        except ValueError:
+            raise InvalidValueError(f"invalid value for `case`: {arg!r} (allowed: an integer in 1..=22)") from None
+        return imazu(case)
+    if kind == "random":
+        if not arg:
+            return random(seed)
+        try:
+            return random(int(arg))
+        except ValueError:
+            raise InvalidValueError(f"invalid value for `seed`: {arg!r} (allowed: a non-negative integer)") from None
+    raise _core.UnknownNameError(
+        f"unknown scenario spec `{spec}` (known: thesis:NAME, imazu:1..22, random, random:SEED, or a .json path)"
+    )
+
+
+def _is_spec(s: str) -> bool:
+    return s.split(":", 1)[0] in ("thesis", "imazu", "random") and not os.path.exists(s)
+
+
+def resolve(source: "ScenarioLike", seed: int = 0) -> Scenario:
+    """A Scenario from anything a user may pass: a Scenario, dict, JSON text, path, or preset spec."""
+    if isinstance(source, str) and _is_spec(source):
+        return from_spec(source, seed)
+    return Scenario(source)

@@ -1,0 +1,69 @@
+"""Running scenarios with a policy on the own ship."""
+
+from __future__ import annotations
+
+from typing import Any, Mapping, Optional, Union
+
+from . import _core
+from .episode import Episode
+from .scenarios import ScenarioLike, dumps_checked, resolve
+
+__all__ = ["simulate", "Policy", "policy_names"]
+
+
+class Policy:
+    """A scripted policy by name with parameter overrides, e.g. ``Policy("vo:improved", t_max_s=60)``.
+
+    Names: ``los`` (pure path following), ``vo``, ``sbg``, each optionally with ``:thesis`` or
+    ``:improved`` (see :func:`policy_names`).
+    """
+
+    def __init__(self, name: str, **params: Any):
+        if not isinstance(name, str) or not name:
+            raise _core.InvalidValueError(f"invalid value for `policy`: {name!r} (allowed: a policy name)")
+        self.name = name
+        self.params = dict(params)
+
+    def _params_json(self) -> Optional[str]:
+        return dumps_checked(self.params, "policy params") if self.params else None
+
+    def __repr__(self) -> str:
+        args = "".join(f", {k}={v!r}" for k, v in self.params.items())
+        return f"Policy({self.name!r}{args})"
+
+
+def policy_names() -> list[str]:
+    """The policy names :func:`simulate` accepts."""
+    return list(_core.policy_names())
+
+
+def _as_policy(policy: Union[str, Policy, Any]) -> Policy:
+    if isinstance(policy, str):
+        return Policy(policy)
+    if isinstance(policy, Policy):
+        return policy
+    name = getattr(policy, "policy_name", None)
+    params = getattr(policy, "params", None)
+    if isinstance(name, str) and isinstance(params, Mapping):
+        return Policy(name, **params)
+    raise _core.InvalidValueError(
+        f"invalid value for `policy`: {policy!r} (allowed: a name such as 'los', 'vo:thesis', or a Policy)"
+    )
+
+
+def simulate(scenario: ScenarioLike, policy: Union[str, Policy, Any] = "los", seed: int = 0) -> Episode:
+    """Runs ``scenario`` with ``policy`` on the own ship until collision, goal or its duration.
+
+    Args:
+        scenario: a :class:`~colregs_gym.scenarios.Scenario`, a dict, JSON text, a path to a JSON file,
+            or a preset spec (``thesis:head_on``, ``imazu:5``, ``random:42``, ``random``).
+        policy: a policy name (``los``, ``vo``, ``vo:improved``, ``sbg``, ...) or a :class:`Policy`.
+        seed: the seed for a bare ``random`` spec. The simulation itself is deterministic.
+
+    Returns:
+        An :class:`~colregs_gym.episode.Episode` with numpy arrays.
+    """
+    sc = resolve(scenario, seed)
+    pol = _as_policy(policy)
+    d = _core.simulate(sc.to_json(), pol.name, pol._params_json())
+    return Episode._from_core(sc, d)

@@ -1,0 +1,172 @@
+//! Scenarios, presets and `simulate`.
+
+use colregs_env::presets::{self, RandomConfig};
+use colregs_env::sim::{simulate as run, Episode, Outcome};
+use colregs_env::{EnvError, Pilot, PilotFactory, Scenario};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::IntoPy;
+
+/// The factory that knows every policy name (path following and the baselines).
+pub fn factory() -> &'static dyn PilotFactory {
+    &colregs_env::CoreFactory
+}
+
+/// Builds a pilot from a name and a JSON object of parameter overrides.
+pub fn make_pilot(name: &str, params_json: Option<&str>) -> PyResult<Box<dyn Pilot>> {
+    let params = parse_json("policy params", params_json.unwrap_or("null"))?;
+    factory().make(name, &params).py()
+}
+
+pub fn parse_json(what: &str, text: &str) -> PyResult<serde_json::Value> {
+    serde_json::from_str(text)
+        .map_err(|e| EnvError::Parse {
+            what: what.into(),
+            message: e.to_string(),
+        })
+        .py()
+}
+
+/// Parses and validates a scenario; returns its normalised JSON (every default filled in).
+#[pyfunction]
+pub fn validate_scenario(json: &str) -> PyResult<String> {
+    Ok(Scenario::from_json(json).py()?.to_json())
+}
+
+/// The thesis preset `name` as scenario JSON.
+#[pyfunction]
+pub fn thesis_scenario(name: &str) -> PyResult<String> {
+    Ok(presets::thesis(name).py()?.to_json())
+}
+
+/// The names of the thesis presets.
+#[pyfunction]
+pub fn thesis_names() -> Vec<&'static str> {
+    presets::THESIS_NAMES.to_vec()
+}
+
+/// Imazu case `case` rescaled to `own_speed` `[m/s]` and `meeting_time` `[s]`, as scenario JSON.
+#[pyfunction]
+#[pyo3(signature = (case, own_speed = presets::IMAZU_OWN_SPEED_MPS, meeting_time = presets::IMAZU_MEETING_TIME_S))]
+pub fn imazu_scenario(case: i64, own_speed: f64, meeting_time: f64) -> PyResult<String> {
+    if !(1..=presets::IMAZU_CASES as i64).contains(&case) {
+        return Err(crate::errors::to_py(EnvError::invalid(
+            "case", case, "1..=22",
+        )));
+    }
+    Ok(presets::imazu(case as usize, own_speed, meeting_time)
+        .py()?
+        .to_json())
+}
+
+/// A random encounter for `seed`; `config_json` holds `RandomConfig` fields (unknown keys refused).
+#[pyfunction]
+#[pyo3(signature = (seed, config_json = None))]
+pub fn random_scenario(seed: u64, config_json: Option<&str>) -> PyResult<String> {
+    let cfg: RandomConfig = match config_json {
+        None => RandomConfig::default(),
+        Some(text) => serde_json::from_str(text)
+            .map_err(|e| EnvError::Parse {
+                what: "random scenario config".into(),
+                message: e.to_string(),
+            })
+            .py()?,
+    };
+    Ok(presets::random(seed, &cfg).py()?.to_json())
+}
+
+/// The default `RandomConfig` as JSON.
+#[pyfunction]
+pub fn random_config_defaults() -> String {
+    serde_json::to_string(&RandomConfig::default()).expect("serialisable")
+}
+
+/// Runs one episode without the GIL and returns it.
+pub fn run_episode(
+    py: Python<'_>,
+    scenario: &Scenario,
+    pilot: &mut Box<dyn Pilot>,
+) -> PyResult<Episode> {
+    py.detach(|| run(scenario, pilot.as_mut(), factory())).py()
+}
+
+fn rows<const W: usize>(py: Python<'_>, rows: &[[f64; W]]) -> PyResult<Py<PyAny>> {
+    let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+    let arr = PyArray1::from_vec(py, flat).reshape([rows.len(), W])?;
+    Ok(arr.into_any().unbind())
+}
+
+/// Converts an episode into a dict of numpy arrays and plain values.
+pub fn episode_dict<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("scenario", &ep.scenario)?;
+    d.set_item("policy", &ep.policy)?;
+    d.set_item("dt", ep.dt)?;
+    d.set_item("t", PyArray1::from_slice(py, &ep.t))?;
+    d.set_item("own", rows(py, &ep.own)?)?;
+    let n = ep.len();
+    let k = ep.targets.len();
+    let flat: Vec<f64> = ep
+        .targets
+        .iter()
+        .flat_map(|tr| tr.iter().flat_map(|r| r.iter().copied()))
+        .collect();
+    d.set_item("targets", PyArray1::from_vec(py, flat).reshape([k, n, 6])?)?;
+    d.set_item("tau", rows(py, &ep.tau)?)?;
+    d.set_item("setpoint", rows(py, &ep.setpoint)?)?;
+    d.set_item("cross_track", PyArray1::from_slice(py, &ep.cross_track))?;
+    d.set_item("progress", PyArray1::from_slice(py, &ep.progress))?;
+    d.set_item("collision", ep.collision.is_some())?;
+    match ep.collision {
+        Some(c) => {
+            let cd = PyDict::new(py);
+            cd.set_item("step", c.step)?;
+            cd.set_item("t", c.t)?;
+            cd.set_item("target", c.target)?;
+            d.set_item("contact", cd)?;
+        }
+        None => d.set_item("contact", py.None())?,
+    }
+    let outcome = match ep.outcome {
+        Outcome::Collision => "collision",
+        Outcome::Goal => "goal",
+        Outcome::TimeLimit => "time_limit",
+    };
+    d.set_item("outcome", outcome)?;
+    Ok(d)
+}
+
+/// Runs `scenario_json` with the policy `policy` (name, optional `:preset`) and parameter overrides.
+#[pyfunction]
+#[pyo3(signature = (scenario_json, policy = "los", params_json = None))]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    scenario_json: &str,
+    policy: &str,
+    params_json: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = Scenario::from_json(scenario_json).py()?;
+    let mut pilot = make_pilot(policy, params_json)?;
+    let ep = run_episode(py, &scenario, &mut pilot)?;
+    episode_dict(py, &ep)
+}
+
+/// Policy names the factory knows.
+#[pyfunction]
+pub fn policy_names() -> Vec<String> {
+    factory().known()
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(validate_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(thesis_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(thesis_names, m)?)?;
+    m.add_function(wrap_pyfunction!(imazu_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(random_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(random_config_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(policy_names, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Every test: the Rust crates (cargo test) and the Python package (pytest, warnings are errors).
+# Installs what it needs: the package with its test extras (this builds the extension).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python3 -m pip install --quiet ".[test]"
+cargo test --workspace --exclude colregs-gym-py
+python3 -m pytest tests/python -q
