@@ -1,0 +1,43 @@
+"""The command line: simulate and scenario, success and clear failures."""
+
+import json
+import subprocess
+import sys
+
+import colregs_gym as cg
+from colregs_gym.cli import main
+
+
+def test_simulate_preset_writes_an_episode(tmp_path, capsys):
+    out = tmp_path / "ep.json"
+    assert main(["simulate", "thesis:head_on", "--policy", "los", "--out", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["collision"] is True
+    assert "thesis/head_on" in capsys.readouterr().out
+
+
+def test_scenario_export_then_simulate_file(tmp_path):
+    f = tmp_path / "imazu3.json"
+    assert main(["scenario", "imazu:3", "--out", str(f)]) == 0
+    assert cg.Scenario(str(f)).name == "imazu/03"
+    assert main(["simulate", str(f)]) == 0
+
+
+def test_bad_input_exits_non_zero_with_a_message(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    d = cg.scenarios.thesis("head_on").data
+    d["dt_s"] = 0
+    bad.write_text(json.dumps(d))
+    assert main(["simulate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "dt_s" in err and "error" in err
+    assert main(["simulate", "thesis:head_on", "--policy", "nope"]) == 2
+    assert main(["simulate", "/no/such/file.json"]) == 2
+
+
+def test_console_script_is_installed():
+    r = subprocess.run(
+        [sys.executable, "-m", "colregs_gym", "simulate", "imazu:1"], capture_output=True, text=True, check=False
+    )
+    assert r.returncode == 0, r.stderr
+    assert "imazu/01" in r.stdout

@@ -1,0 +1,90 @@
+"""Scenario loading and validation: every refusal names the field, the value and what is allowed."""
+
+import math
+import pickle
+
+import pytest
+
+import colregs_gym as cg
+from colregs_gym import scenarios
+
+
+def test_defaults_are_filled_in():
+    s = cg.Scenario(
+        {"name": "d", "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 0,
+                                    "waypoints_m": [[0, 0], [10, 0]], "cruise_speed_mps": 1}}
+    )
+    assert s.data["dt_s"] == 0.1 and s.data["duration_s"] == 300
+    assert s.data["vessel"]["m"] == 3980.0
+    assert s.data["targets"] == []
+
+
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (lambda d: d.update(dt_s=0), "dt_s"),
+        (lambda d: d.update(dt_s=-1.0), "dt_s"),
+        (lambda d: d.update(typo=1), "typo"),
+        (lambda d: d["own_ship"].update(waypoints_m=[[0, 0]]), "own_ship.waypoints_m"),
+        (lambda d: d["vessel"].update(m=-1.0), "vessel.m"),
+        (lambda d: d["own_ship"].update(position_m=[math.nan, 0.0]), "own_ship.position_m[0]"),
+        (lambda d: d["targets"][0].update(speed_mps=math.inf), "targets[0].speed_mps"),
+        (lambda d: d["targets"][0].update(speed_mps=-2), "targets[0].speed_mps"),
+        (lambda d: d.pop("own_ship"), "own_ship"),
+    ],
+)
+def test_bad_scenarios_name_the_field(edit, field):
+    d = scenarios.thesis("head_on").data
+    edit(d)
+    with pytest.raises(cg.ColregsError) as e:
+        cg.Scenario(d)
+    assert field in str(e.value)
+    assert isinstance(e.value, ValueError)
+
+
+def test_errors_are_value_errors_with_a_hierarchy():
+    assert issubclass(cg.InvalidValueError, cg.ColregsError)
+    assert issubclass(cg.ParseError, cg.ColregsError)
+    assert issubclass(cg.ColregsError, ValueError)
+    with pytest.raises(cg.ParseError):
+        cg.Scenario("{not json")
+    with pytest.raises(cg.ColregsIOError):
+        cg.Scenario("/nonexistent/file.json")
+
+
+def test_presets_and_their_errors():
+    assert scenarios.thesis_names() == ["head_on", "overtaking", "crossing_left", "crossing_right", "combined"]
+    with pytest.raises(cg.UnknownNameError, match="head_on"):
+        scenarios.thesis("nope")
+    with pytest.raises(cg.InvalidValueError, match="case"):
+        scenarios.imazu(23)
+    with pytest.raises(cg.InvalidValueError, match="case"):
+        scenarios.imazu(0)
+    with pytest.raises(cg.InvalidValueError, match="own_speed"):
+        scenarios.imazu(1, own_speed=-3)
+    with pytest.raises(cg.ColregsError, match="max_targtes"):
+        scenarios.random(0, max_targtes=2)
+    with pytest.raises(cg.InvalidValueError, match="seed"):
+        scenarios.random(-1)
+
+
+def test_random_config_overrides_and_seeding():
+    a = scenarios.random(5, max_targets=2, situations=["HO"])
+    assert 1 <= a.n_targets <= 2
+    assert all(t["label"] == "HO" for t in a.data["targets"])
+    assert a == scenarios.random(5, max_targets=2, situations=["HO"])
+    assert a != scenarios.random(6, max_targets=2, situations=["HO"])
+
+
+def test_imazu_rescaling_keeps_the_meeting_geometry():
+    # Own speed V and meeting time T: the own ship starts V*T from the origin, heading north.
+    s = scenarios.imazu(1, own_speed=6.0, meeting_time=200.0).data
+    assert s["own_ship"]["position_m"] == pytest.approx([-1200.0, 0.0])
+    assert s["targets"][0]["position_m"] == pytest.approx([1200.0, 0.0])
+    assert s["targets"][0]["speed_mps"] == pytest.approx(6.0)
+
+
+def test_scenario_pickles_and_replaces():
+    s = scenarios.thesis("combined")
+    assert pickle.loads(pickle.dumps(s)) == s
+    assert s.replace(duration_s=60).data["duration_s"] == 60

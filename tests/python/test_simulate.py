@@ -1,0 +1,100 @@
+"""simulate(): shapes, determinism, the presets, and the analytic facts they are built on."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import colregs_gym as cg
+
+
+def test_episode_arrays_have_the_documented_shapes(head_on):
+    ep = cg.simulate(head_on, policy="los")
+    n = len(ep)
+    assert ep.t.shape == (n,)
+    assert ep.own.shape == (n, 6)
+    assert ep.targets.shape == (1, n, 6)
+    assert ep.tau.shape == (n, 3)
+    assert ep.setpoint.shape == (n, 2)
+    assert ep.own.dtype == np.float64
+    assert np.all(np.isfinite(ep.own))
+    assert np.allclose(np.diff(ep.t), 0.1)
+
+
+def test_thesis_head_on_without_avoidance_collides_head_on(head_on):
+    # The preset puts the target dead ahead on a reciprocal course, meeting after 40 s: with pure path
+    # following the hulls touch just before then.
+    ep = cg.simulate(head_on)
+    assert ep.collision and ep.outcome == "collision"
+    assert 38.0 < ep.contact["t"] <= 40.1
+    assert ep.contact["target"] == 0
+
+
+@pytest.mark.parametrize("name", ["head_on", "overtaking", "crossing_left", "crossing_right", "combined"])
+def test_every_thesis_preset_runs_from_python(name):
+    ep = cg.simulate(cg.scenarios.thesis(name))
+    assert len(ep) > 10
+    assert np.all(np.isfinite(ep.own))
+
+
+@pytest.mark.parametrize("case", range(1, 23))
+def test_every_imazu_case_runs_and_meets_at_the_origin(case):
+    # imazu.json: with nobody manoeuvring every target reaches the origin when the own ship does
+    # (here at 150 s, 8 m/s): so pure path following ends in contact close to the origin.
+    ep = cg.simulate(cg.scenarios.imazu(case))
+    assert ep.collision
+    x, y = ep.own[-1, :2]
+    assert math.hypot(x, y) < 40.0
+
+
+def test_same_scenario_same_episode_bit_for_bit():
+    a = cg.simulate("random:11")
+    b = cg.simulate(cg.scenarios.random(11))
+    assert np.array_equal(a.own, b.own) and np.array_equal(a.targets, b.targets)
+
+
+def test_scenario_inputs_are_interchangeable(tmp_path, head_on):
+    path = tmp_path / "s.json"
+    head_on.save(path)
+    eps = [
+        cg.simulate(head_on),
+        cg.simulate(head_on.data),
+        cg.simulate(head_on.to_json()),
+        cg.simulate(str(path)),
+        cg.simulate(path),
+        cg.simulate("thesis:head_on"),
+    ]
+    for e in eps[1:]:
+        assert np.array_equal(e.own, eps[0].own)
+
+
+def test_episode_json_round_trip(tmp_path, head_on):
+    ep = cg.simulate(head_on)
+    p = tmp_path / "ep.json"
+    ep.save(p)
+    d = json.loads(p.read_text())
+    assert np.array_equal(np.array(d["own"]), ep.own)
+    assert d["collision"] is True
+    assert cg.Scenario(d["scenario"]) == head_on
+
+
+def test_policy_object_and_unknown_policy(head_on):
+    ep = cg.simulate(head_on, policy=cg.Policy("los"))
+    assert ep.policy == "los"
+    with pytest.raises(cg.UnknownNameError, match="teleport"):
+        cg.simulate(head_on, policy="teleport")
+
+
+def test_cpa_helper_matches_the_analytic_answer():
+    # Head-on with 30 m lateral offset, closing at 10 m/s from 1000 m: t = 100 s, d = 30 m.
+    t, d = cg.cpa([0, 0], [5, 0], [1000, 30], [-5, 0])
+    assert t == pytest.approx(100.0) and d == pytest.approx(30.0)
+
+
+def test_classifier_helper_on_imazu_case_2():
+    s = cg.scenarios.imazu(2).data
+    o, t = s["own_ship"], s["targets"][0]
+    args = (o["position_m"], o["heading_deg"], o["speed_mps"], t["position_m"], t["heading_deg"], t["speed_mps"])
+    assert cg.classify_encounter(*args) == "CR-GW"
+    assert cg.classify_encounter(*args, classifier="thesis") == "CR-GW"
