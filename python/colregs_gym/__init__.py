@@ -17,11 +17,12 @@ from ._core import (
 )
 from .episode import Episode
 from .scenarios import Scenario
-from .sim import Policy, policy_names, simulate
+from .sim import Policy, policy_names, simulate, simulate_many
 
 __all__ = [
     "__version__",
     "simulate",
+    "simulate_many",
     "Policy",
     "policy_names",
     "Episode",

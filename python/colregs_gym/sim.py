@@ -8,7 +8,7 @@ from . import _core
 from .episode import Episode
 from .scenarios import ScenarioLike, dumps_checked, resolve
 
-__all__ = ["simulate", "Policy", "policy_names"]
+__all__ = ["simulate", "simulate_many", "Policy", "policy_names"]
 
 
 class Policy:
@@ -67,3 +67,17 @@ def simulate(scenario: ScenarioLike, policy: Union[str, Policy, Any] = "los", se
     pol = _as_policy(policy)
     d = _core.simulate(sc.to_json(), pol.name, pol._params_json())
     return Episode._from_core(sc, d)
+
+
+def simulate_many(
+    scenarios: "list[ScenarioLike]", policy: Union[str, Policy, Any] = "los", threads: int = 0
+) -> "list[Episode]":
+    """Runs every scenario with ``policy`` in parallel across cores (the GIL is released) and returns
+    the episodes in input order. ``threads=0`` uses every core; the results do not depend on it and are
+    bit-identical to calling :func:`simulate` one by one."""
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+        raise _core.InvalidValueError(f"invalid value for `threads`: {threads!r} (allowed: an integer >= 0)")
+    scs = [resolve(s) for s in scenarios]
+    pol = _as_policy(policy)
+    dicts = _core.simulate_many([s.to_json() for s in scs], pol.name, pol._params_json(), threads)
+    return [Episode._from_core(s, d) for s, d in zip(scs, dicts)]

@@ -153,6 +153,59 @@ pub fn simulate<'py>(
     episode_dict(py, &ep)
 }
 
+/// Runs many scenarios with the same policy in parallel (rayon, GIL released) and returns the
+/// episodes in input order. `threads` = 0 uses every core. Results do not depend on `threads`.
+#[pyfunction]
+#[pyo3(signature = (scenarios_json, policy = "los", params_json = None, threads = 0))]
+pub fn simulate_many<'py>(
+    py: Python<'py>,
+    scenarios_json: Vec<String>,
+    policy: &str,
+    params_json: Option<&str>,
+    threads: usize,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let scenarios = scenarios_json
+        .iter()
+        .enumerate()
+        .map(|(i, text)| {
+            Scenario::from_json(text).map_err(|e| match e {
+                EnvError::InvalidValue { field, value, allowed } => EnvError::InvalidValue {
+                    field: format!("scenarios[{i}].{field}"),
+                    value,
+                    allowed,
+                },
+                other => other,
+            })
+        })
+        .collect::<colregs_env::Result<Vec<_>>>()
+        .py()?;
+    let prototype = make_pilot(policy, params_json)?;
+    let pilots: Vec<Box<dyn Pilot>> = scenarios.iter().map(|_| prototype.clone_box()).collect();
+    let episodes = py.detach(move || {
+        let run_all = move || {
+            use rayon::prelude::*;
+            scenarios
+                .par_iter()
+                .zip(pilots.into_par_iter())
+                .map(|(s, mut pilot)| run(s, pilot.as_mut(), factory()))
+                .collect::<Vec<_>>()
+        };
+        if threads == 0 {
+            Ok(run_all())
+        } else {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map(|pool| pool.install(run_all))
+                .map_err(|e| EnvError::invalid("threads", threads, format!("a thread count the OS allows ({e})")))
+        }
+    }).py()?;
+    episodes
+        .into_iter()
+        .map(|ep| episode_dict(py, &ep.py()?))
+        .collect()
+}
+
 /// Policy names the factory knows.
 #[pyfunction]
 pub fn policy_names() -> Vec<String> {
@@ -167,6 +220,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(random_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(random_config_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(policy_names, m)?)?;
     Ok(())
 }

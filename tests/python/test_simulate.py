@@ -98,3 +98,15 @@ def test_classifier_helper_on_imazu_case_2():
     args = (o["position_m"], o["heading_deg"], o["speed_mps"], t["position_m"], t["heading_deg"], t["speed_mps"])
     assert cg.classify_encounter(*args) == "CR-GW"
     assert cg.classify_encounter(*args, classifier="thesis") == "CR-GW"
+
+
+def test_simulate_many_equals_one_by_one_for_any_thread_count():
+    specs = [f"random:{i}" for i in range(6)] + ["imazu:7", "thesis:combined"]
+    single = [cg.simulate(s) for s in specs]
+    for threads in (1, 2, 0):
+        many = cg.simulate_many(specs, threads=threads)
+        assert [e.scenario.name for e in many] == [e.scenario.name for e in single]
+        for a, b in zip(many, single):
+            assert np.array_equal(a.own, b.own) and np.array_equal(a.targets, b.targets)
+    with pytest.raises(cg.InvalidValueError, match="threads"):
+        cg.simulate_many(specs, threads=-1)
