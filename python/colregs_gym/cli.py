@@ -36,6 +36,37 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_benchmark(args: argparse.Namespace) -> int:
+    from . import benchmark
+
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    suites = [s.strip() for s in args.suites.split(",") if s.strip()]
+    for s in suites:
+        if s not in benchmark.SUITES:
+            raise _core.UnknownNameError(f"unknown suite `{s}` (known: {', '.join(benchmark.SUITES)})")
+    known = set(_core.policy_names())
+    for m in methods:
+        if m not in known:
+            raise _core.UnknownNameError(f"unknown policy `{m}` (known: {', '.join(sorted(known))})")
+    runner, model_name = None, "model"
+    if args.model:
+        from .evaluation import model_runner
+
+        runner = model_runner(args.model, deterministic=True)
+        model_name = args.model
+    result = benchmark.run_benchmark(
+        suites, methods, n_random=args.n_random, seed=args.seed, threads=args.threads,
+        model_runner=runner, model_name=model_name, progress=not args.no_progress,
+    )
+    summary = benchmark.summarise(result["rows"])
+    for suite in suites:
+        print(f"\n== {suite} ==")
+        print(benchmark.format_table(summary, suite))
+    written = benchmark.write_outputs(result, args.out, plots=not args.no_plots)
+    print(f"\nwrote {', '.join(written)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="colregs-gym", description="Ships meeting at sea under the COLREGs.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -47,6 +78,18 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", help="write the episode as JSON to this file")
     s.add_argument("-v", "--verbose", action="store_true", help="print the full COLREGs report")
     s.set_defaults(func=_cmd_simulate)
+
+    b = sub.add_parser("benchmark", help="evaluate the baselines (and a model) on the built-in suites")
+    b.add_argument("--suites", default="thesis,imazu,random", help="comma-separated: thesis, imazu, random")
+    b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved")
+    b.add_argument("--model", help="a trained SB3 model (.zip) to evaluate beside the baselines")
+    b.add_argument("--n-random", type=int, default=100, help="number of random encounters (default 100)")
+    b.add_argument("--seed", type=int, default=0, help="first seed of the random suite (default 0)")
+    b.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")
+    b.add_argument("--out", default="benchmark-results", help="output directory (default benchmark-results)")
+    b.add_argument("--no-plots", action="store_true")
+    b.add_argument("--no-progress", action="store_true")
+    b.set_defaults(func=_cmd_benchmark)
 
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")

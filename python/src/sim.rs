@@ -169,7 +169,11 @@ pub fn simulate_many<'py>(
         .enumerate()
         .map(|(i, text)| {
             Scenario::from_json(text).map_err(|e| match e {
-                EnvError::InvalidValue { field, value, allowed } => EnvError::InvalidValue {
+                EnvError::InvalidValue {
+                    field,
+                    value,
+                    allowed,
+                } => EnvError::InvalidValue {
                     field: format!("scenarios[{i}].{field}"),
                     value,
                     allowed,
@@ -181,25 +185,33 @@ pub fn simulate_many<'py>(
         .py()?;
     let prototype = make_pilot(policy, params_json)?;
     let pilots: Vec<Box<dyn Pilot>> = scenarios.iter().map(|_| prototype.clone_box()).collect();
-    let episodes = py.detach(move || {
-        let run_all = move || {
-            use rayon::prelude::*;
-            scenarios
-                .par_iter()
-                .zip(pilots.into_par_iter())
-                .map(|(s, mut pilot)| run(s, pilot.as_mut(), factory()))
-                .collect::<Vec<_>>()
-        };
-        if threads == 0 {
-            Ok(run_all())
-        } else {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map(|pool| pool.install(run_all))
-                .map_err(|e| EnvError::invalid("threads", threads, format!("a thread count the OS allows ({e})")))
-        }
-    }).py()?;
+    let episodes = py
+        .detach(move || {
+            let run_all = move || {
+                use rayon::prelude::*;
+                scenarios
+                    .par_iter()
+                    .zip(pilots.into_par_iter())
+                    .map(|(s, mut pilot)| run(s, pilot.as_mut(), factory()))
+                    .collect::<Vec<_>>()
+            };
+            if threads == 0 {
+                Ok(run_all())
+            } else {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map(|pool| pool.install(run_all))
+                    .map_err(|e| {
+                        EnvError::invalid(
+                            "threads",
+                            threads,
+                            format!("a thread count the OS allows ({e})"),
+                        )
+                    })
+            }
+        })
+        .py()?;
     episodes
         .into_iter()
         .map(|ep| episode_dict(py, &ep.py()?))

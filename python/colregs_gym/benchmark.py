@@ -1,0 +1,224 @@
+"""``colregs-gym benchmark``: every method on the built-in suites, as tables, CSV, JSON and plots.
+
+Suites: ``thesis`` (the five Chapter 6 situations), ``imazu`` (the 22 cases) and ``random`` (N seeded
+encounters of 1-3 targets, seeds ``seed .. seed+N-1``). Methods: pure path following, VO and SBG in
+their thesis and improved presets, and optionally a trained SB3 model.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+import time
+from typing import Any, Callable, Iterable, Optional, Sequence
+
+import numpy as np
+
+from . import scenarios
+from .episode import Episode
+from .metrics import RULES, episode_metrics
+from .scenarios import Scenario
+from .sim import simulate_many
+
+__all__ = ["DEFAULT_METHODS", "SUITES", "suite_scenarios", "run_benchmark", "summarise", "format_table"]
+
+DEFAULT_METHODS = ("los", "vo:thesis", "vo:improved", "sbg:thesis", "sbg:improved")
+SUITES = ("thesis", "imazu", "random")
+
+
+def suite_scenarios(suite: str, n_random: int = 100, seed: int = 0) -> list[Scenario]:
+    """The scenarios of a built-in suite."""
+    if suite == "thesis":
+        return [scenarios.thesis(n) for n in scenarios.thesis_names()]
+    if suite == "imazu":
+        return [scenarios.imazu(c) for c in range(1, scenarios.IMAZU_CASES + 1)]
+    if suite == "random":
+        if n_random <= 0:
+            raise scenarios.InvalidValueError(f"invalid value for `n_random`: {n_random} (allowed: an integer > 0)")
+        return [scenarios.random(seed + i) for i in range(n_random)]
+    raise scenarios._core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+
+
+class _Progress:
+    """A minimal progress bar on stderr (tqdm when installed)."""
+
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.done, self.enabled, self.t0 = total, 0, enabled, time.monotonic()
+        self._bar = None
+        if enabled:
+            try:
+                from tqdm import tqdm
+
+                self._bar = tqdm(total=total, unit="ep", file=sys.stderr, leave=False)
+            except ImportError:
+                pass
+
+    def update(self, n: int, label: str = "") -> None:
+        self.done += n
+        if not self.enabled:
+            return
+        if self._bar is not None:
+            self._bar.set_description(label)
+            self._bar.update(n)
+        else:
+            print(f"\r{label:32s} {self.done}/{self.total} episodes", end="", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+        elif self.enabled:
+            print(file=sys.stderr)
+
+
+def _run_method(
+    method: str, scs: list[Scenario], threads: int, model_runner: Optional[Callable], progress: _Progress, label: str
+) -> list[Episode]:
+    if method.startswith("model:"):
+        if model_runner is None:
+            raise ValueError("a model method needs a model runner")
+        eps = []
+        for s in scs:
+            eps.append(model_runner(s))
+            progress.update(1, label)
+        return eps
+    eps: list[Episode] = []
+    chunk = max(4, 4 * (threads or os.cpu_count() or 1))
+    for i in range(0, len(scs), chunk):
+        part = scs[i : i + chunk]
+        eps.extend(simulate_many(part, policy=method, threads=threads))
+        progress.update(len(part), label)
+    return eps
+
+
+def run_benchmark(
+    suites: Sequence[str] = SUITES,
+    methods: Sequence[str] = DEFAULT_METHODS,
+    n_random: int = 100,
+    seed: int = 0,
+    threads: int = 0,
+    model_runner: Optional[Callable[[Scenario], Episode]] = None,
+    model_name: str = "model",
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``."""
+    plan = [(suite, suite_scenarios(suite, n_random, seed)) for suite in suites]
+    all_methods = list(methods) + ([f"model:{model_name}"] if model_runner is not None else [])
+    total = sum(len(scs) for _, scs in plan) * len(all_methods)
+    bar = _Progress(total, progress)
+    rows: list[dict[str, Any]] = []
+    episodes: dict[tuple[str, str], list[Episode]] = {}
+    try:
+        for suite, scs in plan:
+            for method in all_methods:
+                eps = _run_method(method, scs, threads, model_runner, bar, f"{suite} / {method}")
+                episodes[(suite, method)] = eps
+                for ep in eps:
+                    m = episode_metrics(ep)
+                    m["suite"], m["method"] = suite, method
+                    rows.append(m)
+    finally:
+        bar.close()
+    return {"rows": rows, "episodes": episodes, "suites": list(suites), "methods": all_methods}
+
+
+def _nanmean(x: Iterable[float]) -> float:
+    a = np.array([v for v in x if not math.isnan(v)], dtype=float)
+    return float(a.mean()) if a.size else math.nan
+
+
+def _nanmin(x: Iterable[float]) -> float:
+    a = np.array([v for v in x if not math.isnan(v)], dtype=float)
+    return float(a.min()) if a.size else math.nan
+
+
+def summarise(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per (suite, method): rates, medians, means and worst cases."""
+    out = []
+    keys = sorted({(r["suite"], r["method"]) for r in rows}, key=lambda k: (SUITES.index(k[0]) if k[0] in SUITES else 99, k[1]))
+    order = {m: i for i, m in enumerate(dict.fromkeys(r["method"] for r in rows))}
+    keys.sort(key=lambda k: (SUITES.index(k[0]) if k[0] in SUITES else 99, order[k[1]]))
+    for suite, method in keys:
+        rs = [r for r in rows if r["suite"] == suite and r["method"] == method]
+        mr = np.array([r["min_range_m"] for r in rs if math.isfinite(r["min_range_m"])])
+        s: dict[str, Any] = {
+            "suite": suite,
+            "method": method,
+            "episodes": len(rs),
+            "collision_rate": float(np.mean([r["collision"] for r in rs])),
+            "goal_rate": float(np.mean([r["goal"] for r in rs])),
+            "min_range_median_m": float(np.median(mr)) if mr.size else math.nan,
+            "min_range_worst_m": float(mr.min()) if mr.size else math.nan,
+            "overall_mean": _nanmean(r["overall"] for r in rs),
+            "overall_worst": _nanmin(r["overall"] for r in rs),
+        }
+        for rule in RULES:
+            s[f"{rule}_mean"] = _nanmean(r[rule] for r in rs)
+            s[f"{rule}_worst"] = _nanmin(r[rule] for r in rs)
+        s["max_cross_track_mean_m"] = _nanmean(r["max_cross_track_m"] for r in rs)
+        s["time_to_goal_mean_s"] = _nanmean(r["time_to_goal_s"] for r in rs)
+        s["wiggles_mean"] = _nanmean(float(r["wiggles"]) for r in rs if r["wiggles"] >= 0)
+        s["effort_mean"] = _nanmean(r["effort"] for r in rs)
+        out.append(s)
+    return out
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return "—" if math.isnan(v) else f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
+    return str(v)
+
+
+def format_table(summary: list[dict[str, Any]], suite: str) -> str:
+    """A plain-text table of one suite."""
+    cols = [
+        ("method", "method"),
+        ("episodes", "n"),
+        ("collision_rate", "coll"),
+        ("min_range_median_m", "dmin med"),
+        ("min_range_worst_m", "dmin worst"),
+        ("overall_mean", "COLREGs"),
+        ("overall_worst", "worst"),
+    ]
+    cols += [(f"{r}_mean", r) for r in RULES]
+    cols += [
+        ("max_cross_track_mean_m", "xtrack"),
+        ("time_to_goal_mean_s", "t goal"),
+        ("wiggles_mean", "wiggle"),
+        ("effort_mean", "effort"),
+    ]
+    rows = [s for s in summary if s["suite"] == suite]
+    table = [[h for _, h in cols]] + [[_fmt(s[k]) for k, _ in cols] for s in rows]
+    widths = [max(len(r[i]) for r in table) for i in range(len(cols))]
+    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in table]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> list[str]:
+    """Writes ``episodes.csv``, ``summary.csv``, ``summary.json`` and plots into ``out_dir``."""
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    rows = result["rows"]
+    summary = summarise(rows)
+    for name, data in (("episodes.csv", rows), ("summary.csv", summary)):
+        path = os.path.join(out_dir, name)
+        with open(path, "w", newline="", encoding="utf-8") as f:
+            w = csv.DictWriter(f, fieldnames=list(data[0].keys()))
+            w.writeheader()
+            w.writerows(data)
+        written.append(path)
+    path = os.path.join(out_dir, "summary.json")
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump({"summary": summary, "episodes": rows}, f, indent=1, allow_nan=True)
+    written.append(path)
+    if plots:
+        try:
+            from . import plots as _plots
+        except ImportError:  # matplotlib missing
+            print("matplotlib not installed: no plots (pip install 'colregs-gym[plot]')", file=sys.stderr)
+        else:
+            written += _plots.benchmark_plots(result, out_dir)
+    return written
