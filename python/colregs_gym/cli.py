@@ -67,6 +67,22 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from . import datasets
+
+    runner = None
+    if args.policy.endswith(".zip") or args.policy.startswith("model:"):
+        from .evaluation import model_runner
+
+        runner = model_runner(args.policy.removeprefix("model:"), deterministic=True)
+    r = datasets.generate(
+        args.n, args.out, policy=args.policy, suite=args.suite, seed=args.seed,
+        sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress, runner=runner,
+    )
+    print(f"wrote {r['episodes']} episodes to {r['path']} in {r['seconds']:.2f} s ({r['episodes_per_s']:.1f} episodes/s)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="colregs-gym", description="Ships meeting at sea under the COLREGs.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -90,6 +106,17 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--no-plots", action="store_true")
     b.add_argument("--no-progress", action="store_true")
     b.set_defaults(func=_cmd_benchmark)
+
+    g = sub.add_parser("generate", help="write a labelled encounter dataset (JSON Lines)")
+    g.add_argument("--n", type=int, required=True, help="number of episodes (> 0)")
+    g.add_argument("--policy", default="vo:thesis", help="los, vo, sbg (with :thesis/:improved), or MODEL.zip")
+    g.add_argument("--suite", default="random", help="random, imazu or thesis (default random)")
+    g.add_argument("--seed", type=int, default=0, help="random suite: episode i uses seed SEED+i")
+    g.add_argument("--sample-dt", type=float, default=1.0, help="trajectory sample period [s] (default 1.0)")
+    g.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")
+    g.add_argument("--out", required=True, help="output file, .jsonl or .jsonl.gz")
+    g.add_argument("--no-progress", action="store_true")
+    g.set_defaults(func=_cmd_generate)
 
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")

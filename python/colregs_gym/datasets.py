@@ -1,0 +1,206 @@
+"""Labelled encounter datasets: ``colregs-gym generate`` writes them, :func:`load` reads them back.
+
+Format: JSON Lines (optionally gzip-compressed, by the ``.gz`` suffix), one record per episode::
+
+    {"schema": "colregs-gym/encounters-v1", "index": 0, "suite": "random", "seed": 0, "policy": "vo:thesis",
+     "scenario": {... the scenario document, replayable with colregs_gym.simulate ...},
+     "labels": [{"target": 0, "generated_as": "CR-GW", "situation": "CR-GW", "own_role": "give-way"}, ...],
+     "sample_dt_s": 1.0,
+     "t": [n], "own": [n][6], "targets": [k][n][6],          # states [x, y, psi, u, v, r], NED
+     "colregs": {... the episode's COLREGs report ...},
+     "outcome": {"result": "goal" | "collision" | "time_limit", "collision": bool, "contact": {...} | null,
+                 "min_range_m": [k], "duration_s": float}}
+
+``generated_as`` is the situation the random generator placed the target for (null for the Imazu and
+thesis suites where none was requested); ``situation`` and ``own_role`` come from the COLREGs scorer at
+the moment the target was detected. Records are written in index order whatever the number of worker
+threads, so the same arguments give identical bytes.
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import json
+import math
+import os
+import sys
+import time
+from typing import Any, Iterator, Optional, Union
+
+import numpy as np
+
+from . import _core, scenarios
+from .episode import Episode
+from .scenarios import Scenario
+from .sim import simulate_many
+
+__all__ = ["SCHEMA", "generate", "load", "iter_records", "suite_scenario"]
+
+SCHEMA = "colregs-gym/encounters-v1"
+SUITES = ("random", "imazu", "thesis")
+
+_ROLES = {
+    "HO": "give-way (both)",
+    "OT-GW": "give-way",
+    "CR-GW": "give-way",
+    "OT-SO": "stand-on",
+    "CR-SO": "stand-on",
+    "none": "none",
+}
+
+
+def suite_scenario(suite: str, index: int, seed: int) -> Scenario:
+    """Episode ``index`` of a suite: random encounters use seed ``seed + index``; the Imazu and thesis
+    suites cycle through their cases."""
+    if suite == "random":
+        return scenarios.random(seed + index)
+    if suite == "imazu":
+        return scenarios.imazu(index % scenarios.IMAZU_CASES + 1)
+    if suite == "thesis":
+        names = scenarios.thesis_names()
+        return scenarios.thesis(names[index % len(names)])
+    raise _core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+
+
+def _round(a: np.ndarray, digits: int = 4) -> Any:
+    return np.round(a, digits).tolist()
+
+
+def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) -> dict[str, Any]:
+    stride = max(1, int(round(sample_dt / ep.dt)))
+    idx = np.arange(0, len(ep), stride)
+    if idx[-1] != len(ep) - 1:
+        idx = np.append(idx, len(ep) - 1)
+    pairs = {p["target"]: p for p in (ep.colregs or {}).get("pairs", [])}
+    labels = []
+    for i, tgt in enumerate(ep.scenario.data["targets"]):
+        sit = pairs.get(i, {}).get("situation", "none")
+        labels.append(
+            {"target": i, "generated_as": tgt.get("label"), "situation": sit, "own_role": _ROLES.get(sit, "none")}
+        )
+    return {
+        "schema": SCHEMA,
+        "index": index,
+        "suite": suite,
+        "seed": seed + index if suite == "random" else None,
+        "policy": ep.policy,
+        "scenario": ep.scenario.data,
+        "labels": labels,
+        "sample_dt_s": float(stride * ep.dt),
+        "t": _round(ep.t[idx], 3),
+        "own": _round(ep.own[idx]),
+        "targets": _round(ep.targets[:, idx]) if ep.targets.shape[0] else [],
+        "colregs": ep.colregs,
+        "outcome": {
+            "result": ep.outcome,
+            "collision": ep.collision,
+            "contact": ep.contact,
+            "min_range_m": [round(float(x), 3) for x in ep.min_range],
+            "duration_s": float(ep.t[-1]),
+        },
+    }
+
+
+def _open_write(path: str, compress: bool) -> io.TextIOBase:
+    if compress:
+        # mtime=0 so identical records give identical bytes.
+        raw = open(path, "wb")
+        return io.TextIOWrapper(gzip.GzipFile(fileobj=raw, mode="wb", mtime=0, filename=""), encoding="utf-8")
+    return open(path, "w", encoding="utf-8")
+
+
+def generate(
+    n: int,
+    out: Union[str, os.PathLike],
+    policy: str = "vo:thesis",
+    suite: str = "random",
+    seed: int = 0,
+    sample_dt: float = 1.0,
+    threads: int = 0,
+    progress: bool = True,
+    runner: Optional[Any] = None,
+) -> dict[str, Any]:
+    """Runs ``n`` episodes and writes one record each to ``out`` (``.jsonl`` or ``.jsonl.gz``).
+
+    The records are first written to ``out + ".partial"`` and renamed at the end; an interrupted run
+    leaves only complete records there. Returns ``{"episodes", "seconds", "episodes_per_s", "path"}``.
+    ``runner`` (a callable ``Scenario -> Episode``) replaces the built-in policies, e.g. for an SB3
+    model.
+    """
+    out = os.fspath(out)
+    if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
+        raise _core.InvalidValueError(f"invalid value for `n`: {n!r} (allowed: an integer > 0)")
+    if suite not in SUITES:
+        raise _core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+    if not (isinstance(sample_dt, (int, float)) and math.isfinite(sample_dt) and sample_dt > 0):
+        raise _core.InvalidValueError(f"invalid value for `sample_dt`: {sample_dt!r} (allowed: a number > 0)")
+    if runner is None and policy not in _core.policy_names():
+        raise _core.UnknownNameError(f"unknown policy `{policy}` (known: {', '.join(_core.policy_names())})")
+    partial = out + ".partial"
+    try:
+        f = _open_write(partial, out.endswith(".gz"))
+    except OSError as e:
+        raise _core.ColregsIOError(f"i/o error on `{out}`: {e.strerror or e}") from None
+    t0 = time.monotonic()
+    done = 0
+    chunk = max(8, 8 * (threads or os.cpu_count() or 1))
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(total=n, unit="ep", file=sys.stderr, leave=False)
+        except ImportError:
+            pass
+    try:
+        for start in range(0, n, chunk):
+            idx = range(start, min(n, start + chunk))
+            scs = [suite_scenario(suite, i, seed) for i in idx]
+            eps = [runner(s) for s in scs] if runner is not None else simulate_many(scs, policy, threads)
+            for i, ep in zip(idx, eps):
+                f.write(json.dumps(_record(ep, i, suite, seed, sample_dt), allow_nan=False) + "\n")
+            done += len(eps)
+            if bar is not None:
+                bar.update(len(eps))
+            elif progress:
+                print(f"\r{done}/{n} episodes", end="", file=sys.stderr, flush=True)
+    finally:
+        f.close()
+        if bar is not None:
+            bar.close()
+        elif progress:
+            print(file=sys.stderr)
+        os.replace(partial, out)
+    secs = time.monotonic() - t0
+    return {"episodes": done, "seconds": secs, "episodes_per_s": done / secs if secs > 0 else math.inf, "path": out}
+
+
+def iter_records(path: Union[str, os.PathLike]) -> Iterator[dict[str, Any]]:
+    """Yields the records of a dataset file, as dicts (arrays still lists)."""
+    path = os.fspath(path)
+    opener = gzip.open if path.endswith(".gz") else open
+    try:
+        with opener(path, "rt", encoding="utf-8") as f:
+            for line in f:
+                if line.strip():
+                    rec = json.loads(line)
+                    if rec.get("schema") != SCHEMA:
+                        raise _core.ParseError(f"could not parse {path}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
+                    yield rec
+    except OSError as e:
+        raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
+
+
+def load(path: Union[str, os.PathLike]) -> list[dict[str, Any]]:
+    """Reads a dataset into a list of records whose trajectories are numpy arrays: ``t`` (n,),
+    ``own`` (n, 6), ``targets`` (k, n, 6); ``scenario`` becomes a :class:`Scenario`."""
+    out = []
+    for rec in iter_records(path):
+        rec["t"] = np.asarray(rec["t"], dtype=np.float64)
+        rec["own"] = np.asarray(rec["own"], dtype=np.float64).reshape(-1, 6)
+        n = rec["own"].shape[0]
+        rec["targets"] = np.asarray(rec["targets"], dtype=np.float64).reshape(-1, n, 6)
+        rec["scenario"] = Scenario(rec["scenario"])
+        out.append(rec)
+    return out
