@@ -102,12 +102,22 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
     }
 
 
+class _GzipText(io.TextIOWrapper):
+    """Text over gzip over a file, closing all three; mtime 0 so equal records give equal bytes."""
+
+    def __init__(self, path: str):
+        self._raw = open(path, "wb")
+        super().__init__(gzip.GzipFile(fileobj=self._raw, mode="wb", mtime=0, filename=""), encoding="utf-8")
+
+    def close(self) -> None:
+        try:
+            super().close()
+        finally:
+            self._raw.close()
+
+
 def _open_write(path: str, compress: bool) -> io.TextIOBase:
-    if compress:
-        # mtime=0 so identical records give identical bytes.
-        raw = open(path, "wb")
-        return io.TextIOWrapper(gzip.GzipFile(fileobj=raw, mode="wb", mtime=0, filename=""), encoding="utf-8")
-    return open(path, "w", encoding="utf-8")
+    return _GzipText(path) if compress else open(path, "w", encoding="utf-8")
 
 
 def generate(

@@ -1,0 +1,64 @@
+"""Dataset generation: identical bytes for identical arguments, complete records only, clear errors."""
+
+import gzip
+import json
+
+import numpy as np
+import pytest
+
+import colregs_gym as cg
+from colregs_gym import datasets
+
+
+def test_same_arguments_same_bytes_for_any_thread_count(tmp_path):
+    a, b = tmp_path / "a.jsonl.gz", tmp_path / "b.jsonl.gz"
+    datasets.generate(12, a, policy="los", seed=3, threads=1, progress=False)
+    datasets.generate(12, b, policy="los", seed=3, threads=2, progress=False)
+    assert a.read_bytes() == b.read_bytes()
+    with gzip.open(a, "rt") as f:
+        assert len(f.readlines()) == 12
+
+
+def test_records_replay_and_load_back(tmp_path):
+    p = tmp_path / "d.jsonl"
+    datasets.generate(4, p, policy="los", suite="imazu", sample_dt=0.5, progress=False)
+    recs = datasets.load(p)
+    assert [r["index"] for r in recs] == [0, 1, 2, 3]
+    r = recs[2]
+    assert r["scenario"].name == "imazu/03"
+    assert r["own"].shape[1] == 6 and r["targets"].shape[0] == 1
+    assert r["sample_dt_s"] == pytest.approx(0.5)
+    # The stored scenario replays to the same trajectory (at the stored precision).
+    ep = cg.simulate(r["scenario"], policy=r["policy"])
+    stride = 5
+    assert np.allclose(ep.own[::stride][: len(r["own"]) - 1], r["own"][:-1], atol=1e-3)
+    assert r["outcome"]["collision"] == ep.collision
+
+
+def test_interrupted_run_leaves_only_complete_records(tmp_path):
+    p = tmp_path / "i.jsonl"
+    calls = {"n": 0}
+
+    def runner(s):
+        calls["n"] += 1
+        if calls["n"] > 10:
+            raise KeyboardInterrupt
+        return cg.simulate(s)
+
+    with pytest.raises(KeyboardInterrupt):
+        datasets.generate(40, p, runner=runner, threads=1, progress=False)
+    lines = p.read_text().splitlines()
+    assert len(lines) == 8  # with one thread records go out in chunks of 8: the second chunk never completed
+    for line in lines:
+        json.loads(line)
+
+
+def test_bad_arguments_fail_at_once(tmp_path):
+    with pytest.raises(cg.InvalidValueError, match="`n`"):
+        datasets.generate(0, tmp_path / "x.jsonl", policy="los")
+    with pytest.raises(cg.UnknownNameError, match="policy"):
+        datasets.generate(2, tmp_path / "x.jsonl", policy="nope")
+    with pytest.raises(cg.UnknownNameError, match="suite"):
+        datasets.generate(2, tmp_path / "x.jsonl", policy="los", suite="nope")
+    with pytest.raises(cg.ColregsIOError):
+        datasets.generate(2, tmp_path / "no" / "dir" / "x.jsonl", policy="los")
