@@ -22,6 +22,7 @@ pub mod guidance;
 pub mod pilot;
 pub mod presets;
 pub mod scenario;
+pub mod scoring;
 pub mod sim;
 pub mod vessel;
 pub mod world;
