@@ -23,9 +23,12 @@
 //!    refined inside the segment between samples, with the poses interpolated there. Starting at
 //!    `t_detect` keeps `t_cpa ≥ t_detect`; it equals the episode minimum whenever that minimum is
 //!    below `R_min` (a pair inside `R_min` and closing is detected at once).
-//! 4. **Manoeuvre and changes** over the samples of `[t_detect, t_cpa]`, relative to `t_detect`:
-//!    `t_maneuver` is the first sample with `|χ − χ₀| ≥ 3°` or `|U − U₀| ≥ 1 m/s`; a change after
-//!    `t_cpa` is not avoiding action and is ignored. `r_maneuver` is the range at that sample.
+//! 4. **Manoeuvre and changes** over `[t_detect, t_cpa]`, relative to `t_detect`: the samples
+//!    from `t_detect` through the first sample after `t_cpa` (a sampled manoeuvre that turns the
+//!    range from closing to opening first shows there; without it, a give-way ship whose turn or
+//!    slow-down opens the range at once would have an empty window). Later changes are not avoiding
+//!    action and are ignored. `t_maneuver` is the first sample with `|χ − χ₀| ≥ 3°` or
+//!    `|U − U₀| ≥ 1 m/s`, `r_maneuver` the range there.
 //!    `Δψ = max |χ − χ₀|`, `Δψ⁺ = max (χ − χ₀)` (starboard is clockwise, positive), the port change
 //!    `max (χ₀ − χ)`; `χ` is unwrapped so a turn through south stays continuous.
 //!    `ΔU = (U₀ − min U)/U₀` (0 when `U₀ = 0`: a still ship cannot slow down) and
@@ -207,8 +210,8 @@ fn score_pair(
         return (pair, episode_min);
     };
     let situation = track::situation_at(own, tgt, kd);
-    // The last sample at or before t_cpa (the closest approach lies in [t_k, t_k+1)).
-    let kc = closest.k;
+    // The closest approach lies in [t_k, t_k+1): the window runs through sample k + 1.
+    let kc = (closest.k + 1).min(t.len() - 1);
     let ch = track::changes(sig, kd, kc, cfg);
     let r_detect = track::range_at(own, tgt, kd);
     let r_maneuver = ch.k_maneuver.map(|k| track::range_at(own, tgt, k));
