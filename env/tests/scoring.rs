@@ -19,6 +19,9 @@ use serde_json::Value;
 // ---------------------------------------------------------------------------------------------
 // Track synthesis and small geometry helpers for the expected values.
 
+/// `(n, 6)` states `[x, y, ψ, u, v, r]`.
+type Track = Vec<[f64; 6]>;
+
 fn sind(a: f64) -> f64 {
     a.to_radians().sin()
 }
@@ -237,7 +240,7 @@ fn give_way_turning_35_degrees_passes_astern() {
 // along 215°; the angle from ŵ to d₀ is −195°, so r_cpa = 2000 sin 15° = 517.6 m, with the target
 // at bearing 305°: β_cpa = 305° − 35° − 360° = −90°, α_cpa = 125° − 215° = −90°. Abeam, beyond
 // r_pref: S_safety = 1, and S16 = 1 − P_delay.
-fn scenario_c(dt: f64) -> (Vec<f64>, Vec<[f64; 6]>, Vec<[f64; 6]>, f64) {
+fn scenario_c(dt: f64) -> (Vec<f64>, Track, Track, f64) {
     let t = times(dt, 200.0);
     let u_o = 10.0 * sind(15.0) / sind(20.0);
     let own = track(&t, [0.0, 0.0], 0.0, u_o, &[(0.0, 35.0, u_o)]);
@@ -790,6 +793,24 @@ fn same_json(a: &Value, b: &Value, path: &str) {
         }
         _ => assert_eq!(a, b, "{path}"),
     }
+}
+
+/// A one-sample record is valid: the closest approach is that sample, nothing moves, nothing
+/// reverses. Own at the origin (course 0°, 5 m/s), target 500 m dead ahead on course 180° at 5 m/s:
+/// detected at t = 0 (DCPA 0, closing), HO; no manoeuvre, so P_delay = 1 and P14_nst = 1.
+#[test]
+fn a_single_sample_is_scored() {
+    let t = [0.0];
+    let own = [[0.0, 0.0, 0.0, 5.0, 0.0, 0.0]];
+    let tgt = vec![[500.0, 0.0, std::f64::consts::PI, 5.0, 0.0, 0.0]];
+    let rep = score(&t, &own, &[tgt]);
+    let p = &rep.pairs[0];
+    assert_eq!(p.situation, Situation::HeadOn);
+    approx(p.r_cpa_m, 500.0, 0.0, "r_cpa");
+    assert_eq!(p.penalties.p_delay, Some(1.0));
+    assert_eq!(p.penalties.p14_nst, Some(1.0));
+    assert_eq!(p.t_clear_s, None);
+    assert_eq!(rep.wiggles, 0);
 }
 
 fn field_of(e: EnvError) -> String {

@@ -4,7 +4,8 @@
 //! [`crate::sim::Episode`].
 //!
 //! States are `[x, y, ψ, u, v, r]` in NED ([`crate::frame`]). Speed over ground is `U = √(u² + v²)`
-//! and the course over ground `χ` is the direction of the NED velocity ([`crate::vessel::VesselState::course`]).
+//! and the course over ground `χ` is the direction of the NED velocity
+//! ([`crate::vessel::VesselState::course`]).
 //! The reference's relative bearings `α`, `β` use the headings `ψ` (they describe aspect, as the
 //! lights do); its "course change" `Δψ` and the manoeuvre test use the course over ground `χ`, which
 //! is what another vessel observes by eye or radar.
@@ -14,15 +15,16 @@
 //!    `ranges.r_detect_m` and the predicted DCPA ([`crate::cpa::cpa`] with both ships holding their
 //!    current NED velocities) is below `R_min` with the CPA still ahead (`t_CPA > 0`); the first
 //!    sample if that already holds there. `r_detect` is the range at that sample.
-//! 2. **Situation and role** at `t_detect` by [`crate::encounter::classify_two_angle`] (reference §1); the role is
-//!    frozen: it is never re-classified for this pair. `t_clear_s` reports when the pair is first
-//!    past and clear (both velocity vectors point away from the other ship by more than 112.5°, or
-//!    the range is opening beyond `r_detect`).
+//! 2. **Situation and role** at `t_detect` by [`crate::encounter::classify_two_angle`]
+//!    (reference §1). The role is frozen: it is never re-classified for this pair. `t_clear_s`
+//!    reports when the pair is first past and clear (both velocity vectors point away from the
+//!    other ship by more than 112.5°, or the range is opening beyond `r_detect`).
 //! 3. **Realised closest approach** (`r_cpa`, `t_cpa`, `α_cpa`, `β_cpa`): the minimum range of the
 //!    piecewise-linear tracks from `t_detect` on (over the whole episode for an undetected pair),
 //!    refined inside the segment between samples, with the poses interpolated there. Starting at
-//!    `t_detect` keeps `t_cpa ≥ t_detect`; it equals the episode minimum whenever that minimum is
-//!    below `R_min` (a pair inside `R_min` and closing is detected at once).
+//!    `t_detect` keeps `t_cpa ≥ t_detect`. It differs from the episode minimum only if the ships
+//!    were closer before the risk was first detected, i.e. after an earlier pass that was never
+//!    predicted inside `R_min`.
 //! 4. **Manoeuvre and changes** over `[t_detect, t_cpa]`, relative to `t_detect`: the samples
 //!    from `t_detect` through the first sample after `t_cpa` (a sampled manoeuvre that turns the
 //!    range from closing to opening first shows there; without it, a give-way ship whose turn or
@@ -66,7 +68,7 @@
 //!
 //! Sample rate: detection and the manoeuvre are resolved to one sample; `r_cpa` is exact for
 //! straight-line motion between samples. Cost: a few linear passes over the samples per target and
-//! two own-ship buffers per episode.
+//! three own-ship buffers and one target buffer per episode.
 
 mod config;
 mod formulas;
@@ -82,6 +84,7 @@ pub use report::{ColregsReport, MinMean, PairReport, Penalties, Role, RuleSummar
 
 use crate::encounter::Situation;
 use crate::error::{EnvError, Result};
+use crate::frame::Vec2;
 use crate::sim::Episode;
 
 use track::OwnSignals;
@@ -170,10 +173,11 @@ fn score_pair(
     t: &[f64],
     own: &[[f64; 6]],
     tgt: &[[f64; 6]],
+    tgt_vel: &[Vec2],
     sig: &OwnSignals,
     cfg: &ScoringConfig,
 ) -> (PairReport, f64) {
-    let kd = track::detect(own, tgt, cfg);
+    let kd = track::detect(own, &sig.velocity, tgt, tgt_vel, cfg);
     let closest = track::closest(own, tgt, kd.unwrap_or(0));
     let episode_min = match kd {
         Some(k) if k > 0 => track::closest(own, tgt, 0).r,
@@ -221,7 +225,7 @@ fn score_pair(
     pair.r_detect_m = Some(r_detect);
     pair.t_maneuver_s = ch.k_maneuver.map(|k| t[k]);
     pair.r_maneuver_m = r_maneuver;
-    pair.t_clear_s = track::past_and_clear(own, tgt, sig, kd, cfg).map(|k| t[k]);
+    pair.t_clear_s = track::past_and_clear(own, &sig.velocity, tgt, tgt_vel, kd, cfg).map(|k| t[k]);
     pair.dpsi_deg = Some(ch.dpsi_deg);
     pair.dpsi_starboard_deg = Some(ch.starboard_deg);
     pair.dpsi_port_deg = Some(ch.port_deg);
@@ -265,8 +269,10 @@ pub fn score_tracks(
     let sig = OwnSignals::new(own);
     let mut pairs = Vec::with_capacity(targets.len());
     let mut min_range: Option<f64> = None;
+    let mut tgt_vel = Vec::with_capacity(t.len());
     for (i, tgt) in targets.iter().enumerate() {
-        let (pair, r_min) = score_pair(i, t, own, tgt, &sig, cfg);
+        track::velocities(tgt, &mut tgt_vel);
+        let (pair, r_min) = score_pair(i, t, own, tgt, &tgt_vel, &sig, cfg);
         min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
         pairs.push(pair);
     }

@@ -140,7 +140,8 @@ pub struct PairReport {
     /// Range at `t_detect` `[m]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r_detect_m: Option<f64>,
-    /// Time of the first manoeuvre in `[t_detect, t_cpa]` `[s]`; absent without one.
+    /// Time of the first manoeuvre in `[t_detect, t_cpa]` (through the first sample after `t_cpa`)
+    /// `[s]`; absent without one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t_maneuver_s: Option<f64>,
     /// Range at `t_maneuver` `[m]`; absent without a manoeuvre.

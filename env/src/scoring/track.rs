@@ -4,12 +4,13 @@
 
 use crate::cpa::cpa;
 use crate::encounter::{classify_two_angle, PairGeometry, Situation};
-use crate::frame::{bearing, wrap_pi, Vec2};
+use crate::frame::{unit, wrap_pi, Vec2};
 use crate::vessel::VesselState;
 
 use super::config::ScoringConfig;
 
-/// Own speeds below this `[m/s]` count as "still" when forming the relative speed reduction `ΔU`.
+/// Speeds below this `[m/s]` count as "at rest": no relative speed reduction `ΔU`, and the heading
+/// stands in for the direction of motion.
 const EPS_SPEED: f64 = 1e-9;
 
 #[inline]
@@ -24,12 +25,15 @@ pub(crate) struct OwnSignals {
     pub course: Vec<f64>,
     /// Speed over ground `[m/s]`.
     pub speed: Vec<f64>,
+    /// NED velocity over ground `[m/s]`.
+    pub velocity: Vec<Vec2>,
 }
 
 impl OwnSignals {
     pub fn new(own: &[[f64; 6]]) -> OwnSignals {
         let mut course = Vec::with_capacity(own.len());
         let mut speed = Vec::with_capacity(own.len());
+        let mut velocity = Vec::with_capacity(own.len());
         let mut prev: Option<(f64, f64)> = None; // (wrapped, unwrapped)
         for s in own {
             let st = VesselState::from_array(*s);
@@ -41,8 +45,13 @@ impl OwnSignals {
             prev = Some((c, unwrapped));
             course.push(unwrapped);
             speed.push(st.speed());
+            velocity.push(st.velocity());
         }
-        OwnSignals { course, speed }
+        OwnSignals {
+            course,
+            speed,
+            velocity,
+        }
     }
 }
 
@@ -59,6 +68,23 @@ pub(crate) struct Closest {
 /// ship is taken to move in a straight line, so the minimum inside a segment is the CPA of that
 /// segment's relative displacement. Exact for straight-line motion, and independent of the sample
 /// rate up to the chord error of curved tracks. Ties go to the earliest time.
+/// Fills `out` with the NED velocities over ground of `track` (a buffer reused across targets).
+pub(crate) fn velocities(track: &[[f64; 6]], out: &mut Vec<Vec2>) {
+    out.clear();
+    out.extend(track.iter().map(|s| VesselState::from_array(*s).velocity()));
+}
+
+/// Unit direction of motion: the velocity's, or the heading's for a ship at rest.
+#[inline]
+fn direction(state: &[f64; 6], velocity: Vec2) -> Vec2 {
+    let n = velocity.norm();
+    if n < EPS_SPEED {
+        unit(state[2])
+    } else {
+        velocity / n
+    }
+}
+
 pub(crate) fn closest(own: &[[f64; 6]], tgt: &[[f64; 6]], from: usize) -> Closest {
     let rel = |k: usize| pos(&tgt[k]) - pos(&own[k]);
     let mut d0 = rel(from);
@@ -158,16 +184,20 @@ fn geometry(o: &VesselState, g: &VesselState) -> PairGeometry {
 /// The first sample at which the target is within `r_detect` and the predicted DCPA (both ships
 /// holding their current velocity over ground, `cpa::cpa`) is below `R_min` with the CPA still
 /// ahead (`t_CPA > 0`). An opening pair has its closest approach behind it and poses no risk.
-pub(crate) fn detect(own: &[[f64; 6]], tgt: &[[f64; 6]], cfg: &ScoringConfig) -> Option<usize> {
+pub(crate) fn detect(
+    own: &[[f64; 6]],
+    own_vel: &[Vec2],
+    tgt: &[[f64; 6]],
+    tgt_vel: &[Vec2],
+    cfg: &ScoringConfig,
+) -> Option<usize> {
     let r = &cfg.ranges;
     (0..own.len()).find(|&k| {
-        let o = VesselState::from_array(own[k]);
-        let g = VesselState::from_array(tgt[k]);
-        let (po, pg) = (o.position(), g.position());
+        let (po, pg) = (pos(&own[k]), pos(&tgt[k]));
         if (pg - po).norm() > r.r_detect_m {
             return false;
         }
-        let c = cpa(po, o.velocity(), pg, g.velocity());
+        let c = cpa(po, own_vel[k], pg, tgt_vel[k]);
         c.t_cpa > 0.0 && c.d_cpa < r.r_min_m
     })
 }
@@ -238,25 +268,26 @@ pub(crate) fn changes(sig: &OwnSignals, kd: usize, kc: usize, cfg: &ScoringConfi
 }
 
 /// The first sample after `kd` at which the pair is past and clear: both velocity vectors (courses
-/// over ground) point away from the other ship by more than `clear_angle_deg`, or the range is
-/// opening (larger than at the previous sample) beyond `r_detect`.
+/// over ground; the heading for a ship at rest) point away from the other ship by more than
+/// `clear_angle_deg`, or the range is opening (larger than at the previous sample) beyond
+/// `r_detect`. "More than θ away from `d`" is tested as `ê·d < cos θ |d|`, which needs no angle.
 pub(crate) fn past_and_clear(
     own: &[[f64; 6]],
+    own_vel: &[Vec2],
     tgt: &[[f64; 6]],
-    sig: &OwnSignals,
+    tgt_vel: &[Vec2],
     kd: usize,
     cfg: &ScoringConfig,
 ) -> Option<usize> {
-    let limit = cfg.encounter.clear_angle_deg.to_radians();
+    let cos_limit = cfg.encounter.clear_angle_deg.to_radians().cos();
     let mut r_prev = range_at(own, tgt, kd);
     (kd + 1..own.len()).find(|&k| {
-        let (po, pg) = (pos(&own[k]), pos(&tgt[k]));
-        let r = (pg - po).norm();
+        let d = pos(&tgt[k]) - pos(&own[k]);
+        let r = d.norm();
         let opening_beyond = r > r_prev && r > cfg.ranges.r_detect_m;
         r_prev = r;
-        let g = VesselState::from_array(tgt[k]);
-        let own_away = wrap_pi(sig.course[k] - bearing(po, pg)).abs() > limit;
-        let tgt_away = wrap_pi(g.course() - bearing(pg, po)).abs() > limit;
+        let own_away = direction(&own[k], own_vel[k]).dot(&d) < cos_limit * r;
+        let tgt_away = direction(&tgt[k], tgt_vel[k]).dot(&(-d)) < cos_limit * r;
         (own_away && tgt_away) || opening_beyond
     })
 }
