@@ -51,7 +51,16 @@ def _as_policy(policy: Union[str, Policy, Any]) -> Policy:
     )
 
 
-def simulate(scenario: ScenarioLike, policy: Union[str, Policy, Any] = "los", seed: int = 0) -> Episode:
+def _scoring_json(scoring: Optional[Mapping[str, Any]]) -> Optional[str]:
+    return dumps_checked(scoring, "scoring config") if scoring else None
+
+
+def simulate(
+    scenario: ScenarioLike,
+    policy: Union[str, Policy, Any] = "los",
+    seed: int = 0,
+    scoring: Optional[Mapping[str, Any]] = None,
+) -> Episode:
     """Runs ``scenario`` with ``policy`` on the own ship until collision, goal or its duration.
 
     Args:
@@ -59,18 +68,24 @@ def simulate(scenario: ScenarioLike, policy: Union[str, Policy, Any] = "los", se
             or a preset spec (``thesis:head_on``, ``imazu:5``, ``random:42``, ``random``).
         policy: a policy name (``los``, ``vo``, ``vo:improved``, ``sbg``, ...) or a :class:`Policy`.
         seed: the seed for a bare ``random`` spec. The simulation itself is deterministic.
+        scoring: overrides of the COLREGs scoring constants (``the scoring reference``), e.g.
+            ``{"ranges": {"r_pref_m": 250}}``.
 
     Returns:
-        An :class:`~colregs_gym.episode.Episode` with numpy arrays.
+        An :class:`~colregs_gym.episode.Episode` with numpy arrays and its COLREGs report in
+        ``episode.colregs``.
     """
     sc = resolve(scenario, seed)
     pol = _as_policy(policy)
-    d = _core.simulate(sc.to_json(), pol.name, pol._params_json())
+    d = _core.simulate(sc.to_json(), pol.name, pol._params_json(), _scoring_json(scoring))
     return Episode._from_core(sc, d)
 
 
 def simulate_many(
-    scenarios: "list[ScenarioLike]", policy: Union[str, Policy, Any] = "los", threads: int = 0
+    scenarios: "list[ScenarioLike]",
+    policy: Union[str, Policy, Any] = "los",
+    threads: int = 0,
+    scoring: Optional[Mapping[str, Any]] = None,
 ) -> "list[Episode]":
     """Runs every scenario with ``policy`` in parallel across cores (the GIL is released) and returns
     the episodes in input order. ``threads=0`` uses every core; the results do not depend on it and are
@@ -79,5 +94,5 @@ def simulate_many(
         raise _core.InvalidValueError(f"invalid value for `threads`: {threads!r} (allowed: an integer >= 0)")
     scs = [resolve(s) for s in scenarios]
     pol = _as_policy(policy)
-    dicts = _core.simulate_many([s.to_json() for s in scs], pol.name, pol._params_json(), threads)
+    dicts = _core.simulate_many([s.to_json() for s in scs], pol.name, pol._params_json(), threads, _scoring_json(scoring))
     return [Episode._from_core(s, d) for s, d in zip(scs, dicts)]

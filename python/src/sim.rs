@@ -1,6 +1,7 @@
 //! Scenarios, presets and `simulate`.
 
 use colregs_env::presets::{self, RandomConfig};
+use colregs_env::scoring::{score_episode, ScoringConfig};
 use colregs_env::sim::{simulate as run, Episode, Outcome};
 use colregs_env::{EnvError, Pilot, PilotFactory, Scenario};
 use numpy::{PyArray1, PyArrayMethods};
@@ -83,13 +84,26 @@ pub fn random_config_defaults() -> String {
     serde_json::to_string(&RandomConfig::default()).expect("serialisable")
 }
 
-/// Runs one episode without the GIL and returns it.
-pub fn run_episode(
-    py: Python<'_>,
+/// An episode and its COLREGs report (JSON).
+pub type Scored = (Episode, String);
+
+/// Runs one episode and scores it (no GIL needed).
+fn run_scored(
     scenario: &Scenario,
-    pilot: &mut Box<dyn Pilot>,
-) -> PyResult<Episode> {
-    py.detach(|| run(scenario, pilot.as_mut(), factory())).py()
+    pilot: &mut dyn Pilot,
+    scoring: &ScoringConfig,
+) -> colregs_env::Result<Scored> {
+    let ep = run(scenario, pilot, factory())?;
+    let report = score_episode(&ep, scoring)?;
+    Ok((ep, report.to_json()))
+}
+
+/// Parses scoring overrides (a JSON object of `ScoringConfig` fields) or the defaults.
+pub fn scoring_config(json: Option<&str>) -> PyResult<ScoringConfig> {
+    match json {
+        None => Ok(ScoringConfig::default()),
+        Some(text) => ScoringConfig::from_json(text).py(),
+    }
 }
 
 fn rows<const W: usize>(py: Python<'_>, rows: &[[f64; W]]) -> PyResult<Py<PyAny>> {
@@ -98,9 +112,10 @@ fn rows<const W: usize>(py: Python<'_>, rows: &[[f64; W]]) -> PyResult<Py<PyAny>
     Ok(arr.into_any().unbind())
 }
 
-/// Converts an episode into a dict of numpy arrays and plain values.
-pub fn episode_dict<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
+/// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report's JSON.
+pub fn episode_dict<'py>(py: Python<'py>, (ep, report): &Scored) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
+    d.set_item("colregs", report)?;
     d.set_item("scenario", &ep.scenario)?;
     d.set_item("policy", &ep.policy)?;
     d.set_item("dt", ep.dt)?;
@@ -140,30 +155,36 @@ pub fn episode_dict<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, P
 
 /// Runs `scenario_json` with the policy `policy` (name, optional `:preset`) and parameter overrides.
 #[pyfunction]
-#[pyo3(signature = (scenario_json, policy = "los", params_json = None))]
+#[pyo3(signature = (scenario_json, policy = "los", params_json = None, scoring_json = None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario_json: &str,
     policy: &str,
     params_json: Option<&str>,
+    scoring_json: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_json(scenario_json).py()?;
     let mut pilot = make_pilot(policy, params_json)?;
-    let ep = run_episode(py, &scenario, &mut pilot)?;
-    episode_dict(py, &ep)
+    let scoring = scoring_config(scoring_json)?;
+    let scored = py
+        .detach(|| run_scored(&scenario, pilot.as_mut(), &scoring))
+        .py()?;
+    episode_dict(py, &scored)
 }
 
 /// Runs many scenarios with the same policy in parallel (rayon, GIL released) and returns the
 /// episodes in input order. `threads` = 0 uses every core. Results do not depend on `threads`.
 #[pyfunction]
-#[pyo3(signature = (scenarios_json, policy = "los", params_json = None, threads = 0))]
+#[pyo3(signature = (scenarios_json, policy = "los", params_json = None, threads = 0, scoring_json = None))]
 pub fn simulate_many<'py>(
     py: Python<'py>,
     scenarios_json: Vec<String>,
     policy: &str,
     params_json: Option<&str>,
     threads: usize,
+    scoring_json: Option<&str>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let scoring = scoring_config(scoring_json)?;
     let scenarios = scenarios_json
         .iter()
         .enumerate()
@@ -192,7 +213,7 @@ pub fn simulate_many<'py>(
                 scenarios
                     .par_iter()
                     .zip(pilots.into_par_iter())
-                    .map(|(s, mut pilot)| run(s, pilot.as_mut(), factory()))
+                    .map(|(s, mut pilot)| run_scored(s, pilot.as_mut(), &scoring))
                     .collect::<Vec<_>>()
             };
             if threads == 0 {
@@ -214,7 +235,7 @@ pub fn simulate_many<'py>(
         .py()?;
     episodes
         .into_iter()
-        .map(|ep| episode_dict(py, &ep.py()?))
+        .map(|scored| episode_dict(py, &scored.py()?))
         .collect()
 }
 

@@ -110,3 +110,20 @@ def test_simulate_many_equals_one_by_one_for_any_thread_count():
             assert np.array_equal(a.own, b.own) and np.array_equal(a.targets, b.targets)
     with pytest.raises(cg.InvalidValueError, match="threads"):
         cg.simulate_many(specs, threads=-1)
+
+
+def test_every_episode_carries_its_colregs_report(head_on):
+    # The head-on preset collides under path following: the reference sets every score to 0 and the
+    # report flags the collision.
+    ep = cg.simulate(head_on)
+    rep = ep.colregs
+    assert rep["collision"] is True and rep["overall"] == 0.0
+    assert rep["pairs"][0]["situation"] == "HO"
+    assert rep["min_range_m"] == pytest.approx(ep.min_range.min(), abs=1e-6)
+
+
+def test_scoring_overrides_are_validated(head_on):
+    with pytest.raises(cg.ColregsError, match="r_pref"):
+        cg.simulate(head_on, scoring={"ranges": {"r_pref_m": -1}})
+    with pytest.raises(cg.ColregsError, match="nonsense"):
+        cg.simulate(head_on, scoring={"nonsense": 1})
