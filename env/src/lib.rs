@@ -21,6 +21,7 @@ pub mod frame;
 pub mod guidance;
 pub mod pilot;
 pub mod presets;
+pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod vessel;
