@@ -62,6 +62,17 @@ pub fn simulate(
     pilot: &mut dyn Pilot,
     factory: &dyn PilotFactory,
 ) -> Result<Episode> {
+    simulate_observed(scenario, pilot, factory, &mut |_, _| {})
+}
+
+/// [`simulate`], calling `observe(world, pilot)` at every sample right after the pilot decided
+/// (e.g. to record the pilot's `debug_state` for plots).
+pub fn simulate_observed(
+    scenario: &Scenario,
+    pilot: &mut dyn Pilot,
+    factory: &dyn PilotFactory,
+    observe: &mut dyn FnMut(&World, &dyn Pilot),
+) -> Result<Episode> {
     let mut world = World::from_scenario(scenario, factory)?;
     pilot.reset();
     let n_steps = scenario.n_steps();
@@ -92,6 +103,7 @@ pub fn simulate(
 
         world.fill_target_observations(&mut obs);
         let sp = pilot.decide(&world.own_input(&obs));
+        observe(&world, &*pilot);
         ep.setpoint.push([sp.u_d, sp.psi_d]);
         let outcome = if world.contact.is_some() {
             Some(Outcome::Collision)

@@ -239,6 +239,49 @@ pub fn simulate_many<'py>(
         .collect()
 }
 
+/// Like `simulate`, plus the pilot's debug state (JSON text) every `trace_every` samples:
+/// returns `(episode, [(t, debug_json), ...])`.
+#[pyfunction]
+#[pyo3(signature = (scenario_json, policy = "los", params_json = None, trace_every = 10))]
+pub fn simulate_traced<'py>(
+    py: Python<'py>,
+    scenario_json: &str,
+    policy: &str,
+    params_json: Option<&str>,
+    trace_every: usize,
+) -> PyResult<(Bound<'py, PyDict>, Vec<(f64, String)>)> {
+    if trace_every == 0 {
+        return Err(crate::errors::to_py(EnvError::invalid(
+            "trace_every",
+            0,
+            "an integer >= 1",
+        )));
+    }
+    let scenario = Scenario::from_json(scenario_json).py()?;
+    let mut pilot = make_pilot(policy, params_json)?;
+    let scoring = ScoringConfig::default();
+    let (scored, trace) = py
+        .detach(|| {
+            let mut trace = Vec::new();
+            let mut i = 0usize;
+            let ep = colregs_env::sim::simulate_observed(
+                &scenario,
+                pilot.as_mut(),
+                factory(),
+                &mut |w, p| {
+                    if i % trace_every == 0 {
+                        trace.push((w.t, p.debug_state().to_string()));
+                    }
+                    i += 1;
+                },
+            )?;
+            let report = score_episode(&ep, &scoring)?;
+            Ok::<_, EnvError>(((ep, report.to_json()), trace))
+        })
+        .py()?;
+    Ok((episode_dict(py, &scored)?, trace))
+}
+
 /// Policy names the factory knows.
 #[pyfunction]
 pub fn policy_names() -> Vec<String> {
@@ -254,6 +297,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(random_config_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_traced, m)?)?;
     m.add_function(wrap_pyfunction!(policy_names, m)?)?;
     Ok(())
 }
