@@ -1,0 +1,711 @@
+//! Set-Based Guidance for dynamic obstacles (thesis Chapter 4, Algorithm 2), with the Chapter 9
+//! improvements as options.
+//!
+//! The obstacle-avoidance task is the distance `σ = ‖p − p_o‖` (eq. 4.1) with its rate under the
+//! *hypothetical* switch back to path following, `σ̇ = (p − p_o)·(ṗ − ṗ_o)/σ` with
+//! `ṗ = R(ψ_d)[u, v]ᵀ` at the LOS heading `ψ_d` and `ṗ_o` the obstacle's velocity (eqs. 4.3-4.5).
+//! Each step the mode switch of Algorithm 2 runs:
+//!
+//! 1. `σ̇ ≥ 0`: path following (the obstacle-avoidance waypoint list is emptied);
+//! 2. else `σ ≤ R_s,outer`: obstacle avoidance; on entering it, the three steps run once:
+//!    situation from `β` (eq. 3.26, [`classify_thesis`](colregs_env::encounter::classify_thesis)),
+//!    the side to pass (crossing from the left: keep course; head-on and crossing from the right:
+//!    starboard; overtaking: starboard if the angle `θ` round the obstacle from the own ship to the
+//!    next waypoint is at most 5π/4, else port), and new waypoints from the tangent lines on the inner
+//!    circle ([`pass_waypoints`]) — the obstacle moved to its CPA position in head-on, both its present
+//!    and CPA positions in overtaking;
+//! 3. else: path following.
+//!
+//! In obstacle avoidance the pilot follows its own waypoint list `[p at the switch, wp_oa…, next
+//! path waypoint]` with LOS ([`Los`]) at the cruise speed; in path following it returns the nominal
+//! LOS set-point. With several obstacles the thesis handles them in turn: the one that triggered stays
+//! in charge until Algorithm 2 releases it.
+//!
+//! Options (Chapter 9), off in `thesis`, on in `improved`:
+//! * `merge_obstacles`: obstacles whose outer circles overlap form one cluster, treated as one
+//!   obstacle at their mean position and velocity with a worst-case radius that does not change while
+//!   they overlap: for `n` members the outer radius is `n R_outer` and the inner `(n−1) R_outer +
+//!   R_inner` (for two, the circle round two outer circles that just touch), grown only if a member
+//!   would stick out of it.
+//! * `stand_on_net`: a radius `R_net` between the two; a target the own ship stands on for (crossing
+//!   from the left) that comes inside it is taken as not giving way, and the own ship passes it on the
+//!   starboard side (turning to starboard, never to port for a vessel on its own port side, Rule
+//!   17(a)(ii), (b), (c)), round its present and CPA positions like an overtaken vessel. (The thesis's
+//!   Chapter 9 says "pass on the port side of the obstacle", which by its Step 2 convention would mean
+//!   a turn to port; Rule 17(c) forbids that.)
+
+use std::f64::consts::PI;
+
+use colregs_env::control::SetPoint;
+use colregs_env::cpa::cpa;
+use colregs_env::encounter::{classify, Classifier, PairGeometry, Situation};
+use colregs_env::error::{check, EnvError, Result};
+use colregs_env::frame::{bearing, body_to_ned, wrap_2pi, Vec2};
+use colregs_env::guidance::{Los, Path};
+use colregs_env::pilot::{Observed, Pilot, PilotInput};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::geometry::{pass_waypoints, PassPlan, Side};
+
+/// Set-Based Guidance parameters. `Default` is the `thesis` preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SbgParams {
+    /// `R_s,inner`, the circle the own ship must stay out of `[m]`. Default 20 (thesis §4).
+    pub inner_radius_m: f64,
+    /// `R_s,outer`, the circle that triggers obstacle avoidance `[m]`, greater than the inner one.
+    /// Default 70 (thesis §4).
+    pub outer_radius_m: f64,
+    /// Passing angle above which two waypoints are placed instead of one `[deg]`. Default 135 (3π/4).
+    pub two_waypoint_angle_deg: f64,
+    /// Overtaking: pass on the starboard side while the angle `θ` round the obstacle from the own ship
+    /// to the next waypoint is at most this `[deg]`, else on the port side. Default 225 (5π/4).
+    pub overtake_threshold_deg: f64,
+    /// The COLREGs classifier of Step 1. Default `thesis` (eq. 3.26).
+    pub classifier: Classifier,
+    /// Merge obstacles with overlapping outer circles into one worst-case circle. Default false
+    /// (`improved`: true).
+    pub merge_obstacles: bool,
+    /// Stand-on safety net (Rule 17). Default false (`improved`: true).
+    pub stand_on_net: bool,
+    /// `R_net`, strictly between the inner and outer radii `[m]`. Default 50: a target on collision
+    /// course from the port bow is then about 4.5 s away at the thesis's speeds (10.9 m/s closing),
+    /// which the Viknes 830 needs to swing 25-30° to starboard at full rudder.
+    pub net_radius_m: f64,
+}
+
+impl Default for SbgParams {
+    fn default() -> Self {
+        SbgParams::thesis()
+    }
+}
+
+/// Names of the parameter presets.
+pub const PRESETS: [&str; 2] = ["thesis", "improved"];
+
+impl SbgParams {
+    /// The thesis's SBG.
+    pub fn thesis() -> SbgParams {
+        SbgParams {
+            inner_radius_m: 20.0,
+            outer_radius_m: 70.0,
+            two_waypoint_angle_deg: 135.0,
+            overtake_threshold_deg: 225.0,
+            classifier: Classifier::Thesis,
+            merge_obstacles: false,
+            stand_on_net: false,
+            net_radius_m: 50.0,
+        }
+    }
+
+    /// The thesis's SBG with the Chapter 9 improvements: merged obstacles and the stand-on net.
+    pub fn improved() -> SbgParams {
+        SbgParams {
+            merge_obstacles: true,
+            stand_on_net: true,
+            ..SbgParams::thesis()
+        }
+    }
+
+    /// A preset by name: `thesis` or `improved`.
+    pub fn preset(name: &str) -> Result<SbgParams> {
+        match name {
+            "thesis" => Ok(SbgParams::thesis()),
+            "improved" => Ok(SbgParams::improved()),
+            _ => Err(EnvError::Unknown {
+                kind: "sbg preset".into(),
+                name: name.into(),
+                known: PRESETS.join(", "),
+            }),
+        }
+    }
+
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<()> {
+        check::positive("outer_radius_m", self.outer_radius_m)?;
+        if !(self.inner_radius_m > 0.0 && self.inner_radius_m < self.outer_radius_m) {
+            return Err(EnvError::invalid(
+                "inner_radius_m",
+                self.inner_radius_m,
+                format!(
+                    "a number in (0, outer_radius_m = {}) (exclusive)",
+                    self.outer_radius_m
+                ),
+            ));
+        }
+        if !(self.net_radius_m > self.inner_radius_m && self.net_radius_m < self.outer_radius_m) {
+            return Err(EnvError::invalid(
+                "net_radius_m",
+                self.net_radius_m,
+                format!(
+                    "a number strictly between inner_radius_m = {} and outer_radius_m = {}",
+                    self.inner_radius_m, self.outer_radius_m
+                ),
+            ));
+        }
+        if !(self.two_waypoint_angle_deg > 0.0 && self.two_waypoint_angle_deg < 360.0) {
+            return Err(EnvError::invalid(
+                "two_waypoint_angle_deg",
+                self.two_waypoint_angle_deg,
+                "a number in (0, 360)",
+            ));
+        }
+        check::in_range(
+            "overtake_threshold_deg",
+            self.overtake_threshold_deg,
+            0.0,
+            360.0,
+        )?;
+        Ok(())
+    }
+
+    /// The preset name these parameters equal, or `custom`.
+    pub fn label(&self) -> &'static str {
+        if *self == SbgParams::thesis() {
+            "thesis"
+        } else if *self == SbgParams::improved() {
+            "improved"
+        } else {
+            "custom"
+        }
+    }
+}
+
+/// The guidance mode of Algorithm 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    PathFollowing,
+    ObstacleAvoidance,
+}
+
+/// `σ` and `σ̇` (eqs. 4.1, 4.3): `p`, `p_o` positions, `v` the own velocity under path following,
+/// `v_o` the obstacle's velocity. `σ̇ = 0` when the positions coincide.
+#[inline]
+pub fn sigma_and_rate(p: Vec2, v: Vec2, p_o: Vec2, v_o: Vec2) -> (f64, f64) {
+    let d = p - p_o;
+    let sigma = d.norm(); // eq. (4.1)
+    let rate = if sigma > 1e-9 {
+        d.dot(&(v - v_o)) / sigma // eq. (4.3)
+    } else {
+        0.0
+    };
+    (sigma, rate)
+}
+
+/// `θ` of Step 2: the angle round the obstacle `c` from the own ship `a` to the next waypoint `w`,
+/// measured in the direction of a starboard pass (anticlockwise on the chart) `[rad]`, in `[0, 2π)`.
+#[inline]
+pub fn overtake_angle(a: Vec2, c: Vec2, w: Vec2) -> f64 {
+    wrap_2pi(bearing(c, a) - bearing(c, w))
+}
+
+/// Upper bound on the world ids kept distinct in cluster keys (ids are folded modulo this).
+const KEY_BITS: usize = 128;
+
+/// One obstacle (a target, or a cluster of targets) as SBG sees it this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Obstacle {
+    /// Bit set of member ids.
+    key: u128,
+    /// Union-find root (index into `others`) of the members.
+    root: usize,
+    count: usize,
+    centre: Vec2,
+    velocity: Vec2,
+    inner: f64,
+    outer: f64,
+    sigma: f64,
+    sigma_dot: f64,
+}
+
+/// The obstacle SBG is avoiding, and its plan.
+#[derive(Debug, Clone, PartialEq)]
+struct Active {
+    key: u128,
+    /// The id of the member nearest the own ship at planning: it identifies the obstacle while clusters
+    /// form and split.
+    anchor: usize,
+    situation: Situation,
+    /// `None`: keep course (stand-on).
+    side: Option<Side>,
+    /// Whether the stand-on net has fired for this obstacle.
+    net_fired: bool,
+    /// Circles of the plan (present and/or CPA position) and their radius.
+    circles: [Vec2; 2],
+    n_circles: usize,
+    plan: PassPlan,
+    obstacle: Obstacle,
+}
+
+/// The Set-Based Guidance pilot.
+#[derive(Debug, Clone)]
+pub struct SetBasedGuidance {
+    params: SbgParams,
+    name: String,
+    mode: Mode,
+    active: Option<Active>,
+    /// `[p at the switch, wp_oa…, next path waypoint]`, followed with `oa_los`.
+    oa_path: Option<Path>,
+    oa_los: Los,
+    /// Scratch, reused every step.
+    obstacles: Vec<Obstacle>,
+    parent: Vec<usize>,
+}
+
+impl SetBasedGuidance {
+    /// An SBG pilot; the parameters are validated.
+    pub fn new(params: SbgParams) -> Result<SetBasedGuidance> {
+        params.validate()?;
+        let name = format!("sbg:{}", params.label());
+        Ok(SetBasedGuidance {
+            params,
+            name,
+            mode: Mode::PathFollowing,
+            active: None,
+            oa_path: None,
+            oa_los: Los::default(),
+            obstacles: Vec::new(),
+            parent: Vec::new(),
+        })
+    }
+
+    pub fn params(&self) -> &SbgParams {
+        &self.params
+    }
+
+    /// The present mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The obstacle-avoidance waypoints of the present plan (empty in path following).
+    pub fn oa_waypoints(&self) -> &[Vec2] {
+        match &self.active {
+            Some(a) if self.mode == Mode::ObstacleAvoidance => a.plan.waypoints(),
+            _ => &[],
+        }
+    }
+
+    fn find(&mut self, mut i: usize) -> usize {
+        while self.parent[i] != i {
+            self.parent[i] = self.parent[self.parent[i]];
+            i = self.parent[i];
+        }
+        i
+    }
+
+    /// Fills `self.obstacles` for this step: one per target, or per cluster when merging.
+    fn build_obstacles(&mut self, p: Vec2, v_pf: Vec2, others: &[Observed]) {
+        let (ri, ro) = (self.params.inner_radius_m, self.params.outer_radius_m);
+        let n = others.len();
+        self.parent.clear();
+        self.parent.extend(0..n);
+        let usable = |o: &Observed| {
+            o.position.x.is_finite()
+                && o.position.y.is_finite()
+                && o.velocity.x.is_finite()
+                && o.velocity.y.is_finite()
+        };
+        if self.params.merge_obstacles {
+            for i in 0..n {
+                if !usable(&others[i]) {
+                    continue;
+                }
+                for j in (i + 1)..n {
+                    if usable(&others[j])
+                        && (others[i].position - others[j].position).norm() < 2.0 * ro
+                    {
+                        let (a, b) = (self.find(i), self.find(j));
+                        if a != b {
+                            self.parent[b.max(a)] = a.min(b);
+                        }
+                    }
+                }
+            }
+        }
+        // Full path compression: afterwards `parent[i]` is the root of `i`.
+        for i in 0..n {
+            let r = self.find(i);
+            self.parent[i] = r;
+        }
+        self.obstacles.clear();
+        for i in 0..n {
+            if !usable(&others[i]) || self.parent[i] != i {
+                continue;
+            }
+            let (mut key, mut count, mut sp, mut sv) =
+                (0u128, 0usize, Vec2::zeros(), Vec2::zeros());
+            for j in i..n {
+                if usable(&others[j]) && self.parent[j] == i {
+                    key |= 1u128 << (others[j].id % KEY_BITS);
+                    count += 1;
+                    sp += others[j].position;
+                    sv += others[j].velocity;
+                }
+            }
+            let centre = sp / count as f64;
+            let velocity = sv / count as f64;
+            let (inner, outer) = if count == 1 {
+                (ri, ro)
+            } else {
+                let spread = (i..n)
+                    .filter(|&j| usable(&others[j]) && self.parent[j] == i)
+                    .map(|j| (others[j].position - centre).norm())
+                    .fold(0.0, f64::max);
+                let k = count as f64;
+                (
+                    ((k - 1.0) * ro + ri).max(spread + ri),
+                    (k * ro).max(spread + ro),
+                )
+            };
+            let (sigma, sigma_dot) = sigma_and_rate(p, v_pf, centre, velocity);
+            self.obstacles.push(Obstacle {
+                key,
+                root: i,
+                count,
+                centre,
+                velocity,
+                inner,
+                outer,
+                sigma,
+                sigma_dot,
+            });
+        }
+    }
+
+    /// Step 1 for an obstacle: the governing situation (for a cluster, the most demanding member:
+    /// give-way to starboard before overtaking before stand-on, the nearest first) and its member id.
+    fn situation(&self, input: &PilotInput, ob: &Obstacle) -> (Situation, usize) {
+        let s = input.state;
+        let p = s.position();
+        let mut best: Option<(u8, f64, Situation, usize)> = None;
+        for j in 0..input.others.len() {
+            let o = &input.others[j];
+            if self.parent.get(j) != Some(&ob.root) {
+                continue;
+            }
+            let g = PairGeometry::new(p, s.psi, s.speed(), o.position, o.heading, o.speed);
+            let sit = classify(self.params.classifier, &g);
+            let rank = match sit {
+                Situation::HeadOn | Situation::CrossingGiveWay => 0,
+                Situation::OvertakingGiveWay => 1,
+                Situation::None => 2,
+                Situation::CrossingStandOn | Situation::OvertakenStandOn => 3,
+            };
+            let d = (o.position - p).norm();
+            let better = match best {
+                None => true,
+                Some((r, dd, _, _)) => rank < r || (rank == r && d < dd),
+            };
+            if better {
+                best = Some((rank, d, sit, o.id));
+            }
+        }
+        best.map_or((Situation::None, usize::MAX), |(_, _, s, id)| (s, id))
+    }
+
+    /// Steps 1-3 for obstacle `ob`; `net` forces the stand-on net's starboard pass.
+    fn plan(&mut self, input: &PilotInput, ob: Obstacle, net: bool) {
+        let s = input.state;
+        let a = s.position();
+        let (situation, anchor) = self.situation(input, &ob);
+        let path = input.path;
+        let wps = path.waypoints();
+        let w = wps[(input.los.segment + 1).min(wps.len() - 1)];
+        // Where the obstacle is at the CPA with the own ship's present velocity.
+        let t_cpa = cpa(a, s.velocity(), ob.centre, ob.velocity).t_cpa.max(0.0);
+        let at_cpa = ob.centre + ob.velocity * t_cpa;
+        // Step 2.
+        let side = if net {
+            Some(Side::Starboard)
+        } else {
+            match situation {
+                Situation::CrossingStandOn | Situation::OvertakenStandOn => None,
+                Situation::OvertakingGiveWay => {
+                    let theta = overtake_angle(a, ob.centre, w);
+                    Some(
+                        if theta <= self.params.overtake_threshold_deg.to_radians() {
+                            Side::Starboard
+                        } else {
+                            Side::Port
+                        },
+                    )
+                }
+                _ => Some(Side::Starboard),
+            }
+        };
+        let (circles, n_circles) = if net || situation == Situation::OvertakingGiveWay {
+            ([ob.centre, at_cpa], 2)
+        } else if situation == Situation::HeadOn {
+            ([at_cpa, Vec2::zeros()], 1)
+        } else {
+            ([ob.centre, Vec2::zeros()], 1)
+        };
+        // Step 3.
+        let plan = match side {
+            Some(side) => pass_waypoints(
+                a,
+                w,
+                &circles[..n_circles],
+                ob.inner,
+                side,
+                self.params.two_waypoint_angle_deg.to_radians(),
+            ),
+            None => PassPlan {
+                points: [Vec2::zeros(); 2],
+                count: 0,
+                angle: 0.0,
+                radius: ob.inner,
+            },
+        };
+        self.oa_path = None;
+        self.oa_los = Los::default();
+        if plan.count > 0 {
+            let mut pts = [[0.0; 2]; 4];
+            pts[0] = [a.x, a.y];
+            for (k, q) in plan.waypoints().iter().enumerate() {
+                pts[k + 1] = [q.x, q.y];
+            }
+            pts[plan.count + 1] = [w.x, w.y];
+            // A degenerate list (coincident points) falls back to path following.
+            self.oa_path = Path::new("sbg.oa_waypoints", &pts[..plan.count + 2]).ok();
+        }
+        self.active = Some(Active {
+            key: ob.key,
+            anchor,
+            situation,
+            side,
+            net_fired: net,
+            circles,
+            n_circles,
+            plan,
+            obstacle: ob,
+        });
+        self.mode = Mode::ObstacleAvoidance;
+    }
+
+    fn to_path_following(&mut self) {
+        self.mode = Mode::PathFollowing;
+        self.active = None;
+        self.oa_path = None;
+        self.oa_los = Los::default();
+    }
+
+    /// Algorithm 2 for this step.
+    fn mode_switch(&mut self, input: &PilotInput) {
+        if self.mode == Mode::ObstacleAvoidance {
+            let Some(active) = self.active.clone() else {
+                self.to_path_following();
+                return;
+            };
+            // The obstacle that now contains the anchor.
+            let anchor_idx = input.others.iter().position(|o| o.id == active.anchor);
+            let ob = anchor_idx.and_then(|j| {
+                let root = *self.parent.get(j)?;
+                self.obstacles.iter().copied().find(|o| o.root == root)
+            });
+            match ob {
+                None => self.to_path_following(),
+                Some(ob) if ob.sigma_dot >= 0.0 => self.to_path_following(),
+                Some(ob) if ob.sigma <= ob.outer => {
+                    if ob.key != active.key {
+                        // The cluster changed: plan again for the new obstacle.
+                        self.plan(input, ob, false);
+                    } else if self.params.stand_on_net
+                        && active.side.is_none()
+                        && !active.net_fired
+                        && ob.sigma <= self.params.net_radius_m
+                    {
+                        self.plan(input, ob, true);
+                    } else if let Some(a) = &mut self.active {
+                        a.obstacle = ob;
+                    }
+                }
+                Some(_) => self.to_path_following(),
+            }
+        }
+        if self.mode == Mode::PathFollowing {
+            let trigger = self
+                .obstacles
+                .iter()
+                .filter(|o| o.sigma_dot < 0.0 && o.sigma <= o.outer)
+                .copied()
+                .min_by(|x, y| x.sigma.total_cmp(&y.sigma));
+            if let Some(ob) = trigger {
+                self.plan(input, ob, false);
+                let net_now = self.params.stand_on_net
+                    && self.active.as_ref().is_some_and(|a| a.side.is_none())
+                    && ob.sigma <= self.params.net_radius_m;
+                if net_now {
+                    self.plan(input, ob, true);
+                }
+            }
+        }
+    }
+}
+
+impl Pilot for SetBasedGuidance {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn decide(&mut self, input: &PilotInput) -> SetPoint {
+        let s = input.state;
+        let p = s.position();
+        let u_d = input.cruise_speed.max(0.0);
+        let nominal = SetPoint::new(u_d, input.los.psi_d);
+        if !(p.x.is_finite() && p.y.is_finite() && s.u.is_finite() && s.v.is_finite()) {
+            return nominal;
+        }
+        // eq. (4.4): the own velocity if it followed the path now.
+        let v_pf = body_to_ned(input.los.psi_d, Vec2::new(s.u, s.v));
+        self.build_obstacles(p, v_pf, input.others);
+        self.mode_switch(input);
+        if self.mode == Mode::ObstacleAvoidance {
+            if let Some(path) = &self.oa_path {
+                let out = self.oa_los.update(path, input.los_params, p);
+                if !out.finished && out.psi_d.is_finite() {
+                    return SetPoint::new(u_d, out.psi_d);
+                }
+            }
+        }
+        nominal
+    }
+
+    fn reset(&mut self) {
+        self.to_path_following();
+        self.obstacles.clear();
+        self.parent.clear();
+    }
+
+    fn clone_box(&self) -> Box<dyn Pilot> {
+        Box::new(self.clone())
+    }
+
+    fn debug_state(&self) -> serde_json::Value {
+        let circles: Vec<_> = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let ids: Vec<usize> = (0..KEY_BITS).filter(|b| o.key >> b & 1 == 1).collect();
+                json!({
+                    "centre": [o.centre.x, o.centre.y],
+                    "inner_m": o.inner,
+                    "outer_m": o.outer,
+                    "merged": o.count > 1,
+                    "ids": ids,
+                    "sigma_m": o.sigma,
+                    "sigma_dot_mps": o.sigma_dot,
+                    "active": self.active.as_ref().is_some_and(|a| a.key == o.key),
+                })
+            })
+            .collect();
+        let active = self.active.as_ref().map(|a| {
+            json!({
+                "situation": a.situation.label(),
+                "side": a.side,
+                "net_fired": a.net_fired,
+                "anchor_id": a.anchor,
+                "plan_circles": a.circles[..a.n_circles].iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
+                "plan_radius_m": a.plan.radius,
+                "passing_angle_deg": a.plan.angle * 180.0 / PI,
+            })
+        });
+        let wps: Vec<_> = self.oa_waypoints().iter().map(|q| [q.x, q.y]).collect();
+        json!({
+            "method": "sbg",
+            "preset": self.params.label(),
+            "mode": self.mode,
+            "oa_waypoints": wps,
+            "circles": circles,
+            "active": active,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sigma_dot_by_hand() {
+        // Own ship at the origin going north at 10 m/s, obstacle 100 m north going south at 5 m/s:
+        // σ = 100, σ̇ = −15 m/s (closing at the sum of the speeds).
+        let (s, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(100.0, 0.0),
+            Vec2::new(-5.0, 0.0),
+        );
+        assert_eq!(s, 100.0);
+        assert!((r + 15.0).abs() < 1e-12);
+        // Obstacle abeam (100 m east) going north with the own ship: σ̇ = 0 (distance constant).
+        let (_, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(0.0, 100.0),
+            Vec2::new(10.0, 0.0),
+        );
+        assert!(r.abs() < 1e-12);
+        // 3-4-5: obstacle at (−30, −40) (behind, to port), still; own going north at 5 m/s:
+        // σ̇ = ((30, 40)·(5, 0))/50 = 3 m/s.
+        let (s, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(5.0, 0.0),
+            Vec2::new(-30.0, -40.0),
+            Vec2::zeros(),
+        );
+        assert_eq!(s, 50.0);
+        assert!((r - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sigma_dot_uses_the_path_following_heading() {
+        // eq. 4.4: ṗ = R(ψ_d)[u, v]. Own ship heading east but the LOS heading is north: with the
+        // obstacle 100 m north and still, σ̇ = −u.
+        let v_pf = body_to_ned(0.0, Vec2::new(8.0, 0.0));
+        let (_, r) = sigma_and_rate(Vec2::zeros(), v_pf, Vec2::new(100.0, 0.0), Vec2::zeros());
+        assert!((r + 8.0).abs() < 1e-12);
+        // The sway velocity is rotated too: v = 1 m/s to starboard at ψ_d = 0 is 1 m/s east.
+        let v_pf = body_to_ned(0.0, Vec2::new(0.0, 1.0));
+        assert!((v_pf.y - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn overtaking_angle_threshold() {
+        let c = Vec2::zeros();
+        let a = Vec2::new(-100.0, 0.0);
+        // Waypoint straight beyond the obstacle: θ = π (starboard side, below 5π/4).
+        assert!((overtake_angle(a, c, Vec2::new(100.0, 0.0)) - PI).abs() < 1e-12);
+        // Waypoint north-east (bearing 45° from the obstacle): the starboard way round is 135°.
+        let t = overtake_angle(a, c, Vec2::new(100.0, 100.0));
+        assert!((t - 0.75 * PI).abs() < 1e-12);
+        // Waypoint west-north-west (bearing −60°): starboard way round is 240° > 225°: port.
+        let w = Vec2::new(50.0, -50.0 * 3f64.sqrt());
+        assert!((overtake_angle(a, c, w) - 240f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation_refuses_inner_not_below_outer() {
+        let mut p = SbgParams::thesis();
+        p.inner_radius_m = 70.0;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("inner_radius_m") && e.contains("70"), "{e}");
+        let mut p = SbgParams::thesis();
+        p.inner_radius_m = -5.0;
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("inner_radius_m"));
+        let mut p = SbgParams::thesis();
+        p.net_radius_m = 10.0;
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("net_radius_m"));
+    }
+}
