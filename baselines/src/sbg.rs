@@ -28,11 +28,13 @@
 //!   R_inner` (for two, the circle round two outer circles that just touch), grown only if a member
 //!   would stick out of it.
 //! * `stand_on_net`: a radius `R_net` between the two; a target the own ship stands on for (crossing
-//!   from the left) that comes inside it is taken as not giving way, and the own ship passes it on the
-//!   starboard side (turning to starboard, never to port for a vessel on its own port side, Rule
-//!   17(a)(ii), (b), (c)), round its present and CPA positions like an overtaken vessel. (The thesis's
-//!   Chapter 9 says "pass on the port side of the obstacle", which by its Step 2 convention would mean
-//!   a turn to port; Rule 17(c) forbids that.)
+//!   from the left) that comes inside it is taken as not giving way (Rule 17(a)(ii), (b)), and the own
+//!   ship turns to starboard, never to port for a vessel on its own port side (Rule 17(c)): its
+//!   obstacle-avoidance list becomes one waypoint `R_outer` away, `net_turn_deg` (60°) to starboard of
+//!   the course it stood on, and Algorithm 2 releases it as usual when `σ̇ ≥ 0`. (The thesis's Chapter 9
+//!   says "pass on the port side of the obstacle", which by its Step 2 convention would be a turn to
+//!   port, which Rule 17(c) forbids. The tangent construction of Step 3 does not work here either:
+//!   round a target closing from the port bow it asks for a turn of only ~25°, too little this late.)
 
 use std::f64::consts::PI;
 
@@ -41,7 +43,7 @@ use colregs_env::cpa::cpa;
 use colregs_env::encounter::{classify, Classifier, PairGeometry, Situation};
 use colregs_env::error::{check, EnvError, Result};
 use colregs_env::frame::{bearing, body_to_ned, wrap_2pi, Vec2};
-use colregs_env::guidance::{Los, Path};
+use colregs_env::guidance::{Los, LosParams, Path};
 use colregs_env::pilot::{Observed, Pilot, PilotInput};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -49,13 +51,24 @@ use serde_json::json;
 use crate::geometry::{pass_waypoints, PassPlan, Side};
 
 /// Set-Based Guidance parameters. `Default` is the `thesis` preset.
+///
+/// The thesis found its 70 m outer radius "by testing different scenarios and checking that the ASV
+/// had enough time to do evasive maneuvers" for its vessel. For this model of the Viknes 830 (yaw
+/// moment limited by the 645 N rudder force, about 3.5 s to swing 35°) 70 m leaves 4.8 s at the
+/// thesis's 14.7 m/s head-on closing speed, and the ship passes the head-on target at about 9 m,
+/// inside the 20 m inner circle; a stand-on net inside 70 m fires less than 6 s before contact, too
+/// late for any manoeuvre (the surge controller's time constant is 10 s, so braking does not help
+/// either). The `improved` preset therefore also takes up the thesis's third Chapter 9 item, "more
+/// testing and tuning": `R_outer = 100 m`, `R_net = 80 m`, chosen by sweeping both over the thesis
+/// scenarios and the 22 Imazu cases (outer 70-120 m, net 0.6-0.9 of it, net turn 30-90°; see the
+/// crate's `imazu` test for the resulting table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SbgParams {
     /// `R_s,inner`, the circle the own ship must stay out of `[m]`. Default 20 (thesis §4).
     pub inner_radius_m: f64,
     /// `R_s,outer`, the circle that triggers obstacle avoidance `[m]`, greater than the inner one.
-    /// Default 70 (thesis §4).
+    /// Default 70 (thesis §4); 100 in `improved` (see the type's doc).
     pub outer_radius_m: f64,
     /// Passing angle above which two waypoints are placed instead of one `[deg]`. Default 135 (3π/4).
     pub two_waypoint_angle_deg: f64,
@@ -69,9 +82,25 @@ pub struct SbgParams {
     pub merge_obstacles: bool,
     /// Stand-on safety net (Rule 17). Default false (`improved`: true).
     pub stand_on_net: bool,
-    /// `R_net`, strictly between the inner and outer radii `[m]`. Default 50: a target on collision
-    /// course from the port bow is then about 4.5 s away at the thesis's speeds (10.9 m/s closing),
-    /// which the Viknes 830 needs to swing 25-30° to starboard at full rudder.
+    /// Acceptance radius of the obstacle-avoidance waypoints `[m]`: LOS moves on to the next one
+    /// inside this radius or once abeam of it. Default 0 (abeam only): the waypoints lie only
+    /// `R_inner / cos(α/2)` from the obstacle, and the path's own 20 m radius would cut the corner
+    /// into the inner circle.
+    pub oa_acceptance_radius_m: f64,
+    /// Stand-on net action: a leg this far to starboard of the course stood on `[deg]`, [0, 180]
+    /// (0: keep the course). Default 60: for a target on the port bow the velocity change of a 60°
+    /// turn is close to perpendicular to the line of sight, the most effective direction, and the
+    /// sweep gave the largest passing distances with it (30° passes the thesis's crossing-from-left
+    /// target at 15 m, 90° at 24 m, 60° at 35 m).
+    pub net_turn_deg: f64,
+    /// ... at this fraction of the cruise speed `[-]`, [0, 1], until Algorithm 2 releases the
+    /// obstacle. Default 1 (slowing down works against the starboard turn: it lets the target cross
+    /// ahead while the turn takes the own ship ahead of it).
+    pub net_speed_ratio: f64,
+    /// `R_net`, strictly between the inner and outer radii `[m]`. Default 56 in `thesis` (0.8 of the
+    /// outer radius; unused there), 80 in `improved`: a target on collision course from the port bow
+    /// then comes in 7.3 s before contact at the thesis's 10.9 m/s closing speed, which the Viknes 830
+    /// needs to swing 60° to starboard.
     pub net_radius_m: f64,
 }
 
@@ -95,15 +124,21 @@ impl SbgParams {
             classifier: Classifier::Thesis,
             merge_obstacles: false,
             stand_on_net: false,
-            net_radius_m: 50.0,
+            oa_acceptance_radius_m: 0.0,
+            net_turn_deg: 60.0,
+            net_speed_ratio: 1.0,
+            net_radius_m: 56.0,
         }
     }
 
-    /// The thesis's SBG with the Chapter 9 improvements: merged obstacles and the stand-on net.
+    /// The thesis's SBG with the Chapter 9 improvements: merged obstacles, the stand-on net, and the
+    /// outer and net radii re-tuned for this hull (see the type's doc).
     pub fn improved() -> SbgParams {
         SbgParams {
             merge_obstacles: true,
             stand_on_net: true,
+            outer_radius_m: 100.0,
+            net_radius_m: 80.0,
             ..SbgParams::thesis()
         }
     }
@@ -151,6 +186,9 @@ impl SbgParams {
                 "a number in (0, 360)",
             ));
         }
+        check::non_negative("oa_acceptance_radius_m", self.oa_acceptance_radius_m)?;
+        check::in_range("net_turn_deg", self.net_turn_deg, 0.0, 180.0)?;
+        check::in_range("net_speed_ratio", self.net_speed_ratio, 0.0, 1.0)?;
         check::in_range(
             "overtake_threshold_deg",
             self.overtake_threshold_deg,
@@ -236,6 +274,8 @@ struct Active {
     circles: [Vec2; 2],
     n_circles: usize,
     plan: PassPlan,
+    /// Speed set-point as a fraction of the cruise speed.
+    speed_ratio: f64,
     obstacle: Obstacle,
 }
 
@@ -444,21 +484,34 @@ impl SetBasedGuidance {
             ([ob.centre, Vec2::zeros()], 1)
         };
         // Step 3.
-        let plan = match side {
-            Some(side) => pass_waypoints(
-                a,
-                w,
-                &circles[..n_circles],
-                ob.inner,
-                side,
-                self.params.two_waypoint_angle_deg.to_radians(),
-            ),
-            None => PassPlan {
-                points: [Vec2::zeros(); 2],
-                count: 0,
-                angle: 0.0,
+        let plan = if net {
+            // Stand-on net: a leg of R_outer along the course stood on turned `net_turn_deg` to
+            // starboard.
+            let turn = self.params.net_turn_deg.to_radians();
+            let e = a + colregs_env::frame::unit(s.psi + turn) * ob.outer;
+            PassPlan {
+                points: [e, Vec2::zeros()],
+                count: 1,
+                angle: turn,
                 radius: ob.inner,
-            },
+            }
+        } else {
+            match side {
+                Some(side) => pass_waypoints(
+                    a,
+                    w,
+                    &circles[..n_circles],
+                    ob.inner,
+                    side,
+                    self.params.two_waypoint_angle_deg.to_radians(),
+                ),
+                None => PassPlan {
+                    points: [Vec2::zeros(); 2],
+                    count: 0,
+                    angle: 0.0,
+                    radius: ob.inner,
+                },
+            }
         };
         self.oa_path = None;
         self.oa_los = Los::default();
@@ -481,6 +534,11 @@ impl SetBasedGuidance {
             circles,
             n_circles,
             plan,
+            speed_ratio: if net {
+                self.params.net_speed_ratio
+            } else {
+                1.0
+            },
             obstacle: ob,
         });
         self.mode = Mode::ObstacleAvoidance;
@@ -565,9 +623,14 @@ impl Pilot for SetBasedGuidance {
         self.mode_switch(input);
         if self.mode == Mode::ObstacleAvoidance {
             if let Some(path) = &self.oa_path {
-                let out = self.oa_los.update(path, input.los_params, p);
+                let los = LosParams {
+                    acceptance_radius_m: self.params.oa_acceptance_radius_m,
+                    ..*input.los_params
+                };
+                let out = self.oa_los.update(path, &los, p);
+                let ratio = self.active.as_ref().map_or(1.0, |a| a.speed_ratio);
                 if !out.finished && out.psi_d.is_finite() {
-                    return SetPoint::new(u_d, out.psi_d);
+                    return SetPoint::new(u_d * ratio, out.psi_d);
                 }
             }
         }

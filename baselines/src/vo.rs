@@ -42,10 +42,15 @@ use serde_json::json;
 ///   decision costs a few µs; speeds are relative to the cruise speed so the same pilot works for the
 ///   own ship at 10 m/s and for a 5 m/s target, and are capped at the hull's top speed (9.67 m/s for the
 ///   Viknes 830) so no candidate asks for a velocity the vessel cannot reach;
-/// * `α = 1`, `Q = I` (in the frame of the path-following velocity), `β = 1000`, `γ = 2000`: the
-///   largest velocity-error cost is `(2 u_d)² ≈ 400 (m/s)²`, so any candidate outside the cones and
-///   outside `V1` beats any candidate in `V1`, which beats any candidate in a cone (eq. 5.4 keeps the
-///   penalties finite so that, if every candidate is penalised, the pilot still picks the least bad);
+/// * `α = 1`, `β = 1000`, `γ = 2000`, and `Q = diag(3, 1)` in the frame of the path-following
+///   velocity (along, across): a change of speed costs three times a change of course of the same
+///   velocity error. With `Q = I` the pilot prefers matching a slower target's speed (error 2.4 m/s
+///   in the Imazu overtaking cases) to the 30° turn the widening cone asks for close in, and trails it
+///   at the cone edge to the time limit; course alterations are also the more readily apparent ones
+///   (Rule 8(b)). The largest velocity-error cost is `3 (2 u_d)² ≈ 1200 (m/s)²` only for reversing,
+///   and below 400 for any forward candidate within ±90°, so a candidate outside the cones and
+///   outside `V1` beats one in `V1`, which beats one in a cone (eq. 5.4 keeps the penalties finite so
+///   that, if every candidate is penalised, the pilot still picks the least bad);
 /// * disc radii `r_A = r_B = 15 m`: the combined 30 m is the scoring reference's `R_col` and about
 ///   3.5 hull lengths of the Viknes 830; larger radii make the thesis's overtaking scenario (target
 ///   67 m ahead) start inside the disc;
@@ -80,7 +85,7 @@ pub struct VoParams {
     pub include_nominal: bool,
     /// `α`, weight of the velocity error `[s²/m²]`. Default 1.
     pub weight_velocity: f64,
-    /// `Q₁₁`, weight of the velocity error along the path-following velocity `[-]`. Default 1.
+    /// `Q₁₁`, weight of the velocity error along the path-following velocity `[-]`. Default 3.
     pub q_along: f64,
     /// `Q₂₂`, weight of the velocity error across it `[-]`. Default 1.
     pub q_across: f64,
@@ -137,7 +142,7 @@ impl VoParams {
             psi_max_deg: 90.0,
             include_nominal: true,
             weight_velocity: 1.0,
-            q_along: 1.0,
+            q_along: 3.0,
             q_across: 1.0,
             weight_colregs: 1000.0,
             weight_collision: 2000.0,
@@ -331,17 +336,20 @@ struct Threat {
     range: f64,
     /// Penalise `V1` (give-way to starboard).
     penalise_v1: bool,
-    /// Rule 17(c): penalise turns to port of the path heading.
+    /// Rule 17(c): penalise headings to port of `stood_on_course`.
     ban_port: bool,
+    stood_on_course: f64,
     /// A stand-on target the own ship keeps course and speed for (no cone in the cost).
     standing_on: bool,
 }
 
-/// Per-target memory: the frozen situation, and whether a stand-on action has started.
+/// Per-target memory: the frozen situation, and whether a stand-on action has started (with the
+/// course the own ship stood on until then).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Memory {
     situation: Option<Situation>,
     acting: bool,
+    stood_on_course: f64,
 }
 
 /// The decision the pilot took, for `debug_state`.
@@ -466,11 +474,13 @@ impl VelocityObstacle {
                 // Rule 17(a)(ii)/(b): act once the give-way vessel is evidently not acting.
                 if !mem.acting && (range <= so_range || c.t_cpa <= so_tcpa) {
                     mem.acting = true;
+                    mem.stood_on_course = s.psi;
                 }
                 standing_on = !mem.acting;
                 // Rule 17(c): no turn to port for a vessel on the own port side.
                 ban_port = mem.acting && situation == Situation::CrossingStandOn;
             }
+            let stood_on_course = mem.stood_on_course;
             self.threats.push(Threat {
                 id: o.id,
                 situation,
@@ -479,6 +489,7 @@ impl VelocityObstacle {
                 range,
                 penalise_v1: v1_forbidden(situation),
                 ban_port,
+                stood_on_course,
                 standing_on,
             });
         }
@@ -512,7 +523,7 @@ impl VelocityObstacle {
                 Region::V1 if t.penalise_v1 => f_reg = true,
                 _ => {}
             }
-            if t.ban_port && wrap_pi(psi - psi_d) < -PORT_TOLERANCE {
+            if t.ban_port && wrap_pi(psi - t.stood_on_course) < -PORT_TOLERANCE {
                 f_reg = true;
             }
         }
@@ -599,7 +610,7 @@ impl VelocityObstacle {
     }
 }
 
-/// Headings less than this to port of the path heading do not count as a turn to port under
+/// Headings less than this to port of the course stood on do not count as a turn to port under
 /// Rule 17(c) `[rad]` (1°).
 const PORT_TOLERANCE: f64 = PI / 180.0;
 
