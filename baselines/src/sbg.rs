@@ -750,6 +750,143 @@ mod tests {
         assert!((overtake_angle(a, c, w) - 240f64.to_radians()).abs() < 1e-12);
     }
 
+    use colregs_env::guidance::{LosOutput, LosParams};
+    use colregs_env::vessel::{VesselParams, VesselState};
+
+    fn target(id: usize, x: f64, y: f64, heading_deg: f64, speed: f64) -> Observed {
+        let h = heading_deg.to_radians();
+        Observed {
+            id,
+            position: Vec2::new(x, y),
+            velocity: colregs_env::frame::unit(h) * speed,
+            heading: h,
+            course: h,
+            speed,
+            length: 8.5,
+            beam: 3.0,
+        }
+    }
+
+    /// Runs one decision for an own ship at the origin heading north at 10 m/s on a path due north.
+    fn decide_once(pilot: &mut SetBasedGuidance, others: &[Observed]) -> SetPoint {
+        let state = VesselState {
+            u: 10.0,
+            ..Default::default()
+        };
+        let vessel = VesselParams::default();
+        let path = Path::new("wp", &[[0.0, 0.0], [1000.0, 0.0]]).unwrap();
+        let los_params = LosParams::default();
+        let input = PilotInput {
+            t: 0.0,
+            dt: 0.1,
+            state: &state,
+            vessel: &vessel,
+            path: &path,
+            los_params: &los_params,
+            los: LosOutput::default(),
+            cruise_speed: 10.0,
+            others,
+        };
+        pilot.decide(&input)
+    }
+
+    #[test]
+    fn algorithm_2_switches_on_sigma_and_sigma_dot() {
+        let mut p = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        // 100 m ahead, closing: σ > R_outer = 70, path following.
+        let sp = decide_once(&mut p, &[target(1, 100.0, 0.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        assert_eq!(sp.psi_d, 0.0);
+        // 60 m ahead but running away at 12 m/s: σ̇ = (p − p_o)·(v − v_o)/σ = (−60)(10 − 12)/60 = +2
+        // ≥ 0: path following.
+        decide_once(&mut p, &[target(1, 60.0, 0.0, 0.0, 12.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        // 60 m ahead, head-on: σ ≤ 70 and σ̇ = −15 < 0: obstacle avoidance, one waypoint to starboard
+        // (east) of the obstacle's CPA position, and a set-point to starboard.
+        let sp = decide_once(&mut p, &[target(1, 60.0, 0.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::ObstacleAvoidance);
+        assert_eq!(p.oa_waypoints().len(), 1);
+        assert!(p.oa_waypoints()[0].y > 20.0, "{:?}", p.oa_waypoints());
+        assert!(sp.psi_d > 0.0);
+        // The obstacle has passed abeam (now behind, opening): σ̇ ≥ 0, back to path following.
+        decide_once(&mut p, &[target(1, -10.0, -25.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        assert!(p.oa_waypoints().is_empty());
+    }
+
+    #[test]
+    fn crossing_from_the_left_keeps_course_unless_the_net_fires() {
+        // Target 50 m out on the port bow heading east: crossing from the left, stand-on.
+        let t = target(1, 45.0, -25.0, 90.0, 5.0);
+        let mut thesis = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        let sp = decide_once(&mut thesis, &[t]);
+        assert_eq!(thesis.mode(), Mode::ObstacleAvoidance);
+        assert!(thesis.oa_waypoints().is_empty());
+        assert_eq!(sp.psi_d, 0.0);
+        // Improved: 51.5 m is inside the 80 m net: a 60° starboard leg.
+        let mut improved = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        let sp = decide_once(&mut improved, &[t]);
+        let wp = improved.oa_waypoints()[0];
+        assert!((wp.y.atan2(wp.x) - 60f64.to_radians()).abs() < 1e-9);
+        assert!((wp.norm() - 100.0).abs() < 1e-9);
+        assert!((sp.psi_d - 60f64.to_radians()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn overlapping_outer_circles_merge_into_the_worst_case_circle() {
+        // Two head-on targets 100 m apart (< 2 R_outer = 140): one circle at their midpoint with the
+        // worst-case radii of two outer circles that just touch: outer 2 R_o = 140, inner R_o + R_i = 90.
+        let params = SbgParams {
+            merge_obstacles: true,
+            ..SbgParams::thesis()
+        };
+        let mut p = SetBasedGuidance::new(params).unwrap();
+        let a = target(1, 300.0, -50.0, 180.0, 5.0);
+        let b = target(2, 300.0, 50.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        let d = p.debug_state();
+        let circles = d["circles"].as_array().unwrap();
+        assert_eq!(circles.len(), 1);
+        assert_eq!(circles[0]["merged"], true);
+        assert_eq!(circles[0]["outer_m"], 140.0);
+        assert_eq!(circles[0]["inner_m"], 90.0);
+        assert_eq!(circles[0]["centre"][0], 300.0);
+        assert_eq!(circles[0]["centre"][1], 0.0);
+        assert_eq!(circles[0]["ids"], serde_json::json!([1, 2]));
+        // 130 m apart: still one circle of the same size (it does not follow their separation).
+        let a = target(1, 300.0, -65.0, 180.0, 5.0);
+        let b = target(2, 300.0, 65.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        assert_eq!(p.debug_state()["circles"][0]["outer_m"], 140.0);
+        // 150 m apart: two separate circles of 70 m.
+        let a = target(1, 300.0, -75.0, 180.0, 5.0);
+        let b = target(2, 300.0, 75.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        let d = p.debug_state();
+        assert_eq!(d["circles"].as_array().unwrap().len(), 2);
+        assert_eq!(d["circles"][0]["outer_m"], 70.0);
+        // Without the option they stay apart at any distance.
+        let mut t = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        decide_once(
+            &mut t,
+            &[
+                target(1, 300.0, -5.0, 180.0, 5.0),
+                target(2, 300.0, 5.0, 180.0, 5.0),
+            ],
+        );
+        assert_eq!(t.debug_state()["circles"].as_array().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn non_finite_observations_are_ignored() {
+        let mut p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        let mut bad = target(1, 60.0, 0.0, 180.0, 5.0);
+        bad.position.x = f64::NAN;
+        let sp = decide_once(&mut p, &[bad]);
+        assert!(sp.u_d.is_finite() && sp.psi_d.is_finite());
+        assert_eq!(p.mode(), Mode::PathFollowing);
+    }
+
     #[test]
     fn validation_refuses_inner_not_below_outer() {
         let mut p = SbgParams::thesis();

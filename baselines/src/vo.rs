@@ -497,14 +497,7 @@ impl VelocityObstacle {
 
     /// `(cost, f_COLREGs, f_collision)` of one candidate velocity.
     #[inline]
-    fn cost(
-        &self,
-        v: Vec2,
-        psi: f64,
-        v_nominal: Vec2,
-        e_nom: Vec2,
-        psi_d: f64,
-    ) -> (f64, bool, bool) {
+    fn cost(&self, v: Vec2, psi: f64, v_nominal: Vec2, e_nom: Vec2) -> (f64, bool, bool) {
         let p = &self.params;
         let err = v_nominal - v; // eq. (5.5)
         let along = err.dot(&e_nom);
@@ -569,7 +562,7 @@ impl VelocityObstacle {
             nominal: true,
         };
         if include_nominal {
-            let (c, fr, fc) = self.cost(v_nominal_real, psi_d, v_nominal, e_nom, psi_d);
+            let (c, fr, fc) = self.cost(v_nominal_real, psi_d, v_nominal, e_nom);
             best = Choice {
                 setpoint: nominal_sp,
                 cost: c,
@@ -593,7 +586,7 @@ impl VelocityObstacle {
                     r_max
                 };
                 let u_i = (ratio * u_d).min(u_top);
-                let (c, fr, fc) = self.cost(e * u_i, psi_j, v_nominal, e_nom, psi_d);
+                let (c, fr, fc) = self.cost(e * u_i, psi_j, v_nominal, e_nom);
                 if c < best.cost {
                     best = Choice {
                         setpoint: SetPoint::new(u_i, psi_j),
@@ -847,6 +840,105 @@ mod tests {
         assert!(v1_forbidden(Situation::CrossingGiveWay));
         assert!(v1_forbidden(Situation::OvertakingGiveWay));
         assert!(!v1_forbidden(Situation::CrossingStandOn));
+    }
+
+    use colregs_env::guidance::{LosOutput, LosParams, Path};
+    use colregs_env::pilot::Observed;
+    use colregs_env::vessel::VesselState;
+
+    fn target(id: usize, x: f64, y: f64, heading_deg: f64, speed: f64) -> Observed {
+        let h = heading_deg.to_radians();
+        Observed {
+            id,
+            position: Vec2::new(x, y),
+            velocity: unit(h) * speed,
+            heading: h,
+            course: h,
+            speed,
+            length: 8.5,
+            beam: 3.0,
+        }
+    }
+
+    /// One decision for an own ship at the origin heading north at 9 m/s, cruise 9 m/s, on a path due
+    /// north.
+    fn decide_once(pilot: &mut VelocityObstacle, others: &[Observed]) -> SetPoint {
+        let state = VesselState {
+            u: 9.0,
+            ..Default::default()
+        };
+        let vessel = VesselParams::default();
+        let path = Path::new("wp", &[[0.0, 0.0], [2000.0, 0.0]]).unwrap();
+        let los_params = LosParams::default();
+        let input = PilotInput {
+            t: 0.0,
+            dt: 0.1,
+            state: &state,
+            vessel: &vessel,
+            path: &path,
+            los_params: &los_params,
+            los: LosOutput::default(),
+            cruise_speed: 9.0,
+            others,
+        };
+        pilot.decide(&input)
+    }
+
+    #[test]
+    fn no_threat_means_path_following() {
+        // A target 1000 m ahead on a reciprocal course but 200 m to the east: d_CPA = 200 > d_min.
+        let mut vo = VelocityObstacle::new(VoParams::thesis()).unwrap();
+        let sp = decide_once(&mut vo, &[target(1, 1000.0, 200.0, 180.0, 5.0)]);
+        assert_eq!(sp, SetPoint::new(9.0, 0.0));
+        assert!(vo.debug_state()["threats"].as_array().unwrap().is_empty());
+    }
+
+    #[test]
+    fn head_on_threat_turns_to_starboard_out_of_the_cone() {
+        // Dead ahead 600 m, reciprocal at 5 m/s: t_CPA = 600/14 = 43 s ≤ 60, d_CPA = 0.
+        let mut vo = VelocityObstacle::new(VoParams::thesis()).unwrap();
+        let t = target(1, 600.0, 0.0, 180.0, 5.0);
+        let sp = decide_once(&mut vo, &[t]);
+        assert!(sp.psi_d > 0.0, "starboard, got {}", sp.psi_d.to_degrees());
+        let cone = Cone::new(Vec2::zeros(), t.position, t.velocity, 30.0, 0.0);
+        assert_eq!(cone.region(unit(sp.psi_d) * sp.u_d), Region::V2);
+        // The debug cone: apex at the target's velocity, half-angle asin(30/600).
+        let d = vo.debug_state();
+        let th = &d["threats"][0];
+        assert_eq!(th["situation"], "HO");
+        assert_eq!(th["apex_mps"][0], -5.0);
+        let half: f64 = th["half_angle_deg"].as_f64().unwrap();
+        assert!((half - (30.0f64 / 600.0).asin().to_degrees()).abs() < 1e-9);
+        assert_eq!(d["chosen"]["f_collision"], false);
+        // The 2.9° cone is left by the first 5° grid step to starboard, or the second one at reduced
+        // speed: the alteration is small (the thesis's VO acts early and little).
+        assert!(sp.psi_d <= 10f64.to_radians() + 1e-12);
+    }
+
+    #[test]
+    fn stand_on_holds_course_until_the_give_way_vessel_is_evidently_not_acting() {
+        // Crossing from the left: target on the port bow heading east, on collision course.
+        // Own at 9 m/s north, target at 5 m/s east, both at the crossing point (9 T, 0) after T s.
+        let at = |tcpa: f64| target(1, 9.0 * tcpa, -5.0 * tcpa, 90.0, 5.0);
+        let mut thesis = VelocityObstacle::new(VoParams::thesis()).unwrap();
+        let mut improved = VelocityObstacle::new(VoParams::improved()).unwrap();
+        // TCPA 40 s, range 412 m: the thesis VO gives way at once, the improved one stands on.
+        assert!(decide_once(&mut thesis, &[at(40.0)]).psi_d.abs() > 0.0);
+        assert_eq!(
+            decide_once(&mut improved, &[at(40.0)]),
+            SetPoint::new(9.0, 0.0)
+        );
+        assert_eq!(improved.debug_state()["threats"][0]["standing_on"], true);
+        // TCPA 18 s (< 20 s): evidently not acting; the improved VO acts, and not to port.
+        let mut improved = VelocityObstacle::new(VoParams::improved()).unwrap();
+        let sp = decide_once(&mut improved, &[at(18.0)]);
+        assert!(sp != SetPoint::new(9.0, 0.0));
+        assert!(
+            sp.psi_d >= -PORT_TOLERANCE,
+            "no port turn: {}",
+            sp.psi_d.to_degrees()
+        );
+        assert_eq!(improved.debug_state()["threats"][0]["no_port_turn"], true);
     }
 
     #[test]
