@@ -43,7 +43,7 @@ impl Side {
 pub fn tangent_points(p1: Vec2, p2: Vec2, r: f64) -> Option<(Vec2, Vec2)> {
     let p = p1 - p2;
     let n = p.norm();
-    if !(n > r) || !(r >= 0.0) || !n.is_finite() {
+    if n.is_nan() || r.is_nan() || n <= r || r < 0.0 || !n.is_finite() {
         return None;
     }
     let ph = p / n;
@@ -59,7 +59,7 @@ pub fn tangent_points(p1: Vec2, p2: Vec2, r: f64) -> Option<(Vec2, Vec2)> {
 pub fn line_intersection(p1: Vec2, d1: Vec2, p2: Vec2, d2: Vec2) -> Option<(Vec2, f64, f64)> {
     let den = cross(d1, d2);
     let scale = d1.norm() * d2.norm();
-    if !(den.abs() > 1e-12 * scale) {
+    if den.is_nan() || den.abs() <= 1e-12 * scale {
         return None;
     }
     let w = p2 - p1;
@@ -147,7 +147,7 @@ pub fn pass_waypoints(
     if nearest <= r {
         r = 0.9 * nearest;
     }
-    if !(r > 1e-6) {
+    if r <= 1e-6 {
         return PassPlan::empty(r);
     }
     let mut w = w;

@@ -377,12 +377,12 @@ impl SetBasedGuidance {
             }
             let (mut key, mut count, mut sp, mut sv) =
                 (0u128, 0usize, Vec2::zeros(), Vec2::zeros());
-            for j in i..n {
-                if usable(&others[j]) && self.parent[j] == i {
-                    key |= 1u128 << (others[j].id % KEY_BITS);
+            for (j, o) in others.iter().enumerate().skip(i) {
+                if usable(o) && self.parent[j] == i {
+                    key |= 1u128 << (o.id % KEY_BITS);
                     count += 1;
-                    sp += others[j].position;
-                    sv += others[j].velocity;
+                    sp += o.position;
+                    sv += o.velocity;
                 }
             }
             let centre = sp / count as f64;
@@ -544,7 +544,7 @@ impl SetBasedGuidance {
         self.mode = Mode::ObstacleAvoidance;
     }
 
-    fn to_path_following(&mut self) {
+    fn enter_path_following(&mut self) {
         self.mode = Mode::PathFollowing;
         self.active = None;
         self.oa_path = None;
@@ -555,7 +555,7 @@ impl SetBasedGuidance {
     fn mode_switch(&mut self, input: &PilotInput) {
         if self.mode == Mode::ObstacleAvoidance {
             let Some(active) = self.active.clone() else {
-                self.to_path_following();
+                self.enter_path_following();
                 return;
             };
             // The obstacle that now contains the anchor.
@@ -565,8 +565,8 @@ impl SetBasedGuidance {
                 self.obstacles.iter().copied().find(|o| o.root == root)
             });
             match ob {
-                None => self.to_path_following(),
-                Some(ob) if ob.sigma_dot >= 0.0 => self.to_path_following(),
+                None => self.enter_path_following(),
+                Some(ob) if ob.sigma_dot >= 0.0 => self.enter_path_following(),
                 Some(ob) if ob.sigma <= ob.outer => {
                     if ob.key != active.key {
                         // The cluster changed: plan again for the new obstacle.
@@ -581,7 +581,7 @@ impl SetBasedGuidance {
                         a.obstacle = ob;
                     }
                 }
-                Some(_) => self.to_path_following(),
+                Some(_) => self.enter_path_following(),
             }
         }
         if self.mode == Mode::PathFollowing {
@@ -638,7 +638,7 @@ impl Pilot for SetBasedGuidance {
     }
 
     fn reset(&mut self) {
-        self.to_path_following();
+        self.enter_path_following();
         self.obstacles.clear();
         self.parent.clear();
     }

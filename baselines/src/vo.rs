@@ -374,7 +374,8 @@ pub struct VelocityObstacle {
     /// heading is used until the next decision).
     held: SetPoint,
     following: bool,
-    memory: Vec<Memory>,
+    /// `(target id, memory)` of the present threats.
+    memory: Vec<(usize, Memory)>,
     threats: Vec<Threat>,
     choice: Choice,
     /// `(vessel, top speed)`: the top speed is a bisection, computed once per vessel model.
@@ -415,11 +416,22 @@ impl VelocityObstacle {
         }
     }
 
+    /// The memory of target `id`, created if needed (a short list: only current threats have one).
     fn memory_mut(&mut self, id: usize) -> &mut Memory {
-        if id >= self.memory.len() {
-            self.memory.resize(id + 1, Memory::default());
+        let k = match self.memory.iter().position(|(i, _)| *i == id) {
+            Some(k) => k,
+            None => {
+                self.memory.push((id, Memory::default()));
+                self.memory.len() - 1
+            }
+        };
+        &mut self.memory[k].1
+    }
+
+    fn forget(&mut self, id: usize) {
+        if let Some(k) = self.memory.iter().position(|(i, _)| *i == id) {
+            self.memory.swap_remove(k);
         }
-        &mut self.memory[id]
     }
 
     /// Builds the threat list for this decision (eq. 3.34 and the stand-on logic).
@@ -450,11 +462,11 @@ impl VelocityObstacle {
             let c_nom = cpa(p_a, v_nominal, o.position, o.velocity);
             let threat_cur = is_threat(&c_cur);
             let threat_nom = threat_on_nominal && is_threat(&c_nom);
-            let mem = self.memory_mut(o.id);
             if !(threat_cur || threat_nom) {
-                *mem = Memory::default();
+                self.forget(o.id);
                 continue;
             }
+            let mem = self.memory_mut(o.id);
             // The CPA that makes it a threat (the present one first).
             let c = if threat_cur { c_cur } else { c_nom };
             let situation = match mem.situation {
