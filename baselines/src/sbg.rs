@@ -18,15 +18,17 @@
 //!
 //! In obstacle avoidance the pilot follows its own waypoint list `[p at the switch, wp_oa…, next
 //! path waypoint]` with LOS ([`Los`]) at the cruise speed; in path following it returns the nominal
-//! LOS set-point. With several obstacles the thesis handles them in turn: the one that triggered stays
-//! in charge until Algorithm 2 releases it.
+//! LOS set-point. With several obstacles the thesis handles them in turn: the nearest one that
+//! triggers takes charge until Algorithm 2 releases it.
 //!
 //! Options (Chapter 9), off in `thesis`, on in `improved`:
 //! * `merge_obstacles`: obstacles whose outer circles overlap form one cluster, treated as one
 //!   obstacle at their mean position and velocity with a worst-case radius that does not change while
 //!   they overlap: for `n` members the outer radius is `n R_outer` and the inner `(n−1) R_outer +
 //!   R_inner` (for two, the circle round two outer circles that just touch), grown only if a member
-//!   would stick out of it.
+//!   would stick out of it. Its situation is that of its most demanding member (give-way to
+//!   starboard, then overtaking, then stand-on; the nearest first), and a cluster that forms, grows
+//!   or splits while it is being avoided is planned for afresh.
 //! * `stand_on_net`: a radius `R_net` between the two; a target the own ship stands on for (crossing
 //!   from the left) that comes inside it is taken as not giving way (Rule 17(a)(ii), (b)), and the own
 //!   ship turns to starboard, never to port for a vessel on its own port side (Rule 17(c)): its
@@ -56,9 +58,9 @@ use crate::geometry::{pass_waypoints, PassPlan, Side};
 /// had enough time to do evasive maneuvers" for its vessel. For this model of the Viknes 830 (yaw
 /// moment limited by the 645 N rudder force, about 3.5 s to swing 35°) 70 m leaves 4.8 s at the
 /// thesis's 14.7 m/s head-on closing speed, and the ship passes the head-on target at about 9 m,
-/// inside the 20 m inner circle; a stand-on net inside 70 m fires less than 6 s before contact, too
-/// late for any manoeuvre (the surge controller's time constant is 10 s, so braking does not help
-/// either). The `improved` preset therefore also takes up the thesis's third Chapter 9 item, "more
+/// inside the 20 m inner circle; a stand-on net inside 70 m fires at most 6.4 s before contact with
+/// the thesis's crossing-from-left target (10.9 m/s closing), too late for any manoeuvre (the surge
+/// controller's time constant is 10 s, so braking does not help either). The `improved` preset therefore also takes up the thesis's third Chapter 9 item, "more
 /// testing and tuning": `R_outer = 100 m`, `R_net = 80 m`, chosen by sweeping both over the thesis
 /// scenarios and the 22 Imazu cases (outer 70-120 m, net 0.6-0.9 of it, net turn 30-90°; see the
 /// crate's `imazu` test for the resulting table).

@@ -55,7 +55,7 @@ use serde_json::json;
 ///   3.5 hull lengths of the Viknes 830; larger radii make the thesis's overtaking scenario (target
 ///   67 m ahead) start inside the disc;
 /// * threat filter `t_max = 60 s`, `d_min = 50 m` (the scoring's near-miss range): in the Imazu cases
-///   (targets meeting after 150 s) the pilot acts about one minute, ~900 m, before a head-on CPA;
+///   (targets meeting after 150 s) the pilot acts about one minute, ~960 m, before a head-on CPA;
 ///   in the thesis scenarios (CPA after 40-45 s) at once;
 /// * the threat filter also tests the path-following velocity, not only the present one, so a target
 ///   stays a threat while resuming the path would still bring it inside `d_min`; with the present
