@@ -1,0 +1,913 @@
+//! Set-Based Guidance for dynamic obstacles (thesis Chapter 4, Algorithm 2), with the Chapter 9
+//! improvements as options.
+//!
+//! The obstacle-avoidance task is the distance `σ = ‖p − p_o‖` (eq. 4.1) with its rate under the
+//! *hypothetical* switch back to path following, `σ̇ = (p − p_o)·(ṗ − ṗ_o)/σ` with
+//! `ṗ = R(ψ_d)[u, v]ᵀ` at the LOS heading `ψ_d` and `ṗ_o` the obstacle's velocity (eqs. 4.3-4.5).
+//! Each step the mode switch of Algorithm 2 runs:
+//!
+//! 1. `σ̇ ≥ 0`: path following (the obstacle-avoidance waypoint list is emptied);
+//! 2. else `σ ≤ R_s,outer`: obstacle avoidance; on entering it, the three steps run once:
+//!    situation from `β` (eq. 3.26, [`classify_thesis`](colregs_env::encounter::classify_thesis)),
+//!    the side to pass (crossing from the left: keep course; head-on and crossing from the right:
+//!    starboard; overtaking: starboard if the angle `θ` round the obstacle from the own ship to the
+//!    next waypoint is at most 5π/4, else port), and new waypoints from the tangent lines on the inner
+//!    circle ([`pass_waypoints`]) — the obstacle moved to its CPA position in head-on, both its present
+//!    and CPA positions in overtaking;
+//! 3. else: path following.
+//!
+//! In obstacle avoidance the pilot follows its own waypoint list `[p at the switch, wp_oa…, next
+//! path waypoint]` with LOS ([`Los`]) at the cruise speed; in path following it returns the nominal
+//! LOS set-point. With several obstacles the thesis handles them in turn: the nearest one that
+//! triggers takes charge until Algorithm 2 releases it.
+//!
+//! Options (Chapter 9), off in `thesis`, on in `improved`:
+//! * `merge_obstacles`: obstacles whose outer circles overlap form one cluster, treated as one
+//!   obstacle at their mean position and velocity with a worst-case radius that does not change while
+//!   they overlap: for `n` members the outer radius is `n R_outer` and the inner `(n−1) R_outer +
+//!   R_inner` (for two, the circle round two outer circles that just touch), grown only if a member
+//!   would stick out of it. Its situation is that of its most demanding member (give-way to
+//!   starboard, then overtaking, then stand-on; the nearest first), and a cluster that forms, grows
+//!   or splits while it is being avoided is planned for afresh.
+//! * `stand_on_net`: a radius `R_net` between the two; a target the own ship stands on for (crossing
+//!   from the left) that comes inside it is taken as not giving way (Rule 17(a)(ii), (b)), and the own
+//!   ship turns to starboard, never to port for a vessel on its own port side (Rule 17(c)): its
+//!   obstacle-avoidance list becomes one waypoint `R_outer` away, `net_turn_deg` (60°) to starboard of
+//!   the course it stood on, and Algorithm 2 releases it as usual when `σ̇ ≥ 0`. (The thesis's Chapter 9
+//!   says "pass on the port side of the obstacle", which by its Step 2 convention would be a turn to
+//!   port, which Rule 17(c) forbids. The tangent construction of Step 3 does not work here either:
+//!   round a target closing from the port bow it asks for a turn of only ~25°, too little this late.)
+
+use std::f64::consts::PI;
+
+use colregs_env::control::SetPoint;
+use colregs_env::cpa::cpa;
+use colregs_env::encounter::{classify, Classifier, PairGeometry, Situation};
+use colregs_env::error::{check, EnvError, Result};
+use colregs_env::frame::{bearing, body_to_ned, wrap_2pi, Vec2};
+use colregs_env::guidance::{Los, LosParams, Path};
+use colregs_env::pilot::{Observed, Pilot, PilotInput};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::geometry::{pass_waypoints, PassPlan, Side};
+
+/// Set-Based Guidance parameters. `Default` is the `thesis` preset.
+///
+/// The thesis found its 70 m outer radius "by testing different scenarios and checking that the ASV
+/// had enough time to do evasive maneuvers" for its vessel. For this model of the Viknes 830 (yaw
+/// moment limited by the 645 N rudder force, about 3.5 s to swing 35°) 70 m leaves 4.8 s at the
+/// thesis's 14.7 m/s head-on closing speed, and the ship passes the head-on target at about 9 m,
+/// inside the 20 m inner circle; a stand-on net inside 70 m fires at most 6.4 s before contact with
+/// the thesis's crossing-from-left target (10.9 m/s closing), too late for any manoeuvre (the surge
+/// controller's time constant is 10 s, so braking does not help either). The `improved` preset therefore also takes up the thesis's third Chapter 9 item, "more
+/// testing and tuning": `R_outer = 100 m`, `R_net = 80 m`, chosen by sweeping both over the thesis
+/// scenarios and the 22 Imazu cases (outer 70-120 m, net 0.6-0.9 of it, net turn 30-90°; see the
+/// crate's `imazu` test for the resulting table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SbgParams {
+    /// `R_s,inner`, the circle the own ship must stay out of `[m]`. Default 20 (thesis §4).
+    pub inner_radius_m: f64,
+    /// `R_s,outer`, the circle that triggers obstacle avoidance `[m]`, greater than the inner one.
+    /// Default 70 (thesis §4); 100 in `improved` (see the type's doc).
+    pub outer_radius_m: f64,
+    /// Passing angle above which two waypoints are placed instead of one `[deg]`. Default 135 (3π/4).
+    pub two_waypoint_angle_deg: f64,
+    /// Overtaking: pass on the starboard side while the angle `θ` round the obstacle from the own ship
+    /// to the next waypoint is at most this `[deg]`, else on the port side. Default 225 (5π/4).
+    pub overtake_threshold_deg: f64,
+    /// The COLREGs classifier of Step 1. Default `thesis` (eq. 3.26).
+    pub classifier: Classifier,
+    /// Merge obstacles with overlapping outer circles into one worst-case circle. Default false
+    /// (`improved`: true).
+    pub merge_obstacles: bool,
+    /// Stand-on safety net (Rule 17). Default false (`improved`: true).
+    pub stand_on_net: bool,
+    /// Acceptance radius of the obstacle-avoidance waypoints `[m]`: LOS moves on to the next one
+    /// inside this radius or once abeam of it. Default 0 (abeam only): the waypoints lie only
+    /// `R_inner / cos(α/2)` from the obstacle, and the path's own 20 m radius would cut the corner
+    /// into the inner circle.
+    pub oa_acceptance_radius_m: f64,
+    /// Stand-on net action: a leg this far to starboard of the course stood on `[deg]`, [0, 180]
+    /// (0: keep the course). Default 60: for a target on the port bow the velocity change of a 60°
+    /// turn is close to perpendicular to the line of sight, the most effective direction, and the
+    /// sweep gave the largest passing distances with it (30° passes the thesis's crossing-from-left
+    /// target at 15 m, 90° at 24 m, 60° at 35 m).
+    pub net_turn_deg: f64,
+    /// ... at this fraction of the cruise speed `[-]`, [0, 1], until Algorithm 2 releases the
+    /// obstacle. Default 1 (slowing down works against the starboard turn: it lets the target cross
+    /// ahead while the turn takes the own ship ahead of it).
+    pub net_speed_ratio: f64,
+    /// `R_net`, strictly between the inner and outer radii `[m]`. Default 56 in `thesis` (0.8 of the
+    /// outer radius; unused there), 80 in `improved`: a target on collision course from the port bow
+    /// then comes in 7.3 s before contact at the thesis's 10.9 m/s closing speed, which the Viknes 830
+    /// needs to swing 60° to starboard.
+    pub net_radius_m: f64,
+}
+
+impl Default for SbgParams {
+    fn default() -> Self {
+        SbgParams::thesis()
+    }
+}
+
+/// Names of the parameter presets.
+pub const PRESETS: [&str; 2] = ["thesis", "improved"];
+
+impl SbgParams {
+    /// The thesis's SBG.
+    pub fn thesis() -> SbgParams {
+        SbgParams {
+            inner_radius_m: 20.0,
+            outer_radius_m: 70.0,
+            two_waypoint_angle_deg: 135.0,
+            overtake_threshold_deg: 225.0,
+            classifier: Classifier::Thesis,
+            merge_obstacles: false,
+            stand_on_net: false,
+            oa_acceptance_radius_m: 0.0,
+            net_turn_deg: 60.0,
+            net_speed_ratio: 1.0,
+            net_radius_m: 56.0,
+        }
+    }
+
+    /// The thesis's SBG with the Chapter 9 improvements: merged obstacles, the stand-on net, and the
+    /// outer and net radii re-tuned for this hull (see the type's doc).
+    pub fn improved() -> SbgParams {
+        SbgParams {
+            merge_obstacles: true,
+            stand_on_net: true,
+            outer_radius_m: 100.0,
+            net_radius_m: 80.0,
+            ..SbgParams::thesis()
+        }
+    }
+
+    /// A preset by name: `thesis` or `improved`.
+    pub fn preset(name: &str) -> Result<SbgParams> {
+        match name {
+            "thesis" => Ok(SbgParams::thesis()),
+            "improved" => Ok(SbgParams::improved()),
+            _ => Err(EnvError::Unknown {
+                kind: "sbg preset".into(),
+                name: name.into(),
+                known: PRESETS.join(", "),
+            }),
+        }
+    }
+
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<()> {
+        check::positive("outer_radius_m", self.outer_radius_m)?;
+        if !(self.inner_radius_m > 0.0 && self.inner_radius_m < self.outer_radius_m) {
+            return Err(EnvError::invalid(
+                "inner_radius_m",
+                self.inner_radius_m,
+                format!(
+                    "a number in (0, outer_radius_m = {}) (exclusive)",
+                    self.outer_radius_m
+                ),
+            ));
+        }
+        if !(self.net_radius_m > self.inner_radius_m && self.net_radius_m < self.outer_radius_m) {
+            return Err(EnvError::invalid(
+                "net_radius_m",
+                self.net_radius_m,
+                format!(
+                    "a number strictly between inner_radius_m = {} and outer_radius_m = {}",
+                    self.inner_radius_m, self.outer_radius_m
+                ),
+            ));
+        }
+        if !(self.two_waypoint_angle_deg > 0.0 && self.two_waypoint_angle_deg < 360.0) {
+            return Err(EnvError::invalid(
+                "two_waypoint_angle_deg",
+                self.two_waypoint_angle_deg,
+                "a number in (0, 360)",
+            ));
+        }
+        check::non_negative("oa_acceptance_radius_m", self.oa_acceptance_radius_m)?;
+        check::in_range("net_turn_deg", self.net_turn_deg, 0.0, 180.0)?;
+        check::in_range("net_speed_ratio", self.net_speed_ratio, 0.0, 1.0)?;
+        check::in_range(
+            "overtake_threshold_deg",
+            self.overtake_threshold_deg,
+            0.0,
+            360.0,
+        )?;
+        Ok(())
+    }
+
+    /// The preset name these parameters equal, or `custom`.
+    pub fn label(&self) -> &'static str {
+        if *self == SbgParams::thesis() {
+            "thesis"
+        } else if *self == SbgParams::improved() {
+            "improved"
+        } else {
+            "custom"
+        }
+    }
+}
+
+/// The guidance mode of Algorithm 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    PathFollowing,
+    ObstacleAvoidance,
+}
+
+/// `σ` and `σ̇` (eqs. 4.1, 4.3): `p`, `p_o` positions, `v` the own velocity under path following,
+/// `v_o` the obstacle's velocity. `σ̇ = 0` when the positions coincide.
+#[inline]
+pub fn sigma_and_rate(p: Vec2, v: Vec2, p_o: Vec2, v_o: Vec2) -> (f64, f64) {
+    let d = p - p_o;
+    let sigma = d.norm(); // eq. (4.1)
+    let rate = if sigma > 1e-9 {
+        d.dot(&(v - v_o)) / sigma // eq. (4.3)
+    } else {
+        0.0
+    };
+    (sigma, rate)
+}
+
+/// `θ` of Step 2: the angle round the obstacle `c` from the own ship `a` to the next waypoint `w`,
+/// measured in the direction of a starboard pass (anticlockwise on the chart) `[rad]`, in `[0, 2π)`.
+#[inline]
+pub fn overtake_angle(a: Vec2, c: Vec2, w: Vec2) -> f64 {
+    wrap_2pi(bearing(c, a) - bearing(c, w))
+}
+
+/// Upper bound on the world ids kept distinct in cluster keys (ids are folded modulo this).
+const KEY_BITS: usize = 128;
+
+/// One obstacle (a target, or a cluster of targets) as SBG sees it this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Obstacle {
+    /// Bit set of member ids.
+    key: u128,
+    /// Union-find root (index into `others`) of the members.
+    root: usize,
+    count: usize,
+    centre: Vec2,
+    velocity: Vec2,
+    inner: f64,
+    outer: f64,
+    sigma: f64,
+    sigma_dot: f64,
+}
+
+/// The obstacle SBG is avoiding, and its plan.
+#[derive(Debug, Clone, PartialEq)]
+struct Active {
+    key: u128,
+    /// The id of the member nearest the own ship at planning: it identifies the obstacle while clusters
+    /// form and split.
+    anchor: usize,
+    situation: Situation,
+    /// `None`: keep course (stand-on).
+    side: Option<Side>,
+    /// Whether the stand-on net has fired for this obstacle.
+    net_fired: bool,
+    /// Circles of the plan (present and/or CPA position) and their radius.
+    circles: [Vec2; 2],
+    n_circles: usize,
+    plan: PassPlan,
+    /// Speed set-point as a fraction of the cruise speed.
+    speed_ratio: f64,
+    obstacle: Obstacle,
+}
+
+/// The Set-Based Guidance pilot.
+#[derive(Debug, Clone)]
+pub struct SetBasedGuidance {
+    params: SbgParams,
+    name: String,
+    mode: Mode,
+    active: Option<Active>,
+    /// `[p at the switch, wp_oa…, next path waypoint]`, followed with `oa_los`.
+    oa_path: Option<Path>,
+    oa_los: Los,
+    /// Scratch, reused every step.
+    obstacles: Vec<Obstacle>,
+    parent: Vec<usize>,
+}
+
+impl SetBasedGuidance {
+    /// An SBG pilot; the parameters are validated.
+    pub fn new(params: SbgParams) -> Result<SetBasedGuidance> {
+        params.validate()?;
+        let name = format!("sbg:{}", params.label());
+        Ok(SetBasedGuidance {
+            params,
+            name,
+            mode: Mode::PathFollowing,
+            active: None,
+            oa_path: None,
+            oa_los: Los::default(),
+            obstacles: Vec::new(),
+            parent: Vec::new(),
+        })
+    }
+
+    pub fn params(&self) -> &SbgParams {
+        &self.params
+    }
+
+    /// The present mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The obstacle-avoidance waypoints of the present plan (empty in path following).
+    pub fn oa_waypoints(&self) -> &[Vec2] {
+        match &self.active {
+            Some(a) if self.mode == Mode::ObstacleAvoidance => a.plan.waypoints(),
+            _ => &[],
+        }
+    }
+
+    fn find(&mut self, mut i: usize) -> usize {
+        while self.parent[i] != i {
+            self.parent[i] = self.parent[self.parent[i]];
+            i = self.parent[i];
+        }
+        i
+    }
+
+    /// Fills `self.obstacles` for this step: one per target, or per cluster when merging.
+    fn build_obstacles(&mut self, p: Vec2, v_pf: Vec2, others: &[Observed]) {
+        let (ri, ro) = (self.params.inner_radius_m, self.params.outer_radius_m);
+        let n = others.len();
+        self.parent.clear();
+        self.parent.extend(0..n);
+        let usable = |o: &Observed| {
+            o.position.x.is_finite()
+                && o.position.y.is_finite()
+                && o.velocity.x.is_finite()
+                && o.velocity.y.is_finite()
+        };
+        if self.params.merge_obstacles {
+            for i in 0..n {
+                if !usable(&others[i]) {
+                    continue;
+                }
+                for j in (i + 1)..n {
+                    if usable(&others[j])
+                        && (others[i].position - others[j].position).norm() < 2.0 * ro
+                    {
+                        let (a, b) = (self.find(i), self.find(j));
+                        if a != b {
+                            self.parent[b.max(a)] = a.min(b);
+                        }
+                    }
+                }
+            }
+        }
+        // Full path compression: afterwards `parent[i]` is the root of `i`.
+        for i in 0..n {
+            let r = self.find(i);
+            self.parent[i] = r;
+        }
+        self.obstacles.clear();
+        for i in 0..n {
+            if !usable(&others[i]) || self.parent[i] != i {
+                continue;
+            }
+            let (mut key, mut count, mut sp, mut sv) =
+                (0u128, 0usize, Vec2::zeros(), Vec2::zeros());
+            for (j, o) in others.iter().enumerate().skip(i) {
+                if usable(o) && self.parent[j] == i {
+                    key |= 1u128 << (o.id % KEY_BITS);
+                    count += 1;
+                    sp += o.position;
+                    sv += o.velocity;
+                }
+            }
+            let centre = sp / count as f64;
+            let velocity = sv / count as f64;
+            let (inner, outer) = if count == 1 {
+                (ri, ro)
+            } else {
+                let spread = (i..n)
+                    .filter(|&j| usable(&others[j]) && self.parent[j] == i)
+                    .map(|j| (others[j].position - centre).norm())
+                    .fold(0.0, f64::max);
+                let k = count as f64;
+                (
+                    ((k - 1.0) * ro + ri).max(spread + ri),
+                    (k * ro).max(spread + ro),
+                )
+            };
+            let (sigma, sigma_dot) = sigma_and_rate(p, v_pf, centre, velocity);
+            self.obstacles.push(Obstacle {
+                key,
+                root: i,
+                count,
+                centre,
+                velocity,
+                inner,
+                outer,
+                sigma,
+                sigma_dot,
+            });
+        }
+    }
+
+    /// Step 1 for an obstacle: the governing situation (for a cluster, the most demanding member:
+    /// give-way to starboard before overtaking before stand-on, the nearest first) and its member id.
+    fn situation(&self, input: &PilotInput, ob: &Obstacle) -> (Situation, usize) {
+        let s = input.state;
+        let p = s.position();
+        let mut best: Option<(u8, f64, Situation, usize)> = None;
+        for j in 0..input.others.len() {
+            let o = &input.others[j];
+            if self.parent.get(j) != Some(&ob.root) {
+                continue;
+            }
+            let g = PairGeometry::new(p, s.psi, s.speed(), o.position, o.heading, o.speed);
+            let sit = classify(self.params.classifier, &g);
+            let rank = match sit {
+                Situation::HeadOn | Situation::CrossingGiveWay => 0,
+                Situation::OvertakingGiveWay => 1,
+                Situation::None => 2,
+                Situation::CrossingStandOn | Situation::OvertakenStandOn => 3,
+            };
+            let d = (o.position - p).norm();
+            let better = match best {
+                None => true,
+                Some((r, dd, _, _)) => rank < r || (rank == r && d < dd),
+            };
+            if better {
+                best = Some((rank, d, sit, o.id));
+            }
+        }
+        best.map_or((Situation::None, usize::MAX), |(_, _, s, id)| (s, id))
+    }
+
+    /// Steps 1-3 for obstacle `ob`; `net` forces the stand-on net's starboard pass.
+    fn plan(&mut self, input: &PilotInput, ob: Obstacle, net: bool) {
+        let s = input.state;
+        let a = s.position();
+        let (situation, anchor) = self.situation(input, &ob);
+        let path = input.path;
+        let wps = path.waypoints();
+        let w = wps[(input.los.segment + 1).min(wps.len() - 1)];
+        // Where the obstacle is at the CPA with the own ship's present velocity.
+        let t_cpa = cpa(a, s.velocity(), ob.centre, ob.velocity).t_cpa.max(0.0);
+        let at_cpa = ob.centre + ob.velocity * t_cpa;
+        // Step 2.
+        let side = if net {
+            Some(Side::Starboard)
+        } else {
+            match situation {
+                Situation::CrossingStandOn | Situation::OvertakenStandOn => None,
+                Situation::OvertakingGiveWay => {
+                    let theta = overtake_angle(a, ob.centre, w);
+                    Some(
+                        if theta <= self.params.overtake_threshold_deg.to_radians() {
+                            Side::Starboard
+                        } else {
+                            Side::Port
+                        },
+                    )
+                }
+                _ => Some(Side::Starboard),
+            }
+        };
+        let (circles, n_circles) = if net || situation == Situation::OvertakingGiveWay {
+            ([ob.centre, at_cpa], 2)
+        } else if situation == Situation::HeadOn {
+            ([at_cpa, Vec2::zeros()], 1)
+        } else {
+            ([ob.centre, Vec2::zeros()], 1)
+        };
+        // Step 3.
+        let plan = if net {
+            // Stand-on net: a leg of R_outer along the course stood on turned `net_turn_deg` to
+            // starboard.
+            let turn = self.params.net_turn_deg.to_radians();
+            let e = a + colregs_env::frame::unit(s.psi + turn) * ob.outer;
+            PassPlan {
+                points: [e, Vec2::zeros()],
+                count: 1,
+                angle: turn,
+                radius: ob.inner,
+            }
+        } else {
+            match side {
+                Some(side) => pass_waypoints(
+                    a,
+                    w,
+                    &circles[..n_circles],
+                    ob.inner,
+                    side,
+                    self.params.two_waypoint_angle_deg.to_radians(),
+                ),
+                None => PassPlan {
+                    points: [Vec2::zeros(); 2],
+                    count: 0,
+                    angle: 0.0,
+                    radius: ob.inner,
+                },
+            }
+        };
+        self.oa_path = None;
+        self.oa_los = Los::default();
+        if plan.count > 0 {
+            let mut pts = [[0.0; 2]; 4];
+            pts[0] = [a.x, a.y];
+            for (k, q) in plan.waypoints().iter().enumerate() {
+                pts[k + 1] = [q.x, q.y];
+            }
+            pts[plan.count + 1] = [w.x, w.y];
+            // A degenerate list (coincident points) falls back to path following.
+            self.oa_path = Path::new("sbg.oa_waypoints", &pts[..plan.count + 2]).ok();
+        }
+        self.active = Some(Active {
+            key: ob.key,
+            anchor,
+            situation,
+            side,
+            net_fired: net,
+            circles,
+            n_circles,
+            plan,
+            speed_ratio: if net {
+                self.params.net_speed_ratio
+            } else {
+                1.0
+            },
+            obstacle: ob,
+        });
+        self.mode = Mode::ObstacleAvoidance;
+    }
+
+    fn enter_path_following(&mut self) {
+        self.mode = Mode::PathFollowing;
+        self.active = None;
+        self.oa_path = None;
+        self.oa_los = Los::default();
+    }
+
+    /// Algorithm 2 for this step.
+    fn mode_switch(&mut self, input: &PilotInput) {
+        if self.mode == Mode::ObstacleAvoidance {
+            let Some(active) = self.active.clone() else {
+                self.enter_path_following();
+                return;
+            };
+            // The obstacle that now contains the anchor.
+            let anchor_idx = input.others.iter().position(|o| o.id == active.anchor);
+            let ob = anchor_idx.and_then(|j| {
+                let root = *self.parent.get(j)?;
+                self.obstacles.iter().copied().find(|o| o.root == root)
+            });
+            match ob {
+                None => self.enter_path_following(),
+                Some(ob) if ob.sigma_dot >= 0.0 => self.enter_path_following(),
+                Some(ob) if ob.sigma <= ob.outer => {
+                    if ob.key != active.key {
+                        // The cluster changed: plan again for the new obstacle.
+                        self.plan(input, ob, false);
+                    } else if self.params.stand_on_net
+                        && active.side.is_none()
+                        && !active.net_fired
+                        && ob.sigma <= self.params.net_radius_m
+                    {
+                        self.plan(input, ob, true);
+                    } else if let Some(a) = &mut self.active {
+                        a.obstacle = ob;
+                    }
+                }
+                Some(_) => self.enter_path_following(),
+            }
+        }
+        if self.mode == Mode::PathFollowing {
+            let trigger = self
+                .obstacles
+                .iter()
+                .filter(|o| o.sigma_dot < 0.0 && o.sigma <= o.outer)
+                .copied()
+                .min_by(|x, y| x.sigma.total_cmp(&y.sigma));
+            if let Some(ob) = trigger {
+                self.plan(input, ob, false);
+                let net_now = self.params.stand_on_net
+                    && self.active.as_ref().is_some_and(|a| a.side.is_none())
+                    && ob.sigma <= self.params.net_radius_m;
+                if net_now {
+                    self.plan(input, ob, true);
+                }
+            }
+        }
+    }
+}
+
+impl Pilot for SetBasedGuidance {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn decide(&mut self, input: &PilotInput) -> SetPoint {
+        let s = input.state;
+        let p = s.position();
+        let u_d = input.cruise_speed.max(0.0);
+        let nominal = SetPoint::new(u_d, input.los.psi_d);
+        if !(p.x.is_finite() && p.y.is_finite() && s.u.is_finite() && s.v.is_finite()) {
+            return nominal;
+        }
+        // eq. (4.4): the own velocity if it followed the path now.
+        let v_pf = body_to_ned(input.los.psi_d, Vec2::new(s.u, s.v));
+        self.build_obstacles(p, v_pf, input.others);
+        self.mode_switch(input);
+        if self.mode == Mode::ObstacleAvoidance {
+            if let Some(path) = &self.oa_path {
+                let los = LosParams {
+                    acceptance_radius_m: self.params.oa_acceptance_radius_m,
+                    ..*input.los_params
+                };
+                let out = self.oa_los.update(path, &los, p);
+                let ratio = self.active.as_ref().map_or(1.0, |a| a.speed_ratio);
+                if !out.finished && out.psi_d.is_finite() {
+                    return SetPoint::new(u_d * ratio, out.psi_d);
+                }
+            }
+        }
+        nominal
+    }
+
+    fn reset(&mut self) {
+        self.enter_path_following();
+        self.obstacles.clear();
+        self.parent.clear();
+    }
+
+    fn clone_box(&self) -> Box<dyn Pilot> {
+        Box::new(self.clone())
+    }
+
+    fn debug_state(&self) -> serde_json::Value {
+        let circles: Vec<_> = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let ids: Vec<usize> = (0..KEY_BITS).filter(|b| o.key >> b & 1 == 1).collect();
+                json!({
+                    "centre": [o.centre.x, o.centre.y],
+                    "inner_m": o.inner,
+                    "outer_m": o.outer,
+                    "merged": o.count > 1,
+                    "ids": ids,
+                    "sigma_m": o.sigma,
+                    "sigma_dot_mps": o.sigma_dot,
+                    "active": self.active.as_ref().is_some_and(|a| a.key == o.key),
+                })
+            })
+            .collect();
+        let active = self.active.as_ref().map(|a| {
+            json!({
+                "situation": a.situation.label(),
+                "side": a.side,
+                "net_fired": a.net_fired,
+                "anchor_id": a.anchor,
+                "plan_circles": a.circles[..a.n_circles].iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
+                "plan_radius_m": a.plan.radius,
+                "passing_angle_deg": a.plan.angle * 180.0 / PI,
+            })
+        });
+        let wps: Vec<_> = self.oa_waypoints().iter().map(|q| [q.x, q.y]).collect();
+        json!({
+            "method": "sbg",
+            "preset": self.params.label(),
+            "mode": self.mode,
+            "oa_waypoints": wps,
+            "circles": circles,
+            "active": active,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sigma_dot_by_hand() {
+        // Own ship at the origin going north at 10 m/s, obstacle 100 m north going south at 5 m/s:
+        // σ = 100, σ̇ = −15 m/s (closing at the sum of the speeds).
+        let (s, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(100.0, 0.0),
+            Vec2::new(-5.0, 0.0),
+        );
+        assert_eq!(s, 100.0);
+        assert!((r + 15.0).abs() < 1e-12);
+        // Obstacle abeam (100 m east) going north with the own ship: σ̇ = 0 (distance constant).
+        let (_, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(0.0, 100.0),
+            Vec2::new(10.0, 0.0),
+        );
+        assert!(r.abs() < 1e-12);
+        // 3-4-5: obstacle at (−30, −40) (behind, to port), still; own going north at 5 m/s:
+        // σ̇ = ((30, 40)·(5, 0))/50 = 3 m/s.
+        let (s, r) = sigma_and_rate(
+            Vec2::zeros(),
+            Vec2::new(5.0, 0.0),
+            Vec2::new(-30.0, -40.0),
+            Vec2::zeros(),
+        );
+        assert_eq!(s, 50.0);
+        assert!((r - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sigma_dot_uses_the_path_following_heading() {
+        // eq. 4.4: ṗ = R(ψ_d)[u, v]. Own ship heading east but the LOS heading is north: with the
+        // obstacle 100 m north and still, σ̇ = −u.
+        let v_pf = body_to_ned(0.0, Vec2::new(8.0, 0.0));
+        let (_, r) = sigma_and_rate(Vec2::zeros(), v_pf, Vec2::new(100.0, 0.0), Vec2::zeros());
+        assert!((r + 8.0).abs() < 1e-12);
+        // The sway velocity is rotated too: v = 1 m/s to starboard at ψ_d = 0 is 1 m/s east.
+        let v_pf = body_to_ned(0.0, Vec2::new(0.0, 1.0));
+        assert!((v_pf.y - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn overtaking_angle_threshold() {
+        let c = Vec2::zeros();
+        let a = Vec2::new(-100.0, 0.0);
+        // Waypoint straight beyond the obstacle: θ = π (starboard side, below 5π/4).
+        assert!((overtake_angle(a, c, Vec2::new(100.0, 0.0)) - PI).abs() < 1e-12);
+        // Waypoint north-east (bearing 45° from the obstacle): the starboard way round is 135°.
+        let t = overtake_angle(a, c, Vec2::new(100.0, 100.0));
+        assert!((t - 0.75 * PI).abs() < 1e-12);
+        // Waypoint west-north-west (bearing −60°): starboard way round is 240° > 225°: port.
+        let w = Vec2::new(50.0, -50.0 * 3f64.sqrt());
+        assert!((overtake_angle(a, c, w) - 240f64.to_radians()).abs() < 1e-12);
+    }
+
+    use colregs_env::guidance::{LosOutput, LosParams};
+    use colregs_env::vessel::{VesselParams, VesselState};
+
+    fn target(id: usize, x: f64, y: f64, heading_deg: f64, speed: f64) -> Observed {
+        let h = heading_deg.to_radians();
+        Observed {
+            id,
+            position: Vec2::new(x, y),
+            velocity: colregs_env::frame::unit(h) * speed,
+            heading: h,
+            course: h,
+            speed,
+            length: 8.5,
+            beam: 3.0,
+        }
+    }
+
+    /// Runs one decision for an own ship at the origin heading north at 10 m/s on a path due north.
+    fn decide_once(pilot: &mut SetBasedGuidance, others: &[Observed]) -> SetPoint {
+        let state = VesselState {
+            u: 10.0,
+            ..Default::default()
+        };
+        let vessel = VesselParams::default();
+        let path = Path::new("wp", &[[0.0, 0.0], [1000.0, 0.0]]).unwrap();
+        let los_params = LosParams::default();
+        let input = PilotInput {
+            t: 0.0,
+            dt: 0.1,
+            state: &state,
+            vessel: &vessel,
+            path: &path,
+            los_params: &los_params,
+            los: LosOutput::default(),
+            cruise_speed: 10.0,
+            others,
+        };
+        pilot.decide(&input)
+    }
+
+    #[test]
+    fn algorithm_2_switches_on_sigma_and_sigma_dot() {
+        let mut p = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        // 100 m ahead, closing: σ > R_outer = 70, path following.
+        let sp = decide_once(&mut p, &[target(1, 100.0, 0.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        assert_eq!(sp.psi_d, 0.0);
+        // 60 m ahead but running away at 12 m/s: σ̇ = (p − p_o)·(v − v_o)/σ = (−60)(10 − 12)/60 = +2
+        // ≥ 0: path following.
+        decide_once(&mut p, &[target(1, 60.0, 0.0, 0.0, 12.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        // 60 m ahead, head-on: σ ≤ 70 and σ̇ = −15 < 0: obstacle avoidance, one waypoint to starboard
+        // (east) of the obstacle's CPA position, and a set-point to starboard.
+        let sp = decide_once(&mut p, &[target(1, 60.0, 0.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::ObstacleAvoidance);
+        assert_eq!(p.oa_waypoints().len(), 1);
+        assert!(p.oa_waypoints()[0].y > 20.0, "{:?}", p.oa_waypoints());
+        assert!(sp.psi_d > 0.0);
+        // The obstacle has passed abeam (now behind, opening): σ̇ ≥ 0, back to path following.
+        decide_once(&mut p, &[target(1, -10.0, -25.0, 180.0, 5.0)]);
+        assert_eq!(p.mode(), Mode::PathFollowing);
+        assert!(p.oa_waypoints().is_empty());
+    }
+
+    #[test]
+    fn crossing_from_the_left_keeps_course_unless_the_net_fires() {
+        // Target 50 m out on the port bow heading east: crossing from the left, stand-on.
+        let t = target(1, 45.0, -25.0, 90.0, 5.0);
+        let mut thesis = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        let sp = decide_once(&mut thesis, &[t]);
+        assert_eq!(thesis.mode(), Mode::ObstacleAvoidance);
+        assert!(thesis.oa_waypoints().is_empty());
+        assert_eq!(sp.psi_d, 0.0);
+        // Improved: 51.5 m is inside the 80 m net: a 60° starboard leg.
+        let mut improved = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        let sp = decide_once(&mut improved, &[t]);
+        let wp = improved.oa_waypoints()[0];
+        assert!((wp.y.atan2(wp.x) - 60f64.to_radians()).abs() < 1e-9);
+        assert!((wp.norm() - 100.0).abs() < 1e-9);
+        assert!((sp.psi_d - 60f64.to_radians()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn overlapping_outer_circles_merge_into_the_worst_case_circle() {
+        // Two head-on targets 100 m apart (< 2 R_outer = 140): one circle at their midpoint with the
+        // worst-case radii of two outer circles that just touch: outer 2 R_o = 140, inner R_o + R_i = 90.
+        let params = SbgParams {
+            merge_obstacles: true,
+            ..SbgParams::thesis()
+        };
+        let mut p = SetBasedGuidance::new(params).unwrap();
+        let a = target(1, 300.0, -50.0, 180.0, 5.0);
+        let b = target(2, 300.0, 50.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        let d = p.debug_state();
+        let circles = d["circles"].as_array().unwrap();
+        assert_eq!(circles.len(), 1);
+        assert_eq!(circles[0]["merged"], true);
+        assert_eq!(circles[0]["outer_m"], 140.0);
+        assert_eq!(circles[0]["inner_m"], 90.0);
+        assert_eq!(circles[0]["centre"][0], 300.0);
+        assert_eq!(circles[0]["centre"][1], 0.0);
+        assert_eq!(circles[0]["ids"], serde_json::json!([1, 2]));
+        // 130 m apart: still one circle of the same size (it does not follow their separation).
+        let a = target(1, 300.0, -65.0, 180.0, 5.0);
+        let b = target(2, 300.0, 65.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        assert_eq!(p.debug_state()["circles"][0]["outer_m"], 140.0);
+        // 150 m apart: two separate circles of 70 m.
+        let a = target(1, 300.0, -75.0, 180.0, 5.0);
+        let b = target(2, 300.0, 75.0, 180.0, 5.0);
+        decide_once(&mut p, &[a, b]);
+        let d = p.debug_state();
+        assert_eq!(d["circles"].as_array().unwrap().len(), 2);
+        assert_eq!(d["circles"][0]["outer_m"], 70.0);
+        // Without the option they stay apart at any distance.
+        let mut t = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        decide_once(
+            &mut t,
+            &[
+                target(1, 300.0, -5.0, 180.0, 5.0),
+                target(2, 300.0, 5.0, 180.0, 5.0),
+            ],
+        );
+        assert_eq!(t.debug_state()["circles"].as_array().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn non_finite_observations_are_ignored() {
+        let mut p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        let mut bad = target(1, 60.0, 0.0, 180.0, 5.0);
+        bad.position.x = f64::NAN;
+        let sp = decide_once(&mut p, &[bad]);
+        assert!(sp.u_d.is_finite() && sp.psi_d.is_finite());
+        assert_eq!(p.mode(), Mode::PathFollowing);
+    }
+
+    #[test]
+    fn validation_refuses_inner_not_below_outer() {
+        let mut p = SbgParams::thesis();
+        p.inner_radius_m = 70.0;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("inner_radius_m") && e.contains("70"), "{e}");
+        let mut p = SbgParams::thesis();
+        p.inner_radius_m = -5.0;
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("inner_radius_m"));
+        let mut p = SbgParams::thesis();
+        p.net_radius_m = 10.0;
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("net_radius_m"));
+    }
+}
