@@ -12,7 +12,7 @@ use crate::errors::IntoPy;
 
 /// The factory that knows every policy name (path following and the baselines).
 pub fn factory() -> &'static dyn PilotFactory {
-    &colregs_env::CoreFactory
+    &colregs_baselines::BaselineFactory
 }
 
 /// Builds a pilot from a name and a JSON object of parameter overrides.
