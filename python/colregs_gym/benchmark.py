@@ -190,7 +190,8 @@ def format_table(summary: list[dict[str, Any]], suite: str) -> str:
         ("effort_mean", "effort"),
     ]
     rows = [s for s in summary if s["suite"] == suite]
-    table = [[h for _, h in cols]] + [[_fmt(s[k]) for k, _ in cols] for s in rows]
+    fmt = lambda k, v: f"{v:.2f}" if k == "collision_rate" else _fmt(v)  # noqa: E731
+    table = [[h for _, h in cols]] + [[fmt(k, s[k]) for k, _ in cols] for s in rows]
     widths = [max(len(r[i]) for r in table) for i in range(len(cols))]
     lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in table]
     lines.insert(1, "  ".join("-" * w for w in widths))
