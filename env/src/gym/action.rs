@@ -1,0 +1,337 @@
+//! The env's action space and its map to a low-level set-point.
+//!
+//! Continuous (default): `a = [a₀, a₁] ∈ [−1, 1]²`, held for the decision period.
+//! * Course: `ψ_d = ψ_LOS + a₀ θ_max` (positive to starboard), `ψ_LOS` the LOS heading (eq. 5.1)
+//!   recomputed at every simulation step, `θ_max = max_course_offset_deg`.
+//! * Speed, piecewise linear through the cruise speed `U_c`:
+//!   `u_d = U_c + a₁ (U_c − u_lo)` for `a₁ < 0`, `u_d = U_c + a₁ (u_hi − U_c)` for `a₁ ≥ 0`, with
+//!   `u_lo = min(min_speed_mps, U_c)` and `u_hi = max(min(max_speed_mps, U_top), U_c)`, `U_top` the
+//!   vessel's top steady speed. So `a = 0` is pure path following at cruise speed (even when a preset
+//!   asks for a cruise speed above `U_top`, as the thesis's 10 m/s does).
+//!
+//! Values outside `[−1, 1]` are clipped; NaN or infinite values are an error.
+//!
+//! Discrete: `course_cells × speed_cells` cells (both odd), the grid of VO's candidate velocities
+//! (thesis §5.2.4) in the continuous coordinates: cell `k` has course index `i = k mod course_cells`
+//! and speed index `j = k div course_cells`, and stands for `a₀ = −1 + 2i/(course_cells − 1)`,
+//! `a₁ = −1 + 2j/(speed_cells − 1)`. The zero cell (path following at cruise) is
+//! `(speed_cells div 2) · course_cells + course_cells div 2`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::SetPoint;
+use crate::error::{check, EnvError, Result};
+use crate::frame::wrap_pi;
+
+/// Continuous box or discrete grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionKind {
+    /// `Box([−1, −1], [1, 1])`, float32. Default.
+    #[default]
+    Continuous,
+    /// `Discrete(course_cells · speed_cells)`; the index is passed as a float.
+    Discrete,
+}
+
+/// Action settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActionConfig {
+    /// Continuous or discrete. Default continuous.
+    pub kind: ActionKind,
+    /// `θ_max`, the course offset of `a₀ = ±1` `[deg]`, in (0, 180]. Default 90: with the LOS
+    /// lookahead Δ = 40 m an offset θ < 90° holds the ship at most Δ·tan θ off the path (69 m at
+    /// 60°, less than the scoring's 100 m `R_min`); 90° leaves the offset unbounded.
+    pub max_course_offset_deg: f64,
+    /// Speed of `a₁ = −1` `[m/s]` (capped at the cruise speed). Default 0 (stop).
+    pub min_speed_mps: f64,
+    /// Speed of `a₁ = +1` `[m/s]` (capped at the vessel's top speed, raised to the cruise speed);
+    /// null: the vessel's top steady speed. Default null.
+    pub max_speed_mps: Option<f64>,
+    /// Discrete: number of course offsets, odd, evenly spaced over `±θ_max`. Default 13.
+    pub course_cells: usize,
+    /// Discrete: number of speeds, odd, evenly spaced in `a₁`. Default 5.
+    pub speed_cells: usize,
+}
+
+impl Default for ActionConfig {
+    fn default() -> Self {
+        ActionConfig {
+            kind: ActionKind::Continuous,
+            max_course_offset_deg: 90.0,
+            min_speed_mps: 0.0,
+            max_speed_mps: None,
+            course_cells: 13,
+            speed_cells: 5,
+        }
+    }
+}
+
+fn check_odd(field: &str, n: usize, max: usize) -> Result<()> {
+    if n >= 1 && n <= max && n % 2 == 1 {
+        Ok(())
+    } else {
+        Err(EnvError::invalid(
+            field,
+            n,
+            format!("an odd number in 1..={max}"),
+        ))
+    }
+}
+
+impl ActionConfig {
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| format!("{prefix}.{n}");
+        let m = self.max_course_offset_deg;
+        if !(m.is_finite() && m > 0.0 && m <= 180.0) {
+            return Err(EnvError::invalid(
+                f("max_course_offset_deg"),
+                m,
+                "a number in (0, 180]",
+            ));
+        }
+        check::non_negative(&f("min_speed_mps"), self.min_speed_mps)?;
+        if let Some(v) = self.max_speed_mps {
+            check::in_range(&f("max_speed_mps"), v, self.min_speed_mps, 1e3)?;
+        }
+        check_odd(&f("course_cells"), self.course_cells, 361)?;
+        check_odd(&f("speed_cells"), self.speed_cells, 101)?;
+        Ok(())
+    }
+
+    /// Length of an action vector: 2 (continuous) or 1 (discrete index).
+    pub fn dim(&self) -> usize {
+        match self.kind {
+            ActionKind::Continuous => 2,
+            ActionKind::Discrete => 1,
+        }
+    }
+
+    /// Number of discrete actions (`course_cells · speed_cells`), `None` for continuous.
+    pub fn n_discrete(&self) -> Option<usize> {
+        match self.kind {
+            ActionKind::Continuous => None,
+            ActionKind::Discrete => Some(self.course_cells * self.speed_cells),
+        }
+    }
+
+    /// The discrete cell of the zero action (path following at cruise speed).
+    pub fn zero_cell(&self) -> usize {
+        (self.speed_cells / 2) * self.course_cells + self.course_cells / 2
+    }
+}
+
+/// `a` of grid index `i` of `n`: `−1 + 2i/(n − 1)` (0 when `n = 1`).
+#[inline]
+fn grid(i: usize, n: usize) -> f64 {
+    if n <= 1 {
+        0.0
+    } else {
+        -1.0 + 2.0 * i as f64 / (n - 1) as f64
+    }
+}
+
+/// Nearest grid index of `a ∈ [−1, 1]`.
+#[inline]
+fn nearest(a: f64, n: usize) -> usize {
+    if n <= 1 {
+        0
+    } else {
+        (((a.clamp(-1.0, 1.0) + 1.0) * 0.5 * (n - 1) as f64).round() as usize).min(n - 1)
+    }
+}
+
+/// The per-episode action map: the config with the episode's cruise and top speeds resolved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActionMap {
+    pub cfg: ActionConfig,
+    /// `θ_max` `[rad]`.
+    pub max_offset: f64,
+    /// Cruise speed `U_c` `[m/s]`.
+    pub cruise: f64,
+    /// Speed of `a₁ = −1` `[m/s]`.
+    pub u_lo: f64,
+    /// Speed of `a₁ = +1` `[m/s]`.
+    pub u_hi: f64,
+}
+
+impl ActionMap {
+    /// `cruise` and `top_speed` `[m/s]` of the episode's own ship.
+    pub fn new(cfg: &ActionConfig, cruise: f64, top_speed: f64) -> ActionMap {
+        let top = cfg.max_speed_mps.map_or(top_speed, |v| v.min(top_speed));
+        ActionMap {
+            cfg: *cfg,
+            max_offset: cfg.max_course_offset_deg.to_radians(),
+            cruise,
+            u_lo: cfg.min_speed_mps.min(cruise),
+            u_hi: top.max(cruise),
+        }
+    }
+
+    /// Validates `action` and returns its continuous equivalent `[a₀, a₁]`, clipped to `[−1, 1]`.
+    pub fn normalise(&self, action: &[f32]) -> Result<[f64; 2]> {
+        let dim = self.cfg.dim();
+        if action.len() != dim {
+            return Err(EnvError::invalid(
+                "action",
+                format!("{} value(s)", action.len()),
+                format!("{dim} value(s)"),
+            ));
+        }
+        match self.cfg.kind {
+            ActionKind::Continuous => {
+                let mut out = [0.0; 2];
+                for (i, (&a, o)) in action.iter().zip(out.iter_mut()).enumerate() {
+                    if !a.is_finite() {
+                        return Err(EnvError::invalid(
+                            format!("action[{i}]"),
+                            a,
+                            "a finite number (values outside [-1, 1] are clipped)",
+                        ));
+                    }
+                    *o = f64::from(a).clamp(-1.0, 1.0);
+                }
+                Ok(out)
+            }
+            ActionKind::Discrete => {
+                let n = self.cfg.course_cells * self.cfg.speed_cells;
+                let a = action[0];
+                if !(a.is_finite() && a >= 0.0 && a.fract() == 0.0 && (a as usize) < n) {
+                    return Err(EnvError::invalid(
+                        "action[0]",
+                        a,
+                        format!("an integer cell index in 0..{n}"),
+                    ));
+                }
+                let k = a as usize;
+                Ok([
+                    grid(k % self.cfg.course_cells, self.cfg.course_cells),
+                    grid(k / self.cfg.course_cells, self.cfg.speed_cells),
+                ])
+            }
+        }
+    }
+
+    /// Course offset `a₀ θ_max` `[rad]`.
+    #[inline]
+    pub fn course_offset(&self, a0: f64) -> f64 {
+        a0 * self.max_offset
+    }
+
+    /// Desired surge speed `u_d` `[m/s]` of `a₁`.
+    #[inline]
+    pub fn speed(&self, a1: f64) -> f64 {
+        if a1 < 0.0 {
+            self.cruise + a1 * (self.cruise - self.u_lo)
+        } else {
+            self.cruise + a1 * (self.u_hi - self.cruise)
+        }
+    }
+
+    /// The set-point of the held command `[a₀, a₁]` for LOS heading `psi_los` `[rad]`.
+    #[inline]
+    pub fn setpoint(&self, a: [f64; 2], psi_los: f64) -> SetPoint {
+        let offset = self.course_offset(a[0]);
+        // The zero offset passes the LOS heading through untouched (bit-identical path following).
+        let psi_d = if offset == 0.0 {
+            psi_los
+        } else {
+            wrap_pi(psi_los + offset)
+        };
+        SetPoint::new(self.speed(a[1]), psi_d)
+    }
+
+    /// The continuous action `[a₀, a₁] ∈ [−1, 1]²` closest to set-point `sp` for LOS heading
+    /// `psi_los`: the inverse of [`ActionMap::setpoint`], clipped to the box.
+    pub fn continuous_from_setpoint(&self, sp: SetPoint, psi_los: f64) -> [f64; 2] {
+        let a0 = if sp.psi_d.is_finite() {
+            (wrap_pi(sp.psi_d - psi_los) / self.max_offset).clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        let u = sp.u_d;
+        let a1 = if !u.is_finite() {
+            0.0
+        } else if u < self.cruise {
+            if self.cruise > self.u_lo {
+                (u - self.cruise) / (self.cruise - self.u_lo)
+            } else {
+                0.0
+            }
+        } else if self.u_hi > self.cruise {
+            (u - self.cruise) / (self.u_hi - self.cruise)
+        } else {
+            0.0
+        };
+        [a0, a1.clamp(-1.0, 1.0)]
+    }
+
+    /// Writes the env action nearest to `sp` into `out` (length [`ActionConfig::dim`]): the
+    /// continuous inverse, or for the discrete grid the nearest cell in `(a₀, a₁)` coordinates.
+    pub fn action_from_setpoint(&self, sp: SetPoint, psi_los: f64, out: &mut [f32]) -> Result<()> {
+        let dim = self.cfg.dim();
+        if out.len() != dim {
+            return Err(EnvError::invalid(
+                "action",
+                format!("a buffer of {} value(s)", out.len()),
+                format!("{dim} value(s)"),
+            ));
+        }
+        let [a0, a1] = self.continuous_from_setpoint(sp, psi_los);
+        match self.cfg.kind {
+            ActionKind::Continuous => {
+                out[0] = a0 as f32;
+                out[1] = a1 as f32;
+            }
+            ActionKind::Discrete => {
+                let i = nearest(a0, self.cfg.course_cells);
+                let j = nearest(a1, self.cfg.speed_cells);
+                out[0] = (j * self.cfg.course_cells + i) as f32;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_action_is_cruise_on_the_los_heading() {
+        let m = ActionMap::new(&ActionConfig::default(), 8.0, 9.67);
+        let sp = m.setpoint([0.0, 0.0], -0.3);
+        assert_eq!(sp, SetPoint::new(8.0, -0.3));
+        // Full ahead is the top speed, full astern the configured minimum.
+        assert_eq!(m.speed(1.0), 9.67);
+        assert_eq!(m.speed(-1.0), 0.0);
+        assert_eq!(m.speed(-0.5), 4.0);
+        // A cruise speed above the top speed (thesis presets) stays the zero action.
+        let t = ActionMap::new(&ActionConfig::default(), 10.0, 9.67);
+        assert_eq!(t.speed(0.0), 10.0);
+        assert_eq!(t.speed(1.0), 10.0);
+    }
+
+    #[test]
+    fn discrete_zero_cell_and_inverse() {
+        let cfg = ActionConfig {
+            kind: ActionKind::Discrete,
+            ..Default::default()
+        };
+        let m = ActionMap::new(&cfg, 8.0, 9.67);
+        let z = cfg.zero_cell();
+        assert_eq!(z, 2 * 13 + 6);
+        assert_eq!(m.normalise(&[z as f32]).unwrap(), [0.0, 0.0]);
+        let mut out = [0.0f32];
+        m.action_from_setpoint(SetPoint::new(8.0, 0.1), 0.1, &mut out)
+            .unwrap();
+        assert_eq!(out[0] as usize, z);
+        // 15° to starboard of LOS (one course cell of 180°/12) at top speed: cell (7, 4).
+        m.action_from_setpoint(SetPoint::new(9.67, 0.1 + 15f64.to_radians()), 0.1, &mut out)
+            .unwrap();
+        assert_eq!(out[0] as usize, 4 * 13 + 7);
+        assert!(m.normalise(&[65.0]).is_err());
+        assert!(m.normalise(&[1.5]).is_err());
+    }
+}

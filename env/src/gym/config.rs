@@ -1,0 +1,203 @@
+//! The env's configuration: where episodes come from, the decision period, and the action,
+//! observation, risk and reward settings.
+//!
+//! ```json
+//! {"source": {"type": "imazu", "case": null, "own_speed_mps": 8, "meeting_time_s": 150},
+//!  "decision_steps": 5,
+//!  "action": {"kind": "continuous", "max_course_offset_deg": 90},
+//!  "observation": {"max_targets": 4, "sectors": 0},
+//!  "reward": {"weights": {"collision": 10}},
+//!  "classifier": "two_angle"}
+//! ```
+//! Every section and field is optional; unknown keys are rejected.
+
+use serde::{Deserialize, Serialize};
+
+use crate::encounter::Classifier;
+use crate::error::{check, EnvError, Result};
+use crate::gym::action::ActionConfig;
+use crate::gym::obs::ObsConfig;
+use crate::presets::{
+    RandomConfig, IMAZU_CASES, IMAZU_MEETING_TIME_S, IMAZU_OWN_SPEED_MPS, THESIS_NAMES,
+};
+use crate::reward::{RewardConfig, RiskParams};
+use crate::scenario::Scenario;
+
+/// Where each episode's scenario comes from (`"type"`-tagged).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum SourceConfig {
+    /// `presets::random` with these settings and a seed drawn from the env's RNG. Default.
+    Random(RandomConfig),
+    /// A rescaled Imazu case (`presets::imazu`).
+    Imazu(ImazuSource),
+    /// One of the thesis's situations (`presets::thesis`).
+    Thesis(ThesisSource),
+    /// The same scenario every episode.
+    Fixed(FixedSource),
+}
+
+impl Default for SourceConfig {
+    fn default() -> Self {
+        SourceConfig::Random(RandomConfig::default())
+    }
+}
+
+/// `{"type": "imazu", ...}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ImazuSource {
+    /// The case, 1..=22; null draws one uniformly at every reset. Default null.
+    pub case: Option<usize>,
+    /// Own speed `[m/s]`, in [0.5, 9.5]. Default 8.
+    pub own_speed_mps: f64,
+    /// Time from the start to the common meeting point `[s]`. Default 150.
+    pub meeting_time_s: f64,
+}
+
+impl Default for ImazuSource {
+    fn default() -> Self {
+        ImazuSource {
+            case: None,
+            own_speed_mps: IMAZU_OWN_SPEED_MPS,
+            meeting_time_s: IMAZU_MEETING_TIME_S,
+        }
+    }
+}
+
+/// `{"type": "thesis", "name": ...}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThesisSource {
+    /// `head_on`, `overtaking`, `crossing_left`, `crossing_right` or `combined`; null draws one
+    /// uniformly at every reset. Default `head_on`.
+    pub name: Option<String>,
+}
+
+impl Default for ThesisSource {
+    fn default() -> Self {
+        ThesisSource {
+            name: Some("head_on".into()),
+        }
+    }
+}
+
+/// `{"type": "fixed", "scenario": {...}}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedSource {
+    /// The scenario (the `Scenario` JSON schema).
+    pub scenario: Scenario,
+}
+
+impl SourceConfig {
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            SourceConfig::Random(r) => r.validate().map_err(|e| prefix_field(e, "source")),
+            SourceConfig::Imazu(i) => {
+                if let Some(c) = i.case {
+                    check::in_range("source.case", c as f64, 1.0, IMAZU_CASES as f64)?;
+                }
+                check::in_range("source.own_speed_mps", i.own_speed_mps, 0.5, 9.5)?;
+                check::in_range("source.meeting_time_s", i.meeting_time_s, 1.0, 3600.0)?;
+                Ok(())
+            }
+            SourceConfig::Thesis(t) => match &t.name {
+                Some(n) if !THESIS_NAMES.contains(&n.as_str()) => Err(EnvError::Unknown {
+                    kind: "thesis scenario (source.name)".into(),
+                    name: n.clone(),
+                    known: THESIS_NAMES.join(", "),
+                }),
+                _ => Ok(()),
+            },
+            SourceConfig::Fixed(f) => f
+                .scenario
+                .validate()
+                .map_err(|e| prefix_field(e, "source.scenario")),
+        }
+    }
+}
+
+/// Prefixes the field of an `InvalidValue` error with `prefix.`.
+fn prefix_field(e: EnvError, prefix: &str) -> EnvError {
+    match e {
+        EnvError::InvalidValue {
+            field,
+            value,
+            allowed,
+        } => EnvError::InvalidValue {
+            field: format!("{prefix}.{field}"),
+            value,
+            allowed,
+        },
+        other => other,
+    }
+}
+
+/// The complete env configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnvConfig {
+    /// Where episodes come from. Default `{"type": "random"}` with the `RandomConfig` defaults.
+    pub source: SourceConfig,
+    /// Simulation steps per env step, 1..=10000 (the action is held over them). Default 5, i.e.
+    /// 0.5 s at the presets' dt = 0.1 s.
+    pub decision_steps: usize,
+    /// Action space and its map to set-points.
+    pub action: ActionConfig,
+    /// Observation layout.
+    pub observation: ObsConfig,
+    /// The collision-risk measure (target ranking and the `risk` reward term).
+    pub risk: RiskParams,
+    /// Reward terms and weights.
+    pub reward: RewardConfig,
+    /// Encounter classifier for the observation and the COLREGs reward. Default `two_angle`.
+    pub classifier: Classifier,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        EnvConfig {
+            source: SourceConfig::default(),
+            decision_steps: 5,
+            action: ActionConfig::default(),
+            observation: ObsConfig::default(),
+            risk: RiskParams::default(),
+            reward: RewardConfig::default(),
+            classifier: Classifier::default(),
+        }
+    }
+}
+
+impl EnvConfig {
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<()> {
+        self.source.validate()?;
+        if self.decision_steps < 1 || self.decision_steps > 10_000 {
+            return Err(EnvError::invalid(
+                "decision_steps",
+                self.decision_steps,
+                "an integer in 1..=10000",
+            ));
+        }
+        self.action.validate("action")?;
+        self.observation.validate("observation")?;
+        self.risk.validate("risk")?;
+        self.reward.validate("reward")?;
+        Ok(())
+    }
+
+    /// Parses and validates a JSON config (unknown keys are errors).
+    pub fn from_json(text: &str) -> Result<EnvConfig> {
+        let c: EnvConfig = serde_json::from_str(text).map_err(|e| EnvError::Parse {
+            what: "env config".into(),
+            message: e.to_string(),
+        })?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("an env config always serialises")
+    }
+}

@@ -1,0 +1,641 @@
+//! The Rust core of the Gymnasium environment: [`GymEnv`] (one episode at a time) and
+//! [`BatchEnv`] (N envs stepped in parallel into caller-owned buffers).
+//!
+//! * [`EnvConfig`] (serde): the episode source, the decision period, and the action, observation,
+//!   risk and reward settings.
+//! * Actions ([`action`]): a course offset on the LOS heading and a speed command in `[−1, 1]²`, or
+//!   a discrete grid; the zero action is pure path following at cruise speed.
+//! * Observations ([`obs`]): a flat `f32` vector with a name and bounds for every index.
+//! * Reward: [`crate::reward`].
+
+pub mod action;
+mod batch;
+pub mod config;
+pub mod obs;
+
+use std::sync::Arc;
+
+use rand::{Rng, RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+pub use action::{ActionConfig, ActionKind, ActionMap};
+pub use batch::{Autoreset, BatchBuffers, BatchEnv};
+pub use config::{EnvConfig, FixedSource, ImazuSource, SourceConfig, ThesisSource};
+pub use obs::{
+    Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
+};
+
+use crate::control::SetPoint;
+use crate::error::{EnvError, Result};
+use crate::frame::Vec2;
+use crate::pilot::{CoreFactory, Observed, Pilot, PilotFactory};
+use crate::presets::{self, IMAZU_CASES, THESIS_NAMES};
+use crate::reward::{RewardState, RewardTerms, TargetAssessment};
+use crate::scenario::Scenario;
+use crate::world::{Contact, World};
+
+/// A pilot factory that can be shared across threads.
+pub type SharedFactory = Arc<dyn PilotFactory + Send + Sync>;
+
+/// The result of one [`GymEnv::step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutcome {
+    /// The reward, `terms.total()`.
+    pub reward: f64,
+    /// Its weighted terms.
+    pub terms: RewardTerms,
+    /// The episode ended on collision or goal (Gymnasium `terminated`).
+    pub terminated: bool,
+    /// The scenario's duration ran out first (Gymnasium `truncated`).
+    pub truncated: bool,
+    /// Hull contact with a target happened (this step or before).
+    pub collision: bool,
+    /// The own ship has reached its last waypoint.
+    pub goal: bool,
+}
+
+/// The tracks of one episode, one sample per decision step (the reset state first). On collision
+/// the last sample is the first in contact.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EpisodeRecord {
+    /// `(n,)` times `[s]`.
+    pub t: Vec<f64>,
+    /// `(n, 6)` own states `[x, y, ψ, u, v, r]`.
+    pub own: Vec<[f64; 6]>,
+    /// `(k, n, 6)` target states.
+    pub targets: Vec<Vec<[f64; 6]>>,
+    /// `(n − 1,)` the actions taken, as given (validated, before clipping).
+    pub actions: Vec<[f32; 2]>,
+    /// The first hull contact.
+    pub contact: Option<Contact>,
+}
+
+impl EpisodeRecord {
+    fn clear(&mut self, n_targets: usize, capacity: usize) {
+        self.t.clear();
+        self.own.clear();
+        self.actions.clear();
+        self.targets.resize_with(n_targets, Vec::new);
+        self.contact = None;
+        self.t.reserve(capacity);
+        self.own.reserve(capacity);
+        self.actions.reserve(capacity);
+        for v in &mut self.targets {
+            v.clear();
+            v.reserve(capacity);
+        }
+    }
+
+    fn push(&mut self, world: &World) {
+        self.t.push(world.t);
+        self.own.push(world.own.state.as_array());
+        for (v, t) in self.targets.iter_mut().zip(&world.targets) {
+            v.push(t.ship.state.as_array());
+        }
+        self.contact = world.contact;
+    }
+}
+
+/// Where the env is in its episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Never reset: `step` is refused.
+    NeedsReset,
+    /// In an episode.
+    Running,
+    /// The episode ended (terminated or truncated): `step` is refused until `reset`.
+    Done,
+}
+
+/// The RNG's full state: its seed and its position in the stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RngState {
+    pub seed: [u8; 32],
+    /// The word position, as `[high, low]` 64-bit halves.
+    pub word_pos: [u64; 2],
+}
+
+impl RngState {
+    fn of(rng: &ChaCha8Rng) -> RngState {
+        let p = rng.get_word_pos();
+        RngState {
+            seed: rng.get_seed(),
+            word_pos: [(p >> 64) as u64, p as u64],
+        }
+    }
+
+    fn rng(&self) -> ChaCha8Rng {
+        let mut r = ChaCha8Rng::from_seed(self.seed);
+        r.set_word_pos((u128::from(self.word_pos[0]) << 64) | u128::from(self.word_pos[1]));
+        r
+    }
+}
+
+/// A serialisable image of a [`GymEnv`], restored by replay: the config, the RNG as it was before
+/// the last reset drew its scenario, that reset's forced case, the actions since, and the RNG now.
+/// [`GymEnv::restore`] replays them and is bit-identical to the original. The previous episode's
+/// record ([`GymEnv::last_episode`]) is not part of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvSnapshot {
+    pub config: EnvConfig,
+    pub status: Status,
+    pub rng_before_reset: RngState,
+    pub forced_case: Option<usize>,
+    pub actions: Vec<[f32; 2]>,
+    pub rng_now: RngState,
+}
+
+impl EnvSnapshot {
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a snapshot always serialises")
+    }
+
+    pub fn from_json(text: &str) -> Result<EnvSnapshot> {
+        serde_json::from_str(text).map_err(|e| EnvError::Parse {
+            what: "env snapshot".into(),
+            message: e.to_string(),
+        })
+    }
+}
+
+/// The prebuilt scenarios of the imazu and thesis sources.
+#[derive(Debug, Default)]
+struct Presets {
+    imazu: Vec<Scenario>,
+    thesis: Vec<Scenario>,
+}
+
+/// One Gymnasium environment.
+///
+/// [`GymEnv::step`] runs this pipeline:
+/// 1. decode the action (validate, clip) into a held command: course offset and speed;
+/// 2. for each of `decision_steps` simulation steps, stopping early on contact, goal or the time
+///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position) and
+///    `World::step`, in which 3. the targets act and every vessel's controller gives τ and is
+///    integrated, then 4. LOS bookkeeping and the contact check;
+/// 5. COLREGs assessment: CPA, risk, encounter roles ([`RewardState::step`]);
+/// 6. reward terms;
+/// 7. termination (collision, or goal when the scenario stops there) and truncation (duration);
+/// 8. the history sample and the observation.
+#[derive(Clone)]
+pub struct GymEnv {
+    config: Arc<EnvConfig>,
+    factory: SharedFactory,
+    presets: Arc<Presets>,
+    rng: ChaCha8Rng,
+    rng_before_reset: RngState,
+    forced_case: Option<usize>,
+    scenario: Scenario,
+    world: World,
+    n_steps: usize,
+    map: ActionMap,
+    reward: RewardState,
+    status: Status,
+    last_action: [f64; 2],
+    history: EpisodeRecord,
+    last_episode: EpisodeRecord,
+    observed: Vec<Observed>,
+    order: Vec<usize>,
+    sector_edges: Vec<Vec2>,
+}
+
+impl GymEnv {
+    /// A new env with the core's pilot factory (policy-driven targets: `los` only). It starts
+    /// un-reset, with its RNG seeded with 0.
+    pub fn new(config: EnvConfig) -> Result<GymEnv> {
+        GymEnv::with_factory(config, Arc::new(CoreFactory))
+    }
+
+    /// A new env whose policy-driven targets are built by `factory`.
+    pub fn with_factory(config: EnvConfig, factory: SharedFactory) -> Result<GymEnv> {
+        config.validate()?;
+        let presets = Arc::new(build_presets(&config)?);
+        let config = Arc::new(config);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let rng_before_reset = RngState::of(&rng);
+        let scenario = draw(&config, &presets, &mut rng, None)?;
+        let world = World::from_scenario(&scenario, &*factory)?;
+        let map = action_map(&config, &scenario);
+        let sector_edges = obs::sector_edges(config.observation.sectors);
+        let mut env = GymEnv {
+            n_steps: scenario.n_steps(),
+            config,
+            factory,
+            presets,
+            rng: rng_before_reset.rng(),
+            rng_before_reset,
+            forced_case: None,
+            scenario,
+            world,
+            map,
+            reward: RewardState::new(),
+            status: Status::NeedsReset,
+            last_action: [0.0; 2],
+            history: EpisodeRecord::default(),
+            last_episode: EpisodeRecord::default(),
+            observed: Vec::new(),
+            order: Vec::new(),
+            sector_edges,
+        };
+        env.begin_episode();
+        env.status = Status::NeedsReset;
+        Ok(env)
+    }
+
+    /// Re-seeds the RNG stream; the next reset without a seed draws from it.
+    pub fn set_rng_seed(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    pub fn config(&self) -> &EnvConfig {
+        &self.config
+    }
+
+    /// Length of the observation vector.
+    pub fn obs_dim(&self) -> usize {
+        self.config.observation.dim()
+    }
+
+    /// Length of the action vector (2 continuous, 1 discrete).
+    pub fn action_dim(&self) -> usize {
+        self.config.action.dim()
+    }
+
+    /// The name of every observation index.
+    pub fn obs_names(&self) -> Vec<String> {
+        obs::names(&self.config.observation)
+    }
+
+    /// Observation lower bounds.
+    pub fn obs_low(&self) -> Vec<f32> {
+        obs::low(&self.config.observation)
+    }
+
+    /// Observation upper bounds.
+    pub fn obs_high(&self) -> Vec<f32> {
+        obs::high(&self.config.observation)
+    }
+
+    /// Starts an episode. `seed` re-seeds the RNG (`ChaCha8Rng::seed_from_u64`); without one the
+    /// RNG's stream continues. The scenario is drawn from it; `case` forces an Imazu case (1..=22)
+    /// or a thesis situation (1..=5, in the order of `presets::THESIS_NAMES`). Writes the first
+    /// observation into `obs`. The finished episode's record moves to [`GymEnv::last_episode`].
+    pub fn reset(&mut self, seed: Option<u64>, case: Option<usize>, obs: &mut [f32]) -> Result<()> {
+        self.check_obs_len(obs)?;
+        check_case(&self.config, case)?;
+        if let Some(s) = seed {
+            self.rng = ChaCha8Rng::seed_from_u64(s);
+        }
+        self.rng_before_reset = RngState::of(&self.rng);
+        self.forced_case = case;
+        self.scenario = draw(&self.config, &self.presets, &mut self.rng, case)?;
+        self.world = World::from_scenario(&self.scenario, &*self.factory)?;
+        if self.status != Status::NeedsReset {
+            std::mem::swap(&mut self.history, &mut self.last_episode);
+        }
+        self.begin_episode();
+        self.write_obs(obs);
+        Ok(())
+    }
+
+    /// Resets the episode state for the freshly built `self.world`.
+    fn begin_episode(&mut self) {
+        self.n_steps = self.scenario.n_steps();
+        self.map = action_map(&self.config, &self.scenario);
+        let c = &self.config;
+        self.reward
+            .reset(&self.world, &c.reward, &c.risk, c.classifier);
+        self.last_action = [0.0; 2];
+        let k = self.world.targets.len();
+        let cap = self.n_steps / c.decision_steps + 2;
+        self.history.clear(k, cap);
+        self.history.push(&self.world);
+        self.observed.clear();
+        self.observed.reserve(k);
+        self.order.clear();
+        self.order.reserve(k);
+        self.status = Status::Running;
+    }
+
+    /// Advances one decision step (the pipeline in the type's doc) and writes the observation into
+    /// `obs`. A non-finite action, a wrong length, or a step outside a running episode is an error
+    /// and leaves the env untouched.
+    pub fn step(&mut self, action: &[f32], obs: &mut [f32]) -> Result<StepOutcome> {
+        self.check_obs_len(obs)?;
+        match self.status {
+            Status::Running => {}
+            Status::NeedsReset => {
+                return Err(EnvError::invalid(
+                    "step",
+                    "before the first reset",
+                    "call reset first",
+                ))
+            }
+            Status::Done => {
+                return Err(EnvError::invalid(
+                    "step",
+                    "after the episode ended",
+                    "call reset to start a new episode",
+                ))
+            }
+        }
+        // 1. Decode the action.
+        let a = self.map.normalise(action)?;
+        let raw = [action[0], action.get(1).copied().unwrap_or(0.0)];
+        let stop_at_goal = self.scenario.stop_at_goal;
+        let had_contact = self.world.contact.is_some();
+        let had_goal = self.world.goal_reached();
+
+        // 2-4. Simulation steps with the command held.
+        let decision_steps = self.config.decision_steps;
+        let mut ran = 0;
+        while ran < decision_steps {
+            if self.world.contact.is_some()
+                || (stop_at_goal && self.world.goal_reached())
+                || self.world.step_count >= self.n_steps
+            {
+                break;
+            }
+            let sp = self.map.setpoint(a, self.world.own_guide.los_out.psi_d);
+            self.world.step(sp);
+            ran += 1;
+        }
+        let collision = self.world.contact.is_some();
+        let goal = self.world.goal_reached();
+
+        // 5-6. COLREGs assessment and reward terms.
+        let c = &self.config;
+        let terms = self.reward.step(
+            &self.world,
+            &c.reward,
+            &c.risk,
+            c.classifier,
+            ran,
+            decision_steps,
+            collision && !had_contact,
+            goal && !had_goal,
+        );
+
+        // 7. Termination and truncation.
+        let terminated = collision || (stop_at_goal && goal);
+        let truncated = !terminated && self.world.step_count >= self.n_steps;
+        if terminated || truncated {
+            self.status = Status::Done;
+        }
+
+        // 8. History and observation.
+        self.last_action = a;
+        self.history.push(&self.world);
+        self.history.actions.push(raw);
+        self.write_obs(obs);
+        Ok(StepOutcome {
+            reward: terms.total(),
+            terms,
+            terminated,
+            truncated,
+            collision,
+            goal,
+        })
+    }
+
+    fn check_obs_len(&self, obs: &[f32]) -> Result<()> {
+        let d = self.obs_dim();
+        if obs.len() == d {
+            Ok(())
+        } else {
+            Err(EnvError::invalid(
+                "obs",
+                format!("a buffer of {} value(s)", obs.len()),
+                format!("{d} value(s)"),
+            ))
+        }
+    }
+
+    fn write_obs(&mut self, out: &mut [f32]) {
+        let inp = obs::ObsInputs {
+            cfg: &self.config.observation,
+            last_action: self.last_action,
+            duration: self.scenario.duration_s,
+            sector_edges: &self.sector_edges,
+        };
+        obs::write(
+            out,
+            &self.world,
+            self.reward.assessments(),
+            &mut self.order,
+            &inp,
+        );
+    }
+
+    /// Writes the current observation into `obs` without stepping.
+    pub fn observe(&mut self, obs: &mut [f32]) -> Result<()> {
+        self.check_obs_len(obs)?;
+        self.write_obs(obs);
+        Ok(())
+    }
+
+    /// The env action nearest to set-point `sp` in the present state (see
+    /// [`ActionMap::action_from_setpoint`]), written into `action` (length [`GymEnv::action_dim`]).
+    pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f32]) -> Result<()> {
+        self.map
+            .action_from_setpoint(sp, self.world.own_guide.los_out.psi_d, action)
+    }
+
+    /// Asks `pilot` for its set-point in the present world (as `sim::simulate` would) and writes the
+    /// nearest env action into `action`. The caller resets the pilot at each episode start.
+    pub fn pilot_action(&mut self, pilot: &mut dyn Pilot, action: &mut [f32]) -> Result<()> {
+        self.world.fill_target_observations(&mut self.observed);
+        let sp = pilot.decide(&self.world.own_input(&self.observed));
+        self.action_from_setpoint(sp, action)
+    }
+
+    pub fn status(&self) -> Status {
+        self.status
+    }
+
+    /// The world of the present episode.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The scenario of the present episode.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The per-target COLREGs assessments after the last reset or step.
+    pub fn assessments(&self) -> &[TargetAssessment] {
+        self.reward.assessments()
+    }
+
+    /// The action map of the present episode (speeds resolved).
+    pub fn action_map(&self) -> &ActionMap {
+        &self.map
+    }
+
+    /// `(n,)` sample times of the present episode `[s]`, one per decision step.
+    pub fn history_t(&self) -> &[f64] {
+        &self.history.t
+    }
+
+    /// `(n, 6)` own states `[x, y, ψ, u, v, r]` at the samples.
+    pub fn history_own(&self) -> &[[f64; 6]] {
+        &self.history.own
+    }
+
+    /// `(k, n, 6)` target states at the samples.
+    pub fn history_targets(&self) -> &[Vec<[f64; 6]>] {
+        &self.history.targets
+    }
+
+    /// The actions taken in the present episode.
+    pub fn history_actions(&self) -> &[[f32; 2]] {
+        &self.history.actions
+    }
+
+    /// The present episode's record.
+    pub fn history(&self) -> &EpisodeRecord {
+        &self.history
+    }
+
+    /// The record of the episode before the last reset (empty before the second reset); with
+    /// same-step autoreset this is the episode that has just ended.
+    pub fn last_episode(&self) -> &EpisodeRecord {
+        &self.last_episode
+    }
+
+    /// The first hull contact of the present episode.
+    pub fn contact(&self) -> Option<Contact> {
+        self.world.contact
+    }
+
+    /// A serialisable image of the env (see [`EnvSnapshot`]).
+    pub fn snapshot(&self) -> EnvSnapshot {
+        EnvSnapshot {
+            config: (*self.config).clone(),
+            status: self.status,
+            rng_before_reset: self.rng_before_reset,
+            forced_case: self.forced_case,
+            actions: self.history.actions.clone(),
+            rng_now: RngState::of(&self.rng),
+        }
+    }
+
+    /// Rebuilds an env from a snapshot by replaying its reset and actions; bit-identical to the env
+    /// it was taken from.
+    pub fn restore(snap: &EnvSnapshot, factory: SharedFactory) -> Result<GymEnv> {
+        let mut env = GymEnv::with_factory(snap.config.clone(), factory)?;
+        if snap.status != Status::NeedsReset {
+            let mut obs = vec![0.0; env.obs_dim()];
+            env.rng = snap.rng_before_reset.rng();
+            env.reset(None, snap.forced_case, &mut obs)?;
+            for (i, a) in snap.actions.iter().enumerate() {
+                let a = &a[..env.action_dim()];
+                env.step(a, &mut obs).map_err(|e| EnvError::InvalidValue {
+                    field: format!("snapshot.actions[{i}]"),
+                    value: format!("{a:?}"),
+                    allowed: format!("an action the replayed episode accepts ({e})"),
+                })?;
+            }
+            if env.status != snap.status {
+                return Err(EnvError::invalid(
+                    "snapshot.status",
+                    format!("{:?}", snap.status),
+                    format!("the status of the replay ({:?})", env.status),
+                ));
+            }
+        }
+        env.rng = snap.rng_now.rng();
+        Ok(env)
+    }
+
+    /// The snapshot as JSON (for pickling).
+    pub fn snapshot_json(&self) -> String {
+        self.snapshot().to_json()
+    }
+
+    /// Restores from [`GymEnv::snapshot_json`] text.
+    pub fn restore_json(text: &str, factory: SharedFactory) -> Result<GymEnv> {
+        GymEnv::restore(&EnvSnapshot::from_json(text)?, factory)
+    }
+}
+
+fn action_map(config: &EnvConfig, s: &Scenario) -> ActionMap {
+    ActionMap::new(
+        &config.action,
+        s.own_ship.cruise_speed_mps,
+        s.vessel.max_surge_speed(),
+    )
+}
+
+fn build_presets(config: &EnvConfig) -> Result<Presets> {
+    let mut p = Presets::default();
+    match &config.source {
+        SourceConfig::Imazu(i) => {
+            for case in 1..=IMAZU_CASES {
+                p.imazu
+                    .push(presets::imazu(case, i.own_speed_mps, i.meeting_time_s)?);
+            }
+        }
+        SourceConfig::Thesis(_) => {
+            for name in THESIS_NAMES {
+                p.thesis.push(presets::thesis(name)?);
+            }
+        }
+        SourceConfig::Random(_) | SourceConfig::Fixed(_) => {}
+    }
+    Ok(p)
+}
+
+fn check_case(config: &EnvConfig, case: Option<usize>) -> Result<()> {
+    let Some(c) = case else { return Ok(()) };
+    let n = match &config.source {
+        SourceConfig::Imazu(_) => IMAZU_CASES,
+        SourceConfig::Thesis(_) => THESIS_NAMES.len(),
+        SourceConfig::Random(_) | SourceConfig::Fixed(_) => {
+            return Err(EnvError::invalid(
+                "case",
+                c,
+                "no case for a random or fixed source (only imazu 1..=22, thesis 1..=5)",
+            ))
+        }
+    };
+    if c < 1 || c > n {
+        return Err(EnvError::invalid("case", c, format!("1..={n}")));
+    }
+    Ok(())
+}
+
+/// Draws the scenario of an episode from `rng`.
+fn draw(
+    config: &EnvConfig,
+    presets: &Presets,
+    rng: &mut ChaCha8Rng,
+    case: Option<usize>,
+) -> Result<Scenario> {
+    match &config.source {
+        SourceConfig::Random(r) => presets::random(rng.next_u64(), r),
+        SourceConfig::Imazu(i) => {
+            let c = match case.or(i.case) {
+                Some(c) => c,
+                None => rng.gen_range(1..=IMAZU_CASES),
+            };
+            Ok(presets.imazu[c - 1].clone())
+        }
+        SourceConfig::Thesis(t) => {
+            let idx = match (case, &t.name) {
+                (Some(c), _) => c - 1,
+                (None, Some(n)) => THESIS_NAMES
+                    .iter()
+                    .position(|x| x == n)
+                    .ok_or_else(|| EnvError::invalid("source.name", n, THESIS_NAMES.join(", ")))?,
+                (None, None) => rng.gen_range(0..THESIS_NAMES.len()),
+            };
+            Ok(presets.thesis[idx].clone())
+        }
+        SourceConfig::Fixed(f) => Ok(f.scenario.clone()),
+    }
+}

@@ -1,0 +1,550 @@
+//! The observation: a flat `f32` vector with a name and finite bounds for every index.
+//!
+//! Layout: the [`OWN_FEATURES`]; then `max_targets` slots of [`TARGET_FEATURES`], filled with the
+//! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
+//! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
+//! (optional). Every value is clipped into its bounds and is never NaN.
+//!
+//! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
+//! clockwise from the bow; its value is the distance from the own ship's reference point to the
+//! nearest point of any target hull (the oriented boxes of [`crate::collision::HullBox`]) inside the
+//! sector, over `sector_range_m`, and 1 when there is none within range. It is exact: the nearest
+//! point of a convex box inside a wedge is either the box's nearest point (when its bearing lies in
+//! the wedge) or where a wedge edge ray first enters the box.
+
+use serde::{Deserialize, Serialize};
+
+use crate::collision::HullBox;
+use crate::encounter::Situation;
+use crate::error::{check, EnvError, Result};
+use crate::frame::{body_to_ned, unit, wrap_2pi, wrap_pi, Vec2, TAU};
+use crate::reward::TargetAssessment;
+use crate::world::World;
+
+/// Observation settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ObsConfig {
+    /// Number of target slots `K`, 0..=32. Default 4.
+    pub max_targets: usize,
+    /// Sensor range `[m]`: targets beyond it are absent; positions, ranges and DCPA are scaled by it.
+    /// Default 2500 (the scoring's detection range).
+    pub max_range_m: f64,
+    /// TCPA scale `[s]`. Default 300.
+    pub tcpa_scale_s: f64,
+    /// Cross-track error scale `[m]`. Default 200.
+    pub cross_track_scale_m: f64,
+    /// Number of range-finder sectors, 0..=360 (0: none). Default 0.
+    pub sectors: usize,
+    /// Range-finder range `[m]`. Default 500.
+    pub sector_range_m: f64,
+}
+
+impl Default for ObsConfig {
+    fn default() -> Self {
+        ObsConfig {
+            max_targets: 4,
+            max_range_m: 2500.0,
+            tcpa_scale_s: 300.0,
+            cross_track_scale_m: 200.0,
+            sectors: 0,
+            sector_range_m: 500.0,
+        }
+    }
+}
+
+impl ObsConfig {
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| format!("{prefix}.{n}");
+        if self.max_targets > 32 {
+            return Err(EnvError::invalid(
+                f("max_targets"),
+                self.max_targets,
+                "an integer in 0..=32",
+            ));
+        }
+        check::positive(&f("max_range_m"), self.max_range_m)?;
+        check::positive(&f("tcpa_scale_s"), self.tcpa_scale_s)?;
+        check::positive(&f("cross_track_scale_m"), self.cross_track_scale_m)?;
+        if self.sectors > 360 {
+            return Err(EnvError::invalid(
+                f("sectors"),
+                self.sectors,
+                "an integer in 0..=360",
+            ));
+        }
+        check::positive(&f("sector_range_m"), self.sector_range_m)?;
+        Ok(())
+    }
+
+    /// Length of the observation vector.
+    pub fn dim(&self) -> usize {
+        OWN_DIM + self.max_targets * TARGET_DIM + self.sectors
+    }
+}
+
+/// One observation feature: its name, what it is (with unit and scaling) and its bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Feature {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub low: f32,
+    pub high: f32,
+}
+
+const fn feat(name: &'static str, description: &'static str, low: f32, high: f32) -> Feature {
+    Feature {
+        name,
+        description,
+        low,
+        high,
+    }
+}
+
+/// Speed scale of `surge` `[m/s]` (the thesis's cruise speed).
+pub const SURGE_SCALE_MPS: f64 = 10.0;
+/// Speed scale of `sway` `[m/s]`.
+pub const SWAY_SCALE_MPS: f64 = 2.0;
+/// Scale of `yaw_rate` `[rad/s]`.
+pub const YAW_RATE_SCALE_RPS: f64 = 1.0;
+/// Scale of the relative velocities `[m/s]` (two vessels at the cruise speed, meeting).
+pub const REL_SPEED_SCALE_MPS: f64 = 20.0;
+
+/// Number of own-ship features.
+pub const OWN_DIM: usize = 11;
+/// Number of features per target slot.
+pub const TARGET_DIM: usize = 19;
+
+/// Own-ship features, indices `0..OWN_DIM`.
+pub const OWN_FEATURES: [Feature; OWN_DIM] = [
+    feat("surge", "surge speed u / 10 m/s", -1.0, 1.0),
+    feat("sway", "sway speed v / 2 m/s", -1.0, 1.0),
+    feat("yaw_rate", "yaw rate r / 1 rad/s", -1.0, 1.0),
+    feat(
+        "heading_error_sin",
+        "sin(ψ_LOS − ψ), LOS heading minus heading",
+        -1.0,
+        1.0,
+    ),
+    feat("heading_error_cos", "cos(ψ_LOS − ψ)", -1.0, 1.0),
+    feat(
+        "cross_track",
+        "LOS cross-track error e / cross_track_scale_m (+ starboard of the path)",
+        -1.0,
+        1.0,
+    ),
+    feat("progress", "path progress s / path length", 0.0, 1.0),
+    feat(
+        "goal_distance",
+        "distance to the last waypoint / path length",
+        0.0,
+        2.0,
+    ),
+    feat("time", "t / scenario duration", 0.0, 1.0),
+    feat(
+        "last_course_action",
+        "a₀ of the last action (continuous equivalent)",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "last_speed_action",
+        "a₁ of the last action (continuous equivalent)",
+        -1.0,
+        1.0,
+    ),
+];
+
+/// Per-slot target features; slot `k` starts at `OWN_DIM + k · TARGET_DIM` and its names are
+/// prefixed `target{k}.`.
+pub const TARGET_FEATURES: [Feature; TARGET_DIM] = [
+    feat(
+        "present",
+        "1 when the slot holds a target within max_range_m, else 0",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "engaged",
+        "1 when the target's COLREGs role is frozen (reward.detect_*)",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "x",
+        "relative position, forward (own body frame) / max_range_m",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "y",
+        "relative position, starboard (own body frame) / max_range_m",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "vx",
+        "relative velocity v_T − v_O, forward / 20 m/s",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "vy",
+        "relative velocity v_T − v_O, starboard / 20 m/s",
+        -1.0,
+        1.0,
+    ),
+    feat("range", "range / max_range_m", 0.0, 1.0),
+    feat(
+        "bearing_sin",
+        "sin β, relative bearing of the target (clockwise from the bow)",
+        -1.0,
+        1.0,
+    ),
+    feat("bearing_cos", "cos β", -1.0, 1.0),
+    feat(
+        "tcpa",
+        "t_CPA / tcpa_scale_s (negative: opening)",
+        -1.0,
+        1.0,
+    ),
+    feat("dcpa", "d_CPA / max_range_m", 0.0, 1.0),
+    feat(
+        "risk",
+        "collision risk ρ (reward::collision_risk)",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "course_change",
+        "Γ(ψ − ψ_ref) / π, own heading change since the role froze (0 if not engaged)",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "sit_ho",
+        "situation one-hot: head-on (frozen role if engaged, else the classifier now)",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "sit_ot_gw",
+        "situation one-hot: overtaking, give-way",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "sit_ot_so",
+        "situation one-hot: being overtaken, stand-on",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "sit_cr_gw",
+        "situation one-hot: crossing, give-way",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "sit_cr_so",
+        "situation one-hot: crossing, stand-on",
+        0.0,
+        1.0,
+    ),
+    feat("sit_none", "situation one-hot: no rule applies", 0.0, 1.0),
+];
+
+/// The range-finder sector feature (indices after the target slots, names `sector{i}`).
+pub const SECTOR_FEATURE: Feature = feat(
+    "sector",
+    "distance to the nearest target hull in the sector / sector_range_m (1: none)",
+    0.0,
+    1.0,
+);
+
+/// Position of `s` in the one-hot block (the order of `Situation::ALL`).
+fn one_hot_index(s: Situation) -> usize {
+    match s {
+        Situation::HeadOn => 0,
+        Situation::OvertakingGiveWay => 1,
+        Situation::OvertakenStandOn => 2,
+        Situation::CrossingGiveWay => 3,
+        Situation::CrossingStandOn => 4,
+        Situation::None => 5,
+    }
+}
+
+/// `(name, feature)` of every index.
+pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
+    let mut v = Vec::with_capacity(cfg.dim());
+    v.extend(OWN_FEATURES.iter().map(|f| (f.name.to_string(), *f)));
+    for k in 0..cfg.max_targets {
+        v.extend(
+            TARGET_FEATURES
+                .iter()
+                .map(|f| (format!("target{k}.{}", f.name), *f)),
+        );
+    }
+    v.extend((0..cfg.sectors).map(|i| (format!("sector{i}"), SECTOR_FEATURE)));
+    v
+}
+
+/// The name of every index.
+pub fn names(cfg: &ObsConfig) -> Vec<String> {
+    features(cfg).into_iter().map(|(n, _)| n).collect()
+}
+
+/// Lower bounds, one per index.
+pub fn low(cfg: &ObsConfig) -> Vec<f32> {
+    features(cfg).into_iter().map(|(_, f)| f.low).collect()
+}
+
+/// Upper bounds, one per index.
+pub fn high(cfg: &ObsConfig) -> Vec<f32> {
+    features(cfg).into_iter().map(|(_, f)| f.high).collect()
+}
+
+/// Clips `v` into `f`'s bounds (NaN becomes 0, which every feature's bounds contain).
+#[inline]
+fn put(out: &mut f32, v: f64, f: &Feature) {
+    *out = if v.is_nan() {
+        0.0
+    } else {
+        v.clamp(f64::from(f.low), f64::from(f.high)) as f32
+    };
+}
+
+/// Everything the observation needs beyond the world and the assessments.
+pub struct ObsInputs<'a> {
+    pub cfg: &'a ObsConfig,
+    /// The last action's continuous equivalent (zeros after a reset).
+    pub last_action: [f64; 2],
+    /// The scenario duration `[s]`.
+    pub duration: f64,
+    /// Body-frame unit vectors of the sector edges (`sectors` of them), from [`sector_edges`].
+    pub sector_edges: &'a [Vec2],
+}
+
+/// The body-frame unit vectors of the `n` sector edges: edge `j` is at `(j − ½) 360°/n`.
+pub fn sector_edges(n: usize) -> Vec<Vec2> {
+    (0..n)
+        .map(|j| unit((j as f64 - 0.5) * TAU / n as f64))
+        .collect()
+}
+
+/// Writes the observation into `out` (length [`ObsConfig::dim`]). `order` is scratch of at least
+/// the target count.
+pub fn write(
+    out: &mut [f32],
+    world: &World,
+    assessments: &[TargetAssessment],
+    order: &mut Vec<usize>,
+    inp: &ObsInputs,
+) {
+    let cfg = inp.cfg;
+    debug_assert_eq!(out.len(), cfg.dim());
+    let s = &world.own.state;
+    let los = &world.own_guide.los_out;
+    let path = &world.own_guide.path;
+    let length = path.length().max(1e-6);
+    let herr = wrap_pi(los.psi_d - s.psi);
+    let (hs, hc) = herr.sin_cos();
+    let own_vals = [
+        s.u / SURGE_SCALE_MPS,
+        s.v / SWAY_SCALE_MPS,
+        s.r / YAW_RATE_SCALE_RPS,
+        hs,
+        hc,
+        los.cross_track / cfg.cross_track_scale_m,
+        los.progress / length,
+        (path.goal() - s.position()).norm() / length,
+        world.t / inp.duration.max(1e-9),
+        inp.last_action[0],
+        inp.last_action[1],
+    ];
+    for ((o, v), f) in out.iter_mut().zip(own_vals).zip(OWN_FEATURES.iter()) {
+        put(o, v, f);
+    }
+
+    // Rank the targets within range.
+    order.clear();
+    order.extend((0..assessments.len()).filter(|&i| assessments[i].range <= cfg.max_range_m));
+    order.sort_unstable_by(|&a, &b| {
+        let (x, y) = (&assessments[a], &assessments[b]);
+        y.risk
+            .total_cmp(&x.risk)
+            .then(x.range.total_cmp(&y.range))
+            .then(a.cmp(&b))
+    });
+    let r = cfg.max_range_m;
+    for k in 0..cfg.max_targets {
+        let slot = &mut out[OWN_DIM + k * TARGET_DIM..OWN_DIM + (k + 1) * TARGET_DIM];
+        let Some(&i) = order.get(k) else {
+            slot.fill(0.0);
+            continue;
+        };
+        let a = &assessments[i];
+        let (bs, bc) = if a.range > 1e-9 {
+            (a.rel_pos_body.y / a.range, a.rel_pos_body.x / a.range)
+        } else {
+            (0.0, 1.0)
+        };
+        let (engaged, change, sit) = match a.role {
+            Some(role) => (
+                1.0,
+                wrap_pi(s.psi - a.heading_ref) / std::f64::consts::PI,
+                role,
+            ),
+            None => (0.0, 0.0, a.situation),
+        };
+        let mut hot = [0.0; 6];
+        hot[one_hot_index(sit)] = 1.0;
+        let vals = [
+            1.0,
+            engaged,
+            a.rel_pos_body.x / r,
+            a.rel_pos_body.y / r,
+            a.rel_vel_body.x / REL_SPEED_SCALE_MPS,
+            a.rel_vel_body.y / REL_SPEED_SCALE_MPS,
+            a.range / r,
+            bs,
+            bc,
+            a.cpa.t_cpa / cfg.tcpa_scale_s,
+            a.cpa.d_cpa / r,
+            a.risk,
+            change,
+            hot[0],
+            hot[1],
+            hot[2],
+            hot[3],
+            hot[4],
+            hot[5],
+        ];
+        for ((o, v), f) in slot.iter_mut().zip(vals).zip(TARGET_FEATURES.iter()) {
+            put(o, v, f);
+        }
+    }
+
+    if cfg.sectors > 0 {
+        let sec = &mut out[OWN_DIM + cfg.max_targets * TARGET_DIM..];
+        write_sectors(sec, world, inp.sector_edges, cfg.sector_range_m);
+    }
+}
+
+/// Distance along the ray `o + t d` (`d` unit, `0 ≤ t ≤ t_max`) to where it first meets `b`.
+#[inline]
+fn ray_box(o: Vec2, d: Vec2, b: &HullBox, t_max: f64) -> Option<f64> {
+    let f = unit(b.heading);
+    let s = Vec2::new(-f.y, f.x);
+    let rel = o - b.centre;
+    let (mut lo, mut hi) = (0.0_f64, t_max);
+    for (axis, h) in [(f, b.half_length), (s, b.half_beam)] {
+        let p = rel.dot(&axis);
+        let v = d.dot(&axis);
+        if v.abs() < 1e-12 {
+            if p.abs() > h {
+                return None;
+            }
+        } else {
+            let t1 = (-h - p) / v;
+            let t2 = (h - p) / v;
+            lo = lo.max(t1.min(t2));
+            hi = hi.min(t1.max(t2));
+            if lo > hi {
+                return None;
+            }
+        }
+    }
+    Some(lo)
+}
+
+/// The point of `b` nearest to `o`.
+#[inline]
+fn nearest_point(o: Vec2, b: &HullBox) -> Vec2 {
+    let f = unit(b.heading);
+    let s = Vec2::new(-f.y, f.x);
+    let rel = o - b.centre;
+    let x = rel.dot(&f).clamp(-b.half_length, b.half_length);
+    let y = rel.dot(&s).clamp(-b.half_beam, b.half_beam);
+    b.centre + f * x + s * y
+}
+
+fn write_sectors(out: &mut [f32], world: &World, edges: &[Vec2], range: f64) {
+    let n = out.len();
+    out.fill(1.0);
+    let own = world.own.state.position();
+    let psi = world.own.state.psi;
+    let v = &world.config.vessel;
+    let width = TAU / n as f64;
+    for t in &world.targets {
+        let b = HullBox::new(t.ship.state.position(), t.ship.state.psi, v.length, v.beam);
+        if (b.centre - own).norm() - b.bounding_radius() > range {
+            continue;
+        }
+        // The box's nearest point, in the sector holding its bearing.
+        let q = nearest_point(own, &b) - own;
+        let dq = q.norm();
+        if dq <= 1e-9 {
+            out.fill(0.0);
+            return;
+        }
+        if dq <= range {
+            let phi = wrap_2pi(q.y.atan2(q.x) - psi);
+            let i = ((phi + 0.5 * width) / width).floor() as usize % n;
+            out[i] = out[i].min((dq / range) as f32);
+        }
+        // Each edge ray bounds the two sectors it separates.
+        for (j, e) in edges.iter().enumerate() {
+            let d = body_to_ned(psi, *e);
+            if let Some(t_hit) = ray_box(own, d, &b, range) {
+                let val = (t_hit / range) as f32;
+                let prev = (j + n - 1) % n;
+                out[j] = out[j].min(val);
+                out[prev] = out[prev].min(val);
+            }
+        }
+    }
+    for o in out.iter_mut() {
+        *o = o.clamp(0.0, 1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_bounds_have_one_entry_per_index() {
+        let cfg = ObsConfig {
+            max_targets: 3,
+            sectors: 8,
+            ..Default::default()
+        };
+        let n = names(&cfg);
+        assert_eq!(n.len(), cfg.dim());
+        assert_eq!(cfg.dim(), 11 + 3 * 19 + 8);
+        assert_eq!(n[OWN_DIM], "target0.present");
+        assert_eq!(n[OWN_DIM + TARGET_DIM + 2], "target1.x");
+        assert_eq!(n.last().unwrap(), "sector7");
+        let (lo, hi) = (low(&cfg), high(&cfg));
+        assert!(lo
+            .iter()
+            .zip(&hi)
+            .all(|(l, h)| l < h && l.is_finite() && h.is_finite()));
+        assert!(lo.iter().zip(&hi).all(|(l, h)| *l <= 0.0 && 0.0 <= *h));
+    }
+
+    #[test]
+    fn ray_hits_box_face_and_nearest_point() {
+        // A box 8.5 × 3 centred 100 m north, heading east: its south face is at x = 98.5.
+        let b = HullBox::new(Vec2::new(100.0, 0.0), std::f64::consts::FRAC_PI_2, 8.5, 3.0);
+        let t = ray_box(Vec2::zeros(), Vec2::new(1.0, 0.0), &b, 500.0).unwrap();
+        assert!((t - 98.5).abs() < 1e-12);
+        // A ray to the east misses.
+        assert!(ray_box(Vec2::zeros(), Vec2::new(0.0, 1.0), &b, 500.0).is_none());
+        // Beyond the range: miss.
+        assert!(ray_box(Vec2::zeros(), Vec2::new(1.0, 0.0), &b, 50.0).is_none());
+        let q = nearest_point(Vec2::zeros(), &b);
+        assert!((q - Vec2::new(98.5, 0.0)).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,334 @@
+//! The reward is not hackable by the obvious tricks, and its terms do what `reward.rs` documents.
+//! Every test drives the env with fixed action sequences.
+
+use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig, StepOutcome, ThesisSource};
+use colregs_env::reward::{RewardConfig, TERM_NAMES};
+use colregs_env::Scenario;
+
+/// Return, per-term sums, and the last outcome of one episode.
+struct Run {
+    ret: f64,
+    sums: [f64; TERM_NAMES.len()],
+    steps: usize,
+    last: StepOutcome,
+    env: GymEnv,
+}
+
+fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
+    let mut env = GymEnv::new(config).unwrap();
+    let mut o = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(0), None, &mut o).unwrap();
+    let mut ret = 0.0;
+    let mut sums = [0.0; TERM_NAMES.len()];
+    let mut k = 0;
+    loop {
+        let r = env.step(&policy(k), &mut o).unwrap();
+        k += 1;
+        ret += r.reward;
+        for (s, v) in sums.iter_mut().zip(r.terms.to_array()) {
+            *s += v;
+        }
+        // The reward is the sum of its terms.
+        assert!((r.reward - r.terms.total()).abs() < 1e-12);
+        if r.terminated || r.truncated {
+            return Run {
+                ret,
+                sums,
+                steps: k,
+                last: r,
+                env,
+            };
+        }
+    }
+}
+
+fn term(name: &str) -> usize {
+    TERM_NAMES.iter().position(|n| *n == name).unwrap()
+}
+
+/// An empty sea: a straight 1000 m path north at 8 m/s, 300 s.
+fn empty_sea() -> EnvConfig {
+    let s = Scenario::from_json(
+        r#"{"name": "empty", "duration_s": 300,
+            "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 8,
+                         "waypoints_m": [[0, 0], [1000, 0]], "cruise_speed_mps": 8}}"#,
+    )
+    .unwrap();
+    EnvConfig {
+        source: SourceConfig::Fixed(FixedSource { scenario: s }),
+        ..Default::default()
+    }
+}
+
+fn thesis(name: &str) -> EnvConfig {
+    EnvConfig {
+        source: SourceConfig::Thesis(ThesisSource {
+            name: Some(name.into()),
+        }),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn path_following_return_is_the_documented_sum() {
+    let c = empty_sea();
+    let w = c.reward.weights;
+    let pf = run(c, |_| [0.0, 0.0]);
+    assert!(pf.last.goal && pf.last.terminated);
+    let world = pf.env.world();
+    // progress telescopes: Σ Δs / (U N dt) = s_end / (8 m/s · 5 · 0.1 s) (the cap at cruise speed
+    // never binds on a straight path at cruise speed).
+    let s_end = world.own_guide.los_out.progress;
+    let want_progress = w.progress * s_end / (8.0 * 5.0 * 0.1);
+    assert!(
+        (pf.sums[term("progress")] - want_progress).abs() < 1e-9,
+        "{} vs {want_progress}",
+        pf.sums[term("progress")]
+    );
+    // The goal is reached inside the 20 m acceptance radius of the 1000 m waypoint.
+    // It is detected at the end of the first simulation step inside it: s ∈ [980, 980 + 0.8] m.
+    assert!((980.0..=980.8 + 1e-9).contains(&s_end), "{s_end}");
+    assert_eq!(pf.last.terms.goal, w.goal);
+    // time: −w_t per decision step, pro rata for a last step cut short.
+    let want_time = -w.time * world.step_count as f64 / 5.0;
+    assert!((pf.sums[term("time")] - want_time).abs() < 1e-12);
+    // No targets, no deviation from the path.
+    for name in ["cross_track", "risk", "colregs", "rule8", "collision"] {
+        assert_eq!(pf.sums[term(name)], 0.0, "{name}");
+    }
+}
+
+#[test]
+fn in_an_empty_sea_every_trick_earns_less_than_path_following() {
+    let pf = run(empty_sea(), |_| [0.0, 0.0]).ret;
+    let tricks: Vec<(&str, Box<dyn FnMut(usize) -> [f32; 2]>)> = vec![
+        ("stop", Box::new(|_| [0.0, -1.0])),
+        ("drift to a stop", Box::new(|_| [0.0, -0.9])),
+        ("half speed", Box::new(|_| [0.0, -0.5])),
+        ("full speed", Box::new(|_| [0.0, 1.0])),
+        (
+            "alternate full and half speed",
+            Box::new(|k| [0.0, if k % 20 < 10 { 1.0 } else { -0.5 }]),
+        ),
+        ("hard starboard", Box::new(|_| [1.0, 0.0])),
+        ("hard port", Box::new(|_| [-1.0, 0.0])),
+        (
+            "zig-zag ±9° every 1.5 s",
+            Box::new(|k| [if (k / 3) % 2 == 0 { 0.1 } else { -0.1 }, 0.0]),
+        ),
+        (
+            "zig-zag ±27° every 5 s",
+            Box::new(|k| [if (k / 10) % 2 == 0 { 0.3 } else { -0.3 }, 0.0]),
+        ),
+        (
+            "zig-zag ±90° every 10 s",
+            Box::new(|k| [if (k / 20) % 2 == 0 { 1.0 } else { -1.0 }, 0.0]),
+        ),
+        (
+            "zig-zag at full speed",
+            Box::new(|k| [if (k / 4) % 2 == 0 { 0.2 } else { -0.2 }, 1.0]),
+        ),
+    ];
+    for (name, policy) in tricks {
+        let r = run(empty_sea(), policy);
+        assert!(r.ret < pf, "{name}: {} >= path following {pf}", r.ret);
+    }
+    // Circling needs a course range beyond ±90° (the LOS heading stays within ±90° of the path):
+    // with ±180° a steadily rotating offset turns the ship in circles.
+    let mut c = empty_sea();
+    c.action.max_course_offset_deg = 180.0;
+    let pf180 = run(c.clone(), |_| [0.0, 0.0]).ret;
+    assert_eq!(
+        pf180, pf,
+        "the zero action does not depend on the course range"
+    );
+    for (name, rate_deg) in [("circle to starboard", 5.0), ("circle to port", -5.0)] {
+        let circle = run(c.clone(), move |k| {
+            let a = (k as f64 * rate_deg).to_radians();
+            [
+                (colregs_env::frame::wrap_pi(a) / std::f64::consts::PI) as f32,
+                0.0,
+            ]
+        });
+        assert!(
+            !circle.last.goal,
+            "{name}: circling must not reach the goal"
+        );
+        assert!(circle.ret < pf, "{name}: {} >= {pf}", circle.ret);
+        assert!(circle.ret < 0.0, "{name}: {}", circle.ret);
+    }
+}
+
+/// The Rule 8(b) wiggle count of a heading track, written independently of `reward.rs`: split
+/// the per-sample heading changes (ignoring those below 1e-4 rad) into runs of one sign; a run that
+/// is followed by a run of the other sign is a completed swing; count those of 2°-30°.
+fn wiggle_count(own: &[[f64; 6]]) -> usize {
+    let mut runs: Vec<f64> = Vec::new();
+    for w in own.windows(2) {
+        let d = colregs_env::frame::wrap_pi(w[1][2] - w[0][2]);
+        if d.abs() < 1e-4 {
+            continue;
+        }
+        match runs.last_mut() {
+            Some(r) if r.signum() == d.signum() => *r += d,
+            _ => runs.push(d),
+        }
+    }
+    let n = runs.len().saturating_sub(1);
+    runs[..n]
+        .iter()
+        .filter(|r| {
+            let deg = r.abs().to_degrees();
+            deg > 2.0 && deg < 30.0
+        })
+        .count()
+}
+
+#[test]
+fn small_course_alternations_are_rule8_wiggles() {
+    let w = RewardConfig::default().weights.rule8;
+    type Policy = Box<dyn FnMut(usize) -> [f32; 2]>;
+    let patterns: Vec<(&str, Policy)> = vec![
+        (
+            "±9° every 1.5 s",
+            Box::new(|k| [if (k / 3) % 2 == 0 { 0.1 } else { -0.1 }, 0.0]),
+        ),
+        (
+            "±27° every 5 s",
+            Box::new(|k| [if (k / 10) % 2 == 0 { 0.3 } else { -0.3 }, 0.0]),
+        ),
+        (
+            "±90° every 10 s",
+            Box::new(|k| [if (k / 20) % 2 == 0 { 1.0 } else { -1.0 }, 0.0]),
+        ),
+        ("path following", Box::new(|_| [0.0, 0.0])),
+    ];
+    for (name, policy) in patterns {
+        let r = run(empty_sea(), policy);
+        let wiggles = -r.sums[term("rule8")] / w;
+        let want = wiggle_count(r.env.history_own());
+        assert!(
+            (wiggles - want as f64).abs() < 1e-9,
+            "{name}: term {wiggles} vs count {want}"
+        );
+        match name {
+            "±9° every 1.5 s" => assert!(want >= 10, "{name}: {want}"),
+            "path following" => assert_eq!(want, 0),
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn head_on_a_port_turn_earns_less_than_the_same_starboard_turn() {
+    // Turn 45° off the LOS heading for 50 s (past the meeting at 40 s), then follow the path.
+    let turn = |side: f32| move |k: usize| [if k < 100 { 0.5 * side } else { 0.0 }, 0.0];
+    let stbd = run(thesis("head_on"), turn(1.0));
+    let port = run(thesis("head_on"), turn(-1.0));
+    assert!(!stbd.last.collision && !port.last.collision);
+    assert!(
+        port.ret < stbd.ret,
+        "port {} >= starboard {}",
+        port.ret,
+        stbd.ret
+    );
+    // The encounter is mirror-symmetric (target dead ahead on a reciprocal course), so every term
+    // but the COLREGs one is the same for both turns.
+    for name in [
+        "progress",
+        "cross_track",
+        "risk",
+        "rule8",
+        "collision",
+        "goal",
+        "time",
+    ] {
+        let (a, b) = (stbd.sums[term(name)], port.sums[term(name)]);
+        assert!((a - b).abs() < 1e-6, "{name}: starboard {a} vs port {b}");
+    }
+    assert_eq!(stbd.sums[term("colregs")], 0.0);
+    assert!(
+        port.sums[term("colregs")] < -0.5,
+        "{}",
+        port.sums[term("colregs")]
+    );
+}
+
+#[test]
+fn give_way_crossing_a_port_turn_is_penalised() {
+    let turn = |side: f32| move |k: usize| [if k < 60 { 0.5 * side } else { 0.0 }, 0.0];
+    let stbd = run(thesis("crossing_right"), turn(1.0));
+    let port = run(thesis("crossing_right"), turn(-1.0));
+    assert!(
+        port.sums[term("colregs")] < stbd.sums[term("colregs")] - 0.5,
+        "port {} vs starboard {}",
+        port.sums[term("colregs")],
+        stbd.sums[term("colregs")]
+    );
+}
+
+#[test]
+fn stand_on_manoeuvres_before_close_quarters_are_penalised() {
+    // Crossing from the left: the own ship stands on. Holding course and speed costs no COLREGs
+    // penalty (the target does not give way, so the episode ends in contact).
+    let hold = run(thesis("crossing_left"), |_| [0.0, 0.0]);
+    assert_eq!(hold.sums[term("colregs")], 0.0);
+    assert!(hold.last.collision);
+    assert_eq!(
+        hold.last.terms.collision,
+        -RewardConfig::default().weights.collision
+    );
+    // An early starboard turn at ~490 m (inside L_max = 1100 m, outside L_min = 200 m) is.
+    let cfg = RewardConfig::default();
+    let turn = run(thesis("crossing_left"), |k| {
+        [if k < 10 { 0.5 } else { 0.0 }, 0.0]
+    });
+    assert!(turn.sums[term("colregs")] < 0.0);
+    // Check one step against the documented formula, computed here from the recorded tracks:
+    // c = P17_Δ(r) (1.5 ramp(|Δψ|) + 0.25 ramp_U(|ΔU|)) with the role frozen at t = 0.
+    let env = &turn.env;
+    let own = env.history_own();
+    let tgt = &env.history_targets()[0];
+    let j = 10; // after 5 s of turning
+    let dpsi = colregs_env::frame::wrap_pi(own[j][2] - own[0][2]).to_degrees();
+    let ramp = |x: f64, a: f64, b: f64| ((x - a) / (b - a)).clamp(0.0, 1.0);
+    let r = (own[j][0] - tgt[j][0]).hypot(own[j][1] - tgt[j][1]);
+    let (lmax, lmin) = (cfg.close_quarters_m, cfg.immediate_danger_m);
+    let need = if r > lmax {
+        1.0
+    } else if r >= lmin {
+        1.0 - ((r - lmax) / (lmax - lmin)).powi(2)
+    } else {
+        0.0
+    };
+    let u0 = own[0][3].hypot(own[0][4]);
+    let du = (own[j][3].hypot(own[j][4]) - u0).abs();
+    let port = ramp(-dpsi, 4.0, 30.0);
+    let want = (need * (1.5 * ramp(dpsi.abs(), 4.0, 30.0) + 0.25 * ramp(du, 0.2, 0.5 * u0)) + port)
+        .clamp(0.0, 1.0);
+    // Replay to step j and read that step's term.
+    let mut e2 = GymEnv::new(thesis("crossing_left")).unwrap();
+    let mut o = vec![0.0f32; e2.obs_dim()];
+    e2.reset(Some(0), None, &mut o).unwrap();
+    let mut last = None;
+    for _ in 0..j {
+        last = Some(e2.step(&[0.5, 0.0], &mut o).unwrap());
+    }
+    let got = -last.unwrap().terms.colregs / cfg.weights.colregs;
+    assert!(want > 0.1, "the turn is a manoeuvre: {want}");
+    assert!((got - want).abs() < 1e-9, "term {got} vs formula {want}");
+}
+
+#[test]
+fn collision_is_a_terminal_penalty_and_risk_grows_on_a_collision_course() {
+    // The thesis presets collide without avoidance.
+    let r = run(thesis("head_on"), |_| [0.0, 0.0]);
+    let w = RewardConfig::default().weights;
+    assert!(r.last.collision && r.last.terminated && !r.last.truncated);
+    assert_eq!(r.last.terms.collision, -w.collision);
+    assert_eq!(r.last.terms.goal, 0.0);
+    assert_eq!(r.sums[term("collision")], -w.collision, "only once");
+    // The risk term is at its maximum (1 · w_risk) on the step of contact.
+    assert!((r.last.terms.risk + w.risk).abs() < 1e-12);
+    assert!(r.steps > 10);
+}
