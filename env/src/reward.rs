@@ -34,8 +34,8 @@ use serde::{Deserialize, Serialize};
 use crate::cpa::{cpa, Cpa};
 use crate::encounter::{classify, Classifier, PairGeometry, Situation};
 use crate::error::{check, EnvError, Result};
-use crate::frame::{bearing, ned_to_body, wrap_180, wrap_pi, Vec2};
-use crate::world::World;
+use crate::frame::{bearing, ned_to_body, unit, wrap_180, wrap_pi, Vec2};
+use crate::world::{Motion, World};
 
 /// Parameters of the collision-risk measure [`collision_risk`], shared by the observation (target
 /// ranking) and the reward.
@@ -337,7 +337,8 @@ pub struct TargetAssessment {
     pub cpa: Cpa,
     /// [`collision_risk`].
     pub risk: f64,
-    /// The situation the classifier gives now.
+    /// The classifier's situation: evaluated at every step while no role is frozen; while one is,
+    /// it keeps the value it had when the role froze.
     pub situation: Situation,
     /// The frozen situation: set when the target engages (within `detect_range_m`, predicted DCPA
     /// below `detect_dcpa_m`, closing), kept until the pair is past and clear (both velocities point
@@ -348,7 +349,8 @@ pub struct TargetAssessment {
     /// Own speed over ground when the role was frozen `[m/s]`.
     pub speed_ref: f64,
     /// `α` at the predicted CPA `[deg]` (the own ship's bearing from the target, relative to the
-    /// target's heading), when the CPA lies ahead within the risk horizon and is not a hit.
+    /// target's heading), for a frozen CR-GW or OT-GW role when the CPA lies ahead within the risk
+    /// horizon and is not a hit; `None` otherwise.
     pub alpha_cpa_deg: Option<f64>,
     /// This step's COLREGs penalty `c_i ∈ [0, 1]`.
     pub colregs_penalty: f64,
@@ -388,6 +390,46 @@ struct Wiggle {
 const TURN_EPS_RAD: f64 = 1e-4;
 /// Past and clear: both velocities point away from the other ship by more than this `[deg]`.
 const CLEAR_ANGLE_DEG: f64 = 112.5;
+
+/// What the assessment needs of a vessel: position `[m]`, velocity over ground `[m/s]`, heading
+/// `[rad]`, speed `[m/s]`, and the unit direction of motion (the heading's when still).
+#[derive(Debug, Clone, Copy)]
+struct Kinematics {
+    position: Vec2,
+    velocity: Vec2,
+    heading: f64,
+    speed: f64,
+    direction: Vec2,
+}
+
+/// Kinematics of world vessel `id` (0 own ship, `i + 1` target `i`); a constant-velocity target's
+/// velocity is read from its motion rather than recomputed from its state.
+#[inline]
+fn kinematics(world: &World, id: usize) -> Kinematics {
+    let (state, velocity) = if id == 0 {
+        (&world.own.state, world.own.state.velocity())
+    } else {
+        let t = &world.targets[id - 1];
+        let v = match &t.motion {
+            Motion::Constant { velocity } => *velocity,
+            Motion::Guided { .. } => t.ship.state.velocity(),
+        };
+        (&t.ship.state, v)
+    };
+    let speed = velocity.norm();
+    let direction = if speed > 1e-9 {
+        velocity / speed
+    } else {
+        unit(state.psi)
+    };
+    Kinematics {
+        position: state.position(),
+        velocity,
+        heading: state.psi,
+        speed,
+        direction,
+    }
+}
 
 impl Wiggle {
     fn reset(&mut self) {
@@ -468,56 +510,60 @@ impl RewardState {
         risk: &RiskParams,
         classifier: Classifier,
     ) {
-        let own = world.observe(0);
+        let own = kinematics(world, 0);
         let psi = own.heading;
         let tol = cfg.course_tolerance_deg.to_radians();
         let full = cfg.course_full_deg.to_radians();
+        let cos_clear = CLEAR_ANGLE_DEG.to_radians().cos();
         for (i, a) in self.targets.iter_mut().enumerate() {
-            let t = world.observe(i + 1);
+            let t = kinematics(world, i + 1);
             let d = t.position - own.position;
             let range = d.norm();
             let c = cpa(own.position, own.velocity, t.position, t.velocity);
-            let g = PairGeometry::new(
-                own.position,
-                own.heading,
-                own.speed,
-                t.position,
-                t.heading,
-                t.speed,
-            );
-            let situation = classify(classifier, &g);
             a.range = range;
             a.rel_pos_body = ned_to_body(psi, d);
             a.rel_vel_body = ned_to_body(psi, t.velocity - own.velocity);
             a.cpa = c;
             a.risk = collision_risk(range, &c, risk);
-            a.situation = situation;
 
-            // Release a frozen role once past and clear, then (re-)engage.
+            // Release a frozen role once past and clear: each velocity makes more than 112.5° with
+            // the line of sight to the other ship (cos < cos 112.5°), or the range opens beyond
+            // detection.
             if a.role.is_some() {
-                let away_own =
-                    wrap_180((bearing(own.position, t.position) - own.course).to_degrees()).abs();
-                let away_tgt =
-                    wrap_180((bearing(t.position, own.position) - t.course).to_degrees()).abs();
-                let clear = (away_own > CLEAR_ANGLE_DEG && away_tgt > CLEAR_ANGLE_DEG)
+                let clear = (range > 0.0
+                    && own.direction.dot(&d) < cos_clear * range
+                    && t.direction.dot(&-d) < cos_clear * range)
                     || (range > cfg.detect_range_m && c.t_cpa < 0.0);
                 if clear {
                     a.role = None;
                 }
             }
-            if a.role.is_none()
-                && range <= cfg.detect_range_m
-                && c.d_cpa < cfg.detect_dcpa_m
-                && c.t_cpa > 0.0
-            {
-                a.role = Some(situation);
-                a.heading_ref = psi;
-                a.speed_ref = own.speed;
+            // Without a frozen role: classify now, and freeze the role on engagement.
+            if a.role.is_none() {
+                let g = PairGeometry::new(
+                    own.position,
+                    own.heading,
+                    own.speed,
+                    t.position,
+                    t.heading,
+                    t.speed,
+                );
+                a.situation = classify(classifier, &g);
+                if range <= cfg.detect_range_m && c.d_cpa < cfg.detect_dcpa_m && c.t_cpa > 0.0 {
+                    a.role = Some(a.situation);
+                    a.heading_ref = psi;
+                    a.speed_ref = own.speed;
+                }
             }
 
-            // α at the predicted CPA (scoring §5's α_cpa, predicted instead of realised).
+            // α at the predicted CPA (scoring §5's α_cpa, predicted instead of realised); only the
+            // give-way crossing and overtaking penalties use it.
             a.alpha_cpa_deg = None;
-            if c.t_cpa >= 0.0 && c.t_cpa <= risk.horizon_s {
+            let needs_alpha = matches!(
+                a.role,
+                Some(Situation::CrossingGiveWay | Situation::OvertakingGiveWay)
+            );
+            if needs_alpha && c.t_cpa >= 0.0 && c.t_cpa <= risk.horizon_s {
                 let po = own.position + own.velocity * c.t_cpa;
                 let pt = t.position + t.velocity * c.t_cpa;
                 if (po - pt).norm() > 1e-6 {

@@ -229,17 +229,13 @@ impl ActionMap {
         }
     }
 
-    /// The set-point of the held command `[a₀, a₁]` for LOS heading `psi_los` `[rad]`.
+    /// The set-point of the held command `[a₀, a₁]` for LOS heading `psi_los` `[rad]`; `ψ_d` is
+    /// not wrapped (within `±(π + θ_max)`).
     #[inline]
     pub fn setpoint(&self, a: [f64; 2], psi_los: f64) -> SetPoint {
-        let offset = self.course_offset(a[0]);
-        // The zero offset passes the LOS heading through untouched (bit-identical path following).
-        let psi_d = if offset == 0.0 {
-            psi_los
-        } else {
-            wrap_pi(psi_los + offset)
-        };
-        SetPoint::new(self.speed(a[1]), psi_d)
+        // Not wrapped: the heading controller wraps the error Γ(ψ_d − ψ) itself (eq. 5.3), and the
+        // zero offset passes the LOS heading through bit for bit.
+        SetPoint::new(self.speed(a[1]), psi_los + self.course_offset(a[0]))
     }
 
     /// The continuous action `[a₀, a₁] ∈ [−1, 1]²` closest to set-point `sp` for LOS heading
