@@ -910,3 +910,25 @@ fn a_step_does_not_allocate() {
     }
     assert!(steps > 10);
 }
+
+#[test]
+fn without_tracks_the_episode_is_the_same_and_only_actions_are_kept() {
+    let on = with_source(imazu());
+    let off = EnvConfig {
+        record_tracks: false,
+        ..on.clone()
+    };
+    let (a, b) = (trace(&on, 12, 250), trace(&off, 12, 250));
+    assert_eq!(a, b);
+    let mut env = GymEnv::new(off).unwrap();
+    let mut o = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(12), None, &mut o).unwrap();
+    for _ in 0..20 {
+        env.step(&[0.1, 0.0], &mut o).unwrap();
+    }
+    assert!(env.history_t().is_empty() && env.history_own().is_empty());
+    assert!(env.history_targets().is_empty());
+    assert_eq!(env.history_actions().len(), 20);
+    let back = GymEnv::restore_json(&env.snapshot_json(), Arc::new(CoreFactory)).unwrap();
+    assert_eq!(back.world().own.state, env.world().own.state);
+}

@@ -153,6 +153,10 @@ pub struct EnvConfig {
     pub reward: RewardConfig,
     /// Encounter classifier for the observation and the COLREGs reward. Default `two_angle`.
     pub classifier: Classifier,
+    /// Record the own and target states at every decision step (`GymEnv::history_*`, for scoring
+    /// and rendering); off, only the actions are kept (~200 B per step less for 3 targets).
+    /// Default true.
+    pub record_tracks: bool,
 }
 
 impl Default for EnvConfig {
@@ -165,6 +169,7 @@ impl Default for EnvConfig {
             risk: RiskParams::default(),
             reward: RewardConfig::default(),
             classifier: Classifier::default(),
+            record_tracks: true,
         }
     }
 }

@@ -56,7 +56,8 @@ pub struct StepOutcome {
 }
 
 /// The tracks of one episode, one sample per decision step (the reset state first). On collision
-/// the last sample is the first in contact.
+/// the last sample is the first in contact. With `EnvConfig::record_tracks` off, only the actions
+/// and the contact are kept.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct EpisodeRecord {
     /// `(n,)` times `[s]`.
@@ -72,28 +73,35 @@ pub struct EpisodeRecord {
 }
 
 impl EpisodeRecord {
-    fn clear(&mut self, n_targets: usize, capacity: usize) {
+    /// Empties the record and reserves room for `capacity` samples (tracks only if `tracks`).
+    fn clear(&mut self, n_targets: usize, capacity: usize, tracks: bool) {
         self.t.clear();
         self.own.clear();
         self.actions.clear();
-        self.targets.resize_with(n_targets, Vec::new);
+        self.targets
+            .resize_with(if tracks { n_targets } else { 0 }, Vec::new);
         self.contact = None;
-        self.t.reserve(capacity);
-        self.own.reserve(capacity);
         self.actions.reserve(capacity);
-        for v in &mut self.targets {
-            v.clear();
-            v.reserve(capacity);
+        if tracks {
+            self.t.reserve(capacity);
+            self.own.reserve(capacity);
+            for v in &mut self.targets {
+                v.clear();
+                v.reserve(capacity);
+            }
         }
     }
 
-    fn push(&mut self, world: &World) {
+    fn push(&mut self, world: &World, tracks: bool) {
+        self.contact = world.contact;
+        if !tracks {
+            return;
+        }
         self.t.push(world.t);
         self.own.push(world.own.state.as_array());
         for (v, t) in self.targets.iter_mut().zip(&world.targets) {
             v.push(t.ship.state.as_array());
         }
-        self.contact = world.contact;
     }
 }
 
@@ -283,16 +291,22 @@ impl GymEnv {
     /// RNG's stream continues. The scenario is drawn from it; `case` forces an Imazu case (1..=22)
     /// or a thesis situation (1..=5, in the order of `presets::THESIS_NAMES`). Writes the first
     /// observation into `obs`. The finished episode's record moves to [`GymEnv::last_episode`].
+    /// On an error the env is unchanged.
     pub fn reset(&mut self, seed: Option<u64>, case: Option<usize>, obs: &mut [f32]) -> Result<()> {
         self.check_obs_len(obs)?;
         check_case(&self.config, case)?;
-        if let Some(s) = seed {
-            self.rng = ChaCha8Rng::seed_from_u64(s);
-        }
-        self.rng_before_reset = RngState::of(&self.rng);
+        let mut rng = match seed {
+            Some(s) => ChaCha8Rng::seed_from_u64(s),
+            None => self.rng.clone(),
+        };
+        let before = RngState::of(&rng);
+        let scenario = draw(&self.config, &self.presets, &mut rng, case)?;
+        let world = World::from_scenario(&scenario, &*self.factory)?;
+        self.rng = rng;
+        self.rng_before_reset = before;
         self.forced_case = case;
-        self.scenario = draw(&self.config, &self.presets, &mut self.rng, case)?;
-        self.world = World::from_scenario(&self.scenario, &*self.factory)?;
+        self.scenario = scenario;
+        self.world = world;
         if self.status != Status::NeedsReset {
             std::mem::swap(&mut self.history, &mut self.last_episode);
         }
@@ -311,8 +325,8 @@ impl GymEnv {
         self.last_action = [0.0; 2];
         let k = self.world.targets.len();
         let cap = self.n_steps / c.decision_steps + 2;
-        self.history.clear(k, cap);
-        self.history.push(&self.world);
+        self.history.clear(k, cap, c.record_tracks);
+        self.history.push(&self.world, c.record_tracks);
         self.observed.clear();
         self.observed.reserve(k);
         self.order.clear();
@@ -388,7 +402,7 @@ impl GymEnv {
 
         // 8. History and observation.
         self.last_action = a;
-        self.history.push(&self.world);
+        self.history.push(&self.world, self.config.record_tracks);
         self.history.actions.push(raw);
         self.write_obs(obs);
         Ok(StepOutcome {
