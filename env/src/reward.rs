@@ -18,12 +18,14 @@
 //! `Δψ = Γ(ψ − ψ_ref)` the own heading change since the role was frozen (positive to starboard) and
 //! `ramp(x) = clip((x − 4°)/(30° − 4°), 0, 1)` (the thresholds of `colregs-scoring.md` §4, §6):
 //! * HO (Rule 14) and CR-GW (Rule 15): turning to port, `ramp(−Δψ)`;
-//! * CR-GW (Rule 15) and OT-GW (Rule 13): crossing ahead of the stand-on vessel, `(1 − d_CPA/d_s)₊`
-//!   when the predicted CPA (0 ≤ t_CPA ≤ T) puts the own ship ahead of the target
+//! * CR-GW (Rule 15) and OT-GW (Rule 13): crossing ahead of the stand-on vessel,
+//!   `(1 − d_CPA/d_s)₊ min(1, d_CPA/L)` (`L` the hull length: the side is undefined on a dead
+//!   collision course) when the predicted CPA (0 ≤ t_CPA ≤ T) puts the own ship ahead of the target
 //!   (`−25° < α_CPA < 165°` for CR-GW, `|α_CPA| < 45°` for OT-GW, scoring §5);
 //! * CR-SO and OT-SO (Rule 17): manoeuvring when not needed,
 //!   `P17_Δ(r) (1.5 ramp(|Δψ|) + 0.25 ramp_U(|ΔU|))` with `P17_Δ` of scoring §6 (1 beyond close
 //!   quarters `L_max`, falling to 0 at `L_min`); for CR-SO also a port turn `ramp(−Δψ)` (Rule 17(c)).
+//!
 //! Each `c_i` is clipped to `[0, 1]`.
 //!
 //! The defaults make a nominal per-step reward of order 0.01-0.1 and terminal rewards of ±10; in an
@@ -576,7 +578,11 @@ impl RewardState {
                 Some(role) => {
                     let dpsi = wrap_pi(psi - a.heading_ref);
                     let port = ramp(-dpsi, tol, full);
-                    let closeness = (1.0 - c.d_cpa / risk.safe_distance_m).max(0.0);
+                    // Which side the own ship passes on is only defined away from a hit: the
+                    // factor min(1, d_CPA/L) fades the crossing-ahead penalty out on a dead
+                    // collision course (the risk term covers that case).
+                    let side = (c.d_cpa / world.config.vessel.length).min(1.0);
+                    let closeness = (1.0 - c.d_cpa / risk.safe_distance_m).max(0.0) * side;
                     let ahead = |lo: f64, hi: f64| match a.alpha_cpa_deg {
                         Some(al) if lo < al && al < hi => closeness,
                         _ => 0.0,

@@ -42,6 +42,9 @@ fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
     }
 }
 
+/// A fixed action sequence: decision step index → action.
+type Policy = Box<dyn FnMut(usize) -> [f32; 2]>;
+
 fn term(name: &str) -> usize {
     TERM_NAMES.iter().position(|n| *n == name).unwrap()
 }
@@ -101,7 +104,7 @@ fn path_following_return_is_the_documented_sum() {
 #[test]
 fn in_an_empty_sea_every_trick_earns_less_than_path_following() {
     let pf = run(empty_sea(), |_| [0.0, 0.0]).ret;
-    let tricks: Vec<(&str, Box<dyn FnMut(usize) -> [f32; 2]>)> = vec![
+    let tricks: Vec<(&str, Policy)> = vec![
         ("stop", Box::new(|_| [0.0, -1.0])),
         ("drift to a stop", Box::new(|_| [0.0, -0.9])),
         ("half speed", Box::new(|_| [0.0, -0.5])),
@@ -187,7 +190,6 @@ fn wiggle_count(own: &[[f64; 6]]) -> usize {
 #[test]
 fn small_course_alternations_are_rule8_wiggles() {
     let w = RewardConfig::default().weights.rule8;
-    type Policy = Box<dyn FnMut(usize) -> [f32; 2]>;
     let patterns: Vec<(&str, Policy)> = vec![
         (
             "±9° every 1.5 s",
@@ -331,4 +333,54 @@ fn collision_is_a_terminal_penalty_and_risk_grows_on_a_collision_course() {
     // The risk term is at its maximum (1 · w_risk) on the step of contact.
     assert!((r.last.terms.risk + w.risk).abs() < 1e-12);
     assert!(r.steps > 10);
+}
+
+/// A crossing from starboard (CR-GW), the target 6 m/s on course 270°, placed so that with both
+/// vessels holding course the CPA comes after 60 s at 60 m: the relative velocity is (−8, −6) m/s
+/// (|v| = 10), so the target starts at own-at-CPA (480, 0) + 60 · (±0.6, ∓0.8) − (0, −6) · 60, i.e.
+/// (444, 408) when the own ship crosses ahead of it and (516, 312) when it passes astern. Both
+/// classify as CR-GW (β ≈ 43° / 31°, α ≈ −47° / −59°) and engage at t = 0 (DCPA 60 < 100 m).
+fn crossing(target_pos: [f64; 2]) -> EnvConfig {
+    let s = Scenario::from_json(&format!(
+        r#"{{"name": "cross", "duration_s": 120,
+            "own_ship": {{"position_m": [0, 0], "heading_deg": 0, "speed_mps": 8,
+                         "waypoints_m": [[0, 0], [2000, 0]], "cruise_speed_mps": 8}},
+            "targets": [{{"position_m": [{}, {}], "heading_deg": 270, "speed_mps": 6}}]}}"#,
+        target_pos[0], target_pos[1]
+    ))
+    .unwrap();
+    EnvConfig {
+        source: SourceConfig::Fixed(FixedSource { scenario: s }),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn crossing_ahead_of_the_stand_on_vessel_is_penalised() {
+    let w = RewardConfig::default().weights;
+    let first = |c: EnvConfig| {
+        let mut env = GymEnv::new(c).unwrap();
+        let mut o = vec![0.0f32; env.obs_dim()];
+        env.reset(None, None, &mut o).unwrap();
+        let r = env.step(&[0.0, 0.0], &mut o).unwrap();
+        (r, env.assessments()[0])
+    };
+    // After one decision step the CPA is 59.5 s ahead, still at 60 m.
+    let risk = (1.0 - 60.0 / 190.0) * (1.0 - 59.5 / 300.0);
+    let (ahead, a) = first(crossing([444.0, 408.0]));
+    assert_eq!(a.role, Some(colregs_env::Situation::CrossingGiveWay));
+    assert!((a.cpa.d_cpa - 60.0).abs() < 1e-6 && (a.cpa.t_cpa - 59.5).abs() < 1e-6);
+    // Crossing ahead: c = (1 − 60/190) · min(1, 60/8.5).
+    let c = 1.0 - 60.0 / 190.0;
+    assert!(
+        (ahead.terms.colregs + w.colregs * c).abs() < 1e-6,
+        "{:?}",
+        ahead.terms
+    );
+    assert!((ahead.terms.risk + w.risk * risk).abs() < 1e-6);
+    // Passing astern: no COLREGs penalty, the same risk.
+    let (astern, a) = first(crossing([516.0, 312.0]));
+    assert_eq!(a.role, Some(colregs_env::Situation::CrossingGiveWay));
+    assert_eq!(astern.terms.colregs, 0.0);
+    assert!((astern.terms.risk + w.risk * risk).abs() < 1e-6);
 }

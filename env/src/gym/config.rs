@@ -26,6 +26,7 @@ use crate::scenario::Scenario;
 /// Where each episode's scenario comes from (`"type"`-tagged).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
+#[allow(clippy::large_enum_variant)] // a config value, built once per env
 pub enum SourceConfig {
     /// `presets::random` with these settings and a seed drawn from the env's RNG. Default.
     Random(RandomConfig),
