@@ -932,3 +932,48 @@ fn without_tracks_the_episode_is_the_same_and_only_actions_are_kept() {
     let back = GymEnv::restore_json(&env.snapshot_json(), Arc::new(CoreFactory)).unwrap();
     assert_eq!(back.world().own.state, env.world().own.state);
 }
+
+#[test]
+fn a_batch_step_without_resets_does_not_allocate() {
+    // In a 1-thread pool every task of the step runs on the pool's thread, the one `install` runs
+    // the closure on, so its thread-local counter sees every allocation of the step.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let n = 8;
+        let c = with_source(imazu());
+        let mut b = BatchEnv::new(c, n, Arc::new(CoreFactory), Autoreset::NextStep).unwrap();
+        let d = b.obs_dim();
+        let (mut obs, mut rew, mut te, mut tr, mut terms) = (
+            vec![0.0f32; n * d],
+            vec![0.0; n],
+            vec![false; n],
+            vec![false; n],
+            vec![0.0f32; n * N_TERMS],
+        );
+        b.reset(Some(2), &mut obs).unwrap();
+        let actions = vec![0.2f32; 2 * n];
+        let mut checked = 0;
+        for _ in 0..200 {
+            let before = allocations();
+            b.step(
+                &actions,
+                BatchBuffers {
+                    obs: &mut obs,
+                    rewards: &mut rew,
+                    terminated: &mut te,
+                    truncated: &mut tr,
+                    terms: &mut terms,
+                },
+            )
+            .unwrap();
+            if b.reset_mask().iter().all(|r| !r) {
+                assert_eq!(allocations(), before, "batch step {checked} allocated");
+                checked += 1;
+            }
+        }
+        assert!(checked > 100);
+    });
+}
