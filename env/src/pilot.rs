@@ -53,7 +53,7 @@ pub struct PilotInput<'a> {
 
 /// A steering policy. Called once per simulation step; a pilot that decides less often keeps its
 /// last set-point itself.
-pub trait Pilot: Send {
+pub trait Pilot: Send + Sync {
     /// A short name, e.g. `los`, `vo:thesis`.
     fn name(&self) -> String;
     /// The set-point for this step.

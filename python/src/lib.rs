@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 
 mod errors;
 mod geometry;
+mod gym;
 mod sim;
 
 #[pymodule]
@@ -13,5 +14,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     sim::register(m)?;
     geometry::register(m)?;
+    gym::register(m)?;
     Ok(())
 }

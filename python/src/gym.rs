@@ -1,0 +1,578 @@
+//! The Gymnasium core: one env (`GymCore`), the batch (`BatchCore`) and scripted pilots (`PilotCore`).
+//! The Python classes `colregs_gym.ColregsEnv` and `colregs_gym.ColregsVectorEnv` wrap these.
+
+use std::sync::Arc;
+
+use colregs_env::gym::{
+    Autoreset, BatchBuffers, BatchEnv, EnvConfig, EpisodeRecord, GymEnv, SharedFactory,
+};
+use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
+use colregs_env::reward::{N_TERMS, TERM_NAMES};
+use colregs_env::scoring::{score_tracks, ScoringConfig};
+use colregs_env::{EnvError, Pilot, Vec2, VesselState};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
+    PyReadwriteArray1, PyReadwriteArray2,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{to_py, IntoPy};
+use crate::sim::{make_pilot, scoring_config};
+
+fn shared_factory() -> SharedFactory {
+    Arc::new(colregs_baselines::BaselineFactory)
+}
+
+fn slice_mut<'a, T: numpy::Element>(
+    name: &str,
+    a: &'a mut PyReadwriteArray1<'_, T>,
+) -> PyResult<&'a mut [T]> {
+    a.as_slice_mut().map_err(|_| {
+        to_py(EnvError::invalid(
+            name,
+            "a non-contiguous array",
+            "a C-contiguous numpy array",
+        ))
+    })
+}
+
+fn slice2_mut<'a, T: numpy::Element>(
+    name: &str,
+    a: &'a mut PyReadwriteArray2<'_, T>,
+) -> PyResult<&'a mut [T]> {
+    a.as_slice_mut().map_err(|_| {
+        to_py(EnvError::invalid(
+            name,
+            "a non-contiguous array",
+            "a C-contiguous numpy array",
+        ))
+    })
+}
+
+/// Dict of the episode record's arrays.
+fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let n = r.t.len();
+    d.set_item("t", PyArray1::from_slice(py, &r.t))?;
+    let own: Vec<f64> = r.own.iter().flatten().copied().collect();
+    d.set_item("own", PyArray1::from_vec(py, own).reshape([n, 6])?)?;
+    let k = r.targets.len();
+    let tg: Vec<f64> = r
+        .targets
+        .iter()
+        .flat_map(|v| v.iter().flatten().copied())
+        .collect();
+    d.set_item("targets", PyArray1::from_vec(py, tg).reshape([k, n, 6])?)?;
+    let acts: Vec<f32> = r.actions.iter().flatten().copied().collect();
+    let m = r.actions.len();
+    d.set_item("actions", PyArray1::from_vec(py, acts).reshape([m, 2])?)?;
+    match r.contact {
+        Some(c) => {
+            let cd = PyDict::new(py);
+            cd.set_item("step", c.step)?;
+            cd.set_item("t", c.t)?;
+            cd.set_item("target", c.target)?;
+            d.set_item("contact", cd)?;
+        }
+        None => d.set_item("contact", py.None())?,
+    }
+    Ok(d)
+}
+
+fn score_record(r: &EpisodeRecord, cfg: &ScoringConfig) -> colregs_env::Result<String> {
+    Ok(score_tracks(&r.t, &r.own, &r.targets, r.contact.map(|c| c.target), cfg)?.to_json())
+}
+
+/// Renders the env's current frame: the world, the nominal path, and the tracks so far.
+fn render_env<'py>(
+    py: Python<'py>,
+    env: &GymEnv,
+    cfg: &RenderConfig,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let w = env.world();
+    let h = env.history();
+    let targets: Vec<VesselState> = w.targets.iter().map(|t| t.ship.state).collect();
+    let own_track: Vec<Vec2> = h.own.iter().map(|s| Vec2::new(s[0], s[1])).collect();
+    let target_tracks: Vec<Vec<Vec2>> = h
+        .targets
+        .iter()
+        .map(|tr| tr.iter().map(|s| Vec2::new(s[0], s[1])).collect())
+        .collect();
+    let labels: Vec<String> = env
+        .assessments()
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let sit = a.role.unwrap_or(a.situation);
+            if sit == colregs_env::Situation::None {
+                format!("T{}", i + 1)
+            } else {
+                format!("T{} {}", i + 1, sit.label())
+            }
+        })
+        .collect();
+    let circles: Vec<Circle> = Vec::new();
+    let scene = Scene {
+        t: w.t,
+        own: w.own.state,
+        targets: &targets,
+        length: w.config.vessel.length,
+        beam: w.config.vessel.beam,
+        own_path: w.own_guide.path.waypoints(),
+        own_track: &own_track,
+        target_tracks: &target_tracks,
+        circles: &circles,
+        labels: &labels,
+        ..Scene::default()
+    };
+    let rgb = py.detach(|| render_to_vec(&scene, cfg)).py()?;
+    let (hh, ww) = (cfg.height as usize, cfg.width as usize);
+    Ok(PyArray1::from_vec(py, rgb).reshape([hh, ww, 3])?)
+}
+
+fn render_config(json: Option<&str>) -> PyResult<RenderConfig> {
+    match json {
+        None => Ok(RenderConfig::default()),
+        Some(text) => {
+            let c: RenderConfig = serde_json::from_str(text)
+                .map_err(|e| EnvError::Parse {
+                    what: "render config".into(),
+                    message: e.to_string(),
+                })
+                .py()?;
+            c.validate().py()?;
+            Ok(c)
+        }
+    }
+}
+
+/// A scripted pilot (path following, VO, SBG) with its own state across steps.
+#[pyclass(module = "colregs_gym._core", name = "PilotCore")]
+pub struct PyPilot {
+    inner: Box<dyn Pilot>,
+}
+
+#[pymethods]
+impl PyPilot {
+    #[new]
+    #[pyo3(signature = (name, params_json = None))]
+    fn new(name: &str, params_json: Option<&str>) -> PyResult<Self> {
+        Ok(PyPilot {
+            inner: make_pilot(name, params_json)?,
+        })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name()
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// The pilot's internal state (VO cones, SBG mode and waypoints...) as JSON.
+    fn debug_state_json(&self) -> String {
+        self.inner.debug_state().to_string()
+    }
+}
+
+/// One environment.
+#[pyclass(module = "colregs_gym._core", name = "GymCore")]
+pub struct PyGymEnv {
+    inner: GymEnv,
+}
+
+#[pymethods]
+impl PyGymEnv {
+    #[new]
+    fn new(config_json: &str) -> PyResult<Self> {
+        let cfg = EnvConfig::from_json(config_json).py()?;
+        Ok(PyGymEnv {
+            inner: GymEnv::with_factory(cfg, shared_factory()).py()?,
+        })
+    }
+
+    /// The complete config (every default filled in) as JSON.
+    fn config_json(&self) -> String {
+        self.inner.config().to_json()
+    }
+
+    #[getter]
+    fn obs_dim(&self) -> usize {
+        self.inner.obs_dim()
+    }
+
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.inner.action_dim()
+    }
+
+    /// The number of discrete actions, or None for the continuous action space.
+    #[getter]
+    fn n_discrete(&self) -> Option<usize> {
+        self.inner.config().action.n_discrete()
+    }
+
+    fn obs_names(&self) -> Vec<String> {
+        self.inner.obs_names()
+    }
+
+    fn obs_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_vec(py, self.inner.obs_low())
+    }
+
+    fn obs_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_vec(py, self.inner.obs_high())
+    }
+
+    /// Starts an episode and returns the first observation.
+    #[pyo3(signature = (seed = None, case = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        case: Option<usize>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let mut obs = vec![0f32; self.inner.obs_dim()];
+        self.inner.reset(seed, case, &mut obs).py()?;
+        Ok(PyArray1::from_vec(py, obs))
+    }
+
+    /// One decision step: `(obs, reward, terminated, truncated, terms, collision, goal)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f32>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f32>>,
+        f64,
+        bool,
+        bool,
+        Bound<'py, PyArray1<f32>>,
+        bool,
+        bool,
+    )> {
+        let a = action.as_slice().map_err(|_| {
+            to_py(EnvError::invalid(
+                "action",
+                "a non-contiguous array",
+                "a contiguous array",
+            ))
+        })?;
+        let mut obs = vec![0f32; self.inner.obs_dim()];
+        let out = self.inner.step(a, &mut obs).py()?;
+        let terms: Vec<f32> = out.terms.to_array().iter().map(|&x| x as f32).collect();
+        Ok((
+            PyArray1::from_vec(py, obs),
+            out.reward,
+            out.terminated,
+            out.truncated,
+            PyArray1::from_vec(py, terms),
+            out.collision,
+            out.goal,
+        ))
+    }
+
+    /// The current observation (without stepping).
+    fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let mut obs = vec![0f32; self.inner.obs_dim()];
+        self.inner.observe(&mut obs).py()?;
+        Ok(PyArray1::from_vec(py, obs))
+    }
+
+    /// The action a scripted pilot takes now, in this env's action space.
+    fn pilot_action<'py>(
+        &mut self,
+        py: Python<'py>,
+        pilot: &mut PyPilot,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let mut a = vec![0f32; self.inner.action_dim()];
+        self.inner.pilot_action(pilot.inner.as_mut(), &mut a).py()?;
+        Ok(PyArray1::from_vec(py, a))
+    }
+
+    /// The current episode's tracks (one sample per decision step).
+    fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        record_dict(py, self.inner.history())
+    }
+
+    /// The COLREGs report of the current episode so far, as JSON.
+    #[pyo3(signature = (scoring_json = None))]
+    fn score_json(&self, py: Python<'_>, scoring_json: Option<&str>) -> PyResult<String> {
+        let cfg = scoring_config(scoring_json)?;
+        let rec = self.inner.history();
+        py.detach(|| score_record(rec, &cfg)).py()
+    }
+
+    /// The scenario of the current episode, as JSON.
+    fn scenario_json(&self) -> String {
+        self.inner.scenario().to_json()
+    }
+
+    /// The own ship's and the targets' states `[x, y, psi, u, v, r]` and the time.
+    fn world_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let w = self.inner.world();
+        let d = PyDict::new(py);
+        d.set_item("t", w.t)?;
+        d.set_item("own", PyArray1::from_slice(py, &w.own.state.as_array()))?;
+        let tg: Vec<f64> = w
+            .targets
+            .iter()
+            .flat_map(|t| t.ship.state.as_array())
+            .collect();
+        d.set_item(
+            "targets",
+            PyArray1::from_vec(py, tg).reshape([w.targets.len(), 6])?,
+        )?;
+        d.set_item("setpoint", (w.own.setpoint.u_d, w.own.setpoint.psi_d))?;
+        Ok(d)
+    }
+
+    /// An `(H, W, 3)` uint8 frame.
+    #[pyo3(signature = (render_json = None))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        render_json: Option<&str>,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let cfg = render_config(render_json)?;
+        render_env(py, &self.inner, &cfg)
+    }
+
+    /// The full state as JSON (for pickling); `GymCore.restore(json)` rebuilds it bit-identically.
+    fn snapshot_json(&self) -> String {
+        self.inner.snapshot_json()
+    }
+
+    #[staticmethod]
+    fn restore(json: &str) -> PyResult<Self> {
+        Ok(PyGymEnv {
+            inner: GymEnv::restore_json(json, shared_factory()).py()?,
+        })
+    }
+}
+
+/// N environments stepped in parallel in Rust, writing into caller-owned numpy buffers.
+#[pyclass(module = "colregs_gym._core", name = "BatchCore")]
+pub struct PyBatchEnv {
+    inner: BatchEnv,
+}
+
+#[pymethods]
+impl PyBatchEnv {
+    #[new]
+    #[pyo3(signature = (config_json, num_envs, autoreset = "next_step"))]
+    fn new(config_json: &str, num_envs: usize, autoreset: &str) -> PyResult<Self> {
+        let cfg = EnvConfig::from_json(config_json).py()?;
+        let mode = match autoreset {
+            "next_step" => Autoreset::NextStep,
+            "same_step" => Autoreset::SameStep,
+            other => {
+                return Err(to_py(EnvError::invalid(
+                    "autoreset_mode",
+                    other,
+                    "next_step or same_step",
+                )))
+            }
+        };
+        Ok(PyBatchEnv {
+            inner: BatchEnv::new(cfg, num_envs, shared_factory(), mode).py()?,
+        })
+    }
+
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.inner.num_envs()
+    }
+
+    #[getter]
+    fn obs_dim(&self) -> usize {
+        self.inner.obs_dim()
+    }
+
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.inner.action_dim()
+    }
+
+    /// Resets every env (env i with `seed + i`) into `obs` (N × obs_dim, float32).
+    #[pyo3(signature = (obs, seed = None))]
+    fn reset(
+        &mut self,
+        py: Python<'_>,
+        mut obs: PyReadwriteArray2<'_, f32>,
+        seed: Option<u64>,
+    ) -> PyResult<()> {
+        let o = slice2_mut("obs", &mut obs)?;
+        let inner = &mut self.inner;
+        py.detach(|| inner.reset(seed, o)).py()
+    }
+
+    /// Resets env `i` alone into its row `obs` (obs_dim float32).
+    #[pyo3(signature = (i, obs, seed = None, case = None))]
+    fn reset_env(
+        &mut self,
+        i: usize,
+        mut obs: PyReadwriteArray1<'_, f32>,
+        seed: Option<u64>,
+        case: Option<usize>,
+    ) -> PyResult<()> {
+        let o = slice_mut("obs", &mut obs)?;
+        self.inner.reset_env(i, seed, case, o).py()
+    }
+
+    /// Steps every env in parallel with the GIL released, writing into the given buffers.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f32>,
+        mut obs: PyReadwriteArray2<'_, f32>,
+        mut rewards: PyReadwriteArray1<'_, f64>,
+        mut terminated: PyReadwriteArray1<'_, bool>,
+        mut truncated: PyReadwriteArray1<'_, bool>,
+        mut terms: PyReadwriteArray2<'_, f32>,
+    ) -> PyResult<()> {
+        let a = actions.as_slice().map_err(|_| {
+            to_py(EnvError::invalid(
+                "actions",
+                "a non-contiguous array",
+                "a C-contiguous array",
+            ))
+        })?;
+        let buffers = BatchBuffers {
+            obs: slice2_mut("obs", &mut obs)?,
+            rewards: slice_mut("rewards", &mut rewards)?,
+            terminated: slice_mut("terminated", &mut terminated)?,
+            truncated: slice_mut("truncated", &mut truncated)?,
+            terms: slice2_mut("terms", &mut terms)?,
+        };
+        let inner = &mut self.inner;
+        py.detach(move || inner.step(a, buffers)).py()
+    }
+
+    /// SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim copy).
+    fn final_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let n = self.inner.num_envs();
+        Ok(PyArray1::from_slice(py, self.inner.final_observations())
+            .reshape([n, self.inner.obs_dim()])?)
+    }
+
+    fn final_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, self.inner.final_mask())
+    }
+
+    fn reset_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, self.inner.reset_mask())
+    }
+
+    fn collisions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, self.inner.collisions())
+    }
+
+    fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, self.inner.goals())
+    }
+
+    /// Env i's current (or, just after an autoreset, previous) episode record.
+    #[pyo3(signature = (i, last = false))]
+    fn history<'py>(&self, py: Python<'py>, i: usize, last: bool) -> PyResult<Bound<'py, PyDict>> {
+        let env = self.env(i)?;
+        record_dict(
+            py,
+            if last {
+                env.last_episode()
+            } else {
+                env.history()
+            },
+        )
+    }
+
+    /// The COLREGs report (JSON) of env i's current episode, or of its previous one (`last`).
+    #[pyo3(signature = (i, last = false, scoring_json = None))]
+    fn score_json(
+        &self,
+        py: Python<'_>,
+        i: usize,
+        last: bool,
+        scoring_json: Option<&str>,
+    ) -> PyResult<String> {
+        let cfg = scoring_config(scoring_json)?;
+        let env = self.env(i)?;
+        let rec = if last {
+            env.last_episode()
+        } else {
+            env.history()
+        };
+        py.detach(|| score_record(rec, &cfg)).py()
+    }
+
+    fn scenario_json(&self, i: usize) -> PyResult<String> {
+        Ok(self.env(i)?.scenario().to_json())
+    }
+
+    #[pyo3(signature = (i, render_json = None))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        i: usize,
+        render_json: Option<&str>,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let cfg = render_config(render_json)?;
+        render_env(py, self.env(i)?, &cfg)
+    }
+
+    /// Env i as a standalone `GymCore` (a copy).
+    fn env_copy(&self, i: usize) -> PyResult<PyGymEnv> {
+        Ok(PyGymEnv {
+            inner: self.env(i)?.clone(),
+        })
+    }
+}
+
+impl PyBatchEnv {
+    fn env(&self, i: usize) -> PyResult<&GymEnv> {
+        let n = self.inner.num_envs();
+        self.inner
+            .env(i)
+            .ok_or_else(|| to_py(EnvError::invalid("env index", i, format!("0..{n}"))))
+    }
+}
+
+#[pyfunction]
+fn reward_term_names() -> Vec<&'static str> {
+    TERM_NAMES.to_vec()
+}
+
+/// `(name, description, low, high)` of every observation index for a config.
+#[pyfunction]
+#[pyo3(signature = (config_json = None))]
+fn obs_features(config_json: Option<&str>) -> PyResult<Vec<(String, String, f32, f32)>> {
+    let cfg = match config_json {
+        None => EnvConfig::default(),
+        Some(t) => EnvConfig::from_json(t).py()?,
+    };
+    Ok(colregs_env::gym::obs::features(&cfg.observation)
+        .into_iter()
+        .map(|(name, f)| (name, f.description.to_string(), f.low, f.high))
+        .collect())
+}
+
+#[pyfunction]
+fn env_config_defaults() -> String {
+    EnvConfig::default().to_json()
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPilot>()?;
+    m.add_class::<PyGymEnv>()?;
+    m.add_class::<PyBatchEnv>()?;
+    m.add_function(wrap_pyfunction!(reward_term_names, m)?)?;
+    m.add_function(wrap_pyfunction!(env_config_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(obs_features, m)?)?;
+    m.add("N_REWARD_TERMS", N_TERMS)?;
+    Ok(())
+}
