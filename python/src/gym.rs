@@ -561,6 +561,20 @@ fn obs_features(config_json: Option<&str>) -> PyResult<Vec<(String, String, f32,
         .collect())
 }
 
+/// Checks a render config (JSON); returns it with every default filled in.
+#[pyfunction]
+fn validate_render_config(json: &str) -> PyResult<String> {
+    let c = render_config(Some(json))?;
+    Ok(serde_json::to_string(&c).expect("serialisable"))
+}
+
+/// Checks scoring overrides (JSON); returns the complete scoring config.
+#[pyfunction]
+fn validate_scoring(json: &str) -> PyResult<String> {
+    let c = scoring_config(Some(json))?;
+    Ok(serde_json::to_string(&c).expect("serialisable"))
+}
+
 #[pyfunction]
 fn env_config_defaults() -> String {
     EnvConfig::default().to_json()
@@ -573,6 +587,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reward_term_names, m)?)?;
     m.add_function(wrap_pyfunction!(env_config_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(obs_features, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_render_config, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_scoring, m)?)?;
     m.add("N_REWARD_TERMS", N_TERMS)?;
     Ok(())
 }

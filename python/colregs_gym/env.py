@@ -1,0 +1,328 @@
+"""The Gymnasium environment over the Rust core."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from typing import Any, Optional, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _core
+from .scenarios import Scenario, dumps_checked
+
+__all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table"]
+
+DEFAULTS = json.loads(_core.env_config_defaults())
+#: Keyword arguments that are not part of the core config.
+_PY_KWARGS = ("render_mode", "render_config", "scoring")
+
+
+def build_config(kwargs: dict[str, Any]) -> str:
+    """The core config JSON for constructor keyword arguments (the core rejects unknown keys)."""
+    cfg = {k: v for k, v in kwargs.items()}
+    src = cfg.get("source")
+    if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
+        cfg["source"] = dict(src, scenario=src["scenario"].data)
+    return dumps_checked(cfg, "env config")
+
+
+def observation_table(config_json: Optional[str] = None) -> str:
+    """The observation table (index, name, description, bounds), from the Rust constants."""
+    rows = ["| index | name | description | low | high |", "|---|---|---|---|---|"]
+    feats = _core.obs_features(config_json)
+    shown = 0
+    for i, (name, desc, lo, hi) in enumerate(feats):
+        if name.startswith("target") and not name.startswith("target0."):
+            continue  # every slot repeats slot 0's layout
+        rows.append(f"| {i} | `{name}` | {desc} | {lo:g} | {hi:g} |")
+        shown += 1
+    return "\n".join(rows)
+
+
+def reward_table() -> str:
+    """The reward terms with their default weights."""
+    w = DEFAULTS["reward"]["weights"]
+    rows = ["| term | default weight |", "|---|---|"]
+    rows += [f"| `{name}` | {w[name]:g} |" for name in _core.reward_term_names()]
+    return "\n".join(rows)
+
+
+class ColregsEnv(gym.Env):
+    """Ships meeting at sea under the COLREGs: steer the own ship to its goal without collision.
+
+    ## Description
+    A Viknes 830 autonomous surface vessel (8.5 m, 3-DOF Fossen model, RK4 at 0.1 s) follows a
+    path of waypoints by LOS guidance while target ships cross, meet or overtake it. The agent
+    adjusts the LOS course and the speed; the low-level speed and heading controllers of the
+    thesis turn that into forces. Episodes come from randomised encounters, the 22 Imazu problems,
+    or the thesis's Chapter 6 situations (see ``docs/scenarios.md``).
+
+    ## Action Space
+    ``Box(-1, 1, (2,), float32)``: ``a[0]`` a course offset from the LOS course, ``a[0] ·
+    action.max_course_offset_deg`` (default ±90°, positive to starboard); ``a[1]`` a speed command,
+    piecewise linear from ``action.min_speed_mps`` (a = −1, default 0 m/s) through the cruise speed
+    (a = 0) to ``action.max_speed_mps`` (a = +1, default the vessel's top speed, 9.67 m/s). The zero
+    action is pure path following at cruise speed. Values outside the box are clipped; NaN or
+    infinite values raise ``colregs_gym.InvalidValueError``. With ``action={"kind": "discrete"}``:
+    ``Discrete(course_cells · speed_cells)`` (default 13 × 5), cell ``k`` = course index ``k mod
+    course_cells``, speed index ``k // course_cells``; the zero cell is the middle one (32). The
+    action is held for ``decision_steps`` simulation steps (default 5, i.e. 0.5 s).
+
+    ## Observation Space
+    ``Box(low, high, (11 + 19·K + S,), float32)`` with K = ``observation.max_targets`` (default 4)
+    target slots, ranked by collision risk, and S = ``observation.sectors`` range-finder sectors
+    (default 0). Every value is clipped into its bounds; empty slots are zero; never NaN.
+
+    {observation_table}
+
+    Every target slot ``target{k}.*`` repeats the layout of ``target0``; sector ``i`` is the
+    normalised distance to the nearest hull in the i-th wedge clockwise from the bow.
+
+    ## Rewards
+    A weighted sum of named terms (``reward={"weights": {...}}``); ``info["rewards"]`` carries each
+    weighted term every step, and they sum to the reward.
+
+    {reward_table}
+
+    ``progress``: path progress at up to cruise speed; ``cross_track``: −|e|/100 m; ``risk``: −max
+    collision risk; ``colregs``: role-aware penalty (port turns in head-on and give-way crossings,
+    crossing ahead of a stand-on vessel, manoeuvring as stand-on vessel before close quarters);
+    ``rule8``: −1 per small heading reversal (2°-30°); ``collision``: −1 at first hull contact;
+    ``goal``: +1 at the last waypoint; ``time``: −1 over the episode.
+
+    ## Starting State
+    The own ship at the start of the drawn scenario's path at its cruise speed; targets placed by
+    the scenario source (random: back-computed from a drawn TCPA and DCPA so the encounter happens).
+
+    ## Episode End
+    Terminated on hull contact with a target or on reaching the last waypoint; truncated when the
+    scenario's duration runs out (the core's own limit: no extra ``TimeLimit``). The final step's
+    ``info["colregs"]`` holds the episode's COLREGs compliance report.
+
+    ## Arguments
+    ``gymnasium.make("colregs_gym/Encounter-v0", **config)`` with any of ``source``,
+    ``decision_steps``, ``action``, ``observation``, ``risk``, ``reward``, ``classifier``,
+    ``record_tracks`` (see ``colregs_gym._core.env_config_defaults()``), plus ``render_mode``
+    (``"rgb_array"`` or ``"human"``), ``render_config`` (width, height, view) and ``scoring``
+    (COLREGs scoring overrides). Unknown keys or bad values raise a ``ValueError`` subclass naming
+    the field. ``reset(options={"case": n})`` forces an Imazu case (1-22) or a thesis situation (1-5).
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    #: "human" is offered when pygame is installed (``pip install 'colregs-gym[human]'``).
+    metadata = {
+        "render_modes": ["rgb_array"] + (["human"] if importlib.util.find_spec("pygame") else []),
+        "render_fps": 10,
+    }
+
+    def __init__(
+        self,
+        render_mode: Optional[str] = None,
+        render_config: Optional[dict] = None,
+        scoring: Optional[dict] = None,
+        **config: Any,
+    ):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise _core.InvalidValueError(
+                f"invalid value for `render_mode`: {render_mode!r} (allowed: None, "
+                + ", ".join(repr(m) for m in self.metadata["render_modes"])
+                + "; 'human' needs pygame)"
+            )
+        self._config_json = build_config(config)
+        self._core = _core.GymCore(self._config_json)
+        self._config_json = self._core.config_json()
+        self._render_user = dict(render_config or {})
+        self._render_json = None
+        if render_config:
+            self._render_json = _core.validate_render_config(dumps_checked(self._render_user, "render_config"))
+        self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
+        if self._scoring_json is not None:
+            _core.validate_scoring(self._scoring_json)
+        self.render_mode = render_mode
+        low, high = self._core.obs_low(), self._core.obs_high()
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
+        n = self._core.n_discrete
+        self._discrete = n is not None
+        if self._discrete:
+            self.action_space = spaces.Discrete(n)
+        else:
+            self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
+        self._term_names = tuple(_core.reward_term_names())
+        self._seeded = False
+        self._needs_reset = True
+        self._window = None
+        self._clock = None
+
+    # -- config ------------------------------------------------------------------------------
+    @property
+    def config(self) -> dict:
+        """The complete core config (every default filled in)."""
+        return json.loads(self._config_json)
+
+    @property
+    def core(self) -> "_core.GymCore":
+        """The Rust env (for baselines and tools)."""
+        return self._core
+
+    # -- Gymnasium API -------------------------------------------------------------------------
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        case = None
+        if options:
+            unknown = set(options) - {"case"}
+            if unknown:
+                raise _core.InvalidValueError(
+                    f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')"
+                )
+            case = options.get("case")
+            if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
+                raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
+            case = None if case is None else int(case)
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
+            core_seed = int(seed) % 2**64
+        elif not self._seeded:
+            core_seed = int(self.np_random.integers(0, 2**63))
+        else:
+            core_seed = None
+        obs = self._core.reset(core_seed, case)
+        self._seeded = True
+        self._needs_reset = False
+        if self.render_mode == "human":
+            self.render()
+        return obs, self._info(final=False)
+
+    def _as_core_action(self, action: Any) -> np.ndarray:
+        if self._discrete:
+            a = np.asarray(action)
+            if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
+                raise _core.InvalidValueError(
+                    f"invalid value for `action`: {action!r} (allowed: an integer in [0, {self.action_space.n}))"
+                )
+            k = int(a.reshape(()))
+            if not 0 <= k < self.action_space.n:
+                raise _core.InvalidValueError(
+                    f"invalid value for `action`: {k} (allowed: an integer in [0, {self.action_space.n}))"
+                )
+            return np.array([k], dtype=np.float32)
+        try:
+            a = np.asarray(action, dtype=np.float32)
+        except (TypeError, ValueError):
+            raise _core.InvalidValueError(
+                f"invalid value for `action`: {action!r} (allowed: 2 numbers in [-1, 1])"
+            ) from None
+        if a.shape != (2,):
+            raise _core.InvalidValueError(
+                f"invalid value for `action`: shape {a.shape} (allowed: shape (2,), numbers in [-1, 1])"
+            )
+        return np.ascontiguousarray(a)
+
+    def step(self, action: Any):
+        if self._needs_reset:
+            raise gym.error.ResetNeeded("Cannot call env.step() before calling env.reset() or after the episode ended")
+        a = self._as_core_action(action)
+        obs, reward, terminated, truncated, terms, collision, goal = self._core.step(a)
+        info = self._info(final=terminated or truncated, terms=terms, collision=collision, goal=goal)
+        if terminated or truncated:
+            self._needs_reset = True
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+    def _info(self, final: bool, terms: Optional[np.ndarray] = None, collision: bool = False, goal: bool = False) -> dict:
+        if terms is None:
+            terms = np.zeros(len(self._term_names), dtype=np.float32)
+        info: dict[str, Any] = {
+            "rewards": {n: float(v) for n, v in zip(self._term_names, terms)},
+            "collision": bool(collision),
+            "goal": bool(goal),
+        }
+        if final:
+            info["colregs"] = json.loads(self._core.score_json(self._scoring_json))
+        return info
+
+    # -- rendering -----------------------------------------------------------------------------
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
+            return None
+        frame = self._core.render(self._render_json)
+        if self.render_mode == "rgb_array":
+            return frame
+        self._show(frame)
+        return None
+
+    def _show(self, frame: np.ndarray) -> None:
+        try:
+            import pygame
+        except ImportError as e:
+            raise gym.error.DependencyNotInstalled(
+                "render_mode='human' needs pygame: pip install 'colregs-gym[human]'"
+            ) from e
+        if self._window is None:
+            pygame.init()
+            pygame.display.init()
+            self._window = pygame.display.set_mode((frame.shape[1], frame.shape[0]))
+            pygame.display.set_caption("colregs-gym")
+            self._clock = pygame.time.Clock()
+        surf = pygame.surfarray.make_surface(np.transpose(frame, (1, 0, 2)))
+        self._window.blit(surf, (0, 0))
+        pygame.event.pump()
+        pygame.display.flip()
+        self._clock.tick(self.metadata["render_fps"])
+
+    def close(self):
+        if self._window is not None:
+            import pygame
+
+            pygame.display.quit()
+            pygame.quit()
+            self._window = None
+
+    # -- tools ---------------------------------------------------------------------------------
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario of the current episode."""
+        return Scenario(self._core.scenario_json())
+
+    def history(self) -> dict:
+        """The current episode's tracks, one sample per decision step: ``t``, ``own`` (n, 6),
+        ``targets`` (k, n, 6), ``actions`` (n-1, 2), ``contact``."""
+        return self._core.history()
+
+    def colregs_report(self) -> dict:
+        """The COLREGs report of the episode so far."""
+        return json.loads(self._core.score_json(self._scoring_json))
+
+    # -- pickling ------------------------------------------------------------------------------
+    def __getstate__(self):
+        return {
+            "snapshot": self._core.snapshot_json(),
+            "render_mode": self.render_mode,
+            "render_user": self._render_user,
+            "scoring_json": self._scoring_json,
+            "np_random": self._np_random,
+            "seeded": self._seeded,
+            "needs_reset": self._needs_reset,
+            "config_json": self._config_json,
+        }
+
+    def __setstate__(self, state):
+        self.__init__(render_mode=state["render_mode"], render_config=state["render_user"] or None,
+                      **json.loads(state["config_json"]))
+        self._core = _core.GymCore.restore(state["snapshot"])
+        self._scoring_json = state["scoring_json"]
+        self._np_random = state["np_random"]
+        self._seeded = state["seeded"]
+        self._needs_reset = state["needs_reset"]
+
+
+ColregsEnv.__doc__ = ColregsEnv.__doc__.replace(
+    "{observation_table}", observation_table().replace("\n", "\n    ")
+).replace("{reward_table}", reward_table().replace("\n", "\n    "))

@@ -1,0 +1,239 @@
+"""The native vector env: N environments stepped in parallel in Rust, with the GIL released.
+
+Observations, rewards and flags are written into preallocated numpy buffers with no per-step
+allocation in the core. Env ``i`` is seeded ``seed + i``; a vector env of N gives the same episodes as
+N :class:`~colregs_gym.env.ColregsEnv` with those seeds.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Optional, Sequence, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from . import _core
+from .env import ColregsEnv, build_config
+from .scenarios import dumps_checked
+
+__all__ = ["ColregsVectorEnv", "make_vec"]
+
+_MODES = {
+    AutoresetMode.NEXT_STEP: "next_step",
+    AutoresetMode.SAME_STEP: "same_step",
+}
+
+
+class ColregsVectorEnv(VectorEnv):
+    """``num_envs`` :class:`~colregs_gym.env.ColregsEnv` stepped together in Rust.
+
+    Args:
+        num_envs: number of environments (1..65536).
+        autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default; the step after an episode ended resets
+            that env, ignores its action and returns the first observation with reward 0) or
+            ``AutoresetMode.SAME_STEP`` (reset within the ending step; the final observation is in
+            ``infos["final_obs"]`` and the final info in ``infos["final_info"]``).
+        copy: return copies of the observation and reward buffers (default True); with False the same
+            arrays are returned every step and overwritten by the next one (fastest).
+        render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
+        **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
+
+    Infos are dicts of arrays with boolean masks (``infos["_key"]``): ``rewards`` (a dict of the
+    weighted terms, always present), ``collision`` and ``goal`` (always present) and, for the envs whose
+    episode ended this step, ``colregs`` (an object array of report dicts).
+    """
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        autoreset_mode: Union[AutoresetMode, str] = AutoresetMode.NEXT_STEP,
+        copy: bool = True,
+        render_mode: Optional[str] = None,
+        render_config: Optional[dict] = None,
+        scoring: Optional[dict] = None,
+        **config: Any,
+    ):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise _core.InvalidValueError(f"invalid value for `num_envs`: {num_envs!r} (allowed: an integer >= 1)")
+        if isinstance(autoreset_mode, str):
+            try:
+                autoreset_mode = AutoresetMode(autoreset_mode)
+            except ValueError:
+                raise _core.InvalidValueError(
+                    f"invalid value for `autoreset_mode`: {autoreset_mode!r} (allowed: NextStep, SameStep)"
+                ) from None
+        if autoreset_mode not in _MODES:
+            raise _core.InvalidValueError(
+                f"invalid value for `autoreset_mode`: {autoreset_mode} (allowed: NEXT_STEP, SAME_STEP)"
+            )
+        if render_mode not in (None, "rgb_array"):
+            raise _core.InvalidValueError(
+                f"invalid value for `render_mode`: {render_mode!r} (allowed: None, 'rgb_array')"
+            )
+        self._config_json = build_config(config)
+        self._batch = _core.BatchCore(self._config_json, int(num_envs), _MODES[autoreset_mode])
+        self._single = ColregsEnv(**config)  # spaces and docs; never stepped
+        self._config_json = self._single._config_json
+        self.num_envs = int(num_envs)
+        self.autoreset_mode = autoreset_mode
+        self.metadata = {"autoreset_mode": autoreset_mode, "render_modes": ["rgb_array"], "render_fps": 10}
+        self.render_mode = render_mode
+        self._render_json = (
+            _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
+        )
+        self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
+        if self._scoring_json is not None:
+            _core.validate_scoring(self._scoring_json)
+        self.copy = bool(copy)
+        self.single_observation_space = self._single.observation_space
+        self.single_action_space = self._single.action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._discrete = isinstance(self.single_action_space, spaces.Discrete)
+        n, d = self.num_envs, self._batch.obs_dim
+        self._term_names = tuple(_core.reward_term_names())
+        self._obs = np.zeros((n, d), dtype=np.float32)
+        self._rewards = np.zeros(n, dtype=np.float64)
+        self._terminated = np.zeros(n, dtype=bool)
+        self._truncated = np.zeros(n, dtype=bool)
+        self._terms = np.zeros((n, len(self._term_names)), dtype=np.float32)
+        self._actions = np.zeros((n, self._batch.action_dim), dtype=np.float32)
+        self._ended = np.zeros(n, dtype=bool)
+        self._seeded = False
+        self._reset_called = False
+
+    @property
+    def core(self) -> "_core.BatchCore":
+        return self._batch
+
+    @property
+    def config(self) -> dict:
+        return json.loads(self._config_json)
+
+    def reset(self, *, seed: Optional[Union[int, Sequence[Optional[int]]]] = None, options: Optional[dict] = None):
+        """Resets every env; ``seed`` an int (env i gets ``seed + i``) or a list of N seeds;
+        ``options={"case": n}`` forces an Imazu case or thesis situation in every env."""
+        case = None
+        if options:
+            unknown = set(options) - {"case"}
+            if unknown:
+                raise _core.InvalidValueError(
+                    f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')"
+                )
+            case = options.get("case")
+        if isinstance(seed, (list, tuple)):
+            if len(seed) != self.num_envs:
+                raise _core.InvalidValueError(
+                    f"invalid value for `seed`: {len(seed)} seeds (allowed: one per env, {self.num_envs})"
+                )
+            for i, s in enumerate(seed):
+                self._batch.reset_env(i, self._obs[i], None if s is None else int(s), case)
+            first = next((s for s in seed if s is not None), None)
+            self._np_random, self._np_random_seed = gym.utils.seeding.np_random(first)
+        else:
+            if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
+            if seed is not None:
+                self._np_random, self._np_random_seed = gym.utils.seeding.np_random(int(seed))
+            core_seed = None if seed is None else int(seed)
+            if core_seed is None and not self._seeded:
+                core_seed = int(self.np_random.integers(0, 2**63))
+            if case is None:
+                self._batch.reset(self._obs, core_seed)
+            else:
+                for i in range(self.num_envs):
+                    self._batch.reset_env(i, self._obs[i], None if core_seed is None else core_seed + i, int(case))
+        self._seeded = True
+        self._reset_called = True
+        self._ended[:] = False
+        infos: dict[str, Any] = {}
+        return (self._obs.copy() if self.copy else self._obs), infos
+
+    def step(self, actions: Any):
+        if not self._reset_called:
+            raise gym.error.ResetNeeded("Cannot call step() before reset()")
+        if self._discrete:
+            a = np.asarray(actions)
+            if a.shape != (self.num_envs,) or not np.issubdtype(a.dtype, np.integer):
+                raise _core.InvalidValueError(
+                    f"invalid value for `actions`: shape {a.shape}, dtype {a.dtype} "
+                    f"(allowed: {self.num_envs} integers in [0, {self.single_action_space.n}))"
+                )
+            if np.any((a < 0) | (a >= self.single_action_space.n)):
+                raise _core.InvalidValueError(
+                    f"invalid value for `actions`: {a.tolist()} (allowed: integers in [0, {self.single_action_space.n}))"
+                )
+            self._actions[:, 0] = a
+        else:
+            try:
+                a = np.asarray(actions, dtype=np.float32)
+            except (TypeError, ValueError):
+                raise _core.InvalidValueError("invalid value for `actions`: not numeric (allowed: an (N, 2) array)") from None
+            if a.shape != (self.num_envs, 2):
+                raise _core.InvalidValueError(
+                    f"invalid value for `actions`: shape {a.shape} (allowed: ({self.num_envs}, 2), numbers in [-1, 1])"
+                )
+            self._actions[:] = a
+        was_ended = self._ended.copy()
+        self._batch.step(self._actions, self._obs, self._rewards, self._terminated, self._truncated, self._terms)
+        ended = self._terminated | self._truncated
+        self._ended = ended
+        infos = self._infos(ended, was_ended)
+        obs = self._obs.copy() if self.copy else self._obs
+        rewards = self._rewards.copy() if self.copy else self._rewards
+        return obs, rewards, self._terminated.copy(), self._truncated.copy(), infos
+
+    def _infos(self, ended: np.ndarray, was_ended: np.ndarray) -> dict[str, Any]:
+        n = self.num_envs
+        every = np.ones(n, dtype=bool)
+        infos: dict[str, Any] = {
+            "rewards": {name: self._terms[:, j].astype(np.float64) for j, name in enumerate(self._term_names)},
+            "_rewards": every,
+            "collision": self._batch.collisions(),
+            "_collision": every.copy(),
+            "goal": self._batch.goals(),
+            "_goal": every.copy(),
+        }
+        same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
+        if ended.any():
+            reports = np.full(n, None, dtype=object)
+            for i in np.flatnonzero(ended):
+                # SAME_STEP has already reset the env: its finished episode is the "last" one.
+                reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
+            if same_step:
+                final_info = {"colregs": reports, "_colregs": ended.copy()}
+                infos["final_info"] = final_info
+                infos["_final_info"] = ended.copy()
+                final = self._batch.final_observations()
+                fobs = np.full(n, None, dtype=object)
+                for i in np.flatnonzero(ended):
+                    fobs[i] = final[i]
+                infos["final_obs"] = fobs
+                infos["_final_obs"] = ended.copy()
+            else:
+                infos["colregs"] = reports
+                infos["_colregs"] = ended.copy()
+        return infos
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode")
+            return None
+        return tuple(self._batch.render(i, self._render_json) for i in range(self.num_envs))
+
+    def env_copy(self, i: int) -> "_core.GymCore":
+        """A standalone copy of env ``i``'s core."""
+        return self._batch.env_copy(int(i))
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self._single.close()
+
+
+def make_vec(env_id: str = "colregs_gym/Encounter-v0", num_envs: int = 1, **kwargs: Any) -> ColregsVectorEnv:
+    """The native vector env of a registered id, e.g. ``make_vec("colregs_gym/Imazu-v0", 64)``;
+    same as ``gymnasium.make_vec(env_id, num_envs, vectorization_mode="vector_entry_point", **kwargs)``."""
+    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
