@@ -1,0 +1,119 @@
+"""Scripted baselines as policies in the env's own action space.
+
+    env = gymnasium.make("colregs_gym/Imazu-v0")
+    policy = SetBasedGuidance(preset="improved")
+    obs, info = env.reset(seed=0)
+    while True:
+        obs, r, terminated, truncated, info = env.step(policy(env))
+        if terminated or truncated:
+            break
+
+Each baseline keeps its own internal state (SBG's mode and waypoints, VO's held decision) across the
+steps of an episode; it notices a new episode when the env's time goes back to 0. ``predict`` mirrors
+SB3's ``model.predict`` so evaluation code can treat a baseline and a trained model alike, given the
+env the baseline is bound to (``policy.bind(env)``).
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from .scenarios import dumps_checked
+
+__all__ = ["Baseline", "PathFollowing", "VelocityObstacle", "SetBasedGuidance"]
+
+
+def _core_env(env: Any) -> "_core.GymCore":
+    u = getattr(env, "unwrapped", env)
+    core = getattr(u, "core", None)
+    if not isinstance(core, _core.GymCore):
+        raise _core.InvalidValueError(
+            f"invalid value for `env`: {type(env).__name__} (allowed: a colregs_gym.ColregsEnv, possibly wrapped)"
+        )
+    return core
+
+
+class Baseline:
+    """A scripted pilot (``los``, ``vo``, ``sbg`` with a preset) acting through a ColregsEnv."""
+
+    #: Core policy name, e.g. "vo".
+    method = "los"
+
+    def __init__(self, preset: Optional[str] = None, **params: Any):
+        self.preset = preset
+        self.params = dict(params)
+        self._pilot = _core.PilotCore(self.policy_name, dumps_checked(self.params, "policy params") if self.params else None)
+        self._env: Any = None
+        self._last_t: Optional[float] = None
+
+    @property
+    def policy_name(self) -> str:
+        """The name :func:`colregs_gym.simulate` takes, e.g. ``vo:improved``."""
+        return self.method if self.preset is None else f"{self.method}:{self.preset}"
+
+    def bind(self, env: Any) -> "Baseline":
+        """Binds the env whose state :meth:`predict` reads."""
+        _core_env(env)
+        self._env = env
+        return self
+
+    def reset(self) -> None:
+        self._pilot.reset()
+        self._last_t = None
+
+    def __call__(self, env: Any) -> Any:
+        """The action for the env's current state, in its action space."""
+        core = _core_env(env)
+        t = float(core.world_state()["t"])
+        if self._last_t is None or t < self._last_t:
+            self._pilot.reset()
+        self._last_t = t
+        a = core.pilot_action(self._pilot)
+        if core.n_discrete is not None:
+            return np.int64(round(float(a[0])))
+        return a
+
+    def predict(self, observation: Any = None, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        """SB3-style ``(action, state)`` for the bound env (the observation is not needed)."""
+        if self._env is None:
+            raise _core.InvalidValueError("invalid value for `env`: none bound (allowed: call policy.bind(env) first)")
+        return self(self._env), None
+
+    def debug_state(self) -> dict:
+        """The pilot's internal state (VO cones, SBG mode, waypoints and safety circles)."""
+        return json.loads(self._pilot.debug_state_json())
+
+    def __repr__(self) -> str:
+        args = "".join(f", {k}={v!r}" for k, v in self.params.items())
+        return f"{type(self).__name__}(preset={self.preset!r}{args})"
+
+
+class PathFollowing(Baseline):
+    """Pure LOS path following at cruise speed (the zero action)."""
+
+    method = "los"
+
+    def __init__(self):
+        super().__init__(None)
+
+
+class VelocityObstacle(Baseline):
+    """Velocity Obstacle (thesis §3.7, §5.2.4); ``preset`` ``"thesis"`` or ``"improved"``."""
+
+    method = "vo"
+
+    def __init__(self, preset: str = "thesis", **params: Any):
+        super().__init__(preset, **params)
+
+
+class SetBasedGuidance(Baseline):
+    """Set-Based Guidance (thesis Chapter 4); ``preset`` ``"thesis"`` or ``"improved"``."""
+
+    method = "sbg"
+
+    def __init__(self, preset: str = "thesis", **params: Any):
+        super().__init__(preset, **params)

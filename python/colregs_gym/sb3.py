@@ -1,0 +1,164 @@
+"""A stable-baselines3 ``VecEnv`` over the native vector env (``pip install stable-baselines3``).
+
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+    from colregs_gym.sb3 import ColregsVecEnv
+
+    venv = VecNormalize(VecMonitor(ColregsVecEnv("colregs_gym/Encounter-v0", num_envs=16, seed=0)))
+    PPO("MlpPolicy", venv).learn(100_000)
+
+It follows SB3's conventions: episodes reset inside the ending step, the final observation is in
+``infos[i]["terminal_observation"]``, ``infos[i]["TimeLimit.truncated"]`` marks truncation, and the
+episode's COLREGs report is in ``infos[i]["colregs"]``. Rewards are float32.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Iterable, Optional, Sequence, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
+
+from . import _core
+from .registration import ENV_IDS
+from .vector import ColregsVectorEnv
+
+__all__ = ["ColregsVecEnv"]
+
+#: Per-env methods that ``env_method`` can call (name -> what it returns).
+_ENV_METHODS = ("scenario", "history", "colregs_report", "render")
+
+
+class ColregsVecEnv(VecEnv):
+    """``num_envs`` environments of a registered id (or a config) stepped in Rust, for SB3.
+
+    Args:
+        env_id: a registered id (its default kwargs apply, overridden by ``config``).
+        num_envs: number of environments.
+        seed: env ``i`` is seeded ``seed + i`` at the first reset (None: drawn from entropy).
+        render_mode: ``None`` or ``"rgb_array"``.
+        **config: the env config (see :class:`colregs_gym.ColregsEnv`).
+
+    ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
+    ``observation_space``, ...) and any attribute set with ``set_attr`` on one env;
+    ``env_method`` calls per-env tools: ``scenario``, ``history``, ``colregs_report``, ``render``.
+    """
+
+    def __init__(
+        self,
+        env_id: str = "colregs_gym/Encounter-v0",
+        num_envs: int = 8,
+        seed: Optional[int] = None,
+        render_mode: Optional[str] = None,
+        **config: Any,
+    ):
+        if env_id not in ENV_IDS:
+            raise _core.UnknownNameError(f"unknown env id `{env_id}` (known: {', '.join(ENV_IDS)})")
+        kwargs = dict(ENV_IDS[env_id])
+        kwargs.update(config)
+        self.env_id = env_id
+        self.render_mode = render_mode
+        self._venv = ColregsVectorEnv(
+            num_envs=num_envs, autoreset_mode=AutoresetMode.SAME_STEP, copy=False, render_mode=render_mode, **kwargs
+        )
+        self._single = self._venv._single
+        self._single.spec = gym.spec(env_id)
+        self._attrs: list[dict[str, Any]] = [{} for _ in range(num_envs)]
+        self._actions: Optional[np.ndarray] = None
+        self._discrete = isinstance(self._venv.single_action_space, gym.spaces.Discrete)
+        super().__init__(num_envs, self._venv.single_observation_space, self._venv.single_action_space)
+        if seed is not None:
+            self.seed(seed)
+
+    @property
+    def core(self) -> "_core.BatchCore":
+        return self._venv.core
+
+    # -- stepping ------------------------------------------------------------------------------
+    def reset(self):
+        seeds = list(self._seeds)
+        case = None
+        opts = [o for o in self._options if o]
+        if opts:
+            case = opts[0].get("case")
+        if all(s is None for s in seeds):
+            obs, _ = self._venv.reset(options={"case": case} if case is not None else None)
+        else:
+            obs, _ = self._venv.reset(seed=seeds, options={"case": case} if case is not None else None)
+        self._reset_seeds()
+        self._reset_options()
+        return obs.copy()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        actions = self._actions
+        if self._discrete:
+            actions = np.asarray(actions).reshape(self.num_envs).astype(np.int64)
+        obs, rewards, terminated, truncated, infos = self._venv.step(actions)
+        dones = terminated | truncated
+        terms = infos["rewards"]
+        names = list(terms)
+        out_infos: list[dict[str, Any]] = []
+        final = infos.get("final_info", {})
+        final_obs = infos.get("final_obs")
+        for i in range(self.num_envs):
+            info: dict[str, Any] = {"rewards": {n: float(terms[n][i]) for n in names}}
+            if dones[i]:
+                info["terminal_observation"] = final_obs[i].copy()
+                info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+                info["colregs"] = final["colregs"][i]
+                info["collision"] = bool(final["colregs"][i]["collision"])
+            out_infos.append(info)
+        return obs.copy(), rewards.astype(np.float32), dones, out_infos
+
+    def close(self) -> None:
+        self._venv.close()
+
+    # -- attributes ----------------------------------------------------------------------------
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        out = []
+        for i in self._get_indices(indices):
+            if attr_name in self._attrs[i]:
+                out.append(self._attrs[i][attr_name])
+            elif attr_name == "render_mode":
+                out.append(self.render_mode)
+            else:
+                out.append(getattr(self._single, attr_name))
+        return out
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        for i in self._get_indices(indices):
+            self._attrs[i][attr_name] = value
+
+    def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
+        if method_name not in _ENV_METHODS:
+            raise _core.UnknownNameError(
+                f"unknown env method `{method_name}` (known: {', '.join(_ENV_METHODS)})"
+            )
+        core = self._venv.core
+        out = []
+        for i in self._get_indices(indices):
+            if method_name == "scenario":
+                from .scenarios import Scenario
+
+                out.append(Scenario(core.scenario_json(i)))
+            elif method_name == "history":
+                out.append(core.history(i))
+            elif method_name == "colregs_report":
+                out.append(json.loads(core.score_json(i)))
+            else:
+                out.append(core.render(i, None))
+        return out
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def get_images(self) -> Sequence[Optional[np.ndarray]]:
+        if self.render_mode != "rgb_array":
+            return [None] * self.num_envs
+        return list(self._venv.render())
