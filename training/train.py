@@ -1,0 +1,238 @@
+#!/usr/bin/env python3
+"""Train a collision-avoidance agent with stable-baselines3 (PPO or SAC) on the native vector env.
+
+    python training/train.py --config training/configs/ppo.toml --out runs/ppo
+    python training/train.py --config training/configs/ppo.toml --set total_timesteps=200000 --set ppo.learning_rate=1e-4
+
+Writes into ``--out``: ``config.json`` (the resolved config), TensorBoard logs (``tb/``, when
+tensorboard is installed), checkpoints (``checkpoints/``), the evaluation history on the Imazu suite
+(``eval.csv``), the best model by that evaluation (``best_model.zip`` + ``best_model_vecnormalize.pkl``)
+and the final one (``final_model.zip`` + ``final_model_vecnormalize.pkl``). Evaluate or benchmark a
+saved model with ``colregs-gym benchmark --model runs/ppo/best_model.zip``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import csv
+import json
+import math
+import os
+import sys
+import time
+from typing import Any
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11
+    import tomli as tomllib  # type: ignore[no-redef]
+
+DEFAULTS: dict[str, Any] = {
+    "algo": "ppo",
+    "env_id": "colregs_gym/Encounter-v0",
+    "env": {},
+    "num_envs": 16,
+    "seed": 0,
+    "total_timesteps": 2_000_000,
+    "torch_threads": 1,
+    "ppo": {
+        "n_steps": 256,
+        "batch_size": 1024,
+        "n_epochs": 5,
+        "learning_rate": 3e-4,
+        "gamma": 0.995,
+        "gae_lambda": 0.95,
+        "clip_range": 0.2,
+        "ent_coef": 0.0,
+        "net_arch": [128, 128],
+    },
+    "sac": {
+        "learning_rate": 3e-4,
+        "buffer_size": 300_000,
+        "batch_size": 256,
+        "gamma": 0.995,
+        "tau": 0.005,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        "learning_starts": 10_000,
+        "net_arch": [256, 256],
+    },
+    "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
+    "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000},
+    "checkpoint_every_steps": 500_000,
+}
+
+
+def deep_update(base: dict, upd: dict, path: str = "") -> dict:
+    for k, v in upd.items():
+        key = f"{path}{k}"
+        if k not in base:
+            raise SystemExit(f"train.py: unknown config key `{key}` (known: {', '.join(sorted(base))})")
+        if isinstance(base[k], dict) and k != "env":
+            if not isinstance(v, dict):
+                raise SystemExit(f"train.py: `{key}` must be a table")
+            deep_update(base[k], v, key + ".")
+        else:
+            base[k] = v
+    return base
+
+
+def parse_set(items: list[str]) -> dict:
+    out: dict = {}
+    for item in items:
+        if "=" not in item:
+            raise SystemExit(f"train.py: --set expects key=value, got `{item}`")
+        key, raw = item.split("=", 1)
+        try:
+            value = json.loads(raw)
+        except json.JSONDecodeError:
+            value = raw
+        node = out
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        node[parts[-1]] = value
+    return out
+
+
+def load_config(path: str | None, sets: list[str]) -> dict:
+    cfg = copy.deepcopy(DEFAULTS)
+    if path:
+        with open(path, "rb") as f:
+            deep_update(cfg, tomllib.load(f))
+    deep_update(cfg, parse_set(sets))
+    if cfg["algo"] not in ("ppo", "sac"):
+        raise SystemExit(f"train.py: invalid value for `algo`: {cfg['algo']!r} (allowed: ppo, sac)")
+    return cfg
+
+
+def eval_scenarios(cfg: dict):
+    from colregs_gym import benchmark
+
+    e = cfg["eval"]
+    if e["suite"] == "random":
+        return benchmark.suite_scenarios("random", n_random=max(1, e["n_random"]), seed=e["seed"])
+    return benchmark.suite_scenarios(e["suite"])
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", help="a TOML config file (training/configs/*.toml)")
+    ap.add_argument("--set", action="append", default=[], help="override a config key: key=value (dotted keys)")
+    ap.add_argument("--out", default="runs/latest", help="output directory")
+    ap.add_argument("--quiet", action="store_true")
+    args = ap.parse_args(argv)
+    cfg = load_config(args.config, args.set)
+
+    import numpy as np
+    import torch
+    from stable_baselines3 import PPO, SAC
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from colregs_gym.evaluation import run_episode
+    from colregs_gym.metrics import episode_metrics
+    from colregs_gym.sb3 import ColregsVecEnv
+
+    torch.set_num_threads(int(cfg["torch_threads"]))
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "config.json"), "w", encoding="utf-8") as f:
+        json.dump({**cfg, "env_config": {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}}, f, indent=1)
+
+    venv = ColregsVecEnv(cfg["env_id"], num_envs=int(cfg["num_envs"]), seed=int(cfg["seed"]), **cfg["env"])
+    venv = VecMonitor(venv)
+    vn = cfg["vecnormalize"]
+    venv = VecNormalize(venv, norm_obs=vn["norm_obs"], norm_reward=vn["norm_reward"], clip_obs=vn["clip_obs"], gamma=vn["gamma"])
+
+    try:
+        import tensorboard  # noqa: F401
+
+        tb = os.path.join(args.out, "tb")
+    except ImportError:
+        tb = None
+        print("train.py: tensorboard not installed, no TensorBoard logs", file=sys.stderr)
+
+    algo = cfg["algo"]
+    hp = dict(cfg[algo])
+    net_arch = hp.pop("net_arch")
+    common = dict(policy="MlpPolicy", env=venv, seed=int(cfg["seed"]), device="cpu", verbose=0 if args.quiet else 1,
+                  tensorboard_log=tb, policy_kwargs={"net_arch": net_arch})
+    model = PPO(**common, **hp) if algo == "ppo" else SAC(**common, **hp)
+
+    scenarios = eval_scenarios(cfg)
+    env_config = {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}
+    eval_path = os.path.join(args.out, "eval.csv")
+
+    class EvalCallback(BaseCallback):
+        """Every ``eval.every_steps``: the deterministic policy on the evaluation suite."""
+
+        def __init__(self):
+            super().__init__()
+            self.next_eval = 0
+            self.best = (-math.inf, -math.inf)
+            self.rows: list[dict] = []
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= self.next_eval:
+                self.next_eval += int(cfg["eval"]["every_steps"])
+                self.evaluate()
+            return True
+
+        def _on_training_end(self) -> None:
+            self.evaluate()
+
+        def evaluate(self) -> None:
+            vnorm: VecNormalize = self.model.get_env()
+
+            def act(obs, env):
+                o = vnorm.normalize_obs(obs[None, :])[0].astype(np.float32)
+                a, _ = self.model.predict(o, deterministic=True)
+                return a
+
+            t0 = time.monotonic()
+            ms = [episode_metrics(run_episode(act, s, env_config)) for s in scenarios]
+            row = {
+                "timesteps": self.num_timesteps,
+                "collision_rate": float(np.mean([m["collision"] for m in ms])),
+                "goal_rate": float(np.mean([m["goal"] for m in ms])),
+                "colregs_overall": float(np.mean([m["overall"] for m in ms])),
+                "min_range_median_m": float(np.median([m["min_range_m"] for m in ms])),
+                "seconds": time.monotonic() - t0,
+            }
+            self.rows.append(row)
+            for k in ("collision_rate", "goal_rate", "colregs_overall", "min_range_median_m"):
+                self.logger.record(f"eval/{k}", row[k])
+            with open(eval_path, "w", newline="", encoding="utf-8") as f:
+                w = csv.DictWriter(f, fieldnames=list(row))
+                w.writeheader()
+                w.writerows(self.rows)
+            key = (-row["collision_rate"], row["colregs_overall"])
+            if key > self.best:
+                self.best = key
+                self.model.save(os.path.join(args.out, "best_model"))
+                vnorm.save(os.path.join(args.out, "best_model_vecnormalize.pkl"))
+            if not args.quiet:
+                print(f"[eval @ {row['timesteps']}] " + ", ".join(f"{k}={v:.3f}" for k, v in row.items() if k != "timesteps"), flush=True)
+
+    callbacks = CallbackList([
+        CheckpointCallback(save_freq=max(1, int(cfg["checkpoint_every_steps"]) // int(cfg["num_envs"])),
+                           save_path=os.path.join(args.out, "checkpoints"), save_vecnormalize=True),
+        EvalCallback(),
+    ])
+    t0 = time.monotonic()
+    model.learn(total_timesteps=int(cfg["total_timesteps"]), callback=callbacks, progress_bar=False)
+    model.save(os.path.join(args.out, "final_model"))
+    venv.save(os.path.join(args.out, "final_model_vecnormalize.pkl"))
+    print(f"trained {cfg['total_timesteps']} steps in {time.monotonic() - t0:.0f} s; outputs in {args.out}")
+    return 0
+
+
+def _registered_kwargs(env_id: str) -> dict:
+    from colregs_gym.registration import ENV_IDS
+
+    return dict(ENV_IDS[env_id])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
