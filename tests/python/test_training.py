@@ -26,7 +26,8 @@ def test_smoke_training_run_writes_models_and_evaluations(tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     for name in ("config.json", "best_model.zip", "best_model_vecnormalize.pkl", "final_model.zip", "eval.csv"):
         assert (out / name).exists(), name
-    rows = list(csv.DictReader(open(out / "eval.csv")))
+    with open(out / "eval.csv", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
     assert rows and all(0.0 <= float(r["collision_rate"]) <= 1.0 for r in rows)
     # The saved model runs through the benchmark's runner on a thesis scenario.
     ep = model_runner(str(out / "best_model.zip"))(cg.scenarios.thesis("head_on"))
