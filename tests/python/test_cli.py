@@ -41,3 +41,23 @@ def test_console_script_is_installed():
     )
     assert r.returncode == 0, r.stderr
     assert "imazu/01" in r.stdout
+
+
+def test_every_preset_runs_from_the_cli(capsys):
+    specs = [f"thesis:{n}" for n in cg.scenarios.thesis_names()] + [f"imazu:{c}" for c in range(1, 23)]
+    for spec in specs:
+        assert main(["simulate", spec, "--policy", "los"]) == 0, spec
+    out = capsys.readouterr().out
+    assert out.count("COLREGs overall score") == len(specs)
+
+
+def test_generate_and_benchmark_commands(tmp_path, capsys):
+    out = tmp_path / "d.jsonl"
+    assert main(["generate", "--n", "3", "--policy", "sbg:improved", "--suite", "thesis", "--out", str(out), "--no-progress"]) == 0
+    assert len(out.read_text().splitlines()) == 3
+    assert main(["generate", "--n", "0", "--policy", "vo", "--out", str(out)]) == 2
+    assert main(["generate", "--n", "2", "--policy", "nope", "--out", str(out)]) == 2
+    assert main(["benchmark", "--suites", "thesis", "--methods", "los,vo", "--out", str(tmp_path / "b"),
+                 "--no-plots", "--no-progress"]) == 0
+    assert "vo" in capsys.readouterr().out
+    assert main(["benchmark", "--suites", "nope", "--out", str(tmp_path / "b")]) == 2
