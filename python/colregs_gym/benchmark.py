@@ -137,9 +137,12 @@ def _nanmin(x: Iterable[float]) -> float:
 def summarise(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """One row per (suite, method): rates, medians, means and worst cases."""
     out = []
-    keys = sorted({(r["suite"], r["method"]) for r in rows}, key=lambda k: (SUITES.index(k[0]) if k[0] in SUITES else 99, k[1]))
+    # Suites in their built-in order, methods in the order they ran.
     order = {m: i for i, m in enumerate(dict.fromkeys(r["method"] for r in rows))}
-    keys.sort(key=lambda k: (SUITES.index(k[0]) if k[0] in SUITES else 99, order[k[1]]))
+    keys = sorted(
+        {(r["suite"], r["method"]) for r in rows},
+        key=lambda k: (SUITES.index(k[0]) if k[0] in SUITES else len(SUITES), order[k[1]]),
+    )
     for suite, method in keys:
         rs = [r for r in rows if r["suite"] == suite and r["method"] == method]
         mr = np.array([r["min_range_m"] for r in rs if math.isfinite(r["min_range_m"])])
