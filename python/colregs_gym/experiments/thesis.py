@@ -20,6 +20,7 @@ debug traces for drawing the VO cones and SBG circles); nothing is simulated in 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
 import os
@@ -32,6 +33,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from PIL import Image  # noqa: E402  (a matplotlib dependency)
 
 from .. import _core, scenarios  # noqa: E402
 from ..episode import Episode  # noqa: E402
@@ -142,6 +144,8 @@ DEFINITIONS = {
     "F_x sits at its limit whenever the pilot asks for the cruise speed)",
     "dpsi_deg": "the COLREGs report's largest course change relative to the course at detection, up to the "
     "closest approach [deg] (dpsi_port_deg, dpsi_starboard_deg: the largest to each side)",
+    "r_max_deg_s": "largest |yaw rate| [deg/s]",
+    "psi_d_jump_deg": "largest change of the heading set-point from one sample to the next [deg]",
     "t_slow_s": f"time with the speed over ground more than {SLOW_MPS} m/s below the initial speed [s]",
     "max_xte_m": "largest |cross-track error| to the nominal path [m]",
     "t_on_path_s": f"time from which |cross-track error| stays <= {ON_PATH_M} m to the end of the run [s]",
@@ -456,6 +460,8 @@ def scenario_row(run: Run, reference: Optional[Episode] = None) -> dict[str, Any
         "t_on_heading_s": _settle_time(t, _wrap_deg(psi - _path_bearing_deg(ep)), ON_HEADING_DEG),
         "speed_reversals": len(reversals(u, SPEED_REVERSAL_MPS)),
         "u_min_mps": float(u.min()),
+        "r_max_deg_s": float(np.max(np.abs(np.degrees(ep.own[:, 5])))),
+        "psi_d_jump_deg": float(np.max(np.abs(_wrap_deg(np.degrees(np.diff(ep.setpoint[:, 1])))), initial=0.0)),
         "t_slow_s": float(np.count_nonzero(u < u[0] - SLOW_MPS) * ep.dt),
         "heading_range_deg": [float(psi.min()), float(psi.max())],
         "overall": float(rep.get("overall", math.nan)),
@@ -498,10 +504,12 @@ def sbg_at_contact(run: Run) -> Optional[dict[str, Any]]:
     contact): its mode, the target it was avoiding (the plan's anchor, as a target index), the
     situation and side it had chosen for it, and a diagnosis:
 
-    * ``stood on``: avoiding the target that hit it, by keeping course (crossing from the left);
-    * ``avoiding another target``: hit by a target while its plan was for a different one (SBG handles
-      one obstacle at a time);
-    * ``avoiding it``: hit by the target it was avoiding (the manoeuvre came too late or was too small);
+    * ``stood on``: avoiding the target that hit it (or its merged cluster), by keeping course (crossing
+      from the left);
+    * ``avoiding another target``: hit by a target while its plan was for a different one, not merged
+      with it (SBG handles one obstacle at a time);
+    * ``avoiding it``: hit by the target (or a member of the merged cluster) it was avoiding: the
+      manoeuvre came too late or was too small;
     * ``path following``: not in obstacle avoidance (the mode switch released or never triggered)."""
     ep = run.episode
     if not ep.contact or not run.trace:
@@ -511,9 +519,10 @@ def sbg_at_contact(run: Run) -> Optional[dict[str, Any]]:
     d = before[-1] if before else run.trace[0][1]
     act = d.get("active") if d.get("mode") == "obstacle_avoidance" else None
     anchor = int(act["anchor_id"]) - 1 if act and act.get("anchor_id") is not None else None
+    members = {int(i) - 1 for c in d.get("circles", []) if c.get("active") for i in c["ids"]}
     if act is None:
         why = "path following"
-    elif anchor != hit:
+    elif hit not in members | {anchor}:
         why = "avoiding another target"
     elif act.get("side") is None:
         why = "stood on"
@@ -753,8 +762,9 @@ def trajectory_figure(run: Run, path: str) -> str:
     k = ep.targets.shape[0]
     w = np.asarray(ep.scenario.data["own_ship"]["waypoints_m"], dtype=float)
     span = float(np.ptp(np.r_[w[:, 0], ep.own[:, 0]]))
-    fig, axes = plt.subplots(1, 1 + k, figsize=(1.7 + 3.0 * k, 3.5), squeeze=False,
-                             gridspec_kw={"width_ratios": [0.55 * 2 * _ZOOM_HALF_M * 1.8 / max(span, 1.0) * 2.2] + [1.0] * k})
+    ratio = max(0.4, 2.0 * _ZOOM_HALF_M / max(span, 1.0))
+    fig, axes = plt.subplots(1, 1 + k, figsize=(0.6 + 3.0 * (k + ratio), 3.5), squeeze=False,
+                             gridspec_kw={"width_ratios": [ratio] + [1.0] * k})
     ax0 = axes[0][0]
     _draw_tracks(ax0, run)
     for j in range(k):
@@ -762,7 +772,7 @@ def trajectory_figure(run: Run, path: str) -> str:
         c = ep.own[i, :2]
         ax0.add_patch(plt.Rectangle((c[1] - _ZOOM_HALF_M, c[0] - _ZOOM_HALF_M), 2 * _ZOOM_HALF_M, 2 * _ZOOM_HALF_M,
                                     fill=False, color="0.6", lw=0.6))
-    half = max(_ZOOM_HALF_M, float(np.max(np.abs(ep.own[:, 1]))) + 30.0)
+    half = max(ratio * span / 2.0, float(np.max(np.abs(ep.own[:, 1]))) + 30.0)
     ax0.set_xlim(-half, half)
     _style(ax0, "track")
     ax0.legend(fontsize=5, loc="lower left")
@@ -775,8 +785,13 @@ def trajectory_figure(run: Run, path: str) -> str:
 
 
 def _save(fig: Any, path: str, dpi: int = 100) -> str:
-    fig.savefig(path, dpi=dpi)
+    """Saves ``fig`` as a PNG with a 128-colour palette (a third of the size of a full-colour one)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="png")
     plt.close(fig)
+    buf.seek(0)
+    with Image.open(buf) as im:
+        im.convert("RGB").quantize(colors=128, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
     return path
 
 
@@ -1193,42 +1208,102 @@ def _f(x: Any, nd: int = 1) -> str:
 
 
 def _side_str(t: Mapping[str, Any]) -> str:
-    s = f"{t['side'][0].upper()}"
+    s = t["side"][0].upper()
     if t.get("crossing"):
         s += "/" + t["crossing"]
     return s
 
 
+def _table(head: Sequence[str], rows: Iterable[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
 def scenario_table(result: Mapping[str, Any]) -> str:
-    head = ("| situation | method | collision | d_min per target [m] | side (P/S) / crossing | t_goal [s] | delay [s] "
-            "| t_manoeuvre [s] | r_manoeuvre [m] | reversals | wiggles | turns | ∫\\|F_x\\| [s] | ∫\\|F_y\\| [s] | F_y peaks "
-            "| F_y sat. [s] | max xte [m] | on path at [s] | overall |")
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    """Table 1: outcome, distances, sides, timing and the overall COLREGs score, every method."""
+    head = ["situation", "method", "collision", "d_min per target [m]", "side / crossing", "Δψ per target [deg]",
+            "t_goal [s]", "delay [s]", "t_manoeuvre [s]", "r_manoeuvre [m]", "overall"]
+    rows = []
     for s in result["situations"]:
         for m in result["methods"]:
             r = result["thesis"][s][m]
-            dm = ", ".join(_f(t["d_min_m"]) for t in r["targets"])
-            sd = ", ".join(_side_str(t) for t in r["targets"])
-            lines.append(
-                f"| {s} | {m} | {_f(r['collision'])} | {dm} | {sd} | {_f(r['t_goal_s'])} | {_f(r.get('delay_s'))} "
-                f"| {_f(r['t_manoeuvre_s'])} | {_f(r['r_manoeuvre_m'], 0)} | {r['reversals']} | {r['wiggles']} | {r['turns']} "
-                f"| {_f(r['int_fx'])} | {_f(r['int_fy'])} | {r['fy_peaks']} | {_f(r['fy_sat_s'])} | {_f(r['max_xte_m'])} "
-                f"| {_f(r['t_on_path_s'])} | {_f(r['overall'], 2)} |"
-            )
-    return "\n".join(lines)
+            rows.append([s, m, _f(r["collision"]), ", ".join(_f(t["d_min_m"]) for t in r["targets"]),
+                         ", ".join(_side_str(t) for t in r["targets"]), ", ".join(_f(t["dpsi_deg"]) for t in r["targets"]),
+                         _f(r["t_goal_s"]), _f(r.get("delay_s")), _f(r["t_manoeuvre_s"]), _f(r["r_manoeuvre_m"], 0),
+                         _f(r["overall"], 2)])
+    return _table(head, rows)
+
+
+def quality_table(result: Mapping[str, Any]) -> str:
+    """Table 2: manoeuvre quality of the avoiding methods."""
+    head = ["situation", "method", "reversals", "wiggles", "turns", "straight", "∫\\|F_x\\| [s]", "F_x eased [s]",
+            "∫\\|F_y\\| [s]", "F_y peaks", "F_y sat. [s]", "max xte [m]", "on path at [s]", "on heading at [s]",
+            "speed reversals", "U_min [m/s]", "slowed [s]", "‖p−p_ref‖ at end [m]", "max \\|r\\| [deg/s]", "max ψ_d jump [deg]"]
+    rows = []
+    for s in result["situations"]:
+        for m in (x for x in result["methods"] if x != "los"):
+            r = result["thesis"][s][m]
+            rows.append([s, m, str(r["reversals"]), str(r["wiggles"]), str(r["turns"]), _f(r["straight"], 2), _f(r["int_fx"]),
+                         _f(r["fx_off_s"]), _f(r["int_fy"]), str(r["fy_peaks"]), _f(r["fy_sat_s"]), _f(r["max_xte_m"]),
+                         _f(r["t_on_path_s"]), _f(r["t_on_heading_s"]), str(r["speed_reversals"]), _f(r["u_min_mps"], 2),
+                         _f(r["t_slow_s"]), _f(r.get("dp_end_m")), _f(r["r_max_deg_s"], 2), _f(r["psi_d_jump_deg"])])
+    return _table(head, rows)
 
 
 def rules_table(result: Mapping[str, Any]) -> str:
+    """Table 3: the COLREGs report's rule scores (minimum over pairs) of the avoiding methods."""
     names = ("S8", "S13", "S14", "S15", "S16", "S17")
-    lines = ["| situation | method | " + " | ".join(names) + " | overall | straight | speed reversals | U_min [m/s] | "
-             "on heading at [s] | ‖p−p_ref‖ at end [m] |", "|" + "---|" * (len(names) + 8)]
+    rows = []
     for s in result["situations"]:
-        for m in result["methods"]:
+        for m in (x for x in result["methods"] if x != "los"):
             r = result["thesis"][s][m]
-            sc = " | ".join(_f(r["rules"].get(n), 2) for n in names)
-            lines.append(f"| {s} | {m} | {sc} | {_f(r['overall'], 2)} | {_f(r['straight'], 2)} | {r['speed_reversals']} "
-                         f"| {_f(r['u_min_mps'], 2)} | {_f(r['t_on_heading_s'])} | {_f(r.get('dp_end_m'))} |")
-    return "\n".join(lines)
+            rows.append([s, m] + [_f(r["rules"].get(n), 2) for n in names] + [_f(r["overall"], 2)])
+    return _table(["situation", "method", *names, "overall"], rows)
+
+
+#: Claim tables: title -> (situations filter, columns).
+_CLAIM_TABLES = (
+    ("Rule 8(b): heading changes (C2)", "C2_rule8b_straighter_fewer_steps",
+     ("reversals", "wiggles", "turns", "straight", "dpsi_deg")),
+    ("Rule 16: first manoeuvre (C3)", "C3_rule16_vo_acts_earlier", ("t_manoeuvre_s", "r_manoeuvre_m")),
+    ("Control forces (C4)", "C4_tau_peaks", ("fy_peaks", "fy_sat_s", "int_fy")),
+    ("Deviation and return (C5)", "C5_sbg_deviates_more_returns_later",
+     ("max_xte_m", "t_on_path_s", "delay_s", "dp_end_m")),
+    ("Combined situation: speed and heading, Figs. 6.11-6.12 (C6)", "C6_speed_and_heading_combined",
+     ("speed_reversals", "u_min_mps", "reversals_first_30s", "t_on_heading_s")),
+)
+
+
+def _cell(v: Any, column: str) -> str:
+    if isinstance(v, list):
+        return "/".join(_f(x, 0) if isinstance(x, float) else _f(x) for x in v)
+    return _f(v, 2 if column in ("straight", "u_min_mps") else 1)
+
+
+def claim_tables(result: Mapping[str, Any]) -> str:
+    """The claim evidence as tables, VO beside SBG (same preset family) per situation."""
+    out = []
+    for title, key, cols in _CLAIM_TABLES:
+        ev = result["claims"].get(key) or {}
+        if not ev:
+            continue
+        head = ["situation", "presets"] + [f"{c} {w}" for c in cols for w in ("VO", "SBG")]
+        rows = []
+        for k, v in ev.items():
+            s, p = k.split("|")
+            rows.append([s, p] + [_cell(v[c][w], c) for c in cols for w in ("vo", "sbg")])
+        out += [f"### {title}", "", _table(head, rows), ""]
+    cl = result["claims"].get("C7_crossing_left_stand_on")
+    if cl:
+        head = ["method", "collision", "d_min [m]", "t_manoeuvre [s]", "r_manoeuvre [m]", "largest turn to port / "
+                "starboard before CPA [deg]", "side / crossing", "S17", "overall"]
+        rows = [[m, _f(x["collision"]), _f(x["d_min_m"]), _f(x["t_manoeuvre_s"]), _f(x["r_manoeuvre_m"], 0),
+                 f"{_f(x['dpsi_port_deg'])} / {_f(x['dpsi_starboard_deg'])}",
+                 _side_str({"side": x["side"], "crossing": x["crossing"]}), _f(x["S17"], 2), _f(x["overall"], 2)]
+                for m, x in cl.items()]
+        out += ["### Crossing from the left, the target does not give way (C7)", "", _table(head, rows), ""]
+    return "\n".join(out)
 
 
 def imazu_table(result: Mapping[str, Any]) -> str:
@@ -1299,6 +1374,9 @@ def ablation_table(result: Mapping[str, Any], family: str) -> str:
         lines.append("| Imazu collisions | " + " | ".join(
             f"{im[lab]['collisions']} ({', '.join(map(str, im[lab]['collision_cases'])) or '-'})" for lab in labels) + " |")
         lines.append("| Imazu worst d_min [m] | " + " | ".join(f"{im[lab]['worst_d_min_m']:.1f}" for lab in labels) + " |")
+        if family == "sbg":
+            lines.append("| Imazu, at contact: stood on / avoiding another / avoiding it / path following | " + " | ".join(
+                " / ".join(str(v) for v in (im[lab]["diagnoses"] or {}).values()) or "-" for lab in labels) + " |")
     return "\n".join(lines)
 
 
@@ -1319,9 +1397,12 @@ def render_markdown(result: Mapping[str, Any]) -> str:
             for s, v in result["reference_check"].items())]
     out += ["", "Path following without targets reaches the last waypoint at: " + ", ".join(
         f"{s} {_f(v['t_goal_s'])} s" for s, v in result["reference_runs"].items())]
-    out += ["", "## Thesis situations", "", "Side: P/S = the target on the own ship's port/starboard side at the "
-            "closest approach; for crossings, whether the own ship crossed the target's track ahead of or astern of it.",
-            "", scenario_table(result), "", "### COLREGs scores and the remaining columns", "", rules_table(result)]
+    out += ["", "## Thesis situations", "", "### Table 1: outcome", "",
+            "Side: P/S/A = the target on the own ship's port/starboard side (or dead ahead) at the closest approach; "
+            "for crossings, whether the own ship crossed the target's track ahead of or astern of it. Δψ: the "
+            "COLREGs report's largest course change before the closest approach.", "", scenario_table(result), "",
+            "### Table 2: manoeuvre quality", "", quality_table(result), "", "### Table 3: COLREGs rule scores", "",
+            rules_table(result), "", "## Claim evidence", "", claim_tables(result)]
     for fam in ("sbg", "vo"):
         t = ablation_table(result, fam)
         if t:
@@ -1334,7 +1415,7 @@ def render_markdown(result: Mapping[str, Any]) -> str:
         ot = overlap_table(result)
         if ot:
             out += ["### Multi-target cases: overlapping SBG circles", "", ot, ""]
-    out += ["## Claim evidence (JSON)", "", "```json", json.dumps(result["claims"], indent=1, default=_json_default), "```", ""]
+    out += ["(Every number of the claim tables is also in `results.json` under `claims`.)", ""]
     if result.get("figures"):
         out += ["## Figures", ""] + [f"- `{f}`" for f in result["figures"]]
     return "\n".join(out) + "\n"
