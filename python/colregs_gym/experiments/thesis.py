@@ -436,6 +436,9 @@ def scenario_row(run: Run, reference: Optional[Episode] = None) -> dict[str, Any
     t_m, r_m = first_manoeuvre(ep)
     rep = ep.colregs or {}
     rules = {k: v["min"] for k, v in rep.get("rules", {}).items()}
+    safety = [p["scores"]["safety"] for p in rep.get("pairs", []) if "safety" in p.get("scores", {})]
+    if safety:
+        rules["safety"] = float(min(safety))
     goal = ep.outcome == "goal"
     row: dict[str, Any] = {
         "situation": run.situation,
@@ -1252,8 +1255,8 @@ def quality_table(result: Mapping[str, Any]) -> str:
 
 
 def rules_table(result: Mapping[str, Any]) -> str:
-    """Table 3: the COLREGs report's rule scores (minimum over pairs) of the avoiding methods."""
-    names = ("S8", "S13", "S14", "S15", "S16", "S17")
+    """Table 3: the COLREGs report's rule scores and S_safety (minimum over pairs) of the avoiding methods."""
+    names = ("S8", "S13", "S14", "S15", "S16", "S17", "safety")
     rows = []
     for s in result["situations"]:
         for m in (x for x in result["methods"] if x != "los"):
