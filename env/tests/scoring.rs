@@ -885,3 +885,29 @@ fn config_validation_and_json() {
         serde_json::from_str(&serde_json::to_string(&ScoringConfig::default()).unwrap()).unwrap();
     assert_eq!(round, ScoringConfig::default());
 }
+
+/// Reference §2: "R_col 30 m — scored as a collision". Two ships on reciprocal parallel courses 20 m
+/// apart never touch (hull beam 3 m) but pass inside R_col: every score of the pair is 0, although
+/// the formulas alone would leave S_safety = 0.35 S_Θ > 0 from the pose part.
+#[test]
+fn a_pass_inside_r_col_scores_as_a_collision() {
+    let dt = 1.0;
+    let n = 400;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    // Own ship north at 5 m/s from (-1000, 0); target south at 5 m/s from (1000, 20).
+    let own: Vec<[f64; 6]> = t
+        .iter()
+        .map(|&s| [-1000.0 + 5.0 * s, 0.0, 0.0, 5.0, 0.0, 0.0])
+        .collect();
+    let tgt: Vec<[f64; 6]> = t
+        .iter()
+        .map(|&s| [1000.0 - 5.0 * s, 20.0, std::f64::consts::PI, 5.0, 0.0, 0.0])
+        .collect();
+    let rep =
+        colregs_env::scoring::score_tracks(&t, &own, &[tgt], None, &Default::default()).unwrap();
+    let p = &rep.pairs[0];
+    assert!((p.r_cpa_m - 20.0).abs() < 1e-9);
+    assert!(!rep.collision);
+    assert_eq!(p.scores.safety, 0.0);
+    assert_eq!(rep.overall, 0.0);
+}

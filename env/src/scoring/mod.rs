@@ -43,7 +43,9 @@
 //!
 //! # Per episode
 //! 6. **Collision**: a hull contact (`collision = Some(target)`) sets every present score of the
-//!    episode, `safety` included, to 0; penalties and geometry are still reported.
+//!    episode, `safety` included, to 0; a pair whose realised `r_cpa` is below `R_col` is "scored as
+//!    a collision" (reference §2): its present scores are 0. Penalties and geometry are still
+//!    reported.
 //! 7. **Aggregates**: per rule (S8, S13-S17) the minimum and mean over the pairs where it applies;
 //!    `overall` = the minimum of all applicable rule scores over all pairs, 0 on collision.
 //! 8. **Rule 8(b) wiggle count** over the own ship's whole course record (see `track::count_wiggles`
@@ -276,8 +278,10 @@ pub fn score_tracks(
         min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
         pairs.push(pair);
     }
-    if collision.is_some() {
-        for p in &mut pairs {
+    for p in &mut pairs {
+        // Reference §2: a pass inside R_col "is scored as a collision" (the pair's scores are 0);
+        // hull contact zeroes every pair of the episode.
+        if collision.is_some() || p.r_cpa_m < cfg.ranges.r_col_m {
             p.scores.zero();
         }
     }
