@@ -47,6 +47,35 @@ pub struct Path {
     waypoints: Vec<Vec2>,
     /// `cum[k]`: path length from `WP_0` to `WP_k` `[m]`.
     cum: Vec<f64>,
+    /// `segments[k]`: the fixed geometry of segment `WP_k → WP_k+1`, computed once.
+    segments: Vec<Segment>,
+}
+
+/// The fixed geometry of one path segment, so that guidance needs no trigonometry per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    /// Path-tangential angle `χ_p` `[rad]`.
+    chi_p: f64,
+    /// `sin χ_p`.
+    sin: f64,
+    /// `cos χ_p`.
+    cos: f64,
+    /// Length `[m]`.
+    len: f64,
+}
+
+impl Segment {
+    fn new(a: Vec2, b: Vec2) -> Segment {
+        let d = b - a;
+        let chi_p = d.y.atan2(d.x);
+        let (sin, cos) = chi_p.sin_cos();
+        Segment {
+            chi_p,
+            sin,
+            cos,
+            len: d.norm(),
+        }
+    }
 }
 
 impl Path {
@@ -82,7 +111,15 @@ impl Path {
             cum.push(prev + step);
             waypoints.push(w);
         }
-        Ok(Path { waypoints, cum })
+        let segments = waypoints
+            .windows(2)
+            .map(|w| Segment::new(w[0], w[1]))
+            .collect();
+        Ok(Path {
+            waypoints,
+            cum,
+            segments,
+        })
     }
 
     pub fn waypoints(&self) -> &[Vec2] {
@@ -143,17 +180,15 @@ pub struct Los {
 }
 
 /// Geometry of `pos` relative to segment `k` of `path`: `(χ_p, e, along, segment length)`.
+/// `χ_p`, its sine and cosine and the length come from the path's per-segment cache.
 #[inline]
 pub fn segment_geometry(path: &Path, k: usize, pos: Vec2) -> (f64, f64, f64, f64) {
-    let a = path.waypoints[k];
-    let b = path.waypoints[k + 1];
-    let d = b - a;
-    let chi_p = d.y.atan2(d.x);
-    let (s, c) = chi_p.sin_cos();
-    let rel = pos - a;
+    let g = &path.segments[k];
+    let (s, c) = (g.sin, g.cos);
+    let rel = pos - path.waypoints[k];
     let e = -rel.x * s + rel.y * c;
     let along = rel.x * c + rel.y * s;
-    (chi_p, e, along, d.norm())
+    (g.chi_p, e, along, g.len)
 }
 
 impl Los {
