@@ -15,8 +15,37 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 pub const TAU: f64 = 2.0 * PI;
 
 /// Wraps an angle to `(−π, π]` (the thesis's `Γ`, used in eq. 5.3).
+///
+/// Bit for bit `w = angle.rem_euclid(2π); if w > π { w − 2π } else { w }`. For `|angle| < 4π`
+/// (every angle the simulation wraps) the remainder `angle % 2π` is formed without the software
+/// `fmod`: it is `angle` itself below `2π`, and `angle ∓ 2π` from `2π` on, a subtraction that is
+/// exact there (Sterbenz) as `fmod` is. Larger or non-finite angles take the general form.
 #[inline]
 pub fn wrap_pi(angle: f64) -> f64 {
+    let a = angle.abs();
+    let r = if a < TAU {
+        angle
+    } else if a < 2.0 * TAU && angle > 0.0 {
+        angle - TAU
+    } else if a < 2.0 * TAU && angle < -TAU {
+        // `fmod` keeps the dividend's sign, so a zero remainder is −0 here; −TAU itself is sent
+        // to the general form below to keep that sign.
+        angle + TAU
+    } else {
+        return wrap_pi_general(angle);
+    };
+    // `rem_euclid`: a negative remainder is shifted by 2π.
+    let w = if r < 0.0 { r + TAU } else { r };
+    if w > PI {
+        w - TAU
+    } else {
+        w
+    }
+}
+
+/// [`wrap_pi`] by its definition, for any angle.
+#[inline(never)]
+fn wrap_pi_general(angle: f64) -> f64 {
     let w = angle.rem_euclid(TAU);
     if w > PI {
         w - TAU
@@ -105,6 +134,31 @@ mod tests {
         assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12);
         assert!((wrap_pi(-0.5) + 0.5).abs() < 1e-15);
         assert!((wrap_pi(TAU + 0.25) - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_pi_fast_path_is_bit_identical_to_the_definition() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut xs = vec![0.0, -0.0, PI, -PI, TAU, -TAU, 2.0 * TAU, -2.0 * TAU, 3.0 * PI, -3.0 * PI];
+        for k in -8..=8 {
+            // Every multiple of π and its neighbours a few ulps either side.
+            let c = k as f64 * PI;
+            let mut lo = c;
+            let mut hi = c;
+            for _ in 0..4 {
+                lo = f64::from_bits(if lo > 0.0 { lo.to_bits() - 1 } else { lo.to_bits() + 1 });
+                hi = f64::from_bits(if hi >= 0.0 { hi.to_bits() + 1 } else { hi.to_bits() - 1 });
+                xs.extend([lo, hi]);
+            }
+        }
+        xs.extend((0..200_000).map(|_| rng.gen_range(-30.0..30.0)));
+        xs.extend((0..1_000).map(|_| rng.gen_range(-1e-300..1e-300)));
+        xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300]);
+        for x in xs {
+            let (got, want) = (wrap_pi(x), wrap_pi_general(x));
+            assert!(got.to_bits() == want.to_bits(), "wrap_pi({x:e}) = {got:e}, want {want:e}");
+        }
     }
 
     #[test]
