@@ -45,6 +45,14 @@ impl HullBox {
     }
 }
 
+/// The squared centre distance `[m²]` beyond which two hulls of `length` × `beam` cannot touch: the
+/// first test of [`hulls_touch`], `(r_a + r_b)²` of the bounding radii, formed the same way.
+pub fn reach_squared(length: f64, beam: f64) -> f64 {
+    let b = HullBox::new(Vec2::zeros(), 0.0, length, beam);
+    let rr = b.bounding_radius() + b.bounding_radius();
+    rr * rr
+}
+
 /// Whether two hull boxes touch or overlap.
 #[inline]
 pub fn hulls_touch(a: &HullBox, b: &HullBox) -> bool {

@@ -1,7 +1,7 @@
 //! The multi-vessel world: one own ship driven by an external set-point each step, and any number of
 //! target ships, each with its behaviour. Collision is hull contact between the own ship and a target.
 
-use crate::collision::{hulls_touch, HullBox};
+use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::{control, ControllerParams, SetPoint};
 use crate::error::Result;
 use crate::frame::{unit, Vec2};
@@ -101,6 +101,27 @@ pub struct World {
     pub contact: Option<Contact>,
     /// Scratch buffer for observations, reused every step.
     scratch: Vec<Observed>,
+    /// The hull contact pre-test for the vessel dimensions it was formed from.
+    reach: Reach,
+}
+
+/// `(length, beam)` `[m]` and the squared centre distance `[m²]` beyond which such hulls cannot
+/// touch ([`reach_squared`]), cached because it needs two `hypot`s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Reach {
+    length: f64,
+    beam: f64,
+    squared: f64,
+}
+
+impl Reach {
+    fn new(length: f64, beam: f64) -> Reach {
+        Reach {
+            length,
+            beam,
+            squared: reach_squared(length, beam),
+        }
+    }
 }
 
 impl World {
@@ -201,6 +222,7 @@ impl World {
             targets,
             contact: None,
             scratch: Vec::new(),
+            reach: Reach::new(config.vessel.length, config.vessel.beam),
         };
         w.check_contact();
         Ok(w)
@@ -356,14 +378,21 @@ impl World {
             return;
         }
         let v = &self.config.vessel;
-        let own = HullBox::new(
-            self.own.state.position(),
-            self.own.state.psi,
-            v.length,
-            v.beam,
-        );
+        // `config` is public: re-form the cached pre-test if the dimensions were changed.
+        if self.reach.length.to_bits() != v.length.to_bits()
+            || self.reach.beam.to_bits() != v.beam.to_bits()
+        {
+            self.reach = Reach::new(v.length, v.beam);
+        }
+        let own_pos = self.own.state.position();
         for (i, t) in self.targets.iter().enumerate() {
-            let b = HullBox::new(t.ship.state.position(), t.ship.state.psi, v.length, v.beam);
+            // The first test of `hulls_touch`, without building the boxes.
+            let p = t.ship.state.position();
+            if (p - own_pos).norm_squared() > self.reach.squared {
+                continue;
+            }
+            let own = HullBox::new(own_pos, self.own.state.psi, v.length, v.beam);
+            let b = HullBox::new(p, t.ship.state.psi, v.length, v.beam);
             if hulls_touch(&own, &b) {
                 self.contact = Some(Contact {
                     step: self.step_count,
