@@ -285,7 +285,8 @@ impl World {
     /// Advances the world by one step, with the own ship steered to `own_sp`. Non-finite set-point
     /// components are replaced by path following (cruise speed, LOS heading) so the state stays finite.
     pub fn step(&mut self, own_sp: SetPoint) {
-        let cfg = self.config;
+        // A borrow, not a copy: the config is a few hundred bytes.
+        let cfg = &self.config;
         let own_sp = SetPoint::new(
             if own_sp.u_d.is_finite() {
                 own_sp.u_d
@@ -344,14 +345,14 @@ impl World {
 
         // 2. Integrate every vessel.
         self.own.setpoint = own_sp;
-        advance(&cfg, &mut self.own);
+        advance(cfg, &mut self.own);
         for tgt in &mut self.targets {
             match &tgt.motion {
                 Motion::Constant { velocity } => {
                     tgt.ship.state.x += velocity.x * cfg.dt;
                     tgt.ship.state.y += velocity.y * cfg.dt;
                 }
-                Motion::Guided { .. } => advance(&cfg, &mut tgt.ship),
+                Motion::Guided { .. } => advance(cfg, &mut tgt.ship),
             }
         }
         self.step_count += 1;
