@@ -14,39 +14,34 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 /// `2π`.
 pub const TAU: f64 = 2.0 * PI;
 
-/// Wraps an angle to `(−π, π]` (the thesis's `Γ`, used in eq. 5.3).
-///
-/// Bit for bit `w = angle.rem_euclid(2π); if w > π { w − 2π } else { w }`. For `|angle| < 4π`
-/// (every angle the simulation wraps) the remainder `angle % 2π` is formed without the software
-/// `fmod`: it is `angle` itself below `2π`, and `angle ∓ 2π` from `2π` on, a subtraction that is
-/// exact there (Sterbenz) as `fmod` is. Larger or non-finite angles take the general form.
+/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the software `fmod` when `|x| < 2m` (every
+/// angle the simulation wraps): the remainder `x % m` is `x` itself below `m`, and `x ∓ m` from `m`
+/// on, a subtraction that is exact there (Sterbenz) as `fmod` is. Anything else, including `±m`
+/// whose `fmod` is a signed zero, takes the general form.
 #[inline]
-pub fn wrap_pi(angle: f64) -> f64 {
-    let a = angle.abs();
-    let r = if a < TAU {
-        angle
-    } else if a < 2.0 * TAU && angle > 0.0 {
-        angle - TAU
-    } else if a < 2.0 * TAU && angle < -TAU {
-        // `fmod` keeps the dividend's sign, so a zero remainder is −0 here; −TAU itself is sent
-        // to the general form below to keep that sign.
-        angle + TAU
+fn rem_euclid_near(x: f64, m: f64) -> f64 {
+    let a = x.abs();
+    let r = if a < m {
+        x
+    } else if a < 2.0 * m && x > m {
+        x - m
+    } else if a < 2.0 * m && x < -m {
+        x + m
     } else {
-        return wrap_pi_general(angle);
+        return x.rem_euclid(m);
     };
-    // `rem_euclid`: a negative remainder is shifted by 2π.
-    let w = if r < 0.0 { r + TAU } else { r };
-    if w > PI {
-        w - TAU
+    // `rem_euclid`: a negative remainder is shifted by `m`.
+    if r < 0.0 {
+        r + m
     } else {
-        w
+        r
     }
 }
 
-/// [`wrap_pi`] by its definition, for any angle.
-#[inline(never)]
-fn wrap_pi_general(angle: f64) -> f64 {
-    let w = angle.rem_euclid(TAU);
+/// Wraps an angle to `(−π, π]` (the thesis's `Γ`, used in eq. 5.3).
+#[inline]
+pub fn wrap_pi(angle: f64) -> f64 {
+    let w = rem_euclid_near(angle, TAU);
     if w > PI {
         w - TAU
     } else {
@@ -57,7 +52,7 @@ fn wrap_pi_general(angle: f64) -> f64 {
 /// Wraps an angle to `[0, 2π)`.
 #[inline]
 pub fn wrap_2pi(angle: f64) -> f64 {
-    let w = angle.rem_euclid(TAU);
+    let w = rem_euclid_near(angle, TAU);
     // rem_euclid may return TAU itself for tiny negative inputs because of rounding.
     if w >= TAU {
         0.0
@@ -69,7 +64,7 @@ pub fn wrap_2pi(angle: f64) -> f64 {
 /// Wraps an angle in degrees to `(−180°, 180°]`.
 #[inline]
 pub fn wrap_180(deg: f64) -> f64 {
-    let w = deg.rem_euclid(360.0);
+    let w = rem_euclid_near(deg, 360.0);
     if w > 180.0 {
         w - 360.0
     } else {
@@ -80,7 +75,7 @@ pub fn wrap_180(deg: f64) -> f64 {
 /// Wraps an angle in degrees to `[0°, 360°)`.
 #[inline]
 pub fn wrap_360(deg: f64) -> f64 {
-    let w = deg.rem_euclid(360.0);
+    let w = rem_euclid_near(deg, 360.0);
     if w >= 360.0 {
         0.0
     } else {
@@ -136,28 +131,43 @@ mod tests {
         assert!((wrap_pi(TAU + 0.25) - 0.25).abs() < 1e-12);
     }
 
+    /// The next float towards +∞ (`f64::next_up` needs Rust 1.86).
+    fn next_up(x: f64) -> f64 {
+        if x == 0.0 {
+            f64::from_bits(1)
+        } else if x > 0.0 {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            f64::from_bits(x.to_bits() - 1)
+        }
+    }
+
     #[test]
-    fn wrap_pi_fast_path_is_bit_identical_to_the_definition() {
+    fn rem_euclid_fast_path_is_bit_identical_to_the_definition() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let mut xs = vec![0.0, -0.0, PI, -PI, TAU, -TAU, 2.0 * TAU, -2.0 * TAU, 3.0 * PI, -3.0 * PI];
-        for k in -8..=8 {
-            // Every multiple of π and its neighbours a few ulps either side.
-            let c = k as f64 * PI;
-            let mut lo = c;
-            let mut hi = c;
-            for _ in 0..4 {
-                lo = f64::from_bits(if lo > 0.0 { lo.to_bits() - 1 } else { lo.to_bits() + 1 });
-                hi = f64::from_bits(if hi >= 0.0 { hi.to_bits() + 1 } else { hi.to_bits() - 1 });
-                xs.extend([lo, hi]);
+        for m in [TAU, 360.0] {
+            let mut xs = vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+            // Every multiple of m/2 up to ±5m and its neighbours a few ulps either side.
+            for k in -10..=10 {
+                let c = k as f64 * 0.5 * m;
+                let (mut up, mut down) = (c, c);
+                for _ in 0..4 {
+                    up = next_up(up);
+                    down = -next_up(-down);
+                    xs.extend([c, up, down]);
+                }
             }
-        }
-        xs.extend((0..200_000).map(|_| rng.gen_range(-30.0..30.0)));
-        xs.extend((0..1_000).map(|_| rng.gen_range(-1e-300..1e-300)));
-        xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300]);
-        for x in xs {
-            let (got, want) = (wrap_pi(x), wrap_pi_general(x));
-            assert!(got.to_bits() == want.to_bits(), "wrap_pi({x:e}) = {got:e}, want {want:e}");
+            let span = 5.0 * m;
+            xs.extend((0..200_000).map(|_| rng.gen_range(-span..span)));
+            xs.extend((0..1_000).map(|_| rng.gen_range(-1e-300..1e-300)));
+            for x in xs {
+                let (got, want) = (rem_euclid_near(x, m), x.rem_euclid(m));
+                assert!(
+                    got.to_bits() == want.to_bits(),
+                    "rem_euclid_near({x:e}, {m}) = {got:e}, want {want:e}"
+                );
+            }
         }
     }
 
