@@ -197,26 +197,36 @@ impl Los {
         let last = path.len() - 2;
         loop {
             let k = self.segment;
-            let (_, _, along, len) = segment_geometry(path, k, pos);
+            let g = segment_geometry(path, k, pos);
+            let (_, _, along, len) = g;
             let to_end = (path.waypoints[k + 1] - pos).norm();
             let reached = to_end <= params.acceptance_radius_m || along >= len;
-            if !reached {
-                break;
-            }
-            if k < last {
+            if reached && k < last {
                 self.segment += 1;
-            } else {
-                self.finished = true;
-                break;
+                continue;
             }
+            if reached {
+                self.finished = true;
+            }
+            // The segment stays `k`: its geometry is the output's.
+            return self.output_from(path, params, g);
         }
-        self.output(path, params, pos)
     }
 
     /// The output for `pos` without changing the segment.
     pub fn output(&self, path: &Path, params: &LosParams, pos: Vec2) -> LosOutput {
+        self.output_from(path, params, segment_geometry(path, self.segment, pos))
+    }
+
+    /// The output for the active segment's geometry `(χ_p, e, along, length)`.
+    #[inline]
+    fn output_from(
+        &self,
+        path: &Path,
+        params: &LosParams,
+        (chi_p, e, along, len): (f64, f64, f64, f64),
+    ) -> LosOutput {
         let k = self.segment;
-        let (chi_p, e, along, len) = segment_geometry(path, k, pos);
         LosOutput {
             psi_d: wrap_pi(chi_p + (-e / params.lookahead_m).atan()),
             chi_p,
