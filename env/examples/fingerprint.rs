@@ -76,7 +76,11 @@ fn run_sims(label: &str, scenarios: &[Scenario]) {
             hash_episode(&mut h, &ep);
         }
     }
-    println!("{label:<10} {:>4} runs {steps:>8} samples  {:016x}", 2 * scenarios.len(), h.0);
+    println!(
+        "{label:<10} {:>4} runs {steps:>8} samples  {:016x}",
+        2 * scenarios.len(),
+        h.0
+    );
 }
 
 fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
@@ -99,7 +103,9 @@ fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
     let mut h = Fnv::new();
     obs.iter().for_each(|&x| h.f32(x));
     for _ in 0..400 {
-        actions.iter_mut().for_each(|a| *a = rng.gen_range(-1.0..1.0));
+        actions
+            .iter_mut()
+            .for_each(|a| *a = rng.gen_range(-1.0..1.0));
         b.step(
             &actions,
             BatchBuffers {

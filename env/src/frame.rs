@@ -147,7 +147,15 @@ mod tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         for m in [TAU, 360.0] {
-            let mut xs = vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+            let mut xs = vec![
+                0.0,
+                -0.0,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                1e300,
+                -1e300,
+            ];
             // Every multiple of m/2 up to ±5m and its neighbours a few ulps either side.
             for k in -10..=10 {
                 let c = k as f64 * 0.5 * m;
