@@ -14,10 +14,34 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 /// `2π`.
 pub const TAU: f64 = 2.0 * PI;
 
+/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the software `fmod` when `|x| < 2m` (every
+/// angle the simulation wraps): the remainder `x % m` is `x` itself below `m`, and `x ∓ m` from `m`
+/// on, a subtraction that is exact there (Sterbenz) as `fmod` is. Anything else, including `±m`
+/// whose `fmod` is a signed zero, takes the general form.
+#[inline]
+fn rem_euclid_near(x: f64, m: f64) -> f64 {
+    let a = x.abs();
+    let r = if a < m {
+        x
+    } else if a < 2.0 * m && x > m {
+        x - m
+    } else if a < 2.0 * m && x < -m {
+        x + m
+    } else {
+        return x.rem_euclid(m);
+    };
+    // `rem_euclid`: a negative remainder is shifted by `m`.
+    if r < 0.0 {
+        r + m
+    } else {
+        r
+    }
+}
+
 /// Wraps an angle to `(−π, π]` (the thesis's `Γ`, used in eq. 5.3).
 #[inline]
 pub fn wrap_pi(angle: f64) -> f64 {
-    let w = angle.rem_euclid(TAU);
+    let w = rem_euclid_near(angle, TAU);
     if w > PI {
         w - TAU
     } else {
@@ -28,7 +52,7 @@ pub fn wrap_pi(angle: f64) -> f64 {
 /// Wraps an angle to `[0, 2π)`.
 #[inline]
 pub fn wrap_2pi(angle: f64) -> f64 {
-    let w = angle.rem_euclid(TAU);
+    let w = rem_euclid_near(angle, TAU);
     // rem_euclid may return TAU itself for tiny negative inputs because of rounding.
     if w >= TAU {
         0.0
@@ -40,7 +64,7 @@ pub fn wrap_2pi(angle: f64) -> f64 {
 /// Wraps an angle in degrees to `(−180°, 180°]`.
 #[inline]
 pub fn wrap_180(deg: f64) -> f64 {
-    let w = deg.rem_euclid(360.0);
+    let w = rem_euclid_near(deg, 360.0);
     if w > 180.0 {
         w - 360.0
     } else {
@@ -51,7 +75,7 @@ pub fn wrap_180(deg: f64) -> f64 {
 /// Wraps an angle in degrees to `[0°, 360°)`.
 #[inline]
 pub fn wrap_360(deg: f64) -> f64 {
-    let w = deg.rem_euclid(360.0);
+    let w = rem_euclid_near(deg, 360.0);
     if w >= 360.0 {
         0.0
     } else {
@@ -105,6 +129,54 @@ mod tests {
         assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12);
         assert!((wrap_pi(-0.5) + 0.5).abs() < 1e-15);
         assert!((wrap_pi(TAU + 0.25) - 0.25).abs() < 1e-12);
+    }
+
+    /// The next float towards +∞ (`f64::next_up` needs Rust 1.86).
+    fn next_up(x: f64) -> f64 {
+        if x == 0.0 {
+            f64::from_bits(1)
+        } else if x > 0.0 {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            f64::from_bits(x.to_bits() - 1)
+        }
+    }
+
+    #[test]
+    fn rem_euclid_fast_path_is_bit_identical_to_the_definition() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        for m in [TAU, 360.0] {
+            let mut xs = vec![
+                0.0,
+                -0.0,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                1e300,
+                -1e300,
+            ];
+            // Every multiple of m/2 up to ±5m and its neighbours a few ulps either side.
+            for k in -10..=10 {
+                let c = k as f64 * 0.5 * m;
+                let (mut up, mut down) = (c, c);
+                for _ in 0..4 {
+                    up = next_up(up);
+                    down = -next_up(-down);
+                    xs.extend([c, up, down]);
+                }
+            }
+            let span = 5.0 * m;
+            xs.extend((0..200_000).map(|_| rng.gen_range(-span..span)));
+            xs.extend((0..1_000).map(|_| rng.gen_range(-1e-300..1e-300)));
+            for x in xs {
+                let (got, want) = (rem_euclid_near(x, m), x.rem_euclid(m));
+                assert!(
+                    got.to_bits() == want.to_bits(),
+                    "rem_euclid_near({x:e}, {m}) = {got:e}, want {want:e}"
+                );
+            }
+        }
     }
 
     #[test]
