@@ -6,7 +6,7 @@
 
 Writes into ``--out``: ``config.json`` (the resolved config), TensorBoard logs (``tb/``, when
 tensorboard is installed), checkpoints (``checkpoints/``), the evaluation history on the Imazu suite
-(``eval.csv``), the best model by that evaluation (``best_model.zip`` + ``best_model_vecnormalize.pkl``)
+(``eval.csv``), the training progress (``progress.csv`` under the log folder), the best model by that evaluation (``best_model.zip`` + ``best_model_vecnormalize.pkl``)
 and the final one (``final_model.zip`` + ``final_model_vecnormalize.pkl``). Evaluate or benchmark a
 saved model with ``colregs-gym benchmark --model runs/ppo/best_model.zip``.
 """
@@ -129,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+    from stable_baselines3.common.logger import configure
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from colregs_gym.evaluation import run_episode
@@ -159,6 +160,8 @@ def main(argv: list[str] | None = None) -> int:
     common = dict(policy="MlpPolicy", env=venv, seed=int(cfg["seed"]), device="cpu", verbose=0 if args.quiet else 1,
                   tensorboard_log=tb, policy_kwargs={"net_arch": net_arch})
     model = PPO(**common, **hp) if algo == "ppo" else SAC(**common, **hp)
+    formats = (["stdout"] if not args.quiet else []) + ["csv"] + (["tensorboard"] if tb else [])
+    model.set_logger(configure(os.path.join(args.out, "logs") if tb is None else tb, formats))
 
     scenarios = eval_scenarios(cfg)
     env_config = {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}
