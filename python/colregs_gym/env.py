@@ -50,6 +50,36 @@ def reward_table() -> str:
     return "\n".join(rows)
 
 
+_F32_MAX = float(np.finfo(np.float32).max)
+
+
+def _as_box_actions(action: Any, shape: tuple, name: str) -> np.ndarray:
+    """Continuous actions as a contiguous float32 array of ``shape``. Numbers only (strings and
+    booleans are refused); a finite value beyond float32's range stays finite (the core clips to
+    [-1, 1]); NaN and infinities are left for the core to refuse, naming the index."""
+    try:
+        a = np.asarray(action)
+    except (TypeError, ValueError):
+        a = None
+    if a is None or a.dtype.kind not in "iuf":
+        raise _core.InvalidValueError(
+            f"invalid value for `{name}`: {action!r} (allowed: numbers in [-1, 1], shape {shape})"
+        )
+    if a.shape != shape:
+        raise _core.InvalidValueError(
+            f"invalid value for `{name}`: shape {a.shape} (allowed: shape {shape}, numbers in [-1, 1])"
+        )
+    if a.dtype == np.float32:
+        return np.ascontiguousarray(a)
+    if a.dtype.kind != "f" or a.dtype.itemsize <= 4 or not np.abs(a).max() > _F32_MAX:
+        return np.ascontiguousarray(a, dtype=np.float32)
+    with np.errstate(over="ignore"):
+        b = np.array(a, dtype=np.float32, order="C")
+    over = np.isinf(b) & np.isfinite(a)
+    b[over] = np.copysign(_F32_MAX, a[over])
+    return b
+
+
 class ColregsEnv(gym.Env):
     """Ships meeting at sea under the COLREGs: steer the own ship to its goal without collision.
 
@@ -171,6 +201,10 @@ class ColregsEnv(gym.Env):
 
     # -- Gymnasium API -------------------------------------------------------------------------
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
+            seed = int(seed)
         super().reset(seed=seed)
         case = None
         if options:
@@ -184,9 +218,7 @@ class ColregsEnv(gym.Env):
                 raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
             case = None if case is None else int(case)
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
-            core_seed = int(seed) % 2**64
+            core_seed = seed % 2**64
         elif not self._seeded:
             core_seed = int(self.np_random.integers(0, 2**63))
         else:
@@ -211,17 +243,7 @@ class ColregsEnv(gym.Env):
                     f"invalid value for `action`: {k} (allowed: an integer in [0, {self.action_space.n}))"
                 )
             return np.array([k], dtype=np.float32)
-        try:
-            a = np.asarray(action, dtype=np.float32)
-        except (TypeError, ValueError):
-            raise _core.InvalidValueError(
-                f"invalid value for `action`: {action!r} (allowed: 2 numbers in [-1, 1])"
-            ) from None
-        if a.shape != (2,):
-            raise _core.InvalidValueError(
-                f"invalid value for `action`: shape {a.shape} (allowed: shape (2,), numbers in [-1, 1])"
-            )
-        return np.ascontiguousarray(a)
+        return _as_box_actions(action, (2,), "action")
 
     def step(self, action: Any):
         if self._needs_reset:
@@ -308,6 +330,8 @@ class ColregsEnv(gym.Env):
             "render_user": self._render_user,
             "scoring_json": self._scoring_json,
             "np_random": self._np_random,
+            "np_random_seed": self._np_random_seed,
+            "spec": self.spec,
             "seeded": self._seeded,
             "needs_reset": self._needs_reset,
             "config_json": self._config_json,
@@ -319,6 +343,8 @@ class ColregsEnv(gym.Env):
         self._core = _core.GymCore.restore(state["snapshot"])
         self._scoring_json = state["scoring_json"]
         self._np_random = state["np_random"]
+        self._np_random_seed = state.get("np_random_seed")
+        self.spec = state.get("spec")
         self._seeded = state["seeded"]
         self._needs_reset = state["needs_reset"]
 
