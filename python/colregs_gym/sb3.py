@@ -101,18 +101,20 @@ class ColregsVecEnv(VecEnv):
             actions = np.asarray(actions).reshape(self.num_envs).astype(np.int64)
         obs, rewards, terminated, truncated, infos = self._venv.step(actions)
         dones = terminated | truncated
-        terms = infos["rewards"]
-        names = list(terms)
+        names = self._venv._term_names
         out_infos: list[dict[str, Any]] = []
         final = infos.get("final_info", {})
         final_obs = infos.get("final_obs")
         for i in range(self.num_envs):
-            info: dict[str, Any] = {"rewards": {n: float(terms[n][i]) for n in names}}
+            # The ending step's info of an env that was reset is in final_info (SAME_STEP).
+            src = final if dones[i] else infos
+            info: dict[str, Any] = {"rewards": {n: float(src["rewards"][n][i]) for n in names}}
             if dones[i]:
                 info["terminal_observation"] = final_obs[i].copy()
                 info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
                 info["colregs"] = final["colregs"][i]
-                info["collision"] = bool(final["colregs"][i]["collision"])
+                info["collision"] = bool(final["collision"][i])
+                info["goal"] = bool(final["goal"][i])
             out_infos.append(info)
         return obs.copy(), rewards.astype(np.float32), dones, out_infos
 

@@ -17,7 +17,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _core
-from .env import ColregsEnv, build_config
+from .env import ColregsEnv, _as_box_actions, build_config
 from .scenarios import dumps_checked
 
 __all__ = ["ColregsVectorEnv", "make_vec"]
@@ -42,9 +42,12 @@ class ColregsVectorEnv(VectorEnv):
         render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
         **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
 
-    Infos are dicts of arrays with boolean masks (``infos["_key"]``): ``rewards`` (a dict of the
-    weighted terms, always present), ``collision`` and ``goal`` (always present) and, for the envs whose
-    episode ended this step, ``colregs`` (an object array of report dicts).
+    Infos are dicts of arrays with boolean masks (``infos["_key"]``), laid out as Gymnasium's
+    ``SyncVectorEnv`` lays out N ColregsEnv infos: ``rewards`` (a dict of the weighted terms, each with
+    its own mask), ``collision`` and ``goal`` (always present) and, for the envs whose episode ended
+    this step, ``colregs`` (an object array of report dicts). With SAME_STEP, the ending step's info
+    (``rewards``, ``collision``, ``goal``, ``colregs``) is in ``infos["final_info"]`` and the top-level
+    entries of those envs are the reset's (zero terms, false flags), as in ``SyncVectorEnv``.
     """
 
     def __init__(
@@ -125,32 +128,39 @@ class ColregsVectorEnv(VectorEnv):
                     f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')"
                 )
             case = options.get("case")
-        if isinstance(seed, (list, tuple)):
+            if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
+                raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
+            case = None if case is None else int(case)
+        if isinstance(seed, (list, tuple, np.ndarray)):
             if len(seed) != self.num_envs:
                 raise _core.InvalidValueError(
                     f"invalid value for `seed`: {len(seed)} seeds (allowed: one per env, {self.num_envs})"
                 )
-            for i, s in enumerate(seed):
-                self._batch.reset_env(i, self._obs[i], None if s is None else int(s), case)
-            first = next((s for s in seed if s is not None), None)
+            seeds = [_check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
+            for i, s in enumerate(seeds):
+                self._batch.reset_env(i, self._obs[i], None if s is None else s % 2**64, case)
+            first = next((s for s in seeds if s is not None), None)
             self._np_random, self._np_random_seed = gym.utils.seeding.np_random(first)
         else:
-            if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
-                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
+            seed = _check_seed(seed, "seed")
             if seed is not None:
-                self._np_random, self._np_random_seed = gym.utils.seeding.np_random(int(seed))
-            core_seed = None if seed is None else int(seed)
+                self._np_random, self._np_random_seed = gym.utils.seeding.np_random(seed)
+            core_seed = seed
             if core_seed is None and not self._seeded:
                 core_seed = int(self.np_random.integers(0, 2**63))
             if case is None:
-                self._batch.reset(self._obs, core_seed)
+                self._batch.reset(self._obs, None if core_seed is None else core_seed % 2**64)
             else:
                 for i in range(self.num_envs):
-                    self._batch.reset_env(i, self._obs[i], None if core_seed is None else core_seed + i, int(case))
+                    s = None if core_seed is None else (core_seed + i) % 2**64
+                    self._batch.reset_env(i, self._obs[i], s, case)
         self._seeded = True
         self._reset_called = True
         self._ended[:] = False
-        infos: dict[str, Any] = {}
+        n = self.num_envs
+        self._terms[:] = 0.0
+        no = np.zeros(n, dtype=bool)
+        infos = self._step_infos(self._terms.astype(np.float64), no, no.copy())
         return (self._obs.copy() if self.copy else self._obs), infos
 
     def step(self, actions: Any):
@@ -169,54 +179,67 @@ class ColregsVectorEnv(VectorEnv):
                 )
             self._actions[:, 0] = a
         else:
-            try:
-                a = np.asarray(actions, dtype=np.float32)
-            except (TypeError, ValueError):
-                raise _core.InvalidValueError("invalid value for `actions`: not numeric (allowed: an (N, 2) array)") from None
-            if a.shape != (self.num_envs, 2):
-                raise _core.InvalidValueError(
-                    f"invalid value for `actions`: shape {a.shape} (allowed: ({self.num_envs}, 2), numbers in [-1, 1])"
-                )
-            self._actions[:] = a
-        was_ended = self._ended.copy()
+            self._actions[:] = _as_box_actions(actions, (self.num_envs, 2), "actions")
         self._batch.step(self._actions, self._obs, self._rewards, self._terminated, self._truncated, self._terms)
         ended = self._terminated | self._truncated
         self._ended = ended
-        infos = self._infos(ended, was_ended)
+        infos = self._infos(ended)
         obs = self._obs.copy() if self.copy else self._obs
         rewards = self._rewards.copy() if self.copy else self._rewards
         return obs, rewards, self._terminated.copy(), self._truncated.copy(), infos
 
-    def _infos(self, ended: np.ndarray, was_ended: np.ndarray) -> dict[str, Any]:
-        n = self.num_envs
-        every = np.ones(n, dtype=bool)
-        infos: dict[str, Any] = {
-            "rewards": {name: self._terms[:, j].astype(np.float64) for j, name in enumerate(self._term_names)},
-            "_rewards": every,
-            "collision": self._batch.collisions(),
+    def _step_infos(self, terms: np.ndarray, collision: np.ndarray, goal: np.ndarray) -> dict[str, Any]:
+        """``rewards`` (with a mask per term), ``collision`` and ``goal`` for every env, laid out as
+        Gymnasium's ``SyncVectorEnv`` lays out the single envs' infos."""
+        every = np.ones(self.num_envs, dtype=bool)
+        rewards: dict[str, Any] = {}
+        for j, name in enumerate(self._term_names):
+            rewards[name] = terms[:, j].copy()
+            rewards[f"_{name}"] = every.copy()
+        return {
+            "rewards": rewards,
+            "_rewards": every.copy(),
+            "collision": collision,
             "_collision": every.copy(),
-            "goal": self._batch.goals(),
+            "goal": goal,
             "_goal": every.copy(),
         }
+
+    def _infos(self, ended: np.ndarray) -> dict[str, Any]:
+        terms = self._terms.astype(np.float64)
+        collision = self._batch.collisions()
+        goal = self._batch.goals()
+        if not ended.any():
+            return self._step_infos(terms, collision, goal)
+        n = self.num_envs
         same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
-        if ended.any():
-            reports = np.full(n, None, dtype=object)
-            for i in np.flatnonzero(ended):
-                # SAME_STEP has already reset the env: its finished episode is the "last" one.
-                reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
-            if same_step:
-                final_info = {"colregs": reports, "_colregs": ended.copy()}
-                infos["final_info"] = final_info
-                infos["_final_info"] = ended.copy()
-                final = self._batch.final_observations()
-                fobs = np.full(n, None, dtype=object)
-                for i in np.flatnonzero(ended):
-                    fobs[i] = final[i]
-                infos["final_obs"] = fobs
-                infos["_final_obs"] = ended.copy()
-            else:
-                infos["colregs"] = reports
-                infos["_colregs"] = ended.copy()
+        reports = np.full(n, None, dtype=object)
+        for i in np.flatnonzero(ended):
+            # SAME_STEP has already reset the env: its finished episode is the "last" one.
+            reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
+        if not same_step:
+            infos = self._step_infos(terms, collision, goal)
+            infos["colregs"] = reports
+            infos["_colregs"] = ended.copy()
+            return infos
+        # SAME_STEP, as SyncVectorEnv: the ending step's info goes to final_info, and the top-level
+        # entries of the envs that were reset are those of the reset (zero terms, false flags).
+        final_info = self._step_infos(np.where(ended[:, None], terms, 0.0), collision & ended, goal & ended)
+        for key in ("rewards", "collision", "goal"):
+            final_info[f"_{key}"] = ended.copy()
+        for name in self._term_names:
+            final_info["rewards"][f"_{name}"] = ended.copy()
+        final_info["colregs"] = reports
+        final_info["_colregs"] = ended.copy()
+        infos = self._step_infos(np.where(ended[:, None], 0.0, terms), collision & ~ended, goal & ~ended)
+        infos["final_info"] = final_info
+        infos["_final_info"] = ended.copy()
+        final = self._batch.final_observations()
+        fobs = np.full(n, None, dtype=object)
+        for i in np.flatnonzero(ended):
+            fobs[i] = final[i]
+        infos["final_obs"] = fobs
+        infos["_final_obs"] = ended.copy()
         return infos
 
     def render(self):
@@ -231,6 +254,14 @@ class ColregsVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         self._single.close()
+
+
+def _check_seed(seed: Any, name: str) -> Optional[int]:
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise _core.InvalidValueError(f"invalid value for `{name}`: {seed!r} (allowed: an integer >= 0 or None)")
+    return int(seed)
 
 
 def make_vec(env_id: str = "colregs_gym/Encounter-v0", num_envs: int = 1, **kwargs: Any) -> ColregsVectorEnv:
