@@ -1,0 +1,246 @@
+"""Type stubs of ``colregs_gym._core``, the compiled PyO3 binding (``python/src``).
+
+Kept in step with the module by ``tests/python/test_stubs.py``: every public name, every class's
+methods and properties, and every parameter list. JSON arguments and results are text; arrays are
+numpy arrays of the stated dtype.
+"""
+
+from typing import Any, Optional, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "__version__",
+    "ColregsError",
+    "InvalidValueError",
+    "ParseError",
+    "UnknownNameError",
+    "ColregsIOError",
+    "validate_scenario",
+    "thesis_scenario",
+    "thesis_names",
+    "imazu_scenario",
+    "random_scenario",
+    "random_config_defaults",
+    "simulate",
+    "simulate_many",
+    "simulate_traced",
+    "policy_names",
+    "cpa",
+    "classify_encounter",
+    "PilotCore",
+    "GymCore",
+    "BatchCore",
+    "reward_term_names",
+    "env_config_defaults",
+    "obs_features",
+    "validate_render_config",
+    "validate_scoring",
+    "N_REWARD_TERMS",
+]
+
+__version__: str
+
+#: Number of reward terms (the length of :func:`reward_term_names`).
+N_REWARD_TERMS: int
+
+# -- errors (python/src/errors.rs) ----------------------------------------------------------------
+
+class ColregsError(ValueError):
+    """Bad input to colregs-gym."""
+
+class InvalidValueError(ColregsError):
+    """A field holds a value outside its allowed range."""
+
+class ParseError(ColregsError):
+    """A scenario or config document could not be parsed."""
+
+class UnknownNameError(ColregsError):
+    """An unknown policy, preset, suite or case name."""
+
+class ColregsIOError(OSError):
+    """A file could not be read or written."""
+
+# -- scenarios and simulation (python/src/sim.rs) ------------------------------------------------
+
+def validate_scenario(json: str) -> str:
+    """Parses and validates a scenario; returns its normalised JSON (every default filled in)."""
+
+def thesis_scenario(name: str) -> str:
+    """The thesis preset ``name`` as scenario JSON."""
+
+def thesis_names() -> list[str]:
+    """The names of the thesis presets."""
+
+def imazu_scenario(case: int, own_speed: float = ..., meeting_time: float = ...) -> str:
+    """Imazu case ``case`` (1..=22) rescaled to ``own_speed`` [m/s] (default 8) and ``meeting_time``
+    [s] (default 150)."""
+
+def random_scenario(seed: int, config_json: Optional[str] = None) -> str:
+    """A random encounter for ``seed``; ``config_json`` holds RandomConfig fields."""
+
+def random_config_defaults() -> str:
+    """The default RandomConfig as JSON."""
+
+def simulate(
+    scenario_json: str,
+    policy: str = "los",
+    params_json: Optional[str] = None,
+    scoring_json: Optional[str] = None,
+) -> dict[str, Any]:
+    """Runs one scenario with a policy; the episode as a dict of arrays (``colregs``: report JSON)."""
+
+def simulate_many(
+    scenarios_json: list[str],
+    policy: str = "los",
+    params_json: Optional[str] = None,
+    threads: int = 0,
+    scoring_json: Optional[str] = None,
+) -> list[dict[str, Any]]:
+    """Runs many scenarios in parallel (GIL released); episodes in input order."""
+
+def simulate_traced(
+    scenario_json: str,
+    policy: str = "los",
+    params_json: Optional[str] = None,
+    trace_every: int = 10,
+) -> tuple[dict[str, Any], list[tuple[float, str]]]:
+    """Like :func:`simulate`, plus ``(t, pilot debug JSON)`` every ``trace_every`` samples."""
+
+def policy_names() -> list[str]:
+    """Policy names the pilot factory knows (``los``, ``vo``, ``vo:improved``, ...)."""
+
+# -- geometry (python/src/geometry.rs) -----------------------------------------------------------
+
+def cpa(
+    pa: tuple[float, float] | list[float],
+    va: tuple[float, float] | list[float],
+    pb: tuple[float, float] | list[float],
+    vb: tuple[float, float] | list[float],
+) -> tuple[float, float]:
+    """``(t_cpa [s], d_cpa [m])`` of two constant-velocity points."""
+
+def classify_encounter(
+    own_pos: tuple[float, float] | list[float],
+    own_heading_deg: float,
+    own_speed: float,
+    target_pos: tuple[float, float] | list[float],
+    target_heading_deg: float,
+    target_speed: float,
+    classifier: str = "two_angle",
+) -> str:
+    """The own ship's situation label (``HO``, ``OT-GW``, ``OT-SO``, ``CR-GW``, ``CR-SO``, ``none``)."""
+
+# -- the Gymnasium core (python/src/gym.rs) ------------------------------------------------------
+
+def reward_term_names() -> list[str]:
+    """The reward terms, in the order of the terms arrays."""
+
+def env_config_defaults() -> str:
+    """The default env config as JSON."""
+
+def obs_features(config_json: Optional[str] = None) -> list[tuple[str, str, float, float]]:
+    """``(name, description, low, high)`` of every observation index for a config."""
+
+def validate_render_config(json: str) -> str:
+    """Checks a render config; returns it with every default filled in."""
+
+def validate_scoring(json: str) -> str:
+    """Checks scoring overrides; returns the complete scoring config."""
+
+@final
+class PilotCore:
+    """A scripted pilot (path following, VO, SBG) with its own state across steps."""
+
+    def __new__(cls, name: str, params_json: Optional[str] = None) -> "PilotCore": ...
+    @property
+    def name(self) -> str: ...
+    def reset(self) -> None: ...
+    def debug_state_json(self) -> str:
+        """The pilot's internal state (VO cones, SBG mode and waypoints...) as JSON."""
+
+@final
+class GymCore:
+    """One environment."""
+
+    def __new__(cls, config_json: str) -> "GymCore": ...
+    def config_json(self) -> str:
+        """The complete config (every default filled in) as JSON."""
+    @property
+    def obs_dim(self) -> int: ...
+    @property
+    def action_dim(self) -> int: ...
+    @property
+    def n_discrete(self) -> Optional[int]:
+        """The number of discrete actions, or None for the continuous action space."""
+    def obs_names(self) -> list[str]: ...
+    def obs_low(self) -> npt.NDArray[np.float32]: ...
+    def obs_high(self) -> npt.NDArray[np.float32]: ...
+    def reset(self, seed: Optional[int] = None, case: Optional[int] = None) -> npt.NDArray[np.float32]:
+        """Starts an episode and returns the first observation."""
+    def step(
+        self, action: npt.NDArray[np.float32]
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, npt.NDArray[np.float32], bool, bool]:
+        """One decision step: ``(obs, reward, terminated, truncated, terms, collision, goal)``."""
+    def observe(self) -> npt.NDArray[np.float32]:
+        """The current observation (without stepping)."""
+    def pilot_action(self, pilot: PilotCore) -> npt.NDArray[np.float32]:
+        """The action a scripted pilot takes now, in this env's action space."""
+    def history(self) -> dict[str, Any]:
+        """The current episode's tracks: ``t``, ``own``, ``targets``, ``actions``, ``contact``."""
+    def score_json(self, scoring_json: Optional[str] = None) -> str:
+        """The COLREGs report of the current episode so far, as JSON."""
+    def scenario_json(self) -> str:
+        """The scenario of the current episode, as JSON."""
+    def world_state(self) -> dict[str, Any]:
+        """``t``, ``own`` and ``targets`` states ``[x, y, psi, u, v, r]`` and the ``setpoint``."""
+    def render(self, render_json: Optional[str] = None) -> npt.NDArray[np.uint8]:
+        """An ``(H, W, 3)`` uint8 frame."""
+    def snapshot_json(self) -> str:
+        """The full state as JSON (for pickling)."""
+    @staticmethod
+    def restore(json: str) -> "GymCore":
+        """Rebuilds an env from :meth:`snapshot_json` bit-identically."""
+
+@final
+class BatchCore:
+    """N environments stepped in parallel in Rust, writing into caller-owned numpy buffers."""
+
+    def __new__(cls, config_json: str, num_envs: int, autoreset: str = "next_step") -> "BatchCore": ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def obs_dim(self) -> int: ...
+    @property
+    def action_dim(self) -> int: ...
+    def reset(self, obs: npt.NDArray[np.float32], seed: Optional[int] = None) -> None:
+        """Resets every env (env i with ``seed + i``) into ``obs`` (N × obs_dim, float32)."""
+    def reset_env(
+        self, i: int, obs: npt.NDArray[np.float32], seed: Optional[int] = None, case: Optional[int] = None
+    ) -> None:
+        """Resets env ``i`` alone into its row ``obs`` (obs_dim float32)."""
+    def step(
+        self,
+        actions: npt.NDArray[np.float32],
+        obs: npt.NDArray[np.float32],
+        rewards: npt.NDArray[np.float64],
+        terminated: npt.NDArray[np.bool_],
+        truncated: npt.NDArray[np.bool_],
+        terms: npt.NDArray[np.float32],
+    ) -> None:
+        """Steps every env in parallel with the GIL released, writing into the given buffers."""
+    def final_observations(self) -> npt.NDArray[np.float32]:
+        """SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim)."""
+    def final_mask(self) -> npt.NDArray[np.bool_]: ...
+    def reset_mask(self) -> npt.NDArray[np.bool_]: ...
+    def collisions(self) -> npt.NDArray[np.bool_]: ...
+    def goals(self) -> npt.NDArray[np.bool_]: ...
+    def history(self, i: int, last: bool = False) -> dict[str, Any]:
+        """Env i's current (or, just after an autoreset, previous) episode record."""
+    def score_json(self, i: int, last: bool = False, scoring_json: Optional[str] = None) -> str:
+        """The COLREGs report (JSON) of env i's current episode, or of its previous one (``last``)."""
+    def scenario_json(self, i: int) -> str: ...
+    def render(self, i: int, render_json: Optional[str] = None) -> npt.NDArray[np.uint8]: ...
+    def env_copy(self, i: int) -> GymCore:
+        """Env i as a standalone GymCore (a copy)."""
