@@ -217,6 +217,10 @@ class ColregsEnv(gym.Env):
             if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
                 raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
             case = None if case is None else int(case)
+            if case is not None and not 1 <= case < 2**32:
+                raise _core.InvalidValueError(
+                    f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
+                )
         if seed is not None:
             core_seed = seed % 2**64
         elif not self._seeded:

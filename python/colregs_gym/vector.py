@@ -99,6 +99,9 @@ class ColregsVectorEnv(VectorEnv):
         self._discrete = isinstance(self.single_action_space, spaces.Discrete)
         n, d = self.num_envs, self._batch.obs_dim
         self._term_names = tuple(_core.reward_term_names())
+        self._term_masks = tuple(f"_{name}" for name in self._term_names)
+        self._every = np.ones(n, dtype=bool)
+        self._every.flags.writeable = False
         self._obs = np.zeros((n, d), dtype=np.float32)
         self._rewards = np.zeros(n, dtype=np.float64)
         self._terminated = np.zeros(n, dtype=bool)
@@ -131,6 +134,10 @@ class ColregsVectorEnv(VectorEnv):
             if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
                 raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
             case = None if case is None else int(case)
+            if case is not None and not 1 <= case < 2**32:
+                raise _core.InvalidValueError(
+                    f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
+                )
         if isinstance(seed, (list, tuple, np.ndarray)):
             if len(seed) != self.num_envs:
                 raise _core.InvalidValueError(
@@ -160,7 +167,7 @@ class ColregsVectorEnv(VectorEnv):
         n = self.num_envs
         self._terms[:] = 0.0
         no = np.zeros(n, dtype=bool)
-        infos = self._step_infos(self._terms.astype(np.float64), no, no.copy())
+        infos = self._step_infos(self._terms, no, no.copy())
         return (self._obs.copy() if self.copy else self._obs), infos
 
     def step(self, actions: Any):
@@ -190,23 +197,25 @@ class ColregsVectorEnv(VectorEnv):
 
     def _step_infos(self, terms: np.ndarray, collision: np.ndarray, goal: np.ndarray) -> dict[str, Any]:
         """``rewards`` (with a mask per term), ``collision`` and ``goal`` for every env, laid out as
-        Gymnasium's ``SyncVectorEnv`` lays out the single envs' infos."""
-        every = np.ones(self.num_envs, dtype=bool)
+        Gymnasium's ``SyncVectorEnv`` lays out the single envs' infos. ``terms`` is (N, terms); the
+        all-true masks are one shared read-only array."""
+        every = self._every
+        cols = np.array(terms.T, dtype=np.float64, order="C")  # fresh every step
         rewards: dict[str, Any] = {}
         for j, name in enumerate(self._term_names):
-            rewards[name] = terms[:, j].copy()
-            rewards[f"_{name}"] = every.copy()
+            rewards[name] = cols[j]
+            rewards[self._term_masks[j]] = every
         return {
             "rewards": rewards,
-            "_rewards": every.copy(),
+            "_rewards": every,
             "collision": collision,
-            "_collision": every.copy(),
+            "_collision": every,
             "goal": goal,
-            "_goal": every.copy(),
+            "_goal": every,
         }
 
     def _infos(self, ended: np.ndarray) -> dict[str, Any]:
-        terms = self._terms.astype(np.float64)
+        terms = self._terms
         collision = self._batch.collisions()
         goal = self._batch.goals()
         if not ended.any():

@@ -11,7 +11,9 @@ import importlib
 import json
 import math
 import pickle
+import re
 import warnings
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -484,7 +486,7 @@ def test_options_case_on_the_thesis_ids_and_bad_cases():
         env.reset(options={"case": i})
         assert env.unwrapped.scenario.data["targets"] == cg.scenarios.thesis(name).data["targets"]
     raw = cg.ColregsEnv(source={"type": "imazu"})
-    for bad in (0, 23, "1", 1.0):
+    for bad in (0, 23, -1, 2**70, "1", 1.0, True):
         with pytest.raises(cg.ColregsError, match="case"):
             raw.reset(seed=0, options={"case": bad})
     with pytest.raises(cg.ColregsError, match="case"):
@@ -583,3 +585,24 @@ def test_record_video_writes_an_mp4(tmp_path):
     env.close()
     videos = list((tmp_path / "videos").glob("headon-episode-0.mp4"))
     assert len(videos) == 1 and videos[0].stat().st_size > 1000
+
+
+# -- the user guide ----------------------------------------------------------------------------------
+
+
+def test_the_guide_examples_run():
+    guide = Path(__file__).resolve().parents[2] / "docs" / "environment.md"
+    blocks = re.findall(r"```python\n(.*?)```", guide.read_text(encoding="utf-8"), flags=re.S)
+    assert len(blocks) >= 7
+    _one_torch_thread()
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"docs/environment.md[python block {i}]", "exec"), {"__name__": "__guide__"})
+
+
+def _one_torch_thread():
+    """PPO's tiny updates run ~20x slower with torch's thread pool fighting for 2 shared cores."""
+    try:
+        import torch
+    except ImportError:
+        return
+    torch.set_num_threads(1)

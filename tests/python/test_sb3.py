@@ -102,8 +102,10 @@ def test_vec_monitor_sees_the_episodes():
 
 
 def test_ppo_learns_a_few_hundred_steps_through_vec_normalize():
+    import torch
     from stable_baselines3 import PPO
 
+    torch.set_num_threads(1)  # tiny updates: torch's thread pool only fights for the 2 shared cores
     venv = VecNormalize(VecMonitor(ColregsVecEnv("colregs_gym/Encounter-v0", num_envs=4, seed=0, decision_steps=20)))
     model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=2, device="cpu", seed=0, verbose=0)
     model.learn(total_timesteps=256)

@@ -257,8 +257,9 @@ def test_options_case_resets_every_env_into_the_case():
     want = cg.scenarios.imazu(5).data["targets"]
     for i in range(3):
         assert json.loads(venv.unwrapped.env_copy(i).scenario_json())["targets"] == want
-    with pytest.raises(cg.ColregsError, match="case"):
-        venv.reset(options={"case": 0})
+    for bad in (0, -1, 23, 2**70, "5"):
+        with pytest.raises(cg.ColregsError, match="case"):
+            venv.reset(options={"case": bad})
     with pytest.raises(cg.ColregsError, match="options"):
         venv.reset(options={"seed": 0})
 
