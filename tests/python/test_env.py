@@ -10,10 +10,16 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import os
 import pickle
 import re
 import warnings
 from pathlib import Path
+
+# With pygame installed, check_env also opens render_mode="human" windows. Headless, SDL would pick its
+# "offscreen" (EGL) driver, whose libraries crash a later import of triton (torch.optim) in the same
+# process; the dummy driver needs no display and loads nothing.
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
 import gymnasium as gym
 import numpy as np
@@ -570,6 +576,18 @@ def test_render_without_a_mode_warns_and_returns_none():
     env.reset(seed=0)
     with pytest.warns(UserWarning, match="render_mode"):
         assert env.render() is None
+
+
+def test_human_mode_shows_the_frames_in_a_pygame_window():
+    pytest.importorskip("pygame", reason="render_mode='human' needs pygame: pip install 'colregs-gym[human]'")
+    env = gym.make("colregs_gym/HeadOn-v0", render_mode="human", render_config={"width": 120, "height": 90})
+    env.reset(seed=0)
+    env.step(np.zeros(2, np.float32))
+    assert env.render() is None
+    window = env.unwrapped._window
+    assert window is not None and window.get_size() == (120, 90)
+    env.close()
+    assert env.unwrapped._window is None
 
 
 def test_record_video_writes_an_mp4(tmp_path):
