@@ -111,7 +111,9 @@ def main(argv: list[str] | None = None) -> None:
     print(f"colregs-gym {cg.__version__}, gymnasium {gym.__version__}, numpy {np.__version__}, "
           f"Python {platform.python_version()}, {os.cpu_count()} cores, "
           f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', 'unset')}")
-    print(f"{datetime.date.today().isoformat()}, {repeats} repeats, {'quick' if args.quick else 'full'} run\n")
+    load = " ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
+    print(f"{datetime.date.today().isoformat()}, {repeats} repeats, {'quick' if args.quick else 'full'} run, "
+          f"load average {load} (other work on the machine lowers every figure)\n")
 
     n = int(20_000 * scale)
     made = gym.make("colregs_gym/Encounter-v0", **THREE_TARGETS)
