@@ -280,7 +280,8 @@ def test_the_reward_is_the_weighted_sum_of_its_terms():
     actions = random_actions(gym.spaces.Box(-1, 1, (2,), np.float32), 60, seed=3)
     base = rollout(gym.make("colregs_gym/CrossingRight-v0"), actions, seed=0)
     w = json.loads(_core.env_config_defaults())["reward"]["weights"]
-    twice = rollout(gym.make("colregs_gym/CrossingRight-v0", reward={"weights": {"risk": 2 * w["risk"]}}), actions, seed=0)
+    doubled = {"weights": {"risk": 2 * w["risk"]}}
+    twice = rollout(gym.make("colregs_gym/CrossingRight-v0", reward=doubled), actions, seed=0)
     for a, b in zip(base["infos"], twice["infos"]):
         assert b["rewards"]["risk"] == pytest.approx(2 * a["rewards"]["risk"], rel=1e-6)
         for name in _core.reward_term_names():
@@ -594,7 +595,8 @@ def test_record_video_writes_an_mp4(tmp_path):
     pytest.importorskip("moviepy", reason="RecordVideo needs moviepy: pip install moviepy")
     env = gym.make("colregs_gym/HeadOn-v0", render_mode="rgb_array", render_config={"width": 160, "height": 160},
                    decision_steps=20)
-    env = gym.wrappers.RecordVideo(env, str(tmp_path / "videos"), episode_trigger=lambda i: i == 0, name_prefix="headon")
+    env = gym.wrappers.RecordVideo(env, str(tmp_path / "videos"), episode_trigger=lambda i: i == 0,
+                                   name_prefix="headon")
     env.reset(seed=0)
     done = False
     while not done:

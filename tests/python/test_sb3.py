@@ -29,7 +29,8 @@ CASES = {
     # Head-on with short decisions: most episodes end in collision (terminated).
     "terminated": ("colregs_gym/HeadOn-v0", {"decision_steps": 20}),
     # An empty sea for 30 s: every episode is truncated at the duration.
-    "truncated": ("colregs_gym/Encounter-v0", {"decision_steps": 10, "source": {"type": "fixed", "scenario": empty_sea(30.0)}}),
+    "truncated": ("colregs_gym/Encounter-v0",
+                  {"decision_steps": 10, "source": {"type": "fixed", "scenario": empty_sea(30.0)}}),
     "discrete": ("colregs_gym/CrossingRight-v0", {"decision_steps": 30, "action": {"kind": "discrete"}}),
     "random": ("colregs_gym/Encounter-v0", {"decision_steps": 40}),
 }
