@@ -98,3 +98,22 @@ pub mod check {
         }
     }
 }
+
+/// Parses a JSON document into `T`; a wrong type or an unknown key names its path in the document
+/// (e.g. `at decision_steps: invalid type: string "5", expected usize`).
+pub fn parse_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> Result<T> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let value: T = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        EnvError::Parse {
+            what: what.into(),
+            message: if path.is_empty() || path == "." {
+                inner.to_string()
+            } else {
+                format!("at `{path}`: {inner}")
+            },
+        }
+    })?;
+    Ok(value)
+}

@@ -129,10 +129,7 @@ pub const MAX_STEPS: f64 = 10_000_000.0;
 impl Scenario {
     /// Parses JSON text (unknown keys, missing fields and wrong types are errors).
     pub fn from_json(text: &str) -> Result<Scenario> {
-        let s: Scenario = serde_json::from_str(text).map_err(|e| EnvError::Parse {
-            what: "scenario".into(),
-            message: e.to_string(),
-        })?;
+        let s: Scenario = crate::error::parse_json("scenario", text)?;
         s.validate()?;
         Ok(s)
     }

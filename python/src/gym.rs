@@ -135,12 +135,7 @@ fn render_config(json: Option<&str>) -> PyResult<RenderConfig> {
     match json {
         None => Ok(RenderConfig::default()),
         Some(text) => {
-            let c: RenderConfig = serde_json::from_str(text)
-                .map_err(|e| EnvError::Parse {
-                    what: "render config".into(),
-                    message: e.to_string(),
-                })
-                .py()?;
+            let c: RenderConfig = colregs_env::error::parse_json("render config", text).py()?;
             c.validate().py()?;
             Ok(c)
         }

@@ -68,12 +68,7 @@ pub fn imazu_scenario(case: i64, own_speed: f64, meeting_time: f64) -> PyResult<
 pub fn random_scenario(seed: u64, config_json: Option<&str>) -> PyResult<String> {
     let cfg: RandomConfig = match config_json {
         None => RandomConfig::default(),
-        Some(text) => serde_json::from_str(text)
-            .map_err(|e| EnvError::Parse {
-                what: "random scenario config".into(),
-                message: e.to_string(),
-            })
-            .py()?,
+        Some(text) => colregs_env::error::parse_json("random scenario config", text).py()?,
     };
     Ok(presets::random(seed, &cfg).py()?.to_json())
 }

@@ -192,10 +192,7 @@ def test_make_takes_the_whole_config():
     [
         ({"decision_steps": 0}, "decision_steps"),
         ({"decision_steps": 10_001}, "decision_steps"),
-        pytest.param(
-            {"decision_steps": "5"}, "decision_steps",
-            marks=pytest.mark.xfail(strict=True, reason="serde type errors name the position, not the field"),
-        ),
+        ({"decision_steps": "5"}, "decision_steps"),
         ({"decision_steps": float("nan")}, "decision_steps"),
         ({"observation": {"max_targets": 99}}, "max_targets"),
         ({"observation": {"sectors": 361}}, "sectors"),

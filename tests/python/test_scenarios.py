@@ -88,3 +88,10 @@ def test_scenario_pickles_and_replaces():
     s = scenarios.thesis("combined")
     assert pickle.loads(pickle.dumps(s)) == s
     assert s.replace(duration_s=60).data["duration_s"] == 60
+
+
+def test_wrong_types_name_the_field_path():
+    d = scenarios.thesis("head_on").data
+    d["targets"][0]["speed_mps"] = "fast"
+    with pytest.raises(cg.ParseError, match=r"targets\[0\]\.speed_mps"):
+        cg.Scenario(d)

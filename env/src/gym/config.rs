@@ -195,10 +195,7 @@ impl EnvConfig {
 
     /// Parses and validates a JSON config (unknown keys are errors).
     pub fn from_json(text: &str) -> Result<EnvConfig> {
-        let c: EnvConfig = serde_json::from_str(text).map_err(|e| EnvError::Parse {
-            what: "env config".into(),
-            message: e.to_string(),
-        })?;
+        let c: EnvConfig = crate::error::parse_json("env config", text)?;
         c.validate()?;
         Ok(c)
     }

@@ -281,10 +281,7 @@ impl ScoringConfig {
     /// Parses a JSON document (unknown keys are errors; missing keys take their defaults) and
     /// validates it.
     pub fn from_json(text: &str) -> Result<ScoringConfig> {
-        let c: ScoringConfig = serde_json::from_str(text).map_err(|e| EnvError::Parse {
-            what: "scoring config".into(),
-            message: e.to_string(),
-        })?;
+        let c: ScoringConfig = crate::error::parse_json("scoring config", text)?;
         c.validate()?;
         Ok(c)
     }
