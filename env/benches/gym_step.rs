@@ -103,7 +103,7 @@ fn batch(c: &mut Criterion) {
         let mut rewards = vec![0.0f64; n];
         let mut terminated = vec![false; n];
         let mut truncated = vec![false; n];
-        let mut terms = vec![0.0f32; n * N_TERMS];
+        let mut terms = vec![0.0f64; n * N_TERMS];
         let actions: Vec<f32> = (0..n).flat_map(|_| ACTION).collect();
         b.reset(Some(0), &mut obs).expect("reset");
         g.throughput(Throughput::Elements(n as u64));

@@ -96,7 +96,7 @@ fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
     let mut rewards = vec![0.0f64; n];
     let mut terminated = vec![false; n];
     let mut truncated = vec![false; n];
-    let mut terms = vec![0.0f32; n * N_TERMS];
+    let mut terms = vec![0.0f64; n * N_TERMS];
     let mut actions = vec![0.0f32; n * 2];
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     b.reset(Some(0), &mut obs).expect("reset");
@@ -118,7 +118,7 @@ fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
         )
         .expect("step");
         obs.iter().for_each(|&x| h.f32(x));
-        terms.iter().for_each(|&x| h.f32(x));
+        terms.iter().for_each(|&x| h.f64(x));
         rewards.iter().for_each(|&x| h.f64(x));
         for i in 0..n {
             h.u64(u64::from(terminated[i]) | u64::from(truncated[i]) << 1);

@@ -90,6 +90,10 @@ fn bits(v: &[f32]) -> Vec<u32> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
+fn bits64(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
 // ---- configuration ---------------------------------------------------------------------------
 
 #[test]
@@ -464,7 +468,7 @@ struct BatchRun {
     obs: Vec<u32>,
     rewards: Vec<u64>,
     flags: Vec<(bool, bool)>,
-    terms: Vec<u32>,
+    terms: Vec<u64>,
     finals: Vec<u32>,
 }
 
@@ -482,7 +486,7 @@ fn run_batch(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32>]
     let mut rewards = vec![0.0f64; n];
     let mut term = vec![false; n];
     let mut trunc = vec![false; n];
-    let mut terms = vec![0.0f32; n * N_TERMS];
+    let mut terms = vec![0.0f64; n * N_TERMS];
     b.reset(Some(1000), &mut obs).unwrap();
     let mut run = BatchRun {
         obs: bits(&obs),
@@ -507,7 +511,7 @@ fn run_batch(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32>]
         run.rewards.extend(rewards.iter().map(|r| r.to_bits()));
         run.flags
             .extend(term.iter().copied().zip(trunc.iter().copied()));
-        run.terms.extend(bits(&terms));
+        run.terms.extend(bits64(&terms));
         for i in 0..n {
             if b.final_mask()[i] {
                 run.finals
@@ -543,13 +547,10 @@ fn run_singles(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32
             let (r, t, tr, terms) = if pending[i] {
                 envs[i].reset(None, None, &mut obs[i]).unwrap();
                 pending[i] = false;
-                (0.0, false, false, [0.0f32; N_TERMS])
+                (0.0, false, false, [0.0f64; N_TERMS])
             } else {
                 let o = envs[i].step(&a[2 * i..2 * i + 2], &mut obs[i]).unwrap();
-                let mut terms = [0.0f32; N_TERMS];
-                for (x, v) in terms.iter_mut().zip(o.terms.to_array()) {
-                    *x = v as f32;
-                }
+                let terms = o.terms.to_array();
                 if o.terminated || o.truncated {
                     match mode {
                         Autoreset::NextStep => pending[i] = true,
@@ -563,7 +564,7 @@ fn run_singles(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32
             };
             run.rewards.push(r.to_bits());
             run.flags.push((t, tr));
-            run.terms.extend(bits(&terms));
+            run.terms.extend(bits64(&terms));
         }
         for o in &obs {
             run.obs.extend(bits(o));
@@ -610,7 +611,7 @@ fn next_step_autoreset_returns_the_reset_observation_with_zero_reward() {
         vec![0.0; 2],
         vec![false; 2],
         vec![false; 2],
-        vec![0.0f32; 2 * N_TERMS],
+        vec![0.0f64; 2 * N_TERMS],
     );
     b.reset(Some(5), &mut obs).unwrap();
     // 3 s at 0.5 s per step: the 6th step truncates.
@@ -674,7 +675,7 @@ fn batch_rejects_bad_actions_before_stepping_anything() {
         vec![0.0; 3],
         vec![false; 3],
         vec![false; 3],
-        vec![0.0f32; 3 * N_TERMS],
+        vec![0.0f64; 3 * N_TERMS],
     );
     let actions = [0.0, 0.0, 0.1, 0.2, 0.0, f32::NAN];
     let e = b
@@ -951,7 +952,7 @@ fn a_batch_step_without_resets_does_not_allocate() {
             vec![0.0; n],
             vec![false; n],
             vec![false; n],
-            vec![0.0f32; n * N_TERMS],
+            vec![0.0f64; n * N_TERMS],
         );
         b.reset(Some(2), &mut obs).unwrap();
         let actions = vec![0.2f32; 2 * n];

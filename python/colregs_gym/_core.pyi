@@ -181,7 +181,7 @@ class GymCore:
         """Starts an episode and returns the first observation."""
     def step(
         self, action: npt.NDArray[np.float32]
-    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, npt.NDArray[np.float32], bool, bool]:
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, float], bool, bool]:
         """One decision step: ``(obs, reward, terminated, truncated, terms, collision, goal)``."""
     def observe(self) -> npt.NDArray[np.float32]:
         """The current observation (without stepping)."""

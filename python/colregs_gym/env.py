@@ -261,11 +261,9 @@ class ColregsEnv(gym.Env):
             self.render()
         return obs, float(reward), bool(terminated), bool(truncated), info
 
-    def _info(self, final: bool, terms: Optional[np.ndarray] = None, collision: bool = False, goal: bool = False) -> dict:
-        if terms is None:
-            terms = np.zeros(len(self._term_names), dtype=np.float32)
+    def _info(self, final: bool, terms: Optional[dict] = None, collision: bool = False, goal: bool = False) -> dict:
         info: dict[str, Any] = {
-            "rewards": {n: float(v) for n, v in zip(self._term_names, terms)},
+            "rewards": terms if terms is not None else dict.fromkeys(self._term_names, 0.0),
             "collision": bool(collision),
             "goal": bool(goal),
         }

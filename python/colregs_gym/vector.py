@@ -106,7 +106,7 @@ class ColregsVectorEnv(VectorEnv):
         self._rewards = np.zeros(n, dtype=np.float64)
         self._terminated = np.zeros(n, dtype=bool)
         self._truncated = np.zeros(n, dtype=bool)
-        self._terms = np.zeros((n, len(self._term_names)), dtype=np.float32)
+        self._terms = np.zeros((n, len(self._term_names)), dtype=np.float64)
         self._actions = np.zeros((n, self._batch.action_dim), dtype=np.float32)
         self._ended = np.zeros(n, dtype=bool)
         self._seeded = False

@@ -246,7 +246,7 @@ impl PyGymEnv {
         f64,
         bool,
         bool,
-        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyDict>,
         bool,
         bool,
     )> {
@@ -259,13 +259,16 @@ impl PyGymEnv {
         })?;
         let mut obs = vec![0f32; self.inner.obs_dim()];
         let out = self.inner.step(a, &mut obs).py()?;
-        let terms: Vec<f32> = out.terms.to_array().iter().map(|&x| x as f32).collect();
+        let terms = PyDict::new(py);
+        for (name, v) in TERM_NAMES.iter().zip(out.terms.to_array()) {
+            terms.set_item(*name, v)?;
+        }
         Ok((
             PyArray1::from_vec(py, obs),
             out.reward,
             out.terminated,
             out.truncated,
-            PyArray1::from_vec(py, terms),
+            terms,
             out.collision,
             out.goal,
         ))
@@ -429,7 +432,7 @@ impl PyBatchEnv {
         mut rewards: PyReadwriteArray1<'_, f64>,
         mut terminated: PyReadwriteArray1<'_, bool>,
         mut truncated: PyReadwriteArray1<'_, bool>,
-        mut terms: PyReadwriteArray2<'_, f32>,
+        mut terms: PyReadwriteArray2<'_, f64>,
     ) -> PyResult<()> {
         let a = actions.as_slice().map_err(|_| {
             to_py(EnvError::invalid(

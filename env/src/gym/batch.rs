@@ -36,7 +36,7 @@ pub struct BatchBuffers<'a> {
     /// `N` truncated flags.
     pub truncated: &'a mut [bool],
     /// `N × N_TERMS` weighted reward terms (order of `reward::TERM_NAMES`).
-    pub terms: &'a mut [f32],
+    pub terms: &'a mut [f64],
 }
 
 /// Per-env flags of the last batch step.
@@ -257,7 +257,7 @@ impl BatchEnv {
                     *terminated = o.terminated;
                     *truncated = o.truncated;
                     for (t, v) in terms.iter_mut().zip(o.terms.to_array()) {
-                        *t = v as f32;
+                        *t = v;
                     }
                     let done = o.terminated || o.truncated;
                     *slot = Slot {
