@@ -183,6 +183,9 @@ class ColregsEnv(gym.Env):
         else:
             self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._term_names = tuple(_core.reward_term_names())
+        # One frame per decision step plays back in real time (the presets' dt is 0.1 s).
+        decision_s = self.config["decision_steps"] * Scenario(self._core.scenario_json()).data["dt_s"]
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / decision_s}
         self._seeded = False
         self._needs_reset = True
         self._window = None

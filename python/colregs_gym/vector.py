@@ -83,7 +83,11 @@ class ColregsVectorEnv(VectorEnv):
         self._config_json = self._single._config_json
         self.num_envs = int(num_envs)
         self.autoreset_mode = autoreset_mode
-        self.metadata = {"autoreset_mode": autoreset_mode, "render_modes": ["rgb_array"], "render_fps": 10}
+        self.metadata = {
+            "autoreset_mode": autoreset_mode,
+            "render_modes": ["rgb_array"],
+            "render_fps": self._single.metadata["render_fps"],
+        }
         self.render_mode = render_mode
         self._render_json = (
             _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
