@@ -13,7 +13,7 @@ from gymnasium import spaces
 from . import _core
 from .scenarios import Scenario, dumps_checked
 
-__all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table"]
+__all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table", "reset_case"]
 
 DEFAULTS = json.loads(_core.env_config_defaults())
 #: Keyword arguments that are not part of the core config.
@@ -27,6 +27,27 @@ def build_config(kwargs: dict[str, Any]) -> str:
     if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
         cfg["source"] = dict(src, scenario=src["scenario"].data)
     return dumps_checked(cfg, "env config")
+
+
+def reset_case(options: Optional[dict]) -> Optional[int]:
+    """The forced case of ``reset(options=...)``: ``{"case": n}`` (an Imazu case 1-22 or a thesis
+    situation 1-5, checked by the core) or None; any other key is refused."""
+    if not options:
+        return None
+    unknown = set(options) - {"case"}
+    if unknown:
+        raise _core.InvalidValueError(f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')")
+    case = options.get("case")
+    if case is None:
+        return None
+    if isinstance(case, bool) or not isinstance(case, (int, np.integer)):
+        raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
+    case = int(case)
+    if not 1 <= case < 2**32:
+        raise _core.InvalidValueError(
+            f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
+        )
+    return case
 
 
 def observation_table(config_json: Optional[str] = None) -> str:
@@ -209,21 +230,7 @@ class ColregsEnv(gym.Env):
                 raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
             seed = int(seed)
         super().reset(seed=seed)
-        case = None
-        if options:
-            unknown = set(options) - {"case"}
-            if unknown:
-                raise _core.InvalidValueError(
-                    f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')"
-                )
-            case = options.get("case")
-            if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
-                raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
-            case = None if case is None else int(case)
-            if case is not None and not 1 <= case < 2**32:
-                raise _core.InvalidValueError(
-                    f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
-                )
+        case = reset_case(options)
         if seed is not None:
             core_seed = seed % 2**64
         elif not self._seeded:

@@ -127,21 +127,7 @@ class ColregsVectorEnv(VectorEnv):
     def reset(self, *, seed: Optional[Union[int, Sequence[Optional[int]]]] = None, options: Optional[dict] = None):
         """Resets every env; ``seed`` an int (env i gets ``seed + i``) or a list of N seeds;
         ``options={"case": n}`` forces an Imazu case or thesis situation in every env."""
-        case = None
-        if options:
-            unknown = set(options) - {"case"}
-            if unknown:
-                raise _core.InvalidValueError(
-                    f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')"
-                )
-            case = options.get("case")
-            if case is not None and (isinstance(case, bool) or not isinstance(case, (int, np.integer))):
-                raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
-            case = None if case is None else int(case)
-            if case is not None and not 1 <= case < 2**32:
-                raise _core.InvalidValueError(
-                    f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
-                )
+        case = reset_case(options)
         if isinstance(seed, (list, tuple, np.ndarray)):
             if len(seed) != self.num_envs:
                 raise _core.InvalidValueError(

@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{to_py, IntoPy};
-use crate::sim::{make_pilot, scoring_config};
+use crate::sim::{contact_dict, make_pilot, scoring_config};
 
 fn shared_factory() -> SharedFactory {
     Arc::new(colregs_baselines::BaselineFactory)
@@ -67,16 +67,7 @@ fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, P
     let acts: Vec<f32> = r.actions.iter().flatten().copied().collect();
     let m = r.actions.len();
     d.set_item("actions", PyArray1::from_vec(py, acts).reshape([m, 2])?)?;
-    match r.contact {
-        Some(c) => {
-            let cd = PyDict::new(py);
-            cd.set_item("step", c.step)?;
-            cd.set_item("t", c.t)?;
-            cd.set_item("target", c.target)?;
-            d.set_item("contact", cd)?;
-        }
-        None => d.set_item("contact", py.None())?,
-    }
+    d.set_item("contact", contact_dict(py, r.contact)?)?;
     Ok(d)
 }
 

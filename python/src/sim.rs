@@ -3,6 +3,7 @@
 use colregs_env::presets::{self, RandomConfig};
 use colregs_env::scoring::{score_episode, ScoringConfig};
 use colregs_env::sim::{simulate as run, Episode, Outcome};
+use colregs_env::world::Contact;
 use colregs_env::{EnvError, Pilot, PilotFactory, Scenario};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -107,6 +108,20 @@ fn rows<const W: usize>(py: Python<'_>, rows: &[[f64; W]]) -> PyResult<Py<PyAny>
     Ok(arr.into_any().unbind())
 }
 
+/// `{"step", "t", "target"}` of a hull contact, or None.
+pub fn contact_dict(py: Python<'_>, c: Option<Contact>) -> PyResult<Py<PyAny>> {
+    Ok(match c {
+        Some(c) => {
+            let cd = PyDict::new(py);
+            cd.set_item("step", c.step)?;
+            cd.set_item("t", c.t)?;
+            cd.set_item("target", c.target)?;
+            cd.into_any().unbind()
+        }
+        None => py.None(),
+    })
+}
+
 /// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report's JSON.
 pub fn episode_dict<'py>(py: Python<'py>, (ep, report): &Scored) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -129,16 +144,7 @@ pub fn episode_dict<'py>(py: Python<'py>, (ep, report): &Scored) -> PyResult<Bou
     d.set_item("cross_track", PyArray1::from_slice(py, &ep.cross_track))?;
     d.set_item("progress", PyArray1::from_slice(py, &ep.progress))?;
     d.set_item("collision", ep.collision.is_some())?;
-    match ep.collision {
-        Some(c) => {
-            let cd = PyDict::new(py);
-            cd.set_item("step", c.step)?;
-            cd.set_item("t", c.t)?;
-            cd.set_item("target", c.target)?;
-            d.set_item("contact", cd)?;
-        }
-        None => d.set_item("contact", py.None())?,
-    }
+    d.set_item("contact", contact_dict(py, ep.collision)?)?;
     let outcome = match ep.outcome {
         Outcome::Collision => "collision",
         Outcome::Goal => "goal",
