@@ -141,7 +141,8 @@ def main(argv: list[str] | None = None) -> int:
     with open(os.path.join(args.out, "config.json"), "w", encoding="utf-8") as f:
         json.dump({**cfg, "env_config": {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}}, f, indent=1)
 
-    venv = ColregsVecEnv(cfg["env_id"], num_envs=int(cfg["num_envs"]), seed=int(cfg["seed"]), **cfg["env"])
+    # The periodic evaluation scores episodes itself; training episodes need no report.
+    venv = ColregsVecEnv(cfg["env_id"], num_envs=int(cfg["num_envs"]), seed=int(cfg["seed"]), colregs_info=False, **cfg["env"])
     venv = VecMonitor(venv)
     vn = cfg["vecnormalize"]
     venv = VecNormalize(venv, norm_obs=vn["norm_obs"], norm_reward=vn["norm_reward"], clip_obs=vn["clip_obs"], gamma=vn["gamma"])

@@ -40,6 +40,8 @@ class ColregsVecEnv(VecEnv):
         num_envs: number of environments.
         seed: env ``i`` is seeded ``seed + i`` at the first reset (None: drawn from entropy).
         render_mode: ``None`` or ``"rgb_array"``.
+        colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default
+            True; False is faster).
         **config: the env config (see :class:`colregs_gym.ColregsEnv`).
 
     ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
@@ -53,6 +55,7 @@ class ColregsVecEnv(VecEnv):
         num_envs: int = 8,
         seed: Optional[int] = None,
         render_mode: Optional[str] = None,
+        colregs_info: bool = True,
         **config: Any,
     ):
         if env_id not in ENV_IDS:
@@ -62,7 +65,12 @@ class ColregsVecEnv(VecEnv):
         self.env_id = env_id
         self.render_mode = render_mode
         self._venv = ColregsVectorEnv(
-            num_envs=num_envs, autoreset_mode=AutoresetMode.SAME_STEP, copy=False, render_mode=render_mode, **kwargs
+            num_envs=num_envs,
+            autoreset_mode=AutoresetMode.SAME_STEP,
+            copy=False,
+            render_mode=render_mode,
+            colregs_info=colregs_info,
+            **kwargs,
         )
         self._single = self._venv._single
         self._single.spec = gym.spec(env_id)
@@ -112,7 +120,8 @@ class ColregsVecEnv(VecEnv):
             if dones[i]:
                 info["terminal_observation"] = final_obs[i].copy()
                 info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
-                info["colregs"] = final["colregs"][i]
+                if "colregs" in final:
+                    info["colregs"] = final["colregs"][i]
                 info["collision"] = bool(final["collision"][i])
                 info["goal"] = bool(final["goal"][i])
             out_infos.append(info)

@@ -17,7 +17,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _core
-from .env import ColregsEnv, _as_box_actions, build_config
+from .env import ColregsEnv, _as_box_actions, build_config, reset_case
 from .scenarios import dumps_checked
 
 __all__ = ["ColregsVectorEnv", "make_vec"]
@@ -40,6 +40,8 @@ class ColregsVectorEnv(VectorEnv):
         copy: return copies of the observation and reward buffers (default True); with False the same
             arrays are returned every step and overwritten by the next one (fastest).
         render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
+        colregs_info: score every finished episode and put its COLREGs report in the infos (default
+            True); False saves the scoring cost (about a third of a step at 1024 envs) in training.
         **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
 
     Infos are dicts of arrays with boolean masks (``infos["_key"]``), laid out as Gymnasium's
@@ -58,6 +60,7 @@ class ColregsVectorEnv(VectorEnv):
         render_mode: Optional[str] = None,
         render_config: Optional[dict] = None,
         scoring: Optional[dict] = None,
+        colregs_info: bool = True,
         **config: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
@@ -93,6 +96,7 @@ class ColregsVectorEnv(VectorEnv):
             _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
         )
         self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
+        self.colregs_info = bool(colregs_info)
         if self._scoring_json is not None:
             _core.validate_scoring(self._scoring_json)
         self.copy = bool(copy)
@@ -212,14 +216,17 @@ class ColregsVectorEnv(VectorEnv):
             return self._step_infos(terms, collision, goal)
         n = self.num_envs
         same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
-        reports = np.full(n, None, dtype=object)
-        for i in np.flatnonzero(ended):
-            # SAME_STEP has already reset the env: its finished episode is the "last" one.
-            reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
+        reports = None
+        if self.colregs_info:
+            reports = np.full(n, None, dtype=object)
+            for i in np.flatnonzero(ended):
+                # SAME_STEP has already reset the env: its finished episode is the "last" one.
+                reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
         if not same_step:
             infos = self._step_infos(terms, collision, goal)
-            infos["colregs"] = reports
-            infos["_colregs"] = ended.copy()
+            if reports is not None:
+                infos["colregs"] = reports
+                infos["_colregs"] = ended.copy()
             return infos
         # SAME_STEP, as SyncVectorEnv: the ending step's info goes to final_info, and the top-level
         # entries of the envs that were reset are those of the reset (zero terms, false flags).
@@ -228,8 +235,9 @@ class ColregsVectorEnv(VectorEnv):
             final_info[f"_{key}"] = ended.copy()
         for name in self._term_names:
             final_info["rewards"][f"_{name}"] = ended.copy()
-        final_info["colregs"] = reports
-        final_info["_colregs"] = ended.copy()
+        if reports is not None:
+            final_info["colregs"] = reports
+            final_info["_colregs"] = ended.copy()
         infos = self._step_infos(np.where(ended[:, None], 0.0, terms), collision & ~ended, goal & ~ended)
         infos["final_info"] = final_info
         infos["_final_info"] = ended.copy()

@@ -382,3 +382,21 @@ def test_term_names_match_the_core():
     venv.reset(seed=0)
     infos = venv.step(np.zeros((2, 2), np.float32))[4]
     assert [k for k in infos["rewards"] if not k.startswith("_")] == list(_core.reward_term_names())
+
+
+def test_colregs_info_can_be_switched_off_without_changing_the_episodes():
+    a = cg.ColregsVectorEnv(num_envs=4, source={"type": "thesis", "name": "head_on"})
+    b = cg.ColregsVectorEnv(num_envs=4, source={"type": "thesis", "name": "head_on"}, colregs_info=False)
+    oa, _ = a.reset(seed=1)
+    ob, _ = b.reset(seed=1)
+    zero = np.zeros((4, 2), np.float32)
+    seen = False
+    for _ in range(200):
+        ra = a.step(zero)
+        rb = b.step(zero)
+        for x, y in zip(ra[:4], rb[:4]):
+            np.testing.assert_array_equal(x, y)
+        if ra[2].any() or ra[3].any():
+            assert "colregs" in ra[4] and "colregs" not in rb[4]
+            seen = True
+    assert seen
