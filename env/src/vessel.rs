@@ -331,8 +331,10 @@ mod tests {
 
     #[test]
     fn validation_names_the_field() {
-        let mut p = VesselParams::default();
-        p.m = -1.0;
+        let p = VesselParams {
+            m: -1.0,
+            ..Default::default()
+        };
         let e = p.validate("vessel").unwrap_err().to_string();
         assert!(e.contains("vessel.m") && e.contains("-1"), "{e}");
     }

@@ -16,6 +16,7 @@ fn vectors() -> Value {
     serde_json::from_str(include_str!("vessel-test-vectors.json")).unwrap()
 }
 
+#[allow(clippy::field_reassign_with_default)] // one assignment per JSON key reads best here
 fn params_from_json(v: &Value) -> (VesselParams, ControllerParams) {
     let p = &v["params"];
     let g = |k: &str| p[k].as_f64().unwrap();
