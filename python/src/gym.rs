@@ -119,7 +119,7 @@ fn render_env<'py>(
     };
     let rgb = py.detach(|| render_to_vec(&scene, cfg)).py()?;
     let (hh, ww) = (cfg.height as usize, cfg.width as usize);
-    Ok(PyArray1::from_vec(py, rgb).reshape([hh, ww, 3])?)
+    PyArray1::from_vec(py, rgb).reshape([hh, ww, 3])
 }
 
 fn render_config(json: Option<&str>) -> PyResult<RenderConfig> {
@@ -446,8 +446,7 @@ impl PyBatchEnv {
     /// SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim copy).
     fn final_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let n = self.inner.num_envs();
-        Ok(PyArray1::from_slice(py, self.inner.final_observations())
-            .reshape([n, self.inner.obs_dim()])?)
+        PyArray1::from_slice(py, self.inner.final_observations()).reshape([n, self.inner.obs_dim()])
     }
 
     fn final_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {

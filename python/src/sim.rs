@@ -240,6 +240,9 @@ pub fn simulate_many<'py>(
         .collect()
 }
 
+/// An episode dict and the pilot's debug trace `[(t, debug_json), ...]`.
+type Traced<'py> = (Bound<'py, PyDict>, Vec<(f64, String)>);
+
 /// Like `simulate`, plus the pilot's debug state (JSON text) every `trace_every` samples:
 /// returns `(episode, [(t, debug_json), ...])`.
 #[pyfunction]
@@ -250,7 +253,7 @@ pub fn simulate_traced<'py>(
     policy: &str,
     params_json: Option<&str>,
     trace_every: usize,
-) -> PyResult<(Bound<'py, PyDict>, Vec<(f64, String)>)> {
+) -> PyResult<Traced<'py>> {
     if trace_every == 0 {
         return Err(crate::errors::to_py(EnvError::invalid(
             "trace_every",
@@ -270,7 +273,7 @@ pub fn simulate_traced<'py>(
                 pilot.as_mut(),
                 factory(),
                 &mut |w, p| {
-                    if i % trace_every == 0 {
+                    if i.is_multiple_of(trace_every) {
                         trace.push((w.t, p.debug_state().to_string()));
                     }
                     i += 1;
