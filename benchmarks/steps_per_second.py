@@ -136,11 +136,15 @@ def main(argv: list[str] | None = None) -> None:
     add("CartPole-v1 (yardstick), gymnasium.make", "steps/s", timed(single_env_runner(cart), n, repeats), n)
     add("CartPole-v1 (yardstick), unwrapped", "steps/s", timed(single_env_runner(cart.unwrapped), n, repeats), n)
 
-    print("\n| what | median | slowest | fastest | unit |")
-    print("|---|---:|---:|---:|---|")
+    # Machine speed varies run to run (shared VMs): the ratio to the pure-Python yardstick, measured
+    # in the same run, is the figure to compare across machines.
+    yardstick = next(med for what, _, med, _, _ in rows if what == "CartPole-v1 (yardstick), unwrapped")
+    print("\n| what | median | slowest | fastest | unit | × CartPole-v1 unwrapped |")
+    print("|---|---:|---:|---:|---|---:|")
     for what, unit, med, lo, hi in rows:
         fmt = "{:,.2f}" if unit == "ms/frame" else "{:,.0f}"
-        print(f"| {what} | {fmt.format(med)} | {fmt.format(lo)} | {fmt.format(hi)} | {unit} |")
+        ratio = "" if unit == "ms/frame" else f"{med / yardstick:.2f}"
+        print(f"| {what} | {fmt.format(med)} | {fmt.format(lo)} | {fmt.format(hi)} | {unit} | {ratio} |")
 
 
 if __name__ == "__main__":

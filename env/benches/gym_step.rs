@@ -90,7 +90,7 @@ fn batch(c: &mut Criterion) {
     let mut g = c.benchmark_group("batch_step");
     g.measurement_time(Duration::from_secs(5));
     g.sample_size(30);
-    for n in [16usize, 256, 1024] {
+    for n in [16usize, 64, 256, 1024] {
         let mut b = BatchEnv::new(
             three_targets(),
             n,

@@ -8,7 +8,8 @@ use std::sync::Arc;
 
 use colregs_env::gym::{
     obs, ActionConfig, ActionKind, Autoreset, BatchBuffers, BatchEnv, EnvConfig, FixedSource,
-    GymEnv, ImazuSource, ObsConfig, SourceConfig, Status, ThesisSource, OWN_DIM, TARGET_DIM,
+    GymEnv, ImazuSource, ObsConfig, SourceConfig, Status, ThesisSource, OWN_DIM, PARALLEL_FROM,
+    TARGET_DIM,
 };
 use colregs_env::presets::{RandomConfig, THESIS_NAMES};
 use colregs_env::reward::N_TERMS;
@@ -585,9 +586,15 @@ fn assert_same(a: &BatchRun, b: &BatchRun, what: &str) {
 #[test]
 fn batch_equals_single_envs_in_both_autoreset_modes() {
     let c = with_source(short_random(15.0));
-    let (n, steps) = (6, 80);
-    let actions = batch_actions(n, steps);
-    for mode in [Autoreset::NextStep, Autoreset::SameStep] {
+    let steps = 80;
+    // Below and above the size from which a batch is stepped on the rayon pool.
+    for (n, mode) in [
+        (6, Autoreset::NextStep),
+        (6, Autoreset::SameStep),
+        (PARALLEL_FROM + 3, Autoreset::NextStep),
+        (PARALLEL_FROM + 3, Autoreset::SameStep),
+    ] {
+        let actions = batch_actions(n, steps);
         let b = run_batch(&c, n, mode, &actions);
         let s = run_singles(&c, n, mode, &actions);
         assert!(
@@ -597,7 +604,7 @@ fn batch_equals_single_envs_in_both_autoreset_modes() {
         if mode == Autoreset::SameStep {
             assert!(!b.finals.is_empty());
         }
-        assert_same(&b, &s, &format!("{mode:?}"));
+        assert_same(&b, &s, &format!("{n} envs, {mode:?}"));
     }
 }
 
@@ -648,7 +655,8 @@ fn next_step_autoreset_returns_the_reset_observation_with_zero_reward() {
 #[test]
 fn batch_is_independent_of_the_thread_count() {
     let c = with_source(short_random(20.0));
-    let n = 24;
+    // Large enough to be stepped on the pool.
+    let n = PARALLEL_FROM + 8;
     let actions = batch_actions(n, 60);
     let runs: Vec<BatchRun> = [1, 2]
         .into_iter()

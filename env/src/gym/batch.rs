@@ -84,6 +84,11 @@ fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
 /// Envs per rayon task: enough work per task to amortise scheduling at small batch sizes.
 const MIN_ENVS_PER_TASK: usize = 4;
 
+/// Batches smaller than this are stepped on the calling thread: waking the rayon pool (tens of µs on
+/// a loaded VM) costs more than stepping them (about 1 µs per env). The result is the same either
+/// way; only the speed differs.
+pub const PARALLEL_FROM: usize = 64;
+
 impl BatchEnv {
     /// `n` envs (1..=65536) of `config`, with policy-driven targets built by `factory`.
     pub fn new(
@@ -225,60 +230,40 @@ impl BatchEnv {
                 })?;
         }
         let mode = self.autoreset;
-        let result = (
-            self.envs.par_iter_mut(),
-            self.slots.par_iter_mut(),
-            actions.par_chunks(ad),
-            out.obs.par_chunks_mut(d),
-            out.rewards.par_iter_mut(),
-            out.terminated.par_iter_mut(),
-            out.truncated.par_iter_mut(),
-            out.terms.par_chunks_mut(N_TERMS),
-            self.final_obs.par_chunks_mut(d),
-        )
-            .into_par_iter()
-            .with_min_len(MIN_ENVS_PER_TASK)
-            .try_for_each(
-                |(env, slot, action, obs, reward, terminated, truncated, terms, final_obs)| {
-                    if mode == Autoreset::NextStep && slot.pending_reset {
-                        env.reset(None, None, obs)?;
-                        *slot = Slot {
-                            reset: true,
-                            ..Slot::default()
-                        };
-                        *reward = 0.0;
-                        *terminated = false;
-                        *truncated = false;
-                        terms.fill(0.0);
-                        return Ok(());
-                    }
-                    let o = env.step(action, obs)?;
-                    *reward = o.reward;
-                    *terminated = o.terminated;
-                    *truncated = o.truncated;
-                    for (t, v) in terms.iter_mut().zip(o.terms.to_array()) {
-                        *t = v;
-                    }
-                    let done = o.terminated || o.truncated;
-                    *slot = Slot {
-                        collision: o.collision,
-                        goal: o.goal,
-                        ..Slot::default()
-                    };
-                    if done {
-                        match mode {
-                            Autoreset::NextStep => slot.pending_reset = true,
-                            Autoreset::SameStep => {
-                                final_obs.copy_from_slice(obs);
-                                slot.final_obs = true;
-                                slot.reset = true;
-                                env.reset(None, None, obs)?;
-                            }
-                        }
-                    }
-                    Ok(())
-                },
-            );
+        let result = if n < PARALLEL_FROM {
+            // Waking the pool costs more than stepping a few envs here.
+            (0..n).try_for_each(|i| {
+                step_row(
+                    mode,
+                    (
+                        &mut self.envs[i],
+                        &mut self.slots[i],
+                        &actions[i * ad..(i + 1) * ad],
+                        &mut out.obs[i * d..(i + 1) * d],
+                        &mut out.rewards[i],
+                        &mut out.terminated[i],
+                        &mut out.truncated[i],
+                        &mut out.terms[i * N_TERMS..(i + 1) * N_TERMS],
+                        &mut self.final_obs[i * d..(i + 1) * d],
+                    ),
+                )
+            })
+        } else {
+            (
+                self.envs.par_iter_mut(),
+                self.slots.par_iter_mut(),
+                actions.par_chunks(ad),
+                out.obs.par_chunks_mut(d),
+                out.rewards.par_iter_mut(),
+                out.terminated.par_iter_mut(),
+                out.truncated.par_iter_mut(),
+                out.terms.par_chunks_mut(N_TERMS),
+                self.final_obs.par_chunks_mut(d),
+            )
+                .into_par_iter()
+                .with_min_len(MIN_ENVS_PER_TASK)
+                .try_for_each(|row| step_row(mode, row))
+        };
         self.refresh_masks();
         result
     }
@@ -318,4 +303,60 @@ impl BatchEnv {
     pub fn goals(&self) -> &[bool] {
         &self.goal
     }
+}
+
+/// One env's row of a batch step: (env, slot, action, obs, reward, terminated, truncated, terms,
+/// final_obs).
+type Row<'a> = (
+    &'a mut GymEnv,
+    &'a mut Slot,
+    &'a [f32],
+    &'a mut [f32],
+    &'a mut f64,
+    &'a mut bool,
+    &'a mut bool,
+    &'a mut [f64],
+    &'a mut [f32],
+);
+
+/// Steps one env of a batch (or resets it, for a pending NEXT_STEP reset) into its row.
+fn step_row(mode: Autoreset, row: Row<'_>) -> Result<()> {
+    let (env, slot, action, obs, reward, terminated, truncated, terms, final_obs) = row;
+    if mode == Autoreset::NextStep && slot.pending_reset {
+        env.reset(None, None, obs)?;
+        *slot = Slot {
+            reset: true,
+            ..Slot::default()
+        };
+        *reward = 0.0;
+        *terminated = false;
+        *truncated = false;
+        terms.fill(0.0);
+        return Ok(());
+    }
+    let o = env.step(action, obs)?;
+    *reward = o.reward;
+    *terminated = o.terminated;
+    *truncated = o.truncated;
+    for (t, v) in terms.iter_mut().zip(o.terms.to_array()) {
+        *t = v;
+    }
+    let done = o.terminated || o.truncated;
+    *slot = Slot {
+        collision: o.collision,
+        goal: o.goal,
+        ..Slot::default()
+    };
+    if done {
+        match mode {
+            Autoreset::NextStep => slot.pending_reset = true,
+            Autoreset::SameStep => {
+                final_obs.copy_from_slice(obs);
+                slot.final_obs = true;
+                slot.reset = true;
+                env.reset(None, None, obs)?;
+            }
+        }
+    }
+    Ok(())
 }

@@ -20,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 pub use action::{ActionConfig, ActionKind, ActionMap};
-pub use batch::{Autoreset, BatchBuffers, BatchEnv};
+pub use batch::{Autoreset, BatchBuffers, BatchEnv, PARALLEL_FROM};
 pub use config::{EnvConfig, FixedSource, ImazuSource, SourceConfig, ThesisSource};
 pub use obs::{
     Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
