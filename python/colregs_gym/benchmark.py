@@ -29,8 +29,11 @@ DEFAULT_METHODS = ("los", "vo:thesis", "vo:improved", "sbg:thesis", "sbg:improve
 SUITES = ("thesis", "imazu", "random")
 
 
-def suite_scenarios(suite: str, n_random: int = 100, seed: int = 0) -> list[Scenario]:
-    """The scenarios of a built-in suite."""
+def suite_scenarios(
+    suite: str, n_random: int = 100, seed: int = 0, random_config: Optional[dict] = None
+) -> list[Scenario]:
+    """The scenarios of a built-in suite; ``random_config`` overrides the random generator's settings
+    (:func:`colregs_gym.scenarios.random_defaults`) for the random suite."""
     if suite == "thesis":
         return [scenarios.thesis(n) for n in scenarios.thesis_names()]
     if suite == "imazu":
@@ -38,7 +41,7 @@ def suite_scenarios(suite: str, n_random: int = 100, seed: int = 0) -> list[Scen
     if suite == "random":
         if n_random <= 0:
             raise scenarios.InvalidValueError(f"invalid value for `n_random`: {n_random} (allowed: an integer > 0)")
-        return [scenarios.random(seed + i) for i in range(n_random)]
+        return [scenarios.random(seed + i, **(random_config or {})) for i in range(n_random)]
     raise scenarios._core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
 
 
@@ -102,9 +105,11 @@ def run_benchmark(
     model_runner: Optional[Callable[[Scenario], Episode]] = None,
     model_name: str = "model",
     progress: bool = True,
+    random_config: Optional[dict] = None,
 ) -> dict[str, Any]:
-    """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``."""
-    plan = [(suite, suite_scenarios(suite, n_random, seed)) for suite in suites]
+    """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``.
+    ``random_config`` overrides the random generator's settings for the random suite."""
+    plan = [(suite, suite_scenarios(suite, n_random, seed, random_config)) for suite in suites]
     all_methods = list(methods) + ([f"model:{model_name}"] if model_runner is not None else [])
     total = sum(len(scs) for _, scs in plan) * len(all_methods)
     bar = _Progress(total, progress)

@@ -36,6 +36,26 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
     return 0
 
 
+def _random_config(text: Optional[str]) -> Optional[dict]:
+    """``--random-config``: a JSON object of random generator settings, or None."""
+    if text is None:
+        return None
+    try:
+        cfg = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise _core.InvalidValueError(f"invalid value for `--random-config`: {text!r} (allowed: a JSON object; {e})") from None
+    if not isinstance(cfg, dict):
+        raise _core.InvalidValueError(f"invalid value for `--random-config`: {text!r} (allowed: a JSON object)")
+    return cfg
+
+
+RANDOM_CONFIG_HELP = (
+    "random suite: JSON object over the generator's defaults, e.g. "
+    '\'{"min_targets": 3, "max_targets": 3, "duration_s": 120}\' (keys: min_targets, max_targets, situations, '
+    "own_speed_mps, tcpa_s, dcpa_m, waypoint_share, min_start_range_m, duration_s)"
+)
+
+
 def _cmd_benchmark(args: argparse.Namespace) -> int:
     from . import benchmark
 
@@ -57,6 +77,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     result = benchmark.run_benchmark(
         suites, methods, n_random=args.n_random, seed=args.seed, threads=args.threads,
         model_runner=runner, model_name=model_name, progress=not args.no_progress,
+        random_config=_random_config(args.random_config),
     )
     summary = benchmark.summarise(result["rows"])
     for suite in suites:
@@ -78,6 +99,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     r = datasets.generate(
         args.n, args.out, policy=args.policy, suite=args.suite, seed=args.seed,
         sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress, runner=runner,
+        random_config=_random_config(args.random_config),
     )
     print(f"wrote {r['episodes']} episodes to {r['path']} in {r['seconds']:.2f} s ({r['episodes_per_s']:.1f} episodes/s)")
     return 0
@@ -97,7 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("benchmark", help="evaluate the baselines (and a model) on the built-in suites")
     b.add_argument("--suites", default="thesis,imazu,random", help="comma-separated: thesis, imazu, random")
-    b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved")
+    b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved",
+                   help="comma-separated policies (default: los and both presets of vo and sbg)")
+    b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
     b.add_argument("--model", help="a trained SB3 model (.zip) to evaluate beside the baselines")
     b.add_argument("--n-random", type=int, default=100, help="number of random encounters (default 100)")
     b.add_argument("--seed", type=int, default=0, help="first seed of the random suite (default 0)")
@@ -113,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--suite", default="random", help="random, imazu or thesis (default random)")
     g.add_argument("--seed", type=int, default=0, help="random suite: episode i uses seed SEED+i")
     g.add_argument("--sample-dt", type=float, default=1.0, help="trajectory sample period [s] (default 1.0)")
+    g.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
     g.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")
     g.add_argument("--out", required=True, help="output file, .jsonl or .jsonl.gz")
     g.add_argument("--no-progress", action="store_true")

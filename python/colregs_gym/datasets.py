@@ -14,7 +14,8 @@ Format: JSON Lines (optionally gzip-compressed, by the ``.gz`` suffix), one reco
 ``generated_as`` is the situation the random generator placed the target for (null for the Imazu and
 thesis suites where none was requested); ``situation`` and ``own_role`` come from the COLREGs scorer at
 the moment the target was detected. Records are written in index order whatever the number of worker
-threads, so the same arguments give identical bytes.
+threads, so the same arguments give identical bytes. The full schema, the options and a throughput
+figure are in ``docs/datasets.md``.
 """
 
 from __future__ import annotations
@@ -50,11 +51,11 @@ _ROLES = {
 }
 
 
-def suite_scenario(suite: str, index: int, seed: int) -> Scenario:
-    """Episode ``index`` of a suite: random encounters use seed ``seed + index``; the Imazu and thesis
-    suites cycle through their cases."""
+def suite_scenario(suite: str, index: int, seed: int, random_config: Optional[dict] = None) -> Scenario:
+    """Episode ``index`` of a suite: random encounters use seed ``seed + index`` (and ``random_config``
+    over the generator's defaults); the Imazu and thesis suites cycle through their cases."""
     if suite == "random":
-        return scenarios.random(seed + index)
+        return scenarios.random(seed + index, **(random_config or {}))
     if suite == "imazu":
         return scenarios.imazu(index % scenarios.IMAZU_CASES + 1)
     if suite == "thesis":
@@ -130,13 +131,16 @@ def generate(
     threads: int = 0,
     progress: bool = True,
     runner: Optional[Any] = None,
+    random_config: Optional[dict] = None,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out`` (``.jsonl`` or ``.jsonl.gz``).
 
     The records are first written to ``out + ".partial"`` and renamed at the end; an interrupted run
     leaves only complete records there. Returns ``{"episodes", "seconds", "episodes_per_s", "path"}``.
     ``runner`` (a callable ``Scenario -> Episode``) replaces the built-in policies, e.g. for an SB3
-    model.
+    model. ``random_config`` overrides the random generator's settings
+    (:func:`colregs_gym.scenarios.random_defaults`, e.g. ``{"min_targets": 3, "max_targets": 3,
+    "duration_s": 120}``); it is checked before anything is written.
     """
     out = os.fspath(out)
     if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
@@ -147,6 +151,16 @@ def generate(
         raise _core.InvalidValueError(f"invalid value for `sample_dt`: {sample_dt!r} (allowed: a number > 0)")
     if runner is None and policy not in _core.policy_names():
         raise _core.UnknownNameError(f"unknown policy `{policy}` (known: {', '.join(_core.policy_names())})")
+    if random_config is not None:
+        if not isinstance(random_config, dict):
+            raise _core.InvalidValueError(
+                f"invalid value for `random_config`: {random_config!r} (allowed: a dict of random generator settings)"
+            )
+        if suite != "random":
+            raise _core.InvalidValueError(
+                f"invalid value for `random_config`: given with suite `{suite}` (allowed: only with suite `random`)"
+            )
+        suite_scenario(suite, 0, seed, random_config)  # refuses a bad key or value now
     partial = out + ".partial"
     try:
         f = _open_write(partial, out.endswith(".gz"))
@@ -166,7 +180,7 @@ def generate(
     try:
         for start in range(0, n, chunk):
             idx = range(start, min(n, start + chunk))
-            scs = [suite_scenario(suite, i, seed) for i in idx]
+            scs = [suite_scenario(suite, i, seed, random_config) for i in idx]
             eps = [runner(s) for s in scs] if runner is not None else simulate_many(scs, policy, threads)
             for i, ep in zip(idx, eps):
                 f.write(json.dumps(_record(ep, i, suite, seed, sample_dt), allow_nan=False) + "\n")

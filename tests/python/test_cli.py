@@ -61,3 +61,18 @@ def test_generate_and_benchmark_commands(tmp_path, capsys):
                  "--no-plots", "--no-progress"]) == 0
     assert "vo" in capsys.readouterr().out
     assert main(["benchmark", "--suites", "nope", "--out", str(tmp_path / "b")]) == 2
+
+
+def test_random_config_option(tmp_path, capsys):
+    out = tmp_path / "r.jsonl"
+    cfg = '{"min_targets": 2, "max_targets": 2, "duration_s": 60}'
+    assert main(["generate", "--n", "2", "--policy", "los", "--random-config", cfg, "--out", str(out), "--no-progress"]) == 0
+    for line in out.read_text().splitlines():
+        rec = json.loads(line)
+        assert len(rec["scenario"]["targets"]) == 2 and rec["scenario"]["duration_s"] == 60
+    assert main(["benchmark", "--suites", "random", "--n-random", "2", "--methods", "los", "--random-config", cfg,
+                 "--out", str(tmp_path / "b"), "--no-plots", "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["generate", "--n", "2", "--random-config", "{not json", "--out", str(out)]) == 2
+    assert "--random-config" in capsys.readouterr().err
+    assert main(["generate", "--n", "2", "--random-config", "[1]", "--out", str(out)]) == 2

@@ -62,3 +62,28 @@ def test_bad_arguments_fail_at_once(tmp_path):
         datasets.generate(2, tmp_path / "x.jsonl", policy="los", suite="nope")
     with pytest.raises(cg.ColregsIOError):
         datasets.generate(2, tmp_path / "no" / "dir" / "x.jsonl", policy="los")
+
+
+def test_random_config_sets_the_generator(tmp_path):
+    p = tmp_path / "three.jsonl"
+    cfg = {"min_targets": 3, "max_targets": 3, "duration_s": 120.0}
+    datasets.generate(5, p, policy="los", seed=7, random_config=cfg, progress=False)
+    recs = datasets.load(p)
+    for i, r in enumerate(recs):
+        assert r["targets"].shape[0] == 3
+        assert r["scenario"].data["duration_s"] == 120.0
+        # The record's scenario is the generator's seed 7 + i with the same settings.
+        assert r["scenario"].data == cg.scenarios.random(7 + i, **cfg).data
+
+
+def test_bad_random_config_fails_before_writing(tmp_path):
+    p = tmp_path / "x.jsonl"
+    with pytest.raises(cg.ColregsError, match="max_targetz"):
+        datasets.generate(2, p, policy="los", random_config={"max_targetz": 3})
+    with pytest.raises(cg.ColregsError, match="min_targets"):
+        datasets.generate(2, p, policy="los", random_config={"min_targets": -1})
+    with pytest.raises(cg.InvalidValueError, match="duration_s"):
+        datasets.generate(2, p, policy="los", random_config={"duration_s": -5.0})
+    with pytest.raises(cg.InvalidValueError, match="only with suite `random`"):
+        datasets.generate(2, p, policy="los", suite="imazu", random_config={"max_targets": 2})
+    assert not p.exists() and not (tmp_path / "x.jsonl.partial").exists()
