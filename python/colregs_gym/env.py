@@ -327,7 +327,8 @@ class ColregsEnv(gym.Env):
 
     def history(self) -> dict:
         """The current episode's tracks, one sample per decision step: ``t``, ``own`` (n, 6),
-        ``targets`` (k, n, 6), ``actions`` (n-1, 2), ``contact``."""
+        ``targets`` (k, n, 6), ``actions`` (n-1, 2), ``contact``, and ``effort_s``, the control effort
+        ``∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt`` over every simulation step so far [s]."""
         return self._core.history()
 
     def colregs_report(self) -> dict:

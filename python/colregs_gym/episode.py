@@ -31,6 +31,9 @@ class Episode:
         contact: ``{"step", "t", "target"}`` of the first contact, or None.
         outcome: ``"collision"``, ``"goal"`` or ``"time_limit"``.
         colregs: the COLREGs compliance report, or None when it was not computed.
+        effort_s: the control effort ``∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt`` [s] integrated over every
+            simulation step, for episodes whose samples are coarser than the control (a model run
+            through the env, where ``tau`` is NaN); None when it follows from ``tau``.
     """
 
     scenario: Scenario
@@ -47,6 +50,7 @@ class Episode:
     contact: Optional[dict]
     outcome: str
     colregs: Optional[dict] = field(default=None)
+    effort_s: Optional[float] = field(default=None)
 
     @classmethod
     def _from_core(cls, scenario: Scenario, d: dict) -> "Episode":

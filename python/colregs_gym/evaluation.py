@@ -3,8 +3,9 @@ scenarios, producing the same :class:`~colregs_gym.episode.Episode` records as :
 
 Episodes run in a :class:`~colregs_gym.ColregsEnv` whose source is the fixed scenario, so a model
 sees exactly the observations it was trained on. Tracks are sampled once per decision step; the
-control forces are not recorded on this path (``tau`` and ``setpoint`` are NaN, so the benchmark's
-``effort`` column is empty for models).
+control forces are not recorded on this path (``tau`` and ``setpoint`` are NaN), but the env integrates
+the control effort over every simulation step (``Episode.effort_s``), so the benchmark's ``effort``
+column is filled for models too.
 """
 
 from __future__ import annotations
@@ -75,6 +76,7 @@ def run_episode(act: ActFn, scenario: Scenario, env_config: Optional[dict] = Non
         contact=h["contact"],
         outcome=outcome,
         colregs=info["colregs"],
+        effort_s=float(h["effort_s"]),
     )
 
 

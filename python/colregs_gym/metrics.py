@@ -29,7 +29,10 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
     v = ep.scenario.data["vessel"]["actuator"]
     fx_max = max(abs(v["fx_min"]), abs(v["fx_max"]))
     fy_max = max(abs(v["fy_min"]), abs(v["fy_max"]))
-    effort = float(np.sum(np.abs(ep.tau[:-1, 0]) / fx_max + np.abs(ep.tau[:-1, 1]) / fy_max) * ep.dt)
+    if ep.effort_s is not None:
+        effort = float(ep.effort_s)
+    else:
+        effort = float(np.sum(np.abs(ep.tau[:-1, 0]) / fx_max + np.abs(ep.tau[:-1, 1]) / fy_max) * ep.dt)
     mr = ep.min_range
     m: dict[str, Any] = {
         "scenario": ep.scenario.name,

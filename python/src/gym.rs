@@ -68,6 +68,7 @@ fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, P
     let m = r.actions.len();
     d.set_item("actions", PyArray1::from_vec(py, acts).reshape([m, 2])?)?;
     d.set_item("contact", contact_dict(py, r.contact)?)?;
+    d.set_item("effort_s", r.effort_s)?;
     Ok(d)
 }
 

@@ -30,3 +30,21 @@ def test_suites_and_errors():
         benchmark.suite_scenarios("nope")
     with pytest.raises(cg.InvalidValueError):
         benchmark.suite_scenarios("random", n_random=0)
+
+
+@pytest.mark.parametrize("spec", ["thesis:overtaking", "imazu:5", "random:3"])
+def test_env_path_integrates_the_same_effort_as_simulate(spec):
+    # The zero action is pure path following, so the env's effort integral (every simulation step,
+    # tracks sampled per decision) must equal the one computed from simulate's per-step tau.
+    import numpy as np
+
+    from colregs_gym.evaluation import run_episode
+    from colregs_gym.metrics import episode_metrics
+
+    sc = cg.scenarios.from_spec(spec)
+    ref = cg.simulate(sc, policy="los")
+    ep = run_episode(lambda obs, env: np.zeros(2, np.float32), sc)
+    assert ep.t[-1] == pytest.approx(ref.t[-1])
+    got, want = episode_metrics(ep)["effort"], episode_metrics(ref)["effort"]
+    assert want > 1.0
+    assert got == pytest.approx(want, rel=1e-9)

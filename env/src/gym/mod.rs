@@ -70,6 +70,23 @@ pub struct EpisodeRecord {
     pub actions: Vec<[f32; 2]>,
     /// The first hull contact.
     pub contact: Option<Contact>,
+    /// The own ship's control effort over every simulation step so far,
+    /// `∫ (|F_x| / F_x,max + |F_y| / F_y,max) dt` `[s]`, each force scaled by the larger magnitude of
+    /// its actuator range (kept with or without tracks: the tracks sample only the decision steps).
+    pub effort_s: f64,
+}
+
+/// The effort rate `|F_x| / F_x,max + |F_y| / F_y,max` of a force vector (a zero range adds 0).
+fn effort_rate(tau: &[f64; 3], a: &crate::vessel::ActuatorLimits) -> f64 {
+    let part = |f: f64, lo: f64, hi: f64| {
+        let scale = lo.abs().max(hi.abs());
+        if scale > 0.0 {
+            f.abs() / scale
+        } else {
+            0.0
+        }
+    };
+    part(tau[0], a.fx_min, a.fx_max) + part(tau[1], a.fy_min, a.fy_max)
 }
 
 impl EpisodeRecord {
@@ -81,6 +98,7 @@ impl EpisodeRecord {
         self.targets
             .resize_with(if tracks { n_targets } else { 0 }, Vec::new);
         self.contact = None;
+        self.effort_s = 0.0;
         self.actions.reserve(capacity);
         if tracks {
             self.t.reserve(capacity);
@@ -375,6 +393,9 @@ impl GymEnv {
             }
             let sp = self.map.setpoint(a, self.world.own_guide.los_out.psi_d);
             self.world.step(sp);
+            let w = &self.world;
+            self.history.effort_s +=
+                effort_rate(&w.own.tau, &w.config.vessel.actuator) * w.config.dt;
             ran += 1;
         }
         let collision = self.world.contact.is_some();
