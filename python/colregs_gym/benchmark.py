@@ -23,7 +23,7 @@ from .metrics import RULES, episode_metrics
 from .scenarios import Scenario
 from .sim import simulate_many
 
-__all__ = ["DEFAULT_METHODS", "SUITES", "suite_scenarios", "run_benchmark", "summarise", "format_table"]
+__all__ = ["DEFAULT_METHODS", "SUITES", "suite_scenarios", "run_benchmark", "summarise", "format_table", "format_markdown"]
 
 DEFAULT_METHODS = ("los", "vo:thesis", "vo:improved", "sbg:thesis", "sbg:improved")
 SUITES = ("thesis", "imazu", "random")
@@ -179,35 +179,56 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+#: Table columns: (summary key, plain-text header, Markdown header).
+_COLUMNS = (
+    [
+        ("method", "method", "method"),
+        ("episodes", "n", "n"),
+        ("collision_rate", "coll", "collision rate"),
+        ("min_range_median_m", "dmin med", "d_min median [m]"),
+        ("min_range_worst_m", "dmin worst", "d_min worst [m]"),
+        ("overall_mean", "COLREGs", "COLREGs overall (mean)"),
+        ("overall_worst", "worst", "overall (worst)"),
+    ]
+    + [(f"{r}_mean", r, r) for r in RULES]
+    + [
+        ("max_cross_track_mean_m", "xtrack", "max cross-track [m]"),
+        ("time_to_goal_mean_s", "t goal", "time to goal [s]"),
+        ("wiggles_mean", "wiggle", "wiggles"),
+        ("effort_mean", "effort", "effort [s]"),
+    ]
+)
+
+
+def _cells(summary: list[dict[str, Any]], suite: str) -> list[list[str]]:
+    fmt = lambda k, v: f"{v:.3f}" if k == "collision_rate" else _fmt(v)  # noqa: E731
+    return [[fmt(k, s[k]) for k, _, _ in _COLUMNS] for s in summary if s["suite"] == suite]
+
+
 def format_table(summary: list[dict[str, Any]], suite: str) -> str:
     """A plain-text table of one suite."""
-    cols = [
-        ("method", "method"),
-        ("episodes", "n"),
-        ("collision_rate", "coll"),
-        ("min_range_median_m", "dmin med"),
-        ("min_range_worst_m", "dmin worst"),
-        ("overall_mean", "COLREGs"),
-        ("overall_worst", "worst"),
-    ]
-    cols += [(f"{r}_mean", r) for r in RULES]
-    cols += [
-        ("max_cross_track_mean_m", "xtrack"),
-        ("time_to_goal_mean_s", "t goal"),
-        ("wiggles_mean", "wiggle"),
-        ("effort_mean", "effort"),
-    ]
-    rows = [s for s in summary if s["suite"] == suite]
-    fmt = lambda k, v: f"{v:.2f}" if k == "collision_rate" else _fmt(v)  # noqa: E731
-    table = [[h for _, h in cols]] + [[fmt(k, s[k]) for k, _ in cols] for s in rows]
-    widths = [max(len(r[i]) for r in table) for i in range(len(cols))]
+    table = [[h for _, h, _ in _COLUMNS]] + _cells(summary, suite)
+    widths = [max(len(r[i]) for r in table) for i in range(len(_COLUMNS))]
     lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in table]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
 
+def format_markdown(summary: list[dict[str, Any]], suite: str) -> str:
+    """A Markdown table of one suite (the same figures as :func:`format_table`)."""
+    head = [h for _, _, h in _COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(r) + " |" for r in _cells(summary, suite)]
+    return "\n".join(lines)
+
+
+def _finite_or_none(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [{k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in r.items()} for r in rows]
+
+
 def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> list[str]:
-    """Writes ``episodes.csv``, ``summary.csv``, ``summary.json`` and plots into ``out_dir``."""
+    """Writes ``episodes.csv``, ``summary.csv``, ``summary.json`` (strict JSON: null where a figure
+    does not apply or is infinite), ``summary.md`` (a Markdown table per suite) and plots into ``out_dir``."""
     os.makedirs(out_dir, exist_ok=True)
     written = []
     rows = result["rows"]
@@ -221,7 +242,15 @@ def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> l
         written.append(path)
     path = os.path.join(out_dir, "summary.json")
     with open(path, "w", encoding="utf-8") as f:
-        json.dump({"summary": summary, "episodes": rows}, f, indent=1, allow_nan=True)
+        # Strict JSON: a figure that does not apply (NaN, or an infinite range without targets) is null.
+        json.dump(
+            {"summary": _finite_or_none(summary), "episodes": _finite_or_none(rows)}, f, indent=1, allow_nan=False
+        )
+    written.append(path)
+    path = os.path.join(out_dir, "summary.md")
+    suites = list(dict.fromkeys(s["suite"] for s in summary))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n\n".join(f"### {suite}\n\n{format_markdown(summary, suite)}" for suite in suites) + "\n")
     written.append(path)
     if plots:
         try:

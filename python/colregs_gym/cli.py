@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from typing import Optional, Sequence
 
@@ -56,6 +57,14 @@ RANDOM_CONFIG_HELP = (
 )
 
 
+def _model_label(path: str) -> str:
+    """A short name for a model file: its stem, with its folder when the stem is generic
+    (``training/models/ppo-encounter-v0/best_model.zip`` -> ``ppo-encounter-v0/best_model``)."""
+    stem = os.path.splitext(os.path.basename(path))[0]
+    folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
+    return f"{folder}/{stem}" if stem in ("best_model", "final_model", "model") and folder else stem
+
+
 def _cmd_benchmark(args: argparse.Namespace) -> int:
     from . import benchmark
 
@@ -73,7 +82,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         from .evaluation import model_runner
 
         runner = model_runner(args.model, deterministic=True)
-        model_name = args.model
+        model_name = args.model_name or _model_label(args.model)
     result = benchmark.run_benchmark(
         suites, methods, n_random=args.n_random, seed=args.seed, threads=args.threads,
         model_runner=runner, model_name=model_name, progress=not args.no_progress,
@@ -123,6 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="comma-separated policies (default: los and both presets of vo and sbg)")
     b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
     b.add_argument("--model", help="a trained SB3 model (.zip) to evaluate beside the baselines")
+    b.add_argument("--model-name", help="the model's label in the tables (default: from its file name)")
     b.add_argument("--n-random", type=int, default=100, help="number of random encounters (default 100)")
     b.add_argument("--seed", type=int, default=0, help="first seed of the random suite (default 0)")
     b.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")

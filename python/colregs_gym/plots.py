@@ -26,6 +26,8 @@ METHOD_COLOURS = {
     "sbg:thesis": "tab:blue",
     "sbg:improved": "tab:purple",
 }
+#: Other methods (a trained model, a custom policy), in the order they appear.
+EXTRA_COLOURS = ("black", "tab:cyan", "tab:pink", "tab:olive")
 TARGET_COLOURS = ("tab:green", "tab:brown", "tab:olive", "tab:cyan", "tab:pink")
 
 
@@ -39,11 +41,15 @@ def plot_tracks(ax: Any, eps: Sequence[Episode], title: str = "", legend: bool =
         c = TARGET_COLOURS[i % len(TARGET_COLOURS)]
         ax.plot(tr[:, 1], tr[:, 0], "--", color=c, lw=1)
         ax.plot(tr[0, 1], tr[0, 0], ">", color=c, ms=4)
+    extra = 0
     for ep in eps:
-        c = METHOD_COLOURS.get(ep.policy, None)
+        c = METHOD_COLOURS.get(ep.policy)
+        if c is None:
+            c = EXTRA_COLOURS[extra % len(EXTRA_COLOURS)]
+            extra += 1
         ax.plot(ep.own[:, 1], ep.own[:, 0], color=c, lw=1.2, label=ep.policy)
         if ep.collision:
-            ax.plot(ep.own[-1, 1], ep.own[-1, 0], "x", color=c or "k", ms=7, mew=2)
+            ax.plot(ep.own[-1, 1], ep.own[-1, 0], "x", color=c, ms=7, mew=2)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(title, fontsize=8)
     ax.tick_params(labelsize=6)

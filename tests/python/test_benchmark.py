@@ -18,8 +18,12 @@ def test_thesis_suite_with_path_following_collides_every_time(tmp_path):
     table = benchmark.format_table(summary, "thesis")
     assert "los" in table and "coll" in table
     files = benchmark.write_outputs(res, str(tmp_path), plots=False)
-    d = json.loads((tmp_path / "summary.json").read_text())
+    # Strict JSON (no NaN): path following never reaches the goal here, so its time is null.
+    d = json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
     assert d["summary"][0]["method"] == "los"
+    assert d["summary"][0]["time_to_goal_mean_s"] is None
+    md = (tmp_path / "summary.md").read_text()
+    assert "### thesis" in md and "| los | 5 | 1.000 |" in md
     assert any(f.endswith("episodes.csv") for f in files)
 
 

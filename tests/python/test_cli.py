@@ -76,3 +76,10 @@ def test_random_config_option(tmp_path, capsys):
     assert main(["generate", "--n", "2", "--random-config", "{not json", "--out", str(out)]) == 2
     assert "--random-config" in capsys.readouterr().err
     assert main(["generate", "--n", "2", "--random-config", "[1]", "--out", str(out)]) == 2
+
+
+def test_model_labels():
+    from colregs_gym.cli import _model_label
+
+    assert _model_label("training/models/ppo-encounter-v0/best_model.zip") == "ppo-encounter-v0/best_model"
+    assert _model_label("runs/ppo/ppo_500000_steps.zip") == "ppo_500000_steps"
