@@ -87,12 +87,20 @@ fn core_reference(c: &mut Criterion) {
 }
 
 fn batch(c: &mut Criterion) {
-    let mut g = c.benchmark_group("batch_step");
+    batch_group(c, "batch_step", three_targets());
+    // Training without per-episode COLREGs reports needs no tracks.
+    let mut no_tracks = three_targets();
+    no_tracks.record_tracks = false;
+    batch_group(c, "batch_step_no_tracks", no_tracks);
+}
+
+fn batch_group(c: &mut Criterion, name: &str, config: EnvConfig) {
+    let mut g = c.benchmark_group(name);
     g.measurement_time(Duration::from_secs(5));
     g.sample_size(30);
     for n in [16usize, 64, 256, 1024] {
         let mut b = BatchEnv::new(
-            three_targets(),
+            config.clone(),
             n,
             Arc::new(CoreFactory),
             Autoreset::NextStep,
