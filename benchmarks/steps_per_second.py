@@ -3,7 +3,7 @@
     python benchmarks/steps_per_second.py            # about a minute
     python benchmarks/steps_per_second.py --quick    # a few seconds
 
-Measures, each as the median of a few repeats (episodes that end are reset inside the timed loop):
+Measures, each as the median of a few rounds (episodes that end are reset inside the timed loop):
 * one ``ColregsEnv`` (3 targets: a random encounter with exactly 3 ships), through ``gymnasium.make``
   (with its OrderEnforcing and PassiveEnvChecker wrappers) and unwrapped;
 * the native vector env (``colregs_gym.make_vec``, ``copy=False``) at 1, 16, 256 and 1024 envs, in
@@ -30,19 +30,11 @@ import numpy as np
 
 import colregs_gym as cg
 
+#: The pure-Python yardstick every figure is divided by.
+YARDSTICK = "CartPole-v1 (yardstick), unwrapped"
+
 #: Random encounters with exactly three target ships.
 THREE_TARGETS = {"source": {"type": "random", "min_targets": 3, "max_targets": 3}}
-
-
-def timed(run: Callable[[int], None], n: int, repeats: int) -> list[float]:
-    """Seconds of ``run(n)``, ``repeats`` times (after one short warm-up)."""
-    run(max(1, n // 10))
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        run(n)
-        out.append(time.perf_counter() - t0)
-    return out
 
 
 def single_env_runner(env: gym.Env, seed: int = 0) -> Callable[[int], None]:
@@ -87,64 +79,62 @@ def render_runner(width: int, height: int) -> Callable[[int], None]:
     return run
 
 
-def rate(seconds: list[float], units: float) -> tuple[float, float, float]:
-    """(median, slowest, fastest) units per second."""
-    rates = sorted(units / s for s in seconds)
-    return statistics.median(rates), rates[0], rates[-1]
-
-
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--quick", action="store_true", help="short runs, 3 repeats (a few seconds)")
-    p.add_argument("--repeats", type=int, default=None, help="repeats per figure (default 5, quick 3)")
+    p.add_argument("--quick", action="store_true", help="short runs, 3 rounds (a few seconds)")
+    p.add_argument("--repeats", type=int, default=None, help="rounds (default 5, quick 3)")
     args = p.parse_args(argv)
     repeats = args.repeats or (3 if args.quick else 5)
     scale = 0.1 if args.quick else 1.0
-
-    rows: list[tuple[str, str, float, float, float]] = []
-
-    def add(what: str, unit: str, seconds: list[float], units: float) -> None:
-        med, lo, hi = rate(seconds, units)
-        rows.append((what, unit, med, lo, hi))
-        print(f"  {what:<44} {med:>14,.0f} {unit}", flush=True)
 
     print(f"colregs-gym {cg.__version__}, gymnasium {gym.__version__}, numpy {np.__version__}, "
           f"Python {platform.python_version()}, {os.cpu_count()} cores, "
           f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', 'unset')}")
     load = " ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
-    print(f"{datetime.date.today().isoformat()}, {repeats} repeats, {'quick' if args.quick else 'full'} run, "
+    print(f"{datetime.date.today().isoformat()}, {repeats} rounds, {'quick' if args.quick else 'full'} run, "
           f"load average {load} (other work on the machine lowers every figure)\n")
 
+    # (label, unit, run, units per run): "units" are steps, env-steps or frames.
+    cases: list[tuple[str, str, Callable[[int], None], int, int]] = []
     n = int(20_000 * scale)
     made = gym.make("colregs_gym/Encounter-v0", **THREE_TARGETS)
-    add("ColregsEnv, 3 targets, gymnasium.make", "steps/s", timed(single_env_runner(made), n, repeats), n)
-    add("ColregsEnv, 3 targets, unwrapped", "steps/s", timed(single_env_runner(made.unwrapped), n, repeats), n)
-
+    cases.append(("ColregsEnv, 3 targets, gymnasium.make", "steps/s", single_env_runner(made), n, n))
+    cases.append(("ColregsEnv, 3 targets, unwrapped", "steps/s", single_env_runner(made.unwrapped), n, n))
     for num_envs in (1, 16, 256, 1024):
         calls = max(3, int(scale * 40_000 / num_envs ** 0.75))
-        add(f"native vector env, {num_envs} envs, copy=False", "env-steps/s",
-            timed(vector_runner(num_envs), calls, repeats), calls * num_envs)
-
+        cases.append((f"native vector env, {num_envs} envs, copy=False", "env-steps/s",
+                      vector_runner(num_envs), calls, calls * num_envs))
     for w, h in ((600, 600), (320, 240)):
         frames = max(5, int(200 * scale))
-        med, lo, hi = rate(timed(render_runner(w, h), frames, repeats), frames)
-        rows.append((f"render rgb_array {w}x{h}", "ms/frame", 1e3 / med, 1e3 / lo, 1e3 / hi))
-        print(f"  {'render rgb_array ' + f'{w}x{h}':<44} {1e3 / med:>14.2f} ms/frame", flush=True)
-
+        cases.append((f"render rgb_array {w}x{h}", "ms/frame", render_runner(w, h), frames, frames))
     n = int(50_000 * scale)
     cart = gym.make("CartPole-v1")
-    add("CartPole-v1 (yardstick), gymnasium.make", "steps/s", timed(single_env_runner(cart), n, repeats), n)
-    add("CartPole-v1 (yardstick), unwrapped", "steps/s", timed(single_env_runner(cart.unwrapped), n, repeats), n)
+    cases.append(("CartPole-v1 (yardstick), gymnasium.make", "steps/s", single_env_runner(cart), n, n))
+    cases.append((YARDSTICK, "steps/s", single_env_runner(cart.unwrapped), n, n))
 
-    # Machine speed varies run to run (shared VMs): the ratio to the pure-Python yardstick, measured
-    # in the same run, is the figure to compare across machines.
-    yardstick = next(med for what, _, med, _, _ in rows if what == "CartPole-v1 (yardstick), unwrapped")
-    print("\n| what | median | slowest | fastest | unit | × CartPole-v1 unwrapped |")
+    # Shared VMs change speed from minute to minute, so the repeats are interleaved: each round times
+    # every case once, and each figure's ratio to the pure-Python yardstick is taken within a round.
+    # The ratio is the figure to compare across machines.
+    for _, _, run, calls, _ in cases:
+        run(max(1, calls // 10))  # warm-up
+    rates: list[list[float]] = [[] for _ in cases]
+    for r in range(repeats):
+        for k, (_, _, run, calls, units) in enumerate(cases):
+            t0 = time.perf_counter()
+            run(calls)
+            rates[k].append(units / (time.perf_counter() - t0))
+        print(f"  round {r + 1}/{repeats} done", flush=True)
+    yard = rates[[c[0] for c in cases].index(YARDSTICK)]
+
+    print("\n| what | median | slowest | fastest | unit | × CartPole-v1 unwrapped (median of rounds) |")
     print("|---|---:|---:|---:|---|---:|")
-    for what, unit, med, lo, hi in rows:
-        fmt = "{:,.2f}" if unit == "ms/frame" else "{:,.0f}"
-        ratio = "" if unit == "ms/frame" else f"{med / yardstick:.2f}"
-        print(f"| {what} | {fmt.format(med)} | {fmt.format(lo)} | {fmt.format(hi)} | {unit} | {ratio} |")
+    for (what, unit, _, _, _), rs in zip(cases, rates):
+        med, lo, hi = statistics.median(rs), min(rs), max(rs)
+        if unit == "ms/frame":
+            print(f"| {what} | {1e3 / med:,.2f} | {1e3 / lo:,.2f} | {1e3 / hi:,.2f} | {unit} | |")
+        else:
+            ratio = statistics.median(x / y for x, y in zip(rs, yard))
+            print(f"| {what} | {med:,.0f} | {lo:,.0f} | {hi:,.0f} | {unit} | {ratio:.2f} |")
 
 
 if __name__ == "__main__":
