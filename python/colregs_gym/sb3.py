@@ -110,21 +110,20 @@ class ColregsVecEnv(VecEnv):
         obs, rewards, terminated, truncated, infos = self._venv.step(actions)
         dones = terminated | truncated
         names = self._venv._term_names
-        out_infos: list[dict[str, Any]] = []
-        final = infos.get("final_info", {})
-        final_obs = infos.get("final_obs")
-        for i in range(self.num_envs):
-            # The ending step's info of an env that was reset is in final_info (SAME_STEP).
-            src = final if dones[i] else infos
-            info: dict[str, Any] = {"rewards": {n: float(src["rewards"][n][i]) for n in names}}
-            if dones[i]:
+        # The native env's (N, terms) buffer holds every env's terms of this step, the ending step's
+        # for an env that ended and was reset (SAME_STEP); one tolist() beats indexing per env and term.
+        out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row))} for row in self._venv._terms.tolist()]
+        if dones.any():
+            final = infos["final_info"]
+            final_obs = infos["final_obs"]
+            for i in np.flatnonzero(dones).tolist():
+                info = out_infos[i]
                 info["terminal_observation"] = final_obs[i].copy()
                 info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
                 if "colregs" in final:
                     info["colregs"] = final["colregs"][i]
                 info["collision"] = bool(final["collision"][i])
                 info["goal"] = bool(final["goal"][i])
-            out_infos.append(info)
         return obs.copy(), rewards.astype(np.float32), dones, out_infos
 
     def close(self) -> None:
