@@ -190,7 +190,7 @@ _COLUMNS = (
         ("overall_mean", "COLREGs", "COLREGs overall (mean)"),
         ("overall_worst", "worst", "overall (worst)"),
     ]
-    + [(f"{r}_mean", r, r) for r in RULES]
+    + [(f"{r}_mean", f"{r} (worst)", f"{r} mean (worst)") for r in RULES]
     + [
         ("max_cross_track_mean_m", "xtrack", "max cross-track [m]"),
         ("time_to_goal_mean_s", "t goal", "time to goal [s]"),
@@ -200,9 +200,18 @@ _COLUMNS = (
 )
 
 
+def _cell(s: dict[str, Any], key: str) -> str:
+    if key == "collision_rate":
+        return f"{s[key]:.3f}"
+    if key.endswith("_mean") and key[: -len("_mean")] in RULES:
+        # A rule's mean over episodes, and its worst episode in brackets.
+        worst = s[key[: -len("_mean")] + "_worst"]
+        return _fmt(s[key]) if math.isnan(worst) else f"{_fmt(s[key])} ({_fmt(worst)})"
+    return _fmt(s[key])
+
+
 def _cells(summary: list[dict[str, Any]], suite: str) -> list[list[str]]:
-    fmt = lambda k, v: f"{v:.3f}" if k == "collision_rate" else _fmt(v)  # noqa: E731
-    return [[fmt(k, s[k]) for k, _, _ in _COLUMNS] for s in summary if s["suite"] == suite]
+    return [[_cell(s, k) for k, _, _ in _COLUMNS] for s in summary if s["suite"] == suite]
 
 
 def format_table(summary: list[dict[str, Any]], suite: str) -> str:
