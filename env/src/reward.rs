@@ -6,7 +6,7 @@
 //! | term | raw value `x_k` per decision step | default `w_k` |
 //! |---|---|---|
 //! | `progress` | `min(Δs, U_ref n dt) / (U_ref N dt)`: path progress `Δs` `[m]` over the nominal distance of a decision step, capped at cruise speed (so going faster than cruise earns nothing extra); `U_ref = max(cruise, 1 m/s)`, `n` the simulation steps run, `N` the decision period | 0.05 |
-//! | `cross_track` | `−min(\|e\| / e_s, 1)`, `e` the LOS cross-track error (eq. 3.25) | 0.02 |
+//! | `cross_track` | `−min(\|e\| / e_s, 1)`, `e` the LOS cross-track error (eq. 3.25); times `cross_track_in_encounter` (default 1) while any target's role is frozen | 0.02 |
 //! | `risk` | `−max_i ρ_i`, the largest [`collision_risk`] over the targets | 0.1 |
 //! | `colregs` | `−max_i c_i`, the largest role-aware COLREGs penalty in `[0, 1]` (below) | 0.1 |
 //! | `rule8` | `−1` on a step that completes a Rule 8(b) "wiggle" (a heading reversal after a swing between 2° and 30°), else 0 | 0.2 |
@@ -167,6 +167,10 @@ pub struct RewardConfig {
     pub weights: RewardWeights,
     /// Cross-track error at which the `cross_track` term saturates `[m]`. Default 100 (`R_min`).
     pub cross_track_scale_m: f64,
+    /// Factor on the `cross_track` term while any target's role is frozen (an encounter is under
+    /// way), in `[0, 1]`: 0 leaves the own ship free to stand off its path for an encounter and asks
+    /// only for the return once every target is past and clear. Default 1 (always the same).
+    pub cross_track_in_encounter: f64,
     /// A target's role is frozen when it comes within this range `[m]` with a predicted DCPA below
     /// `detect_dcpa_m` while closing. Default 2500 (`r_detect`, scoring §2).
     pub detect_range_m: f64,
@@ -191,6 +195,7 @@ impl Default for RewardConfig {
         RewardConfig {
             weights: RewardWeights::default(),
             cross_track_scale_m: 100.0,
+            cross_track_in_encounter: 1.0,
             detect_range_m: 2500.0,
             detect_dcpa_m: 100.0,
             close_quarters_m: 1100.0,
@@ -210,6 +215,12 @@ impl RewardConfig {
             check::non_negative(&f(&format!("weights.{name}")), w)?;
         }
         check::positive(&f("cross_track_scale_m"), self.cross_track_scale_m)?;
+        check::in_range(
+            &f("cross_track_in_encounter"),
+            self.cross_track_in_encounter,
+            0.0,
+            1.0,
+        )?;
         check::positive(&f("detect_range_m"), self.detect_range_m)?;
         check::positive(&f("detect_dcpa_m"), self.detect_dcpa_m)?;
         check::non_negative(&f("immediate_danger_m"), self.immediate_danger_m)?;
@@ -638,7 +649,13 @@ impl RewardState {
         let nominal = u_ref * decision_steps as f64 * dt;
         let ds = los.progress - self.prev_progress;
         let progress = ds.min(u_ref * ran as f64 * dt) / nominal;
-        let cross_track = -(los.cross_track.abs() / cfg.cross_track_scale_m).min(1.0);
+        let in_encounter = self.targets.iter().any(|a| a.role.is_some());
+        let cross_track = -(los.cross_track.abs() / cfg.cross_track_scale_m).min(1.0)
+            * if in_encounter {
+                cfg.cross_track_in_encounter
+            } else {
+                1.0
+            };
         let max_risk = self.targets.iter().fold(0.0_f64, |m, a| m.max(a.risk));
         let max_colregs = self
             .targets

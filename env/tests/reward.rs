@@ -384,3 +384,51 @@ fn crossing_ahead_of_the_stand_on_vessel_is_penalised() {
     assert_eq!(astern.terms.colregs, 0.0);
     assert!((astern.terms.risk + w.risk * risk).abs() < 1e-6);
 }
+
+#[test]
+fn cross_track_in_encounter_scales_the_term_only_while_a_role_is_frozen() {
+    // Head-on: a 45° starboard turn for 50 s, then back to the path. The reward does not act on the
+    // dynamics, so both runs sail the same track; only the cross-track term may differ.
+    let policy = |k: usize| [if k < 100 { 0.5 } else { 0.0 }, 0.0];
+    let mut free = thesis("head_on");
+    free.reward.cross_track_in_encounter = 0.0;
+    let mut envs = [thesis("head_on"), free].map(|c| GymEnv::new(c).unwrap());
+    let mut obs = vec![0.0f32; envs[0].obs_dim()];
+    for e in &mut envs {
+        e.reset(Some(0), None, &mut obs).unwrap();
+    }
+    let (mut frozen_off_path, mut clear_off_path) = (0, 0);
+    let xt = term("cross_track");
+    for k in 0.. {
+        let a = envs[0].step(&policy(k), &mut obs).unwrap();
+        let b = envs[1].step(&policy(k), &mut obs).unwrap();
+        assert_eq!(envs[0].world().own.state, envs[1].world().own.state);
+        let (ta, tb) = (a.terms.to_array()[xt], b.terms.to_array()[xt]);
+        let frozen = envs[1].assessments().iter().any(|s| s.role.is_some());
+        if frozen {
+            assert_eq!(tb, 0.0, "step {k}: frozen role, cross-track term {tb}");
+            frozen_off_path += usize::from(ta < 0.0);
+        } else {
+            assert_eq!(tb, ta, "step {k}: no frozen role");
+            clear_off_path += usize::from(ta < 0.0);
+        }
+        if a.terminated || a.truncated {
+            break;
+        }
+    }
+    // Both kinds of step occur off the path: during the encounter, and on the way back after it.
+    assert!(
+        frozen_off_path > 10 && clear_off_path > 10,
+        "{frozen_off_path} {clear_off_path}"
+    );
+}
+
+#[test]
+fn cross_track_in_encounter_outside_0_1_is_refused_by_name() {
+    for bad in [-0.1, 1.5, f64::NAN] {
+        let mut c = thesis("head_on");
+        c.reward.cross_track_in_encounter = bad;
+        let e = GymEnv::new(c).err().expect("refused").to_string();
+        assert!(e.contains("cross_track_in_encounter"), "{e}");
+    }
+}
