@@ -169,7 +169,7 @@ pub struct RewardConfig {
     pub cross_track_scale_m: f64,
     /// Factor on the `cross_track` term while any target's role is frozen (an encounter is under
     /// way), in `[0, 1]`: 0 leaves the own ship free to stand off its path for an encounter and asks
-    /// only for the return once every target is past and clear. Default 1 (always the same).
+    /// only for the return once every target is past and clear `[1]`. Default 1 (always the same).
     pub cross_track_in_encounter: f64,
     /// A target's role is frozen when it comes within this range `[m]` with a predicted DCPA below
     /// `detect_dcpa_m` while closing. Default 2500 (`r_detect`, scoring §2).
