@@ -151,7 +151,8 @@ class ColregsEnv(gym.Env):
     ## Episode End
     Terminated on hull contact with a target or on reaching the last waypoint; truncated when the
     scenario's duration runs out (the core's own limit: no extra ``TimeLimit``). The final step's
-    ``info["colregs"]`` holds the episode's COLREGs compliance report.
+    ``info["colregs"]`` holds the episode's COLREGs compliance report (not with
+    ``record_tracks=False``, which keeps no tracks to score, for speed).
 
     ## Arguments
     ``gymnasium.make("colregs_gym/Encounter-v0", **config)`` with any of ``source``,
@@ -187,6 +188,8 @@ class ColregsEnv(gym.Env):
         self._config_json = build_config(config)
         self._core = _core.GymCore(self._config_json)
         self._config_json = self._core.config_json()
+        # Without tracks there is nothing to score: no report in the final info.
+        self._tracks = bool(json.loads(self._config_json)["record_tracks"])
         self._render_user = dict(render_config or {})
         self._render_json = None
         if render_config:
@@ -277,7 +280,7 @@ class ColregsEnv(gym.Env):
             "collision": bool(collision),
             "goal": bool(goal),
         }
-        if final:
+        if final and self._tracks:
             info["colregs"] = json.loads(self._core.score_json(self._scoring_json))
         return info
 
@@ -332,7 +335,12 @@ class ColregsEnv(gym.Env):
         return self._core.history()
 
     def colregs_report(self) -> dict:
-        """The COLREGs report of the episode so far."""
+        """The COLREGs report of the episode so far (needs ``record_tracks``, the default)."""
+        if not self._tracks:
+            raise _core.InvalidValueError(
+                "invalid value for `record_tracks`: False (allowed: True, to score the episode: "
+                "colregs_report needs the tracks)"
+            )
         return json.loads(self._core.score_json(self._scoring_json))
 
     # -- pickling ------------------------------------------------------------------------------

@@ -40,8 +40,8 @@ class ColregsVecEnv(VecEnv):
         num_envs: number of environments.
         seed: env ``i`` is seeded ``seed + i`` at the first reset (None: drawn from entropy).
         render_mode: ``None`` or ``"rgb_array"``.
-        colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default
-            True; False is faster).
+        colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default:
+            unless ``record_tracks=False``; False is faster).
         **config: the env config (see :class:`colregs_gym.ColregsEnv`).
 
     ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
@@ -55,7 +55,7 @@ class ColregsVecEnv(VecEnv):
         num_envs: int = 8,
         seed: Optional[int] = None,
         render_mode: Optional[str] = None,
-        colregs_info: bool = True,
+        colregs_info: Optional[bool] = None,
         **config: Any,
     ):
         if env_id not in ENV_IDS:
@@ -160,6 +160,11 @@ class ColregsVecEnv(VecEnv):
             elif method_name == "history":
                 out.append(core.history(i))
             elif method_name == "colregs_report":
+                if not self._single._tracks:
+                    raise _core.InvalidValueError(
+                        "invalid value for `record_tracks`: False (allowed: True, to score the episode: "
+                        "colregs_report needs the tracks)"
+                    )
                 out.append(json.loads(core.score_json(i)))
             else:
                 out.append(core.render(i, None))

@@ -40,8 +40,11 @@ class ColregsVectorEnv(VectorEnv):
         copy: return copies of the observation and reward buffers (default True); with False the same
             arrays are returned every step and overwritten by the next one (fastest).
         render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
-        colregs_info: score every finished episode and put its COLREGs report in the infos (default
-            True); False saves the scoring cost (about a third of a step at 1024 envs) in training.
+        colregs_info: score every finished episode and put its COLREGs report in the infos (default:
+            when tracks are recorded, i.e. unless ``record_tracks=False``); False saves the scoring
+            cost in training. ``record_tracks=False`` as well skips the tracks (about 1.2× faster at
+            16 and 1024 envs); True with ``record_tracks=False`` is refused, as there is nothing to
+            score.
         **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
 
     Infos are dicts of arrays with boolean masks (``infos["_key"]``), laid out as Gymnasium's
@@ -60,7 +63,7 @@ class ColregsVectorEnv(VectorEnv):
         render_mode: Optional[str] = None,
         render_config: Optional[dict] = None,
         scoring: Optional[dict] = None,
-        colregs_info: bool = True,
+        colregs_info: Optional[bool] = None,
         **config: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
@@ -96,7 +99,13 @@ class ColregsVectorEnv(VectorEnv):
             _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
         )
         self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
-        self.colregs_info = bool(colregs_info)
+        tracks = self._single._tracks
+        if colregs_info and not tracks:
+            raise _core.InvalidValueError(
+                "invalid value for `colregs_info`: True with record_tracks=False "
+                "(allowed: False or None, or record_tracks=True: the report is scored from the tracks)"
+            )
+        self.colregs_info = tracks if colregs_info is None else bool(colregs_info)
         if self._scoring_json is not None:
             _core.validate_scoring(self._scoring_json)
         self.copy = bool(copy)
