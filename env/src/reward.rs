@@ -106,7 +106,11 @@ pub fn collision_risk(range: f64, c: &Cpa, p: &RiskParams) -> f64 {
     }
 }
 
-/// The reward weights `w_k`; the field names are [`TERM_NAMES`].
+/// The largest allowed reward weight: every raw term is at most 1 in magnitude, so a step's reward stays
+/// far inside float32's range.
+pub const MAX_WEIGHT: f64 = 1e6;
+
+/// The reward weights `w_k`; the field names are [`TERM_NAMES`], each in `[0, MAX_WEIGHT]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RewardWeights {
@@ -212,7 +216,8 @@ impl RewardConfig {
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
         for (name, w) in TERM_NAMES.iter().zip(self.weights.to_array()) {
-            check::non_negative(&f(&format!("weights.{name}")), w)?;
+            // Bounded so that every reward stays finite in float32 (SB3 stores rewards as f32).
+            check::in_range(&f(&format!("weights.{name}")), w, 0.0, MAX_WEIGHT)?;
         }
         check::positive(&f("cross_track_scale_m"), self.cross_track_scale_m)?;
         check::in_range(

@@ -432,3 +432,15 @@ fn cross_track_in_encounter_outside_0_1_is_refused_by_name() {
         assert!(e.contains("cross_track_in_encounter"), "{e}");
     }
 }
+
+#[test]
+fn reward_weights_are_bounded_so_rewards_stay_finite_in_f32() {
+    // Every raw term is at most 1 in magnitude, so weights up to MAX_WEIGHT keep a step's reward far
+    // inside float32's range (~3.4e38); larger ones are refused by name.
+    let (sum_raw_max, n_terms) = (1.0, TERM_NAMES.len() as f64);
+    assert!(colregs_env::reward::MAX_WEIGHT * sum_raw_max * n_terms < f32::MAX as f64);
+    let mut c = thesis("head_on");
+    c.reward.weights.goal = 1e7;
+    let e = GymEnv::new(c).err().expect("refused").to_string();
+    assert!(e.contains("weights.goal") && e.contains("1000000"), "{e}");
+}
