@@ -106,3 +106,35 @@ def test_mutated_env_configs_are_refused_or_step_finite(seed):
                 obs, _ = env.reset()
                 check_obs(env, obs, what)
     assert ran >= 5, "too few mutations were accepted to test anything"
+
+
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_mutated_configs_in_the_vector_and_sb3_envs(mode):
+    # Option combinations only the vector path meets: autoreset, infos, reports at episode ends, the
+    # SB3 adapter's float32 rewards (pytest turns an overflow warning into an error).
+    from colregs_gym.sb3 import ColregsVecEnv
+
+    rng = random.Random(7 if mode == "NextStep" else 8)
+    base = json.loads(gym.make("colregs_gym/Encounter-v0").unwrapped._core.config_json())
+    base["decision_steps"] = 50  # short episodes, so that many end within the run
+    ran = 0
+    for k in range(30):
+        d, path, value = mutated(base, rng)
+        what = f"config field {path} = {value!r}"
+        try:
+            venv = cg.make_vec("colregs_gym/Encounter-v0", 3, autoreset_mode=mode, **d)
+        except ValueError:
+            continue
+        ran += 1
+        venv.reset(seed=k)
+        venv.action_space.seed(k)
+        for _ in range(60):
+            obs, rewards, _, _, _ = venv.step(venv.action_space.sample())
+            assert np.isfinite(obs).all() and np.isfinite(rewards).all(), what
+            assert all(venv.single_observation_space.contains(o) for o in obs), what
+        sb3 = ColregsVecEnv("colregs_gym/Encounter-v0", num_envs=2, seed=k, **d)
+        sb3.reset()
+        for _ in range(60):
+            obs, rewards, _, _ = sb3.step(np.stack([sb3.action_space.sample() for _ in range(2)]))
+            assert np.isfinite(obs).all() and np.isfinite(rewards).all(), what
+    assert ran >= 5, "too few mutations were accepted to test anything"
