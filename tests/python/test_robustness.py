@@ -118,7 +118,7 @@ def test_mutated_configs_in_the_vector_and_sb3_envs(mode):
     base = json.loads(gym.make("colregs_gym/Encounter-v0").unwrapped._core.config_json())
     base["decision_steps"] = 50  # short episodes, so that many end within the run
     ran = 0
-    for k in range(30):
+    for k in range(80):
         d, path, value = mutated(base, rng)
         what = f"config field {path} = {value!r}"
         try:
