@@ -109,6 +109,10 @@ def run_benchmark(
 ) -> dict[str, Any]:
     """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``.
     ``random_config`` overrides the random generator's settings for the random suite."""
+    if random_config is not None and "random" not in suites:
+        raise scenarios.InvalidValueError(
+            f"invalid value for `random_config`: given with suites {list(suites)} (allowed: only with the random suite)"
+        )
     plan = [(suite, suite_scenarios(suite, n_random, seed, random_config)) for suite in suites]
     all_methods = list(methods) + ([f"model:{model_name}"] if model_runner is not None else [])
     total = sum(len(scs) for _, scs in plan) * len(all_methods)

@@ -76,6 +76,8 @@ def test_random_config_option(tmp_path, capsys):
     assert main(["generate", "--n", "2", "--random-config", "{not json", "--out", str(out)]) == 2
     assert "--random-config" in capsys.readouterr().err
     assert main(["generate", "--n", "2", "--random-config", "[1]", "--out", str(out)]) == 2
+    assert main(["benchmark", "--suites", "thesis", "--random-config", cfg, "--out", str(tmp_path / "b")]) == 2
+    assert "only with the random suite" in capsys.readouterr().err
 
 
 def test_model_labels():
