@@ -116,6 +116,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="colregs-gym", description="Ships meeting at sea under the COLREGs.")
+    p.add_argument("--version", action="version", version=f"colregs-gym {_core.__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("simulate", help="run one scenario with a policy on the own ship")

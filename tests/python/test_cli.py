@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 import colregs_gym as cg
 from colregs_gym.cli import main
 
@@ -85,3 +87,9 @@ def test_model_labels():
 
     assert _model_label("training/models/ppo-encounter-v0/best_model.zip") == "ppo-encounter-v0/best_model"
     assert _model_label("runs/ppo/ppo_500000_steps.zip") == "ppo_500000_steps"
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and capsys.readouterr().out.strip() == f"colregs-gym {cg.__version__}"
