@@ -1,0 +1,163 @@
+//! A bit-level fingerprint of long runs, to check that a performance change alters no result.
+//!
+//! Hashes (FNV-1a over the IEEE-754 bits) every recorded sample of `sim::simulate` with
+//! `PathFollowing` on every Imazu case, the thesis presets and 50 random encounters (each also with
+//! the Euler integrator), and 400 `BatchEnv` steps with random actions over three episode sources.
+//! Run before and after a change and compare the printed lines:
+//! `CARGO_BUILD_JOBS=1 cargo run --release -p colregs-env --example fingerprint`.
+
+use std::sync::Arc;
+
+use colregs_env::gym::{
+    Autoreset, BatchBuffers, BatchEnv, EnvConfig, ImazuSource, SourceConfig, ThesisSource,
+};
+use colregs_env::presets::{self, RandomConfig, IMAZU_CASES, THESIS_NAMES};
+use colregs_env::reward::N_TERMS;
+use colregs_env::{simulate, CoreFactory, Episode, Integrator, PathFollowing, Scenario};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// FNV-1a, 64 bit.
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Fnv {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn bytes(&mut self, b: &[u8]) {
+        for &x in b {
+            self.0 ^= u64::from(x);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    fn f64(&mut self, x: f64) {
+        self.bytes(&x.to_bits().to_le_bytes());
+    }
+    fn f32(&mut self, x: f32) {
+        self.bytes(&x.to_bits().to_le_bytes());
+    }
+    fn u64(&mut self, x: u64) {
+        self.bytes(&x.to_le_bytes());
+    }
+}
+
+fn hash_episode(h: &mut Fnv, ep: &Episode) {
+    h.u64(ep.len() as u64);
+    for i in 0..ep.len() {
+        h.f64(ep.t[i]);
+        ep.own[i].iter().for_each(|&x| h.f64(x));
+        ep.tau[i].iter().for_each(|&x| h.f64(x));
+        ep.setpoint[i].iter().for_each(|&x| h.f64(x));
+        h.f64(ep.cross_track[i]);
+        h.f64(ep.progress[i]);
+    }
+    for tr in &ep.targets {
+        for s in tr {
+            s.iter().for_each(|&x| h.f64(x));
+        }
+    }
+    h.u64(ep.outcome as u64);
+    if let Some(c) = ep.collision {
+        h.u64(c.step as u64);
+        h.f64(c.t);
+        h.u64(c.target as u64);
+    }
+}
+
+fn run_sims(label: &str, scenarios: &[Scenario]) {
+    let mut h = Fnv::new();
+    let mut steps = 0;
+    for s in scenarios {
+        for integrator in [Integrator::Rk4, Integrator::Euler] {
+            let mut s = s.clone();
+            s.integrator = integrator;
+            let ep = simulate(&s, &mut PathFollowing, &CoreFactory).expect("simulate");
+            steps += ep.len();
+            hash_episode(&mut h, &ep);
+        }
+    }
+    println!(
+        "{label:<10} {:>4} runs {steps:>8} samples  {:016x}",
+        2 * scenarios.len(),
+        h.0
+    );
+}
+
+fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
+    let mut config = EnvConfig {
+        source,
+        ..Default::default()
+    };
+    config.observation.sectors = sectors;
+    let n = 32;
+    let mut b = BatchEnv::new(config, n, Arc::new(CoreFactory), Autoreset::NextStep).expect("env");
+    let d = b.obs_dim();
+    let mut obs = vec![0.0f32; n * d];
+    let mut rewards = vec![0.0f64; n];
+    let mut terminated = vec![false; n];
+    let mut truncated = vec![false; n];
+    let mut terms = vec![0.0f64; n * N_TERMS];
+    let mut actions = vec![0.0f32; n * 2];
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    b.reset(Some(0), &mut obs).expect("reset");
+    let mut h = Fnv::new();
+    obs.iter().for_each(|&x| h.f32(x));
+    for _ in 0..400 {
+        actions
+            .iter_mut()
+            .for_each(|a| *a = rng.gen_range(-1.0..1.0));
+        b.step(
+            &actions,
+            BatchBuffers {
+                obs: &mut obs,
+                rewards: &mut rewards,
+                terminated: &mut terminated,
+                truncated: &mut truncated,
+                terms: &mut terms,
+            },
+        )
+        .expect("step");
+        obs.iter().for_each(|&x| h.f32(x));
+        terms.iter().for_each(|&x| h.f64(x));
+        rewards.iter().for_each(|&x| h.f64(x));
+        for i in 0..n {
+            h.u64(u64::from(terminated[i]) | u64::from(truncated[i]) << 1);
+        }
+        b.final_observations().iter().for_each(|&x| h.f32(x));
+    }
+    for e in b.envs() {
+        let w = e.world();
+        w.own.state.as_array().iter().for_each(|&x| h.f64(x));
+        for t in &w.targets {
+            t.ship.state.as_array().iter().for_each(|&x| h.f64(x));
+        }
+    }
+    println!("{label:<10} {n:>4} envs x 400 steps          {:016x}", h.0);
+}
+
+fn main() {
+    let imazu: Vec<Scenario> = (1..=IMAZU_CASES)
+        .map(|c| presets::imazu(c, 8.0, 150.0).expect("imazu"))
+        .collect();
+    let thesis: Vec<Scenario> = THESIS_NAMES
+        .iter()
+        .map(|n| presets::thesis(n).expect("thesis"))
+        .collect();
+    let random_cfg = RandomConfig {
+        waypoint_share: 0.5,
+        ..Default::default()
+    };
+    let random: Vec<Scenario> = (0..50)
+        .map(|seed| presets::random(seed, &random_cfg).expect("random"))
+        .collect();
+    run_sims("imazu", &imazu);
+    run_sims("thesis", &thesis);
+    run_sims("random", &random);
+    run_batch("b-random", SourceConfig::Random(RandomConfig::default()), 0);
+    run_batch("b-imazu16", SourceConfig::Imazu(ImazuSource::default()), 16);
+    run_batch(
+        "b-thesis",
+        SourceConfig::Thesis(ThesisSource { name: None }),
+        8,
+    );
+}
