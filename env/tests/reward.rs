@@ -2,7 +2,7 @@
 //! Every test drives the env with fixed action sequences.
 
 use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig, StepOutcome, ThesisSource};
-use colregs_env::reward::{RewardConfig, TERM_NAMES};
+use colregs_env::reward::{RewardConfig, RewardWeights, TERM_NAMES};
 use colregs_env::Scenario;
 
 /// Return, per-term sums, and the last outcome of one episode.
@@ -435,12 +435,33 @@ fn cross_track_in_encounter_outside_0_1_is_refused_by_name() {
 
 #[test]
 fn reward_weights_are_bounded_so_rewards_stay_finite_in_f32() {
-    // Every raw term is at most 1 in magnitude, so weights up to MAX_WEIGHT keep a step's reward far
-    // inside float32's range (~3.4e38); larger ones are refused by name.
-    let (sum_raw_max, n_terms) = (1.0, TERM_NAMES.len() as f64);
-    assert!(colregs_env::reward::MAX_WEIGHT * sum_raw_max * n_terms < f32::MAX as f64);
+    // Every weight at its largest allowed value: the head-on run to its collision (path following)
+    // meets the risk, COLREGs, collision and time terms, and every reward stays finite in float32,
+    // as SB3 stores it. A larger weight is refused by name.
+    use colregs_env::reward::MAX_WEIGHT;
     let mut c = thesis("head_on");
-    c.reward.weights.goal = 1e7;
+    c.reward.weights = RewardWeights {
+        progress: MAX_WEIGHT,
+        cross_track: MAX_WEIGHT,
+        risk: MAX_WEIGHT,
+        colregs: MAX_WEIGHT,
+        rule8: MAX_WEIGHT,
+        collision: MAX_WEIGHT,
+        goal: MAX_WEIGHT,
+        time: MAX_WEIGHT,
+    };
+    let mut env = GymEnv::new(c.clone()).unwrap();
+    let mut o = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(0), None, &mut o).unwrap();
+    loop {
+        let r = env.step(&[0.0, 0.0], &mut o).unwrap();
+        assert!((r.reward as f32).is_finite(), "{}", r.reward);
+        if r.terminated || r.truncated {
+            assert!(r.collision && r.terms.collision < 0.0);
+            break;
+        }
+    }
+    c.reward.weights.goal = MAX_WEIGHT * 10.0;
     let e = GymEnv::new(c).err().expect("refused").to_string();
-    assert!(e.contains("weights.goal") && e.contains("1000000"), "{e}");
+    assert!(e.contains("weights.goal"), "{e}");
 }
