@@ -11,6 +11,9 @@
 //! is what another vessel observes by eye or radar.
 //!
 //! # The pipeline, per (own ship, target) pair
+//! Steps 1, 2 and the onset of step 4 are the [`tracker::EncounterTracker`]'s, replayed over the
+//! record (the same tracker the environment steps online for its reward and observation).
+//!
 //! 1. **Detection** (`t_detect`, `r_detect`): the first sample at which the target is within
 //!    `ranges.r_detect_m` and the predicted DCPA ([`crate::cpa::cpa`] with both ships holding their
 //!    current NED velocities) is below `R_min` with the CPA still ahead (`t_CPA > 0`); the first
@@ -48,8 +51,8 @@
 //!    reported.
 //! 7. **Aggregates**: per rule (S8, S13-S17) the minimum and mean over the pairs where it applies;
 //!    `overall` = the minimum of all applicable rule scores over all pairs, 0 on collision.
-//! 8. **Rule 8(b) wiggle count** over the own ship's whole course record (see `track::count_wiggles`
-//!    for the precise definition of a reversal); `min_range_m` over all targets and the whole episode.
+//! 8. **Rule 8(b) wiggle count** over the own ship's whole course record (see
+//!    [`tracker::WiggleDetector`] for the precise definition of a reversal); `min_range_m` over all targets and the whole episode.
 //!
 //! # Choices where the reference is silent
 //! * A target that is never detected is reported with situation `none`, role `none`, no detection,
@@ -77,6 +80,7 @@ mod formulas;
 mod report;
 mod rules;
 mod track;
+pub mod tracker;
 
 pub use config::{
     EncounterConfig, GiveWayConfig, HeadOnConfig, RangeConfig, Rule8Config, SafetyConfig,
@@ -84,12 +88,12 @@ pub use config::{
 };
 pub use report::{ColregsReport, MinMean, PairReport, Penalties, Role, RuleSummary, Scores};
 
-use crate::encounter::Situation;
+use crate::encounter::{Classifier, Situation};
 use crate::error::{EnvError, Result};
-use crate::frame::Vec2;
 use crate::sim::Episode;
 
 use track::OwnSignals;
+pub use tracker::{count_wiggles, EncounterTracker, PairTrack, WiggleDetector};
 
 /// Largest magnitude accepted for a time `[s]` or a state component (`[m]`, `[rad]`, `[m/s]`,
 /// `[rad/s]`), so that differences and squares stay finite.
@@ -169,17 +173,19 @@ fn check_inputs(
     Ok(())
 }
 
-/// Scores one pair; the second value is the pair's minimum range over the whole episode `[m]`.
+/// Scores one pair from its tracker state; the second value is the pair's minimum range over the
+/// whole episode `[m]`.
 fn score_pair(
     target: usize,
     t: &[f64],
     own: &[[f64; 6]],
     tgt: &[[f64; 6]],
-    tgt_vel: &[Vec2],
+    track: &PairTrack,
     sig: &OwnSignals,
     cfg: &ScoringConfig,
 ) -> (PairReport, f64) {
-    let kd = track::detect(own, &sig.velocity, tgt, tgt_vel, cfg);
+    let det = track.detection;
+    let kd = det.map(|d| d.k);
     let closest = track::closest(own, tgt, kd.unwrap_or(0));
     let episode_min = match kd {
         Some(k) if k > 0 => track::closest(own, tgt, 0).r,
@@ -212,22 +218,23 @@ fn score_pair(
             ..Scores::default()
         },
     };
-    let Some(kd) = kd else {
+    let Some(det) = det else {
         return (pair, episode_min);
     };
-    let situation = track::situation_at(own, tgt, kd);
+    let kd = det.k;
+    let situation = det.situation;
     // The closest approach lies in [t_k, t_k+1): the window runs through sample k + 1.
     let kc = (closest.k + 1).min(t.len() - 1);
-    let ch = track::changes(sig, kd, kc, cfg);
-    let r_detect = track::range_at(own, tgt, kd);
-    let r_maneuver = ch.k_maneuver.map(|k| track::range_at(own, tgt, k));
+    let ch = track::changes(sig, kd, kc, track.maneuver);
+    let r_detect = det.range;
+    let r_maneuver = ch.k_maneuver.and(track.maneuver_range);
     pair.situation = situation;
     pair.role = Role::of(situation);
     pair.t_detect_s = Some(t[kd]);
     pair.r_detect_m = Some(r_detect);
     pair.t_maneuver_s = ch.k_maneuver.map(|k| t[k]);
     pair.r_maneuver_m = r_maneuver;
-    pair.t_clear_s = track::past_and_clear(own, &sig.velocity, tgt, tgt_vel, kd, cfg).map(|k| t[k]);
+    pair.t_clear_s = track.cleared.map(|k| t[k]);
     pair.dpsi_deg = Some(ch.dpsi_deg);
     pair.dpsi_starboard_deg = Some(ch.starboard_deg);
     pair.dpsi_port_deg = Some(ch.port_deg);
@@ -269,12 +276,11 @@ pub fn score_tracks(
     cfg.validate()?;
     check_inputs(t, own, targets, collision)?;
     let sig = OwnSignals::new(own);
+    let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, own, targets);
     let mut pairs = Vec::with_capacity(targets.len());
     let mut min_range: Option<f64> = None;
-    let mut tgt_vel = Vec::with_capacity(t.len());
-    for (i, tgt) in targets.iter().enumerate() {
-        track::velocities(tgt, &mut tgt_vel);
-        let (pair, r_min) = score_pair(i, t, own, tgt, &tgt_vel, &sig, cfg);
+    for (i, (tgt, track)) in targets.iter().zip(tracker.pairs()).enumerate() {
+        let (pair, r_min) = score_pair(i, t, own, tgt, track, &sig, cfg);
         min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
         pairs.push(pair);
     }
@@ -294,11 +300,7 @@ pub fn score_tracks(
             .filter_map(|(_, s)| s)
             .fold(1.0_f64, f64::min)
     };
-    let wiggles = track::count_wiggles(
-        sig.course.iter().map(|c| c.to_degrees()),
-        cfg.rule8.wiggle_min_deg,
-        cfg.rule8.wiggle_max_deg,
-    );
+    let wiggles = tracker.wiggles();
     Ok(ColregsReport {
         collision: collision.is_some(),
         collision_target: collision,

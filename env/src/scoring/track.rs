@@ -1,17 +1,12 @@
-//! What the scoring reads off the logged tracks: detection, the realised closest approach, the
-//! own ship's course and speed changes, past-and-clear, and the wiggle count. Every function is one
-//! linear pass over the samples.
+//! What the scoring measures on the logged tracks beyond the encounter tracker
+//! ([`super::tracker`]): the realised closest approach and its geometry, and the own ship's course
+//! and speed changes over the encounter window. Every function is one linear pass over the samples.
 
-use crate::cpa::cpa;
-use crate::encounter::{classify_two_angle, PairGeometry, Situation};
-use crate::frame::{unit, wrap_pi, Vec2};
+use crate::encounter::PairGeometry;
+use crate::frame::{wrap_pi, Vec2};
 use crate::vessel::VesselState;
 
-use super::config::ScoringConfig;
-
-/// Speeds below this `[m/s]` count as "at rest": no relative speed reduction `ΔU`, and the heading
-/// stands in for the direction of motion.
-const EPS_SPEED: f64 = 1e-9;
+use super::tracker::{unwrap_course, EPS_SPEED};
 
 #[inline]
 fn pos(s: &[f64; 6]) -> Vec2 {
@@ -25,33 +20,22 @@ pub(crate) struct OwnSignals {
     pub course: Vec<f64>,
     /// Speed over ground `[m/s]`.
     pub speed: Vec<f64>,
-    /// NED velocity over ground `[m/s]`.
-    pub velocity: Vec<Vec2>,
 }
 
 impl OwnSignals {
     pub fn new(own: &[[f64; 6]]) -> OwnSignals {
         let mut course = Vec::with_capacity(own.len());
         let mut speed = Vec::with_capacity(own.len());
-        let mut velocity = Vec::with_capacity(own.len());
         let mut prev: Option<(f64, f64)> = None; // (wrapped, unwrapped)
         for s in own {
             let st = VesselState::from_array(*s);
             let c = st.course();
-            let unwrapped = match prev {
-                None => c,
-                Some((pw, pu)) => pu + wrap_pi(c - pw),
-            };
+            let unwrapped = unwrap_course(prev, c);
             prev = Some((c, unwrapped));
             course.push(unwrapped);
             speed.push(st.speed());
-            velocity.push(st.velocity());
         }
-        OwnSignals {
-            course,
-            speed,
-            velocity,
-        }
+        OwnSignals { course, speed }
     }
 }
 
@@ -68,23 +52,6 @@ pub(crate) struct Closest {
 /// ship is taken to move in a straight line, so the minimum inside a segment is the CPA of that
 /// segment's relative displacement. Exact for straight-line motion, and independent of the sample
 /// rate up to the chord error of curved tracks. Ties go to the earliest time.
-/// Fills `out` with the NED velocities over ground of `track` (a buffer reused across targets).
-pub(crate) fn velocities(track: &[[f64; 6]], out: &mut Vec<Vec2>) {
-    out.clear();
-    out.extend(track.iter().map(|s| VesselState::from_array(*s).velocity()));
-}
-
-/// Unit direction of motion: the velocity's, or the heading's for a ship at rest.
-#[inline]
-fn direction(state: &[f64; 6], velocity: Vec2) -> Vec2 {
-    let n = velocity.norm();
-    if n < EPS_SPEED {
-        unit(state[2])
-    } else {
-        velocity / n
-    }
-}
-
 pub(crate) fn closest(own: &[[f64; 6]], tgt: &[[f64; 6]], from: usize) -> Closest {
     let rel = |k: usize| pos(&tgt[k]) - pos(&own[k]);
     let mut d0 = rel(from);
@@ -181,44 +148,16 @@ fn geometry(o: &VesselState, g: &VesselState) -> PairGeometry {
     )
 }
 
-/// The first sample at which the target is within `r_detect` and the predicted DCPA (both ships
-/// holding their current velocity over ground, `cpa::cpa`) is below `R_min` with the CPA still
-/// ahead (`t_CPA > 0`). An opening pair has its closest approach behind it and poses no risk.
-pub(crate) fn detect(
-    own: &[[f64; 6]],
-    own_vel: &[Vec2],
-    tgt: &[[f64; 6]],
-    tgt_vel: &[Vec2],
-    cfg: &ScoringConfig,
-) -> Option<usize> {
-    let r = &cfg.ranges;
-    (0..own.len()).find(|&k| {
-        let (po, pg) = (pos(&own[k]), pos(&tgt[k]));
-        if (pg - po).norm() > r.r_detect_m {
-            return false;
-        }
-        let c = cpa(po, own_vel[k], pg, tgt_vel[k]);
-        c.t_cpa > 0.0 && c.d_cpa < r.r_min_m
-    })
-}
-
-/// The situation at sample `k` by the reference's two-angle entry criteria.
-pub(crate) fn situation_at(own: &[[f64; 6]], tgt: &[[f64; 6]], k: usize) -> Situation {
-    let o = VesselState::from_array(own[k]);
-    let g = VesselState::from_array(tgt[k]);
-    classify_two_angle(&geometry(&o, &g))
-}
-
 /// Range between the ships at sample `k` `[m]`.
 pub(crate) fn range_at(own: &[[f64; 6]], tgt: &[[f64; 6]], k: usize) -> f64 {
     (pos(&tgt[k]) - pos(&own[k])).norm()
 }
 
 /// Own-ship course and speed changes over the samples `kd..=kc` (`[t_detect, t_cpa]`), relative to
-/// sample `kd`.
+/// sample `kd`; `k_maneuver` is the tracker's manoeuvre onset when it lies in that window.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Changes {
-    /// First sample with `|χ − χ₀| ≥` the manoeuvre course threshold or `|U − U₀| ≥` the speed one.
+    /// The manoeuvre onset ([`super::tracker::PairTrack::maneuver`]) if it lies in `kd..=kc`.
     pub k_maneuver: Option<usize>,
     /// `|Δψ|` `[deg]`.
     pub dpsi_deg: f64,
@@ -234,11 +173,10 @@ pub(crate) struct Changes {
     pub du_abs: f64,
 }
 
-pub(crate) fn changes(sig: &OwnSignals, kd: usize, kc: usize, cfg: &ScoringConfig) -> Changes {
-    let e = &cfg.encounter;
+pub(crate) fn changes(sig: &OwnSignals, kd: usize, kc: usize, onset: Option<usize>) -> Changes {
     let (chi0, u0) = (sig.course[kd], sig.speed[kd]);
     let mut c = Changes {
-        k_maneuver: None,
+        k_maneuver: onset.filter(|&k| k <= kc),
         dpsi_deg: 0.0,
         starboard_deg: 0.0,
         port_deg: 0.0,
@@ -250,11 +188,6 @@ pub(crate) fn changes(sig: &OwnSignals, kd: usize, kc: usize, cfg: &ScoringConfi
     for k in kd..=kc {
         let dchi = (sig.course[k] - chi0).to_degrees();
         let du = sig.speed[k] - u0;
-        if c.k_maneuver.is_none()
-            && (dchi.abs() >= e.maneuver_course_deg || du.abs() >= e.maneuver_speed_mps)
-        {
-            c.k_maneuver = Some(k);
-        }
         c.dpsi_deg = c.dpsi_deg.max(dchi.abs());
         c.starboard_deg = c.starboard_deg.max(dchi);
         c.port_deg = c.port_deg.max(-dchi);
@@ -267,105 +200,9 @@ pub(crate) fn changes(sig: &OwnSignals, kd: usize, kc: usize, cfg: &ScoringConfi
     c
 }
 
-/// The first sample after `kd` at which the pair is past and clear: both velocity vectors (courses
-/// over ground; the heading for a ship at rest) point away from the other ship by more than
-/// `clear_angle_deg`, or the range is opening (larger than at the previous sample) beyond
-/// `r_detect`. "More than θ away from `d`" is tested as `ê·d < cos θ |d|`, which needs no angle.
-pub(crate) fn past_and_clear(
-    own: &[[f64; 6]],
-    own_vel: &[Vec2],
-    tgt: &[[f64; 6]],
-    tgt_vel: &[Vec2],
-    kd: usize,
-    cfg: &ScoringConfig,
-) -> Option<usize> {
-    let cos_limit = cfg.encounter.clear_angle_deg.to_radians().cos();
-    let mut r_prev = range_at(own, tgt, kd);
-    (kd + 1..own.len()).find(|&k| {
-        let d = pos(&tgt[k]) - pos(&own[k]);
-        let r = d.norm();
-        let opening_beyond = r > r_prev && r > cfg.ranges.r_detect_m;
-        r_prev = r;
-        let own_away = direction(&own[k], own_vel[k]).dot(&d) < cos_limit * r;
-        let tgt_away = direction(&tgt[k], tgt_vel[k]).dot(&(-d)) < cos_limit * r;
-        (own_away && tgt_away) || opening_beyond
-    })
-}
-
-/// The Rule 8(b) wiggle count of a heading signal `[deg]` (continuous, i.e. unwrapped).
-///
-/// A *reversal* is a turning point of the signal confirmed by hysteresis `h = min_deg`: the detector
-/// follows the signal from its first sample; a direction is established once the signal has moved
-/// `h` from the last turning point (initially the first sample); while moving in that direction it
-/// tracks the running extreme, and once the signal has come back from that extreme by at least `h`
-/// the extreme is a reversal and the direction flips. The *swing* of a reversal is the distance from
-/// the previous turning point to the extreme. A reversal counts as a wiggle when
-/// `min_deg < swing < max_deg`. Ripples smaller than `h` never confirm a turning point, a single turn
-/// with a small overshoot correction counts only if the turn itself was small, and the extreme
-/// reached at the end of the record is not a reversal (nothing reverses it).
-pub(crate) fn count_wiggles(
-    signal_deg: impl IntoIterator<Item = f64>,
-    min_deg: f64,
-    max_deg: f64,
-) -> u32 {
-    let h = min_deg;
-    let mut it = signal_deg.into_iter();
-    let Some(first) = it.next() else {
-        return 0;
-    };
-    let (mut pivot, mut extreme, mut dir) = (first, first, 0i8);
-    let mut count = 0u32;
-    for x in it {
-        match dir {
-            0 => {
-                if x - pivot >= h {
-                    dir = 1;
-                    extreme = x;
-                } else if pivot - x >= h {
-                    dir = -1;
-                    extreme = x;
-                }
-            }
-            _ => {
-                let d = f64::from(dir);
-                if d * (x - extreme) > 0.0 {
-                    extreme = x;
-                } else if d * (extreme - x) >= h {
-                    let swing = (extreme - pivot).abs();
-                    if swing > min_deg && swing < max_deg {
-                        count += 1;
-                    }
-                    pivot = extreme;
-                    extreme = x;
-                    dir = -dir;
-                }
-            }
-        }
-    }
-    count
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wiggles_of_simple_signals() {
-        // 0 → 5 → −5 → 5 → 0: reversals at 5 (swing 5), −5 (10), 5 (10); the end is not one.
-        let zig = [0.0, 2.5, 5.0, 2.0, -1.0, -5.0, -2.0, 1.0, 5.0, 3.0, 0.0];
-        assert_eq!(count_wiggles(zig, 2.0, 30.0), 3);
-        // Ripples of ±0.9° never move 2° from a turning point.
-        let ripple = (0..200).map(|k| if k % 2 == 0 { 0.9 } else { -0.9 });
-        assert_eq!(count_wiggles(ripple, 2.0, 30.0), 0);
-        // A 35° turn with a 3° overshoot correction: one reversal, swing 35 ≥ 30, no wiggle.
-        assert_eq!(
-            count_wiggles([0.0, 10.0, 20.0, 35.0, 33.0, 32.0, 32.0], 2.0, 30.0),
-            0
-        );
-        // Swing exactly 2° is not "larger than 2°"; a return of exactly 2° confirms the reversal.
-        assert_eq!(count_wiggles([0.0, 2.0, 0.0, 2.5, 0.0], 2.0, 30.0), 1);
-        assert_eq!(count_wiggles(std::iter::empty(), 2.0, 30.0), 0);
-    }
 
     #[test]
     fn closest_finds_the_minimum_inside_a_segment() {

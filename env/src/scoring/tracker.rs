@@ -1,0 +1,424 @@
+//! The encounter tracker: the one definition of when an encounter starts, which role it freezes,
+//! when the own ship's manoeuvre begins, when the pair is past and clear, and what a Rule 8(b)
+//! wiggle is. It is stepped online, one sample at a time: the environment feeds it every
+//! simulation step (the reward and the observation read it), and the offline scorer
+//! ([`super::score_tracks`]) replays the same tracker over a recorded episode.
+//!
+//! Per sample `k`, with both ships' velocities over ground from their states
+//! ([`crate::vessel::VesselState::velocity`]):
+//! 1. **Own signals**: the course over ground `χ`, unwrapped (each sample adds the wrapped
+//!    difference to the previous one, so a turn through ±180° stays continuous), and the speed `U`.
+//! 2. **Rule 8(b) wiggle** on `χ` in degrees ([`WiggleDetector`]).
+//! 3. Per target, while not yet detected: **detection** at the first sample within
+//!    `ranges.r_detect_m` with a predicted DCPA ([`crate::cpa::cpa`], both ships holding their
+//!    velocities) below `ranges.r_min_m` and the CPA still ahead (`t_CPA > 0`). The situation is
+//!    classified there and frozen, with the reference course `χ₀`, speed `U₀` and range.
+//! 4. Per detected target: the **manoeuvre onset**, the first sample from detection on with
+//!    `|χ − χ₀| ≥ encounter.maneuver_course_deg` or `|U − U₀| ≥ encounter.maneuver_speed_mps`; and
+//!    **past and clear**, the first sample after detection at which both velocities point away from
+//!    the other ship by more than `encounter.clear_angle_deg` (the heading stands in for a ship at
+//!    rest), or the range is opening (larger than at the previous sample) beyond `r_detect_m`.
+//!    "More than θ away from `d`" is tested as `ê·d < cos θ |d|`.
+//!
+//! One encounter per target: once past and clear, the pair's role is released and the pair is not
+//! detected again (the scorer scores a pair from its first detection).
+
+use crate::cpa::{cpa, Cpa};
+use crate::encounter::{classify, Classifier, PairGeometry, Situation};
+use crate::frame::{unit, wrap_pi, Vec2};
+use crate::vessel::VesselState;
+
+use super::config::ScoringConfig;
+
+/// Speeds below this `[m/s]` count as "at rest": the heading stands in for the direction of motion.
+pub(crate) const EPS_SPEED: f64 = 1e-9;
+
+/// One step of the course unwrapping: `prev` is the previous sample's `(wrapped, unwrapped)`
+/// course, `c` this sample's wrapped course `[rad]`; each sample adds the wrapped difference.
+#[inline]
+pub(crate) fn unwrap_course(prev: Option<(f64, f64)>, c: f64) -> f64 {
+    match prev {
+        None => c,
+        Some((pw, pu)) => pu + wrap_pi(c - pw),
+    }
+}
+
+/// The Rule 8(b) wiggle detector over a continuous (unwrapped) course signal `[deg]`.
+///
+/// A *reversal* is a turning point of the signal confirmed by hysteresis `h = min_deg`: the detector
+/// follows the signal from its first sample; a direction is established once the signal has moved
+/// `h` from the last turning point (initially the first sample); while moving in that direction it
+/// tracks the running extreme, and once the signal has come back from that extreme by at least `h`
+/// the extreme is a reversal and the direction flips. The *swing* of a reversal is the distance from
+/// the previous turning point to the extreme. A reversal counts as a wiggle when
+/// `min_deg < swing < max_deg`. Ripples smaller than `h` never confirm a turning point, a single turn
+/// with a small overshoot correction counts only if the turn itself was small, and the extreme
+/// reached at the end of the record is not a reversal (nothing reverses it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WiggleDetector {
+    min_deg: f64,
+    max_deg: f64,
+    started: bool,
+    pivot: f64,
+    extreme: f64,
+    dir: i8,
+    count: u32,
+}
+
+impl WiggleDetector {
+    /// A detector counting swings in `(min_deg, max_deg)` `[deg]`.
+    pub fn new(min_deg: f64, max_deg: f64) -> WiggleDetector {
+        WiggleDetector {
+            min_deg,
+            max_deg,
+            started: false,
+            pivot: 0.0,
+            extreme: 0.0,
+            dir: 0,
+            count: 0,
+        }
+    }
+
+    /// Wiggles counted so far.
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// Feeds the next sample `[deg]`; true when it confirms a wiggle.
+    pub fn push(&mut self, x: f64) -> bool {
+        let h = self.min_deg;
+        if !self.started {
+            self.started = true;
+            self.pivot = x;
+            self.extreme = x;
+            return false;
+        }
+        match self.dir {
+            0 => {
+                if x - self.pivot >= h {
+                    self.dir = 1;
+                    self.extreme = x;
+                } else if self.pivot - x >= h {
+                    self.dir = -1;
+                    self.extreme = x;
+                }
+                false
+            }
+            _ => {
+                let d = f64::from(self.dir);
+                if d * (x - self.extreme) > 0.0 {
+                    self.extreme = x;
+                    false
+                } else if d * (self.extreme - x) >= h {
+                    let swing = (self.extreme - self.pivot).abs();
+                    let wiggle = swing > self.min_deg && swing < self.max_deg;
+                    if wiggle {
+                        self.count += 1;
+                    }
+                    self.pivot = self.extreme;
+                    self.extreme = x;
+                    self.dir = -self.dir;
+                    wiggle
+                } else {
+                    false
+                }
+            }
+        }
+    }
+}
+
+/// The Rule 8(b) wiggle count of a whole course signal `[deg]` (continuous, i.e. unwrapped).
+pub fn count_wiggles(signal_deg: impl IntoIterator<Item = f64>, min_deg: f64, max_deg: f64) -> u32 {
+    let mut w = WiggleDetector::new(min_deg, max_deg);
+    for x in signal_deg {
+        w.push(x);
+    }
+    w.count()
+}
+
+/// What the tracker reads of one ship at a sample.
+#[derive(Debug, Clone, Copy)]
+pub struct ShipSample {
+    pub position: Vec2,
+    /// Velocity over ground `[m/s]`.
+    pub velocity: Vec2,
+    /// Heading `[rad]`.
+    pub heading: f64,
+    /// Speed over ground `√(u² + v²)` `[m/s]`.
+    pub speed: f64,
+    /// Unit direction of motion (the heading's for a ship at rest).
+    pub direction: Vec2,
+}
+
+impl ShipSample {
+    /// The sample of a state `[x, y, ψ, u, v, r]`.
+    #[inline]
+    pub fn of(state: &[f64; 6]) -> ShipSample {
+        let s = VesselState::from_array(*state);
+        let velocity = s.velocity();
+        let n = velocity.norm();
+        ShipSample {
+            position: s.position(),
+            velocity,
+            heading: s.psi,
+            speed: s.speed(),
+            direction: if n < EPS_SPEED {
+                unit(s.psi)
+            } else {
+                velocity / n
+            },
+        }
+    }
+}
+
+/// The frozen start of an encounter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Detection {
+    /// Sample index of detection.
+    pub k: usize,
+    /// The situation classified at detection (frozen).
+    pub situation: Situation,
+    /// Range at detection `[m]`.
+    pub range: f64,
+    /// Own course over ground at detection, unwrapped `χ₀` `[rad]`.
+    pub course: f64,
+    /// Own speed over ground at detection `U₀` `[m/s]`.
+    pub speed: f64,
+}
+
+/// The tracker's state for one (own ship, target) pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairTrack {
+    /// Range at the latest sample `[m]`.
+    pub range: f64,
+    /// Predicted CPA at the latest sample (both ships holding their velocities over ground).
+    pub cpa: Cpa,
+    /// The encounter's start, once detected.
+    pub detection: Option<Detection>,
+    /// Sample index of the own ship's manoeuvre onset (from detection on).
+    pub maneuver: Option<usize>,
+    /// Range at the manoeuvre onset `[m]`.
+    pub maneuver_range: Option<f64>,
+    /// Sample index at which the pair was first past and clear (after detection).
+    pub cleared: Option<usize>,
+    prev_range: f64,
+}
+
+impl PairTrack {
+    fn new() -> PairTrack {
+        PairTrack {
+            range: 0.0,
+            cpa: Cpa {
+                t_cpa: 0.0,
+                d_cpa: 0.0,
+            },
+            detection: None,
+            maneuver: None,
+            maneuver_range: None,
+            cleared: None,
+            prev_range: 0.0,
+        }
+    }
+
+    /// The frozen role while the encounter is under way: detected and not yet past and clear.
+    pub fn role(&self) -> Option<Situation> {
+        match (self.detection, self.cleared) {
+            (Some(d), None) => Some(d.situation),
+            _ => None,
+        }
+    }
+}
+
+/// The own ship's signals at the latest sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OwnTrack {
+    /// Course over ground, unwrapped `[rad]`.
+    pub course: f64,
+    /// Speed over ground `[m/s]`.
+    pub speed: f64,
+    course_wrapped: f64,
+}
+
+/// The encounter tracker of one own ship against any number of targets (see the module doc).
+#[derive(Debug, Clone)]
+pub struct EncounterTracker {
+    cfg: ScoringConfig,
+    classifier: Classifier,
+    /// Samples seen.
+    k: usize,
+    own: OwnTrack,
+    wiggle: WiggleDetector,
+    pairs: Vec<PairTrack>,
+}
+
+impl EncounterTracker {
+    /// A tracker for `n_targets` targets; `classifier` freezes the situations (the scorer uses
+    /// [`Classifier::TwoAngle`], the reference's).
+    pub fn new(cfg: &ScoringConfig, classifier: Classifier, n_targets: usize) -> EncounterTracker {
+        EncounterTracker {
+            cfg: *cfg,
+            classifier,
+            k: 0,
+            own: OwnTrack::default(),
+            wiggle: WiggleDetector::new(cfg.rule8.wiggle_min_deg, cfg.rule8.wiggle_max_deg),
+            pairs: vec![PairTrack::new(); n_targets],
+        }
+    }
+
+    /// Starts over for `n_targets` targets (keeps the buffers).
+    pub fn reset(&mut self, n_targets: usize) {
+        self.k = 0;
+        self.own = OwnTrack::default();
+        self.wiggle = WiggleDetector::new(self.cfg.rule8.wiggle_min_deg, self.cfg.rule8.wiggle_max_deg);
+        self.pairs.clear();
+        self.pairs.resize(n_targets, PairTrack::new());
+    }
+
+    pub fn config(&self) -> &ScoringConfig {
+        &self.cfg
+    }
+
+    /// Samples seen.
+    pub fn samples(&self) -> usize {
+        self.k
+    }
+
+    /// The pairs, one per target.
+    pub fn pairs(&self) -> &[PairTrack] {
+        &self.pairs
+    }
+
+    /// The own ship's signals at the latest sample.
+    pub fn own(&self) -> &OwnTrack {
+        &self.own
+    }
+
+    /// Rule 8(b) wiggles counted so far.
+    pub fn wiggles(&self) -> u32 {
+        self.wiggle.count()
+    }
+
+    /// Feeds the next sample: the own state and one state per target, `[x, y, ψ, u, v, r]`.
+    /// Returns whether this sample confirmed a Rule 8(b) wiggle.
+    pub fn observe<'a>(
+        &mut self,
+        own: &[f64; 6],
+        targets: impl IntoIterator<Item = &'a [f64; 6]>,
+    ) -> bool {
+        let k = self.k;
+        let o = ShipSample::of(own);
+        // 1. Own signals.
+        let c = VesselState::from_array(*own).course();
+        let prev = (k > 0).then_some((self.own.course_wrapped, self.own.course));
+        self.own.course = unwrap_course(prev, c);
+        self.own.course_wrapped = c;
+        self.own.speed = o.speed;
+        // 2. Rule 8(b).
+        let wiggle = self.wiggle.push(self.own.course.to_degrees());
+        // 3-4. Pairs.
+        let (ranges, enc) = (&self.cfg.ranges, &self.cfg.encounter);
+        let cos_clear = enc.clear_angle_deg.to_radians().cos();
+        for (p, tgt) in self.pairs.iter_mut().zip(targets) {
+            let g = ShipSample::of(tgt);
+            let d = g.position - o.position;
+            let r = d.norm();
+            p.range = r;
+            p.cpa = cpa(o.position, o.velocity, g.position, g.velocity);
+            match p.detection {
+                None => {
+                    if r <= ranges.r_detect_m && p.cpa.t_cpa > 0.0 && p.cpa.d_cpa < ranges.r_min_m {
+                        let geo = PairGeometry::new(
+                            o.position, o.heading, o.speed, g.position, g.heading, g.speed,
+                        );
+                        p.detection = Some(Detection {
+                            k,
+                            situation: classify(self.classifier, &geo),
+                            range: r,
+                            course: self.own.course,
+                            speed: o.speed,
+                        });
+                        p.prev_range = r;
+                        Self::maneuver(p, &self.own, enc, k);
+                    }
+                }
+                Some(_) => {
+                    Self::maneuver(p, &self.own, enc, k);
+                    if p.cleared.is_none() {
+                        let opening_beyond = r > p.prev_range && r > ranges.r_detect_m;
+                        let own_away = o.direction.dot(&d) < cos_clear * r;
+                        let tgt_away = g.direction.dot(&(-d)) < cos_clear * r;
+                        if (own_away && tgt_away) || opening_beyond {
+                            p.cleared = Some(k);
+                        }
+                    }
+                    p.prev_range = r;
+                }
+            }
+        }
+        self.k += 1;
+        wiggle
+    }
+
+    fn maneuver(p: &mut PairTrack, own: &OwnTrack, enc: &super::config::EncounterConfig, k: usize) {
+        let Some(det) = p.detection else { return };
+        if p.maneuver.is_some() {
+            return;
+        }
+        let dchi = (own.course - det.course).to_degrees();
+        let du = own.speed - det.speed;
+        if dchi.abs() >= enc.maneuver_course_deg || du.abs() >= enc.maneuver_speed_mps {
+            p.maneuver = Some(k);
+            p.maneuver_range = Some(p.range);
+        }
+    }
+
+    /// Replays the tracker over recorded tracks (`own` `(n, 6)`, `targets` `(k, n, 6)`).
+    pub fn replay(
+        cfg: &ScoringConfig,
+        classifier: Classifier,
+        own: &[[f64; 6]],
+        targets: &[Vec<[f64; 6]>],
+    ) -> EncounterTracker {
+        let mut tr = EncounterTracker::new(cfg, classifier, targets.len());
+        for (k, s) in own.iter().enumerate() {
+            tr.observe(s, targets.iter().map(|t| &t[k]));
+        }
+        tr
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wiggles_of_simple_signals() {
+        // 0 → 5 → −5 → 5 → 0: reversals at 5 (swing 5), −5 (10), 5 (10); the end is not one.
+        let zig = [0.0, 2.5, 5.0, 2.0, -1.0, -5.0, -2.0, 1.0, 5.0, 3.0, 0.0];
+        assert_eq!(count_wiggles(zig, 2.0, 30.0), 3);
+        // Ripples of ±0.9° never move 2° from a turning point.
+        let ripple = (0..200).map(|k| if k % 2 == 0 { 0.9 } else { -0.9 });
+        assert_eq!(count_wiggles(ripple, 2.0, 30.0), 0);
+        // A 35° turn with a 3° overshoot correction: one reversal, swing 35 ≥ 30, no wiggle.
+        assert_eq!(
+            count_wiggles([0.0, 10.0, 20.0, 35.0, 33.0, 32.0, 32.0], 2.0, 30.0),
+            0
+        );
+        // Swing exactly 2° is not "larger than 2°"; a return of exactly 2° confirms the reversal.
+        assert_eq!(count_wiggles([0.0, 2.0, 0.0, 2.5, 0.0], 2.0, 30.0), 1);
+        assert_eq!(count_wiggles(std::iter::empty(), 2.0, 30.0), 0);
+    }
+
+    #[test]
+    fn wiggle_push_reports_the_confirming_sample() {
+        let zig = [0.0, 2.5, 5.0, 2.0, -1.0, -5.0, -2.0, 1.0, 5.0, 3.0, 0.0];
+        let mut w = WiggleDetector::new(2.0, 30.0);
+        let at: Vec<usize> = zig
+            .iter()
+            .enumerate()
+            .filter_map(|(k, &x)| w.push(x).then_some(k))
+            .collect();
+        // The turning points 5, −5, 5 are confirmed once the signal has come back 2° from them.
+        assert_eq!(at, vec![3, 6, 9]);
+    }
+}
