@@ -23,7 +23,7 @@ import os
 import platform
 import statistics
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
@@ -128,12 +128,12 @@ def main(argv: list[str] | None = None) -> None:
 
     print("\n| what | median | slowest | fastest | unit | × CartPole-v1 unwrapped (median of rounds) |")
     print("|---|---:|---:|---:|---|---:|")
-    for (what, unit, _, _, _), rs in zip(cases, rates):
+    for (what, unit, _, _, _), rs in zip(cases, rates, strict=True):
         med, lo, hi = statistics.median(rs), min(rs), max(rs)
         if unit == "ms/frame":
             print(f"| {what} | {1e3 / med:,.2f} | {1e3 / lo:,.2f} | {1e3 / hi:,.2f} | {unit} | |")
         else:
-            ratio = statistics.median(x / y for x, y in zip(rs, yard))
+            ratio = statistics.median(x / y for x, y in zip(rs, yard, strict=True))
             print(f"| {what} | {med:,.0f} | {lo:,.0f} | {hi:,.0f} | {unit} | {ratio:.2f} |")
 
 

@@ -1,10 +1,13 @@
-//! Running a scenario to the end with a pilot on the own ship, and the recorded episode.
+//! Running an episode ([`Runner`], the one runner of the project), running a scenario to the end
+//! with a pilot on the own ship ([`simulate`]), and the recorded episode ([`Episode`]).
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::SetPoint;
 use crate::error::Result;
 use crate::pilot::{Pilot, PilotFactory};
 use crate::scenario::Scenario;
+use crate::vessel::ActuatorLimits;
 use crate::world::{Contact, World};
 
 /// How an episode ended.
@@ -19,7 +22,11 @@ pub enum Outcome {
     TimeLimit,
 }
 
-/// A recorded episode: `n` samples at `t = 0, dt, 2 dt, ...`.
+/// A recorded episode: `n` samples at `t = 0, dt, 2 dt, ...` (or every `record_every`-th step, with
+/// the final sample always kept). Row `k` holds the state at sample `k` and the set-point and force
+/// vector applied from it to the next step; nothing is applied after the final sample, so its row
+/// repeats the last applied set-point and force (the initial set-point and the force the controller
+/// gives for it, when no step was run).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Episode {
     pub scenario: String,
@@ -31,17 +38,21 @@ pub struct Episode {
     pub own: Vec<[f64; 6]>,
     /// `(k, n, 6)` target states.
     pub targets: Vec<Vec<[f64; 6]>>,
-    /// `(n, 3)` own-ship force vector applied from each sample to the next; the last row is what the
-    /// controller would apply at the final sample.
+    /// `(n, 3)` own-ship force vector applied from each sample to the next `[N, N, N·m]`.
     pub tau: Vec<[f64; 3]>,
-    /// `(n, 2)` own-ship set-points `[u_d, ψ_d]` chosen at each sample.
+    /// `(n, 2)` own-ship set-points `[u_d, ψ_d]` applied from each sample (`[m/s]`, `[rad]`).
     pub setpoint: Vec<[f64; 2]>,
-    /// `(n,)` LOS cross-track error `[m]` along the nominal path.
+    /// `(n,)` LOS cross-track error `[m]` along the nominal path (eq. 3.25).
     pub cross_track: Vec<f64>,
     /// `(n,)` progress along the nominal path `[m]`.
     pub progress: Vec<f64>,
+    /// The own ship's control effort over every simulation step,
+    /// `∫ (|F_x| / F_x,max + |F_y| / F_y,max) dt` `[s]`, each force scaled by the larger magnitude of
+    /// its actuator range (kept with or without the tracks).
+    pub effort_s: f64,
     /// The first hull contact.
     pub collision: Option<Contact>,
+    /// How the episode ended (`TimeLimit` while it is still running).
     pub outcome: Outcome,
 }
 
@@ -52,6 +63,215 @@ impl Episode {
 
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
+    }
+
+    fn clear(&mut self, n_targets: usize, capacity: usize, tracks: bool) {
+        self.t.clear();
+        self.own.clear();
+        self.tau.clear();
+        self.setpoint.clear();
+        self.cross_track.clear();
+        self.progress.clear();
+        self.targets
+            .resize_with(if tracks { n_targets } else { 0 }, Vec::new);
+        for v in &mut self.targets {
+            v.clear();
+        }
+        if tracks {
+            self.t.reserve(capacity);
+            self.own.reserve(capacity);
+            self.tau.reserve(capacity);
+            self.setpoint.reserve(capacity);
+            self.cross_track.reserve(capacity);
+            self.progress.reserve(capacity);
+            for v in &mut self.targets {
+                v.reserve(capacity);
+            }
+        }
+        self.effort_s = 0.0;
+        self.collision = None;
+        self.outcome = Outcome::TimeLimit;
+    }
+}
+
+/// The effort rate `|F_x| / F_x,max + |F_y| / F_y,max` of a force vector (a zero range adds 0).
+pub fn effort_rate(tau: &[f64; 3], a: &ActuatorLimits) -> f64 {
+    let part = |f: f64, lo: f64, hi: f64| {
+        let scale = lo.abs().max(hi.abs());
+        if scale > 0.0 {
+            f.abs() / scale
+        } else {
+            0.0
+        }
+    };
+    part(tau[0], a.fx_min, a.fx_max) + part(tau[1], a.fy_min, a.fy_max)
+}
+
+/// What a [`Runner`] keeps of its episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RecordConfig {
+    /// Record the tracks (else only the effort, the contact and the outcome). Default true.
+    pub tracks: bool,
+    /// Simulation steps between recorded samples (the final sample is always recorded), ≥ 1.
+    /// Default 1: every simulation step.
+    pub every: usize,
+}
+
+impl Default for RecordConfig {
+    fn default() -> Self {
+        RecordConfig {
+            tracks: true,
+            every: 1,
+        }
+    }
+}
+
+/// The one way an episode is run: a world, its stopping rules and its record. [`simulate`] drives
+/// it with a pilot, the Gymnasium env with the set-points of its actions; both record the same
+/// [`Episode`].
+///
+/// Each [`Runner::step`]: 1. applies the own set-point for one simulation step (`World::step`: the
+/// targets act, every vessel is integrated, LOS bookkeeping, contact); 2. adds the step's control
+/// effort; 3. records the new sample (when due).
+#[derive(Clone)]
+pub struct Runner {
+    world: World,
+    n_steps: usize,
+    stop_at_goal: bool,
+    record: RecordConfig,
+    ep: Episode,
+    /// The latest recorded row still lacks its set-point and force.
+    row_open: bool,
+}
+
+impl Runner {
+    /// A runner at the start of `scenario`; policy-driven targets are built by `factory`. `policy`
+    /// names what steers the own ship (for the record).
+    pub fn new(
+        scenario: &Scenario,
+        factory: &dyn PilotFactory,
+        policy: String,
+        record: RecordConfig,
+    ) -> Result<Runner> {
+        let world = World::from_scenario(scenario, factory)?;
+        let every = record.every.max(1);
+        let n_steps = scenario.n_steps();
+        let mut ep = Episode {
+            scenario: scenario.name.clone(),
+            policy,
+            dt: scenario.dt_s,
+            t: Vec::new(),
+            own: Vec::new(),
+            targets: Vec::new(),
+            tau: Vec::new(),
+            setpoint: Vec::new(),
+            cross_track: Vec::new(),
+            progress: Vec::new(),
+            effort_s: 0.0,
+            collision: None,
+            outcome: Outcome::TimeLimit,
+        };
+        ep.clear(world.targets.len(), n_steps / every + 2, record.tracks);
+        let mut run = Runner {
+            world,
+            n_steps,
+            stop_at_goal: scenario.stop_at_goal,
+            record: RecordConfig { every, ..record },
+            ep,
+            row_open: false,
+        };
+        run.push_sample();
+        Ok(run)
+    }
+
+    /// The world at the present sample.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The record so far.
+    pub fn episode(&self) -> &Episode {
+        &self.ep
+    }
+
+    /// The record, closed ([`Runner::finish`]).
+    pub fn into_episode(mut self) -> Episode {
+        self.finish();
+        self.ep
+    }
+
+    /// Simulation steps of the scenario's duration.
+    pub fn n_steps(&self) -> usize {
+        self.n_steps
+    }
+
+    /// How the episode ends at the present sample, if it does: hull contact, the goal (when the
+    /// scenario stops there), or the duration.
+    pub fn outcome(&self) -> Option<Outcome> {
+        let w = &self.world;
+        if w.contact.is_some() {
+            Some(Outcome::Collision)
+        } else if self.stop_at_goal && w.goal_reached() {
+            Some(Outcome::Goal)
+        } else if w.step_count >= self.n_steps {
+            Some(Outcome::TimeLimit)
+        } else {
+            None
+        }
+    }
+
+    /// One simulation step with the own ship steered to `sp` (the pipeline in the type's doc).
+    pub fn step(&mut self, sp: SetPoint) {
+        // 1. The world.
+        self.world.step(sp);
+        let w = &self.world;
+        // 2. Effort.
+        self.ep.effort_s += effort_rate(&w.own.tau, &w.config.vessel.actuator) * w.config.dt;
+        // 3. Record: close the previous row with what was applied, then the new sample.
+        if self.row_open {
+            self.ep
+                .setpoint
+                .push([w.own.setpoint.u_d, w.own.setpoint.psi_d]);
+            self.ep.tau.push(w.own.tau);
+            self.row_open = false;
+        }
+        if self.world.step_count % self.record.every == 0 || self.outcome().is_some() {
+            self.push_sample();
+        }
+    }
+
+    /// Closes the record: the final row's set-point and force (see [`Episode`]), the contact and
+    /// the outcome. Idempotent.
+    pub fn finish(&mut self) {
+        if self.row_open {
+            let w = &self.world;
+            let (sp, tau) = if w.step_count > 0 {
+                (w.own.setpoint, w.own.tau)
+            } else {
+                (w.own.setpoint, w.own_tau_for(w.own.setpoint))
+            };
+            self.ep.setpoint.push([sp.u_d, sp.psi_d]);
+            self.ep.tau.push(tau);
+            self.row_open = false;
+        }
+        self.ep.collision = self.world.contact;
+        self.ep.outcome = self.outcome().unwrap_or(Outcome::TimeLimit);
+    }
+
+    fn push_sample(&mut self) {
+        self.ep.collision = self.world.contact;
+        if !self.record.tracks {
+            return;
+        }
+        let w = &self.world;
+        self.ep.t.push(w.t);
+        self.ep.own.push(w.own.state.as_array());
+        for (v, t) in self.ep.targets.iter_mut().zip(&w.targets) {
+            v.push(t.ship.state.as_array());
+        }
+        self.ep.cross_track.push(w.own_guide.los_out.cross_track);
+        self.ep.progress.push(w.own_guide.los_out.progress);
+        self.row_open = true;
     }
 }
 
@@ -65,63 +285,25 @@ pub fn simulate(
     simulate_observed(scenario, pilot, factory, &mut |_, _| {})
 }
 
-/// [`simulate`], calling `observe(world, pilot)` at every sample right after the pilot decided
-/// (e.g. to record the pilot's `debug_state` for plots).
+/// [`simulate`], calling `observe(world, pilot)` at every sample (right after the pilot decided;
+/// at the final sample, where nothing is decided, with the pilot as it is), e.g. to record the
+/// pilot's `debug_state` for plots.
 pub fn simulate_observed(
     scenario: &Scenario,
     pilot: &mut dyn Pilot,
     factory: &dyn PilotFactory,
     observe: &mut dyn FnMut(&World, &dyn Pilot),
 ) -> Result<Episode> {
-    let mut world = World::from_scenario(scenario, factory)?;
+    let mut run = Runner::new(scenario, factory, pilot.name(), RecordConfig::default())?;
     pilot.reset();
-    let n_steps = scenario.n_steps();
-    let k = world.targets.len();
-    let mut ep = Episode {
-        scenario: scenario.name.clone(),
-        policy: pilot.name(),
-        dt: scenario.dt_s,
-        t: Vec::with_capacity(n_steps + 1),
-        own: Vec::with_capacity(n_steps + 1),
-        targets: vec![Vec::with_capacity(n_steps + 1); k],
-        tau: Vec::with_capacity(n_steps + 1),
-        setpoint: Vec::with_capacity(n_steps + 1),
-        cross_track: Vec::with_capacity(n_steps + 1),
-        progress: Vec::with_capacity(n_steps + 1),
-        collision: None,
-        outcome: Outcome::TimeLimit,
-    };
-    let mut obs = Vec::with_capacity(k);
-    loop {
-        ep.t.push(world.t);
-        ep.own.push(world.own.state.as_array());
-        for (i, tgt) in world.targets.iter().enumerate() {
-            ep.targets[i].push(tgt.ship.state.as_array());
-        }
-        ep.cross_track.push(world.own_guide.los_out.cross_track);
-        ep.progress.push(world.own_guide.los_out.progress);
-
-        world.fill_target_observations(&mut obs);
-        let sp = pilot.decide(&world.own_input(&obs));
-        observe(&world, &*pilot);
-        ep.setpoint.push([sp.u_d, sp.psi_d]);
-        let outcome = if world.contact.is_some() {
-            Some(Outcome::Collision)
-        } else if scenario.stop_at_goal && world.goal_reached() {
-            Some(Outcome::Goal)
-        } else if world.step_count >= n_steps {
-            Some(Outcome::TimeLimit)
-        } else {
-            None
-        };
-        if let Some(o) = outcome {
-            ep.tau.push(world.own_tau_for(sp));
-            ep.outcome = o;
-            break;
-        }
-        world.step(sp);
-        ep.tau.push(world.own.tau);
+    let mut obs = Vec::with_capacity(run.world().targets.len());
+    while run.outcome().is_none() {
+        let w = run.world();
+        w.fill_target_observations(&mut obs);
+        let sp = pilot.decide(&w.own_input(&obs));
+        observe(w, &*pilot);
+        run.step(sp);
     }
-    ep.collision = world.contact;
-    Ok(ep)
+    observe(run.world(), &*pilot);
+    Ok(run.into_episode())
 }

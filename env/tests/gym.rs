@@ -17,6 +17,12 @@ use colregs_env::{simulate, CoreFactory, Outcome, PathFollowing, Scenario};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+
+/// A float32 action as the float64 the core takes (exactly).
+fn act(a: &[f32]) -> Vec<f64> {
+    a.iter().map(|&x| f64::from(x)).collect()
+}
+
 // ---- an allocation counter for the calling thread -------------------------------------------
 
 struct Counting;
@@ -194,7 +200,7 @@ fn rollout_within_bounds(config: EnvConfig, steps: usize, seed: u64) {
             );
         }
         random_action(&mut rng, env.action_dim(), &mut a);
-        let r = env.step(&a[..env.action_dim()], &mut o).unwrap();
+        let r = env.step(&act(&a[..env.action_dim()]), &mut o).unwrap();
         assert!(r.reward.is_finite());
         if r.terminated || r.truncated {
             env.reset(None, None, &mut o).unwrap();
@@ -228,7 +234,7 @@ fn observations_stay_in_bounds_on_every_source() {
     let (lo, hi) = (env.obs_low(), env.obs_high());
     for k in 0..400 {
         let a = [(k % 65) as f32];
-        let r = env.step(&a, &mut o).unwrap();
+        let r = env.step(&act(&a), &mut o).unwrap();
         assert!(o
             .iter()
             .zip(&lo)
@@ -325,26 +331,24 @@ fn assert_zero_action_matches_simulate(config: EnvConfig, case: Option<usize>, s
     env.reset(Some(seed), case, &mut o).unwrap();
     let ep = simulate(env.scenario(), &mut PathFollowing, &CoreFactory).unwrap();
     let last = loop {
-        let r = env.step(&zero, &mut o).unwrap();
+        let r = env.step(&act(&zero), &mut o).unwrap();
         if r.terminated || r.truncated {
             break r;
         }
     };
-    let dt = env.scenario().dt_s;
     let name = env.scenario().name.clone();
-    for (j, (&t, own)) in env.history_t().iter().zip(env.history_own()).enumerate() {
-        let k = (t / dt).round() as usize;
-        assert_eq!(ep.t[k], t, "{name}: time of sample {j}");
-        assert_eq!(&ep.own[k], own, "{name}: own state at sample {j} (t = {t})");
-        for (i, tr) in env.history_targets().iter().enumerate() {
-            assert_eq!(ep.targets[i][k], tr[j], "{name}: target {i} at sample {j}");
-        }
-    }
-    assert_eq!(
-        *env.history_t().last().unwrap(),
-        *ep.t.last().unwrap(),
-        "{name}: end time"
-    );
+    // One runner: the env's record is simulate's, sample for sample (set-points, forces, cross-track,
+    // progress and effort included); only the policy label differs.
+    let h = env.history();
+    assert_eq!(h.t, ep.t, "{name}: times");
+    assert_eq!(h.own, ep.own, "{name}: own states");
+    assert_eq!(h.targets, ep.targets, "{name}: target states");
+    assert_eq!(h.tau, ep.tau, "{name}: forces");
+    assert_eq!(h.setpoint, ep.setpoint, "{name}: set-points");
+    assert_eq!(h.cross_track, ep.cross_track, "{name}: cross-track");
+    assert_eq!(h.progress, ep.progress, "{name}: progress");
+    assert_eq!(h.effort_s, ep.effort_s, "{name}: effort");
+    assert_eq!(h.outcome, ep.outcome, "{name}: outcome");
     match ep.outcome {
         Outcome::Collision => assert!(last.terminated && last.collision, "{name}"),
         Outcome::Goal => assert!(last.terminated && last.goal && !last.collision, "{name}"),
@@ -382,13 +386,14 @@ fn a_path_following_pilot_acts_with_the_zero_action() {
         let mut env = GymEnv::new(c).unwrap();
         let mut o = vec![0.0f32; env.obs_dim()];
         env.reset(Some(1), Some(9), &mut o).unwrap();
-        let mut a = vec![0.0f32; env.action_dim()];
+        let mut a = vec![0.0f64; env.action_dim()];
         let mut pilot = PathFollowing;
         for _ in 0..50 {
             env.pilot_action(&mut pilot, &mut a).unwrap();
             match kind {
                 ActionKind::Continuous => assert_eq!(a, [0.0, 0.0]),
-                ActionKind::Discrete => assert_eq!(a, [zero_cell]),
+                ActionKind::Discrete => assert_eq!(a, [f64::from(zero_cell)]),
+                ActionKind::Setpoint => unreachable!(),
             }
             env.step(&a, &mut o).unwrap();
         }
@@ -410,7 +415,7 @@ fn trace(config: &EnvConfig, seed: u64, steps: usize) -> (Vec<u32>, Vec<u64>, Ve
     for _ in 0..steps {
         obs_bits.extend(bits(&o));
         random_action(&mut rng, 2, &mut a);
-        let r = env.step(&a, &mut o).unwrap();
+        let r = env.step(&act(&a), &mut o).unwrap();
         rew_bits.push(r.reward.to_bits());
         if r.terminated || r.truncated {
             env.reset(None, None, &mut o).unwrap();
@@ -445,14 +450,14 @@ fn a_clone_continues_identically() {
     let mut a = [0.0f32; 2];
     for _ in 0..30 {
         random_action(&mut rng, 2, &mut a);
-        env.step(&a, &mut o).unwrap();
+        env.step(&act(&a), &mut o).unwrap();
     }
     let mut twin = env.clone();
     let mut o2 = o.clone();
     for _ in 0..100 {
         random_action(&mut rng, 2, &mut a);
-        let r1 = env.step(&a, &mut o).unwrap();
-        let r2 = twin.step(&a, &mut o2).unwrap();
+        let r1 = env.step(&act(&a), &mut o).unwrap();
+        let r2 = twin.step(&act(&a), &mut o2).unwrap();
         assert_eq!(r1.reward.to_bits(), r2.reward.to_bits());
         assert_eq!(bits(&o), bits(&o2));
         if r1.terminated || r1.truncated {
@@ -550,7 +555,7 @@ fn run_singles(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32
                 pending[i] = false;
                 (0.0, false, false, [0.0f64; N_TERMS])
             } else {
-                let o = envs[i].step(&a[2 * i..2 * i + 2], &mut obs[i]).unwrap();
+                let o = envs[i].step(&act(&a[2 * i..2 * i + 2]), &mut obs[i]).unwrap();
                 let terms = o.terms.to_array();
                 if o.terminated || o.truncated {
                     match mode {
@@ -740,10 +745,10 @@ fn non_finite_actions_are_rejected_and_leave_the_state_untouched() {
         vec![0.0],
         vec![0.0, 0.0, 0.0],
     ] {
-        let e = env.step(&bad, &mut o).unwrap_err().to_string();
+        let e = env.step(&act(&bad), &mut o).unwrap_err().to_string();
         assert!(e.contains("action"), "{e}");
     }
-    let e = env.step(&[f32::NAN, 0.0], &mut o).unwrap_err().to_string();
+    let e = env.step(&[f64::NAN, 0.0], &mut o).unwrap_err().to_string();
     assert!(
         e.contains("action[0]") && e.contains("NaN") && e.contains("finite"),
         "{e}"
@@ -784,10 +789,10 @@ fn discrete_indices_are_checked() {
     let mut o = vec![0.0f32; env.obs_dim()];
     env.reset(Some(0), None, &mut o).unwrap();
     for bad in [-1.0f32, 65.0, 2.5, f32::NAN] {
-        let e = env.step(&[bad], &mut o).unwrap_err().to_string();
+        let e = env.step(&act(&[bad]), &mut o).unwrap_err().to_string();
         assert!(e.contains("action[0]") && e.contains("0..65"), "{e}");
     }
-    env.step(&[64.0], &mut o).unwrap();
+    env.step(&act(&[64.0]), &mut o).unwrap();
 }
 
 #[test]
@@ -832,15 +837,27 @@ fn the_finished_episode_moves_to_last_episode() {
     env.reset(Some(3), None, &mut o).unwrap();
     while !env.step(&[0.2, 0.0], &mut o).unwrap().truncated {}
     let record = env.history().clone();
-    assert_eq!(
-        record.t.len(),
-        5,
-        "reset sample + 4 decision steps over 2 s"
-    );
-    assert_eq!(record.actions.len(), 4);
+    // Every simulation step of 2 s at dt = 0.1 s, and the reset sample.
+    assert_eq!(record.t.len(), 21);
+    assert_eq!(record.tau.len(), 21);
+    assert_eq!(env.history_actions().len(), 4);
     env.reset(None, None, &mut o).unwrap();
     assert_eq!(env.last_episode(), &record);
-    assert_eq!(env.history_t(), &[0.0]);
+    assert_eq!(env.last_actions().len(), 4);
+    assert_eq!(env.history().t, [0.0]);
+}
+
+#[test]
+fn record_every_decision_step_samples_the_decisions() {
+    let mut c = with_source(short_random(2.0));
+    c.record_every = c.decision_steps;
+    let mut env = GymEnv::new(c).unwrap();
+    let mut o = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(3), None, &mut o).unwrap();
+    while !env.step(&[0.2, 0.0], &mut o).unwrap().truncated {}
+    // The reset sample and one per decision step of 0.5 s.
+    let t: Vec<f64> = env.history().t.iter().map(|t| (t * 10.0).round() / 10.0).collect();
+    assert_eq!(t, [0.0, 0.5, 1.0, 1.5, 2.0]);
 }
 
 // ---- snapshots -------------------------------------------------------------------------------
@@ -860,7 +877,7 @@ fn snapshot_round_trip_is_bit_identical() {
             if env.status() == Status::Done {
                 env.reset(None, None, &mut o).unwrap();
             } else {
-                env.step(&a, &mut o).unwrap();
+                env.step(&act(&a), &mut o).unwrap();
             }
         }
         let text = env.snapshot_json();
@@ -876,8 +893,8 @@ fn snapshot_round_trip_is_bit_identical() {
                 env.reset(None, None, &mut o).unwrap();
                 back.reset(None, None, &mut o2).unwrap();
             } else {
-                let r1 = env.step(&a, &mut o).unwrap();
-                let r2 = back.step(&a, &mut o2).unwrap();
+                let r1 = env.step(&act(&a), &mut o).unwrap();
+                let r2 = back.step(&act(&a), &mut o2).unwrap();
                 assert_eq!(r1.reward.to_bits(), r2.reward.to_bits());
             }
             assert_eq!(bits(&o), bits(&o2));
@@ -909,8 +926,9 @@ fn a_step_does_not_allocate() {
     let mut steps = 0;
     loop {
         random_action(&mut rng, 2, &mut a);
+        let a64 = a.map(f64::from);
         let before = allocations();
-        let r = env.step(&a, &mut o).unwrap();
+        let r = env.step(&a64, &mut o).unwrap();
         assert_eq!(allocations(), before, "step {steps} allocated");
         steps += 1;
         if r.terminated || r.truncated {
@@ -935,8 +953,9 @@ fn without_tracks_the_episode_is_the_same_and_only_actions_are_kept() {
     for _ in 0..20 {
         env.step(&[0.1, 0.0], &mut o).unwrap();
     }
-    assert!(env.history_t().is_empty() && env.history_own().is_empty());
-    assert!(env.history_targets().is_empty());
+    assert!(env.history().t.is_empty() && env.history().own.is_empty());
+    assert!(env.history().targets.is_empty() && env.history().tau.is_empty());
+    assert!(env.history().effort_s > 0.0);
     assert_eq!(env.history_actions().len(), 20);
     let back = GymEnv::restore_json(&env.snapshot_json(), Arc::new(CoreFactory)).unwrap();
     assert_eq!(back.world().own.state, env.world().own.state);

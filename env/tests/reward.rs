@@ -22,7 +22,8 @@ fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
     let mut sums = [0.0; TERM_NAMES.len()];
     let mut k = 0;
     loop {
-        let r = env.step(&policy(k), &mut o).unwrap();
+        let a = policy(k).map(f64::from);
+        let r = env.step(&a, &mut o).unwrap();
         k += 1;
         ret += r.reward;
         for (s, v) in sums.iter_mut().zip(r.terms.to_array()) {
@@ -208,7 +209,7 @@ fn small_course_alternations_are_rule8_wiggles() {
     for (name, policy) in patterns {
         let r = run(empty_sea(), policy);
         let wiggles = -r.sums[term("rule8")] / w;
-        let want = wiggle_count(r.env.history_own());
+        let want = wiggle_count(&r.env.history().own);
         assert!(
             (wiggles - want as f64).abs() < 1e-9,
             "{name}: term {wiggles} vs count {want}"
@@ -289,12 +290,14 @@ fn stand_on_manoeuvres_before_close_quarters_are_penalised() {
     // Check one step against the documented formula, computed here from the recorded tracks:
     // c = P17_Δ(r) (1.5 ramp(|Δψ|) + 0.25 ramp_U(|ΔU|)) with the role frozen at t = 0.
     let env = &turn.env;
-    let own = env.history_own();
-    let tgt = &env.history_targets()[0];
+    let own = &env.history().own;
+    let tgt = &env.history().targets[0];
     let j = 10; // after 5 s of turning
-    let dpsi = colregs_env::frame::wrap_pi(own[j][2] - own[0][2]).to_degrees();
+    // The record holds every simulation step: decision step j is sample j · decision_steps.
+    let s = j * EnvConfig::default().decision_steps;
+    let dpsi = colregs_env::frame::wrap_pi(own[s][2] - own[0][2]).to_degrees();
     let ramp = |x: f64, a: f64, b: f64| ((x - a) / (b - a)).clamp(0.0, 1.0);
-    let r = (own[j][0] - tgt[j][0]).hypot(own[j][1] - tgt[j][1]);
+    let r = (own[s][0] - tgt[s][0]).hypot(own[s][1] - tgt[s][1]);
     let (lmax, lmin) = (cfg.close_quarters_m, cfg.immediate_danger_m);
     let need = if r > lmax {
         1.0
@@ -304,7 +307,7 @@ fn stand_on_manoeuvres_before_close_quarters_are_penalised() {
         0.0
     };
     let u0 = own[0][3].hypot(own[0][4]);
-    let du = (own[j][3].hypot(own[j][4]) - u0).abs();
+    let du = (own[s][3].hypot(own[s][4]) - u0).abs();
     let port = ramp(-dpsi, 4.0, 30.0);
     let want = (need * (1.5 * ramp(dpsi.abs(), 4.0, 30.0) + 0.25 * ramp(du, 0.2, 0.5 * u0)) + port)
         .clamp(0.0, 1.0);

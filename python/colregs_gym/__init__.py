@@ -2,9 +2,17 @@
 
 * :func:`simulate` runs a scenario with a policy (``los``, ``vo``, ``sbg`` ...) on the own ship.
 * :mod:`colregs_gym.scenarios` builds the thesis situations, the Imazu cases and random encounters.
+* :func:`evaluate` runs any policy (a baseline name or object, a saved SB3 model, a callable
+  ``obs -> action``) on a scenario through the one runner and scorer.
 * :class:`ColregsEnv` is the Gymnasium environment (ids ``colregs_gym/Encounter-v0``,
   ``colregs_gym/Imazu-v0``, ``colregs_gym/HeadOn-v0`` ...), :func:`make_vec` the native vector env.
+
+The submodules ``baselines``, ``benchmark``, ``datasets``, ``evaluation``, ``metrics``, ``plots``,
+``sb3`` and ``experiments`` are attributes of the package, imported on first use.
 """
+
+import importlib
+from typing import Any
 
 from . import scenarios
 from ._core import (
@@ -23,13 +31,27 @@ from .sim import Policy, policy_names, simulate, simulate_many
 from .env import ColregsEnv
 from .vector import ColregsVectorEnv, make_vec
 from .registration import ENV_IDS, register_envs
+from .evaluation import evaluate, evaluate_many
+from . import baselines
 
 register_envs()
+
+#: Submodules imported on first attribute access (``colregs_gym.datasets.load(...)``).
+_LAZY_SUBMODULES = ("benchmark", "datasets", "metrics", "plots", "sb3", "experiments", "cli")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY_SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "__version__",
     "simulate",
     "simulate_many",
+    "evaluate",
+    "evaluate_many",
+    "baselines",
     "Policy",
     "policy_names",
     "Episode",

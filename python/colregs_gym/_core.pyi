@@ -172,6 +172,11 @@ class GymCore:
     @property
     def action_dim(self) -> int: ...
     @property
+    def action_kind(self) -> str:
+        """The action kind: ``continuous``, ``discrete`` or ``setpoint``."""
+    def action_bounds(self) -> tuple[list[float], list[float]]:
+        """The action box ``(low, high)`` of the present episode."""
+    @property
     def n_discrete(self) -> Optional[int]:
         """The number of discrete actions, or None for the continuous action space."""
     def obs_names(self) -> list[str]: ...
@@ -180,15 +185,15 @@ class GymCore:
     def reset(self, seed: Optional[int] = None, case: Optional[int] = None) -> npt.NDArray[np.float32]:
         """Starts an episode and returns the first observation."""
     def step(
-        self, action: npt.NDArray[np.float32]
+        self, action: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, float], bool, bool]:
         """One decision step: ``(obs, reward, terminated, truncated, terms, collision, goal)``."""
     def observe(self) -> npt.NDArray[np.float32]:
         """The current observation (without stepping)."""
-    def pilot_action(self, pilot: PilotCore) -> npt.NDArray[np.float32]:
+    def pilot_action(self, pilot: PilotCore) -> npt.NDArray[np.float64]:
         """The action a scripted pilot takes now, in this env's action space."""
     def history(self) -> dict[str, Any]:
-        """The current episode's tracks: ``t``, ``own``, ``targets``, ``actions``, ``contact``."""
+        """The current episode's record (as ``simulate``'s episode dict) and its ``actions``."""
     def score_json(self, scoring_json: Optional[str] = None) -> str:
         """The COLREGs report of the current episode so far, as JSON."""
     def scenario_json(self) -> str:

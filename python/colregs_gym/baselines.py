@@ -24,7 +24,7 @@ import numpy as np
 from . import _core
 from .scenarios import dumps_checked
 
-__all__ = ["Baseline", "PathFollowing", "VelocityObstacle", "SetBasedGuidance"]
+__all__ = ["Baseline", "PathFollowing", "VelocityObstacle", "SetBasedGuidance", "baseline"]
 
 
 def _core_env(env: Any) -> "_core.GymCore":
@@ -75,7 +75,9 @@ class Baseline:
         a = core.pilot_action(self._pilot)
         if core.n_discrete is not None:
             return np.int64(round(float(a[0])))
-        return a
+        if core.action_kind == "setpoint":
+            return a  # float64: the pilot's set-point exactly
+        return a.astype(np.float32)  # already rounded to float32 by the core
 
     def predict(self, observation: Any = None, state: Any = None, episode_start: Any = None, deterministic: bool = True):
         """SB3-style ``(action, state)`` for the bound env (the observation is not needed)."""
@@ -117,3 +119,15 @@ class SetBasedGuidance(Baseline):
 
     def __init__(self, preset: str = "thesis", **params: Any):
         super().__init__(preset, **params)
+
+
+def baseline(name: str, **params: Any) -> Baseline:
+    """The baseline object of a policy name (``"los"``, ``"vo"``, ``"vo:improved"``, ``"sbg:thesis"`` ...)
+    with parameter overrides."""
+    # The core checks the name and the parameters (and names what is allowed).
+    _core.PilotCore(name, dumps_checked(params, "policy params") if params else None)
+    method, _, preset = name.partition(":")
+    if method == "los":
+        return PathFollowing()
+    classes: dict[str, type[Baseline]] = {"vo": VelocityObstacle, "sbg": SetBasedGuidance}
+    return classes[method](preset or "thesis", **params)

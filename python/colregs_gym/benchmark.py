@@ -21,7 +21,7 @@ from . import scenarios
 from .episode import Episode
 from .metrics import RULES, episode_metrics
 from .scenarios import Scenario
-from .sim import simulate_many
+from .evaluation import evaluate_many
 
 __all__ = ["DEFAULT_METHODS", "SUITES", "suite_scenarios", "run_benchmark", "summarise", "format_table", "format_markdown"]
 
@@ -91,7 +91,7 @@ def _run_method(
     chunk = max(4, 4 * (threads or os.cpu_count() or 1))
     for i in range(0, len(scs), chunk):
         part = scs[i : i + chunk]
-        eps.extend(simulate_many(part, policy=method, threads=threads))
+        eps.extend(evaluate_many(part, method, threads=threads))
         progress.update(len(part), label)
     return eps
 

@@ -6,7 +6,7 @@ import argparse
 import json
 import os
 import sys
-from typing import Optional, Sequence
+from collections.abc import Sequence
 
 from . import _core, scenarios
 from .sim import simulate
@@ -37,7 +37,7 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
     return 0
 
 
-def _random_config(text: Optional[str]) -> Optional[dict]:
+def _random_config(text: str | None) -> dict | None:
     """``--random-config``: a JSON object of random generator settings, or None."""
     if text is None:
         return None
@@ -162,7 +162,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

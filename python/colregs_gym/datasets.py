@@ -34,7 +34,7 @@ import numpy as np
 from . import _core, scenarios
 from .episode import Episode
 from .scenarios import Scenario
-from .sim import simulate_many
+from .evaluation import evaluate_many
 
 __all__ = ["SCHEMA", "generate", "load", "iter_records", "suite_scenario"]
 
@@ -181,7 +181,7 @@ def generate(
         for start in range(0, n, chunk):
             idx = range(start, min(n, start + chunk))
             scs = [suite_scenario(suite, i, seed, random_config) for i in idx]
-            eps = [runner(s) for s in scs] if runner is not None else simulate_many(scs, policy, threads)
+            eps = [runner(s) for s in scs] if runner is not None else evaluate_many(scs, policy, threads)
             for i, ep in zip(idx, eps):
                 f.write(json.dumps(_record(ep, i, suite, seed, sample_dt), allow_nan=False) + "\n")
             done += len(eps)

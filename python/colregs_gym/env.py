@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
-from typing import Any, Optional, SupportsFloat
+from typing import Any, Optional
 
 import gymnasium as gym
 import numpy as np
@@ -202,8 +202,13 @@ class ColregsEnv(gym.Env):
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         n = self._core.n_discrete
         self._discrete = n is not None
-        if self._discrete:
+        self._setpoint = self._core.action_kind == "setpoint"
+        if n is not None:
             self.action_space = spaces.Discrete(n)
+        elif self._setpoint:
+            # The pilot's course [rad] and speed [m/s] set-point, exactly (float64).
+            low, high = self._core.action_bounds()
+            self.action_space = spaces.Box(low=np.array(low), high=np.array(high), dtype=np.float64)
         else:
             self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._term_names = tuple(_core.reward_term_names())
@@ -248,19 +253,27 @@ class ColregsEnv(gym.Env):
         return obs, self._info(final=False)
 
     def _as_core_action(self, action: Any) -> np.ndarray:
-        if self._discrete:
+        """The action as the float64 array the core takes (float32 values convert exactly)."""
+        if isinstance(self.action_space, spaces.Discrete):
+            n = int(self.action_space.n)
             a = np.asarray(action)
             if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
-                raise _core.InvalidValueError(
-                    f"invalid value for `action`: {action!r} (allowed: an integer in [0, {self.action_space.n}))"
-                )
+                raise _core.InvalidValueError(f"invalid value for `action`: {action!r} (allowed: an integer in [0, {n}))")
             k = int(a.reshape(()))
-            if not 0 <= k < self.action_space.n:
+            if not 0 <= k < n:
+                raise _core.InvalidValueError(f"invalid value for `action`: {k} (allowed: an integer in [0, {n}))")
+            return np.array([k], dtype=np.float64)
+        if self._setpoint:
+            try:
+                a = np.asarray(action, dtype=np.float64)
+            except (TypeError, ValueError):
+                a = None
+            if a is None or a.shape != (2,):
                 raise _core.InvalidValueError(
-                    f"invalid value for `action`: {k} (allowed: an integer in [0, {self.action_space.n}))"
+                    f"invalid value for `action`: {action!r} (allowed: [course rad, speed m/s], shape (2,))"
                 )
-            return np.array([k], dtype=np.float32)
-        return _as_box_actions(action, (2,), "action")
+            return np.ascontiguousarray(a)
+        return _as_box_actions(action, (2,), "action").astype(np.float64)
 
     def step(self, action: Any):
         if self._needs_reset:
@@ -329,9 +342,11 @@ class ColregsEnv(gym.Env):
         return Scenario(self._core.scenario_json())
 
     def history(self) -> dict:
-        """The current episode's tracks, one sample per decision step: ``t``, ``own`` (n, 6),
-        ``targets`` (k, n, 6), ``actions`` (n-1, 2), ``contact``, and ``effort_s``, the control effort
-        ``∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt`` over every simulation step so far [s]."""
+        """The current episode's record, as :func:`colregs_gym.simulate` records it (one sample per
+        simulation step, or every ``record_every`` steps): ``t``, ``own`` (n, 6), ``targets`` (k, n, 6),
+        ``tau`` (n, 3), ``setpoint`` (n, 2), ``cross_track``, ``progress``, ``effort_s`` (the control
+        effort ``∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt`` over every simulation step so far [s]),
+        ``contact``, ``collision``, ``outcome``, and the decision steps' ``actions`` (m, 2)."""
         return self._core.history()
 
     def colregs_report(self) -> dict:

@@ -32,8 +32,7 @@ class Episode:
         outcome: ``"collision"``, ``"goal"`` or ``"time_limit"``.
         colregs: the COLREGs compliance report, or None when it was not computed.
         effort_s: the control effort ``∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt`` [s] integrated over every
-            simulation step, for episodes whose samples are coarser than the control (a model run
-            through the env, where ``tau`` is NaN); None when it follows from ``tau``.
+            simulation step by the core (None only for an episode loaded from an older file).
     """
 
     scenario: Scenario
@@ -70,6 +69,7 @@ class Episode:
             contact=d["contact"],
             outcome=d["outcome"],
             colregs=json.loads(report) if isinstance(report, str) else report,
+            effort_s=d.get("effort_s"),
         )
 
     def __len__(self) -> int:
@@ -100,6 +100,7 @@ class Episode:
             "contact": self.contact,
             "outcome": self.outcome,
             "colregs": self.colregs,
+            "effort_s": self.effort_s,
         }
 
     def to_json(self) -> str:

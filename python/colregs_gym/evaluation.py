@@ -1,86 +1,188 @@
-"""Evaluating policies that act through the Gymnasium env (trained SB3 models, or any callable) on
-scenarios, producing the same :class:`~colregs_gym.episode.Episode` records as :func:`simulate`.
+"""One evaluation path for every kind of policy: :func:`evaluate`.
 
-Episodes run in a :class:`~colregs_gym.ColregsEnv` whose source is the fixed scenario, so a model
-sees exactly the observations it was trained on. Tracks are sampled once per decision step; the
-control forces are not recorded on this path (``tau`` and ``setpoint`` are NaN), but the env integrates
-the control effort over every simulation step (``Episode.effort_s``), so the benchmark's ``effort``
-column is filled for models too.
+Every episode, whatever steers the own ship, is run by the core's one runner and recorded at the
+simulation step (the record :func:`colregs_gym.simulate` gives), and scored by the one COLREGs
+scorer. A scripted baseline given by name or object runs natively in Rust (as ``simulate``); with
+``engine="env"`` it acts through the Gymnasium env instead, with the ``setpoint`` action kind (its
+course and speed set-point passed as they are) and one decision per simulation step, and gives the
+same episode. A saved SB3 model or any callable ``obs -> action`` acts through the env with the
+model's own env config (its decision period, action and observation settings).
 """
 
 from __future__ import annotations
 
 import json
 import os
-from typing import Any, Callable, Optional
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
+from . import _core
+from .baselines import Baseline, baseline
 from .env import ColregsEnv
 from .episode import Episode
-from .scenarios import Scenario
+from .scenarios import Scenario, ScenarioLike, resolve
+from .sim import Policy, simulate, simulate_many
 
-__all__ = ["path_geometry", "run_episode", "model_runner", "load_model"]
+__all__ = ["evaluate", "evaluate_many", "load_model", "ModelPolicy", "run_episode", "model_runner"]
 
-ActFn = Callable[[np.ndarray, ColregsEnv], Any]
-
-
-def path_geometry(waypoints: np.ndarray, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Signed cross-track error (+ starboard of the path) and progress along a polyline, for each
-    point, taking the nearest segment (positions ``xy`` (n, 2), waypoints (m, 2), NED)."""
-    a, b = waypoints[:-1], waypoints[1:]
-    d = b - a
-    seg_len = np.linalg.norm(d, axis=1)
-    u = d / seg_len[:, None]
-    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
-    rel = xy[:, None, :] - a[None, :, :]
-    along = np.einsum("nkj,kj->nk", rel, u)
-    cross = -rel[..., 0] * u[None, :, 1] + rel[..., 1] * u[None, :, 0]
-    along_c = np.clip(along, 0.0, seg_len[None, :])
-    foot = a[None] + along_c[..., None] * u[None]
-    dist = np.linalg.norm(xy[:, None, :] - foot, axis=2)
-    k = np.argmin(dist, axis=1)
-    idx = np.arange(len(xy))
-    return cross[idx, k], cum[k] + along_c[idx, k]
+#: The engines of :func:`evaluate`.
+ENGINES = ("auto", "native", "env")
 
 
-def run_episode(act: ActFn, scenario: Scenario, env_config: Optional[dict] = None, policy_name: str = "model") -> Episode:
-    """Runs ``act(obs, env) -> action`` on ``scenario`` through a ColregsEnv."""
-    cfg = dict(env_config or {})
+class ModelPolicy:
+    """A saved SB3 model as a policy ``obs -> action``, with the VecNormalize observation statistics
+    and the env config it was trained with (see :func:`load_model`)."""
+
+    def __init__(self, model: Any, obs_rms: Any = None, env_config: Mapping[str, Any] | None = None,
+                 name: str = "model", deterministic: bool = True):
+        self.model = model
+        self.obs_rms = obs_rms
+        self.env_config = dict(env_config or {})
+        self.name = name
+        self.deterministic = deterministic
+
+    @classmethod
+    def load(cls, path: str | os.PathLike, deterministic: bool = True) -> ModelPolicy:
+        model, obs_rms, env_config = load_model(os.fspath(path))
+        name = f"model:{os.path.splitext(os.path.basename(os.fspath(path)))[0]}"
+        return cls(model, obs_rms, env_config, name, deterministic)
+
+    def __call__(self, obs: np.ndarray) -> Any:
+        if self.obs_rms is not None:
+            rms, clip, eps = self.obs_rms
+            obs = np.clip((obs - rms.mean) / np.sqrt(rms.var + eps), -clip, clip).astype(np.float32)
+        a, _ = self.model.predict(obs, deterministic=self.deterministic)
+        return a
+
+
+def _is_model_path(policy: Any) -> bool:
+    if isinstance(policy, os.PathLike):
+        return True
+    return isinstance(policy, str) and (policy.endswith(".zip") or policy.startswith("model:"))
+
+
+def _env_episode(scenario: Scenario, act: Callable[[np.ndarray, ColregsEnv], Any], env_config: Mapping[str, Any],
+                 name: str, seed: int, scoring: Mapping[str, Any] | None) -> Episode:
+    cfg = dict(env_config)
     cfg["source"] = {"type": "fixed", "scenario": scenario.data}
-    env = ColregsEnv(**cfg)
-    obs, _ = env.reset(seed=0)
+    cfg.pop("record_tracks", None)
+    cfg.pop("record_every", None)
+    env = ColregsEnv(scoring=dict(scoring) if scoring else None, **cfg)
+    obs, _ = env.reset(seed=seed)
     while True:
         obs, _, terminated, truncated, info = env.step(act(obs, env))
         if terminated or truncated:
             break
-    h = env.history()
-    t = np.asarray(h["t"])
-    own = np.asarray(h["own"])
-    wps = np.asarray(scenario.data["own_ship"]["waypoints_m"], dtype=float)
-    cross, progress = path_geometry(wps, own[:, :2])
-    n = len(t)
-    outcome = "collision" if info["collision"] else ("goal" if info["goal"] else "time_limit")
-    return Episode(
-        scenario=scenario,
-        policy=policy_name,
-        dt=float(t[1] - t[0]) if n > 1 else scenario.data["dt_s"],
-        t=t,
-        own=own,
-        targets=np.asarray(h["targets"]),
-        tau=np.full((n, 3), np.nan),
-        setpoint=np.full((n, 2), np.nan),
-        cross_track=cross,
-        progress=progress,
-        collision=bool(info["collision"]),
-        contact=h["contact"],
-        outcome=outcome,
-        colregs=info["colregs"],
-        effort_s=float(h["effort_s"]),
+    d = env.history()
+    d["scenario"], d["policy"], d["colregs"] = scenario.name, name, info["colregs"]
+    return Episode._from_core(scenario, d)
+
+
+def evaluate(
+    scenario: ScenarioLike,
+    policy: Any,
+    seed: int = 0,
+    *,
+    engine: str = "auto",
+    env_config: Mapping[str, Any] | None = None,
+    scoring: Mapping[str, Any] | None = None,
+    deterministic: bool = True,
+) -> Episode:
+    """Runs ``policy`` on ``scenario`` and returns its :class:`~colregs_gym.episode.Episode` with the
+    COLREGs report.
+
+    Args:
+        scenario: anything :func:`colregs_gym.simulate` takes (a Scenario, dict, JSON, path, preset spec).
+        policy: a baseline name (``"vo:improved"``) or :class:`~colregs_gym.sim.Policy`; a baseline object
+            (``colregs_gym.baselines.VelocityObstacle(preset="improved")``); a saved SB3 model (a path
+            to its ``.zip``, ``"model:PATH"``, a :class:`ModelPolicy`, or a loaded model with
+            ``predict``); or any callable ``obs -> action`` in the env's action space.
+        seed: the env's reset seed on the env path (a stochastic model's draws), the seed of a bare
+            ``random`` spec. Baselines and the simulation are deterministic.
+        engine: ``"auto"`` (baselines natively, models and callables through the env), ``"native"``
+            (baselines only), or ``"env"`` (everything through the Gymnasium env).
+        env_config: the env config for a callable or a loaded model object (a model saved by
+            ``training/train.py`` brings its own); the source is always the given scenario, and the
+            record is always kept at every simulation step.
+        scoring: overrides of the COLREGs scoring constants.
+        deterministic: a model's deterministic action (``model.predict(..., deterministic=...)``).
+    """
+    if engine not in ENGINES:
+        raise _core.InvalidValueError(f"invalid value for `engine`: {engine!r} (allowed: {', '.join(ENGINES)})")
+    sc = resolve(scenario, seed)
+    if isinstance(policy, str) and not _is_model_path(policy):
+        policy = Policy(policy)
+    if isinstance(policy, Policy):
+        if engine == "env":
+            policy = baseline(policy.name, **policy.params)
+        else:
+            return simulate(sc, policy, scoring=scoring)
+    if isinstance(policy, Baseline):
+        if engine != "env":
+            return simulate(sc, Policy(policy.policy_name, **policy.params), scoring=scoring)
+        # The baseline's own set-point, each simulation step: nothing of it is lost to the action space.
+        bl = policy
+        bl.reset()
+        cfg = dict(env_config or {})
+        cfg["action"] = dict(cfg.get("action") or {}, kind="setpoint")
+        cfg["decision_steps"] = 1
+        return _env_episode(sc, lambda obs, env: bl(env), cfg, bl.policy_name, seed, scoring)
+    if engine == "native":
+        raise _core.InvalidValueError(
+            f"invalid value for `engine`: 'native' for {type(policy).__name__} (allowed: 'native' only for baselines; "
+            "a model or callable acts through the env)"
+        )
+    if _is_model_path(policy):
+        path = os.fspath(policy)
+        policy = ModelPolicy.load(path.removeprefix("model:"), deterministic)
+    elif not isinstance(policy, ModelPolicy) and hasattr(policy, "predict") and not callable(policy):
+        policy = ModelPolicy(policy, None, env_config, "model", deterministic)
+    if isinstance(policy, ModelPolicy):
+        cfg = dict(policy.env_config if env_config is None else env_config)
+        mp = policy
+        return _env_episode(sc, lambda obs, env: mp(obs), cfg, mp.name, seed, scoring)
+    if callable(policy):
+        fn = policy
+        name = getattr(fn, "__name__", "callable")
+        return _env_episode(sc, lambda obs, env: fn(obs), dict(env_config or {}), f"callable:{name}", seed, scoring)
+    raise _core.InvalidValueError(
+        f"invalid value for `policy`: {policy!r} (allowed: a baseline name or object, a saved SB3 model, "
+        "or a callable obs -> action)"
     )
 
 
-def load_model(path: str) -> tuple[Any, Optional[Any], dict]:
+def evaluate_many(
+    scenarios: Sequence[ScenarioLike],
+    policy: Any,
+    threads: int = 0,
+    *,
+    env_config: Mapping[str, Any] | None = None,
+    scoring: Mapping[str, Any] | None = None,
+) -> list[Episode]:
+    """:func:`evaluate` over many scenarios, in input order. Baselines run natively in parallel over
+    ``threads`` cores (0: every core; results do not depend on it); models and callables run one
+    after the other through the env."""
+    if isinstance(policy, str) and not _is_model_path(policy):
+        policy = Policy(policy)
+    if isinstance(policy, Baseline):
+        policy = Policy(policy.policy_name, **policy.params)
+    if isinstance(policy, Policy):
+        return simulate_many(list(scenarios), policy, threads=threads, scoring=scoring)
+    if _is_model_path(policy):
+        policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"))
+    return [evaluate(s, policy, env_config=env_config, scoring=scoring) for s in scenarios]
+
+
+def run_episode(act: Callable[[np.ndarray, ColregsEnv], Any], scenario: Scenario,
+                env_config: Mapping[str, Any] | None = None, policy_name: str = "model") -> Episode:
+    """Runs ``act(obs, env) -> action`` on ``scenario`` through a ColregsEnv (:func:`evaluate`'s env
+    path, for code that needs the env inside the policy)."""
+    return _env_episode(resolve(scenario), act, dict(env_config or {}), policy_name, 0, None)
+
+
+def load_model(path: str) -> tuple[Any, Any | None, dict]:
     """Loads an SB3 model saved by ``training/train.py``: ``(model, obs_rms or None, env_config)``.
     The VecNormalize statistics and the env config are read from ``vecnormalize.pkl`` /
     ``<name>_vecnormalize.pkl`` and ``config.json`` beside the model, when present."""
@@ -89,8 +191,6 @@ def load_model(path: str) -> tuple[Any, Optional[Any], dict]:
     from stable_baselines3 import PPO, SAC
 
     if not os.path.exists(path):
-        from . import _core
-
         raise _core.ColregsIOError(f"i/o error on `{path}`: no such model file")
     model = None
     for algo in (PPO, SAC):
@@ -100,8 +200,6 @@ def load_model(path: str) -> tuple[Any, Optional[Any], dict]:
         except Exception:  # wrong algorithm class: try the next one
             continue
     if model is None:
-        from . import _core
-
         raise _core.ParseError(f"could not parse {path}: not a PPO or SAC model")
     folder = os.path.dirname(os.path.abspath(path))
     stem = os.path.splitext(os.path.basename(path))[0]
@@ -122,15 +220,6 @@ def load_model(path: str) -> tuple[Any, Optional[Any], dict]:
 
 
 def model_runner(path: str, deterministic: bool = True) -> Callable[[Scenario], Episode]:
-    """A callable ``Scenario -> Episode`` that runs a saved SB3 model (see :func:`load_model`)."""
-    model, obs_rms, env_config = load_model(path)
-    name = f"model:{os.path.splitext(os.path.basename(path))[0]}"
-
-    def act(obs: np.ndarray, env: ColregsEnv) -> Any:
-        if obs_rms is not None:
-            rms, clip, eps = obs_rms
-            obs = np.clip((obs - rms.mean) / np.sqrt(rms.var + eps), -clip, clip).astype(np.float32)
-        a, _ = model.predict(obs, deterministic=deterministic)
-        return a
-
-    return lambda scenario: run_episode(act, scenario, env_config, name)
+    """A callable ``Scenario -> Episode`` that evaluates a saved SB3 model (see :func:`evaluate`)."""
+    policy = ModelPolicy.load(path, deterministic)
+    return lambda scenario: evaluate(scenario, policy)

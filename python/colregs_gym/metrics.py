@@ -22,17 +22,13 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
     * ``min_range_m``: smallest centre distance to any target (inf without targets).
     * ``max_cross_track_m`` / ``mean_abs_cross_track_m``: deviation from the nominal path.
     * ``time_to_goal_s``: time of the last sample if the goal was reached, else NaN.
-    * ``effort``: ∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt [s], control effort normalised by the force limits.
+    * ``effort``: ∫ (|Fx|/Fx_max + |Fy|/Fy_max) dt [s], control effort normalised by the force limits
+      (``Episode.effort_s``, from the core).
     * ``wiggles``: heading reversals (from the COLREGs report when present).
     * ``overall`` and ``S8`` ... ``S17``: the episode's COLREGs scores (min over pairs), when reported.
     """
-    v = ep.scenario.data["vessel"]["actuator"]
-    fx_max = max(abs(v["fx_min"]), abs(v["fx_max"]))
-    fy_max = max(abs(v["fy_min"]), abs(v["fy_max"]))
-    if ep.effort_s is not None:
-        effort = float(ep.effort_s)
-    else:
-        effort = float(np.sum(np.abs(ep.tau[:-1, 0]) / fx_max + np.abs(ep.tau[:-1, 1]) / fy_max) * ep.dt)
+    # The core integrates the effort over every simulation step (NaN for an episode file without it).
+    effort = float(ep.effort_s) if ep.effort_s is not None else math.nan
     mr = ep.min_range
     m: dict[str, Any] = {
         "scenario": ep.scenario.name,

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import matplotlib
 
@@ -43,13 +44,13 @@ def plot_tracks(ax: Any, eps: Sequence[Episode], title: str = "", legend: bool =
         ax.plot(tr[0, 1], tr[0, 0], ">", color=c, ms=4)
     extra = 0
     for ep in eps:
-        c = METHOD_COLOURS.get(ep.policy)
-        if c is None:
-            c = EXTRA_COLOURS[extra % len(EXTRA_COLOURS)]
+        colour = METHOD_COLOURS.get(ep.policy)
+        if colour is None:
+            colour = EXTRA_COLOURS[extra % len(EXTRA_COLOURS)]
             extra += 1
-        ax.plot(ep.own[:, 1], ep.own[:, 0], color=c, lw=1.2, label=ep.policy)
+        ax.plot(ep.own[:, 1], ep.own[:, 0], color=colour, lw=1.2, label=ep.policy)
         if ep.collision:
-            ax.plot(ep.own[-1, 1], ep.own[-1, 0], "x", color=c, ms=7, mew=2)
+            ax.plot(ep.own[-1, 1], ep.own[-1, 0], "x", color=colour, ms=7, mew=2)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(title, fontsize=8)
     ax.tick_params(labelsize=6)
@@ -83,7 +84,7 @@ def benchmark_plots(result: dict[str, Any], out_dir: str) -> list[str]:
 
     rows = result["rows"]
     fig, axes = plt.subplots(1, len(result["suites"]), figsize=(4.5 * len(result["suites"]), 3.6), squeeze=False)
-    for ax, suite in zip(axes[0], result["suites"]):
+    for ax, suite in zip(axes[0], result["suites"], strict=True):
         data = []
         for m in methods:
             vals = [r["overall"] for r in rows if r["suite"] == suite and r["method"] == m and not math.isnan(r["overall"])]

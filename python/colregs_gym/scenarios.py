@@ -16,10 +16,11 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Mapping, Union
+from collections.abc import Mapping
+from typing import Any, Union
 
 from . import _core
-from ._core import ColregsError, InvalidValueError, ParseError
+from ._core import ColregsError, InvalidValueError
 
 __all__ = [
     "Scenario",
@@ -83,8 +84,10 @@ class Scenario:
     """
 
     __slots__ = ("_json", "_data")
+    _json: str  # the validated, defaults-filled JSON text from the Rust core
+    _data: dict[str, Any]  # the same document, parsed
 
-    def __init__(self, source: "ScenarioLike"):
+    def __init__(self, source: ScenarioLike):
         if isinstance(source, Scenario):
             self._json, self._data = source._json, source._data
             return
@@ -125,11 +128,11 @@ class Scenario:
     def to_json(self, indent: int | None = None) -> str:
         return self._json if indent is None else json.dumps(self._data, indent=indent)
 
-    def save(self, path: Union[str, os.PathLike]) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         with open(path, "w", encoding="utf-8") as f:
             f.write(self.to_json(indent=1))
 
-    def replace(self, **changes: Any) -> "Scenario":
+    def replace(self, **changes: Any) -> Scenario:
         """A copy with top-level fields replaced, e.g. ``scenario.replace(duration_s=60)``."""
         d = self.data
         d.update(changes)
@@ -151,7 +154,7 @@ class Scenario:
 ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
 
 
-def load(path: Union[str, os.PathLike]) -> Scenario:
+def load(path: str | os.PathLike) -> Scenario:
     """Reads and validates a scenario file."""
     return Scenario(os.fspath(path) if not isinstance(path, str) else path)
 
@@ -216,7 +219,7 @@ def _is_spec(s: str) -> bool:
     return s.split(":", 1)[0] in ("thesis", "imazu", "random") and not os.path.exists(s)
 
 
-def resolve(source: "ScenarioLike", seed: int = 0) -> Scenario:
+def resolve(source: ScenarioLike, seed: int = 0) -> Scenario:
     """A Scenario from anything a user may pass: a Scenario, dict, JSON text, path, or preset spec."""
     if isinstance(source, str) and _is_spec(source):
         return from_spec(source, seed)

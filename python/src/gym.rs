@@ -4,11 +4,12 @@
 use std::sync::Arc;
 
 use colregs_env::gym::{
-    Autoreset, BatchBuffers, BatchEnv, EnvConfig, EpisodeRecord, GymEnv, SharedFactory,
+    Autoreset, BatchBuffers, BatchEnv, EnvConfig, GymEnv, SharedFactory,
 };
+use colregs_env::sim::Episode;
 use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
-use colregs_env::scoring::{score_tracks, ScoringConfig};
+use colregs_env::scoring::{score_episode, ScoringConfig};
 use colregs_env::{EnvError, Pilot, Vec2, VesselState};
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
@@ -18,7 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{to_py, IntoPy};
-use crate::sim::{contact_dict, make_pilot, scoring_config};
+use crate::sim::{episode_dict, make_pilot, scoring_config};
 
 fn shared_factory() -> SharedFactory {
     Arc::new(colregs_baselines::BaselineFactory)
@@ -50,30 +51,23 @@ fn slice2_mut<'a, T: numpy::Element>(
     })
 }
 
-/// Dict of the episode record's arrays.
-fn record_dict<'py>(py: Python<'py>, r: &EpisodeRecord) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let n = r.t.len();
-    d.set_item("t", PyArray1::from_slice(py, &r.t))?;
-    let own: Vec<f64> = r.own.iter().flatten().copied().collect();
-    d.set_item("own", PyArray1::from_vec(py, own).reshape([n, 6])?)?;
-    let k = r.targets.len();
-    let tg: Vec<f64> = r
-        .targets
-        .iter()
-        .flat_map(|v| v.iter().flatten().copied())
-        .collect();
-    d.set_item("targets", PyArray1::from_vec(py, tg).reshape([k, n, 6])?)?;
-    let acts: Vec<f32> = r.actions.iter().flatten().copied().collect();
-    let m = r.actions.len();
-    d.set_item("actions", PyArray1::from_vec(py, acts).reshape([m, 2])?)?;
-    d.set_item("contact", contact_dict(py, r.contact)?)?;
-    d.set_item("effort_s", r.effort_s)?;
+/// Dict of an env's episode record: the episode's arrays (as `simulate` gives them) and the actions.
+fn record_dict<'py>(
+    py: Python<'py>,
+    ep: &Episode,
+    actions: &[[f64; 2]],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = episode_dict(py, ep, None)?;
+    let acts: Vec<f64> = actions.iter().flatten().copied().collect();
+    d.set_item(
+        "actions",
+        PyArray1::from_vec(py, acts).reshape([actions.len(), 2])?,
+    )?;
     Ok(d)
 }
 
-fn score_record(r: &EpisodeRecord, cfg: &ScoringConfig) -> colregs_env::Result<String> {
-    Ok(score_tracks(&r.t, &r.own, &r.targets, r.contact.map(|c| c.target), cfg)?.to_json())
+fn score_record(ep: &Episode, cfg: &ScoringConfig) -> colregs_env::Result<String> {
+    Ok(score_episode(ep, cfg)?.to_json())
 }
 
 /// Renders the env's current frame: the world, the nominal path, and the tracks so far.
@@ -196,6 +190,20 @@ impl PyGymEnv {
         self.inner.action_dim()
     }
 
+    /// The action kind: `continuous`, `discrete` or `setpoint`.
+    #[getter]
+    fn action_kind(&self) -> String {
+        serde_json::to_value(self.inner.config().action.kind)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned))
+            .unwrap_or_default()
+    }
+
+    /// The action box `(low, high)` of the present episode (continuous and set-point kinds).
+    fn action_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.inner.action_map().bounds()
+    }
+
     /// The number of discrete actions, or None for the continuous action space.
     #[getter]
     fn n_discrete(&self) -> Option<usize> {
@@ -232,7 +240,7 @@ impl PyGymEnv {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        action: PyReadonlyArray1<'py, f32>,
+        action: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<(
         Bound<'py, PyArray1<f32>>,
         f64,
@@ -278,15 +286,16 @@ impl PyGymEnv {
         &mut self,
         py: Python<'py>,
         pilot: &mut PyPilot,
-    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let mut a = vec![0f32; self.inner.action_dim()];
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut a = vec![0f64; self.inner.action_dim()];
         self.inner.pilot_action(pilot.inner.as_mut(), &mut a).py()?;
         Ok(PyArray1::from_vec(py, a))
     }
 
-    /// The current episode's tracks (one sample per decision step).
+    /// The current episode's record (`config.record_every` simulation steps between samples) and
+    /// its actions.
     fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        record_dict(py, self.inner.history())
+        record_dict(py, self.inner.history(), self.inner.history_actions())
     }
 
     /// The COLREGs report of the current episode so far, as JSON.
@@ -470,14 +479,11 @@ impl PyBatchEnv {
     #[pyo3(signature = (i, last = false))]
     fn history<'py>(&self, py: Python<'py>, i: usize, last: bool) -> PyResult<Bound<'py, PyDict>> {
         let env = self.env(i)?;
-        record_dict(
-            py,
-            if last {
-                env.last_episode()
-            } else {
-                env.history()
-            },
-        )
+        if last {
+            record_dict(py, env.last_episode(), env.last_actions())
+        } else {
+            record_dict(py, env.history(), env.history_actions())
+        }
     }
 
     /// The COLREGs report (JSON) of env i's current episode, or of its previous one (`last`).

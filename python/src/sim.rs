@@ -122,8 +122,13 @@ pub fn contact_dict(py: Python<'_>, c: Option<Contact>) -> PyResult<Py<PyAny>> {
     })
 }
 
-/// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report's JSON.
-pub fn episode_dict<'py>(py: Python<'py>, (ep, report): &Scored) -> PyResult<Bound<'py, PyDict>> {
+/// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report's JSON
+/// (None when not scored).
+pub fn episode_dict<'py>(
+    py: Python<'py>,
+    ep: &Episode,
+    report: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("colregs", report)?;
     d.set_item("scenario", &ep.scenario)?;
@@ -143,6 +148,7 @@ pub fn episode_dict<'py>(py: Python<'py>, (ep, report): &Scored) -> PyResult<Bou
     d.set_item("setpoint", rows(py, &ep.setpoint)?)?;
     d.set_item("cross_track", PyArray1::from_slice(py, &ep.cross_track))?;
     d.set_item("progress", PyArray1::from_slice(py, &ep.progress))?;
+    d.set_item("effort_s", ep.effort_s)?;
     d.set_item("collision", ep.collision.is_some())?;
     d.set_item("contact", contact_dict(py, ep.collision)?)?;
     let outcome = match ep.outcome {
@@ -170,7 +176,7 @@ pub fn simulate<'py>(
     let scored = py
         .detach(|| run_scored(&scenario, pilot.as_mut(), &scoring))
         .py()?;
-    episode_dict(py, &scored)
+    episode_dict(py, &scored.0, Some(&scored.1))
 }
 
 /// Runs many scenarios with the same policy in parallel (rayon, GIL released) and returns the
@@ -236,7 +242,7 @@ pub fn simulate_many<'py>(
         .py()?;
     episodes
         .into_iter()
-        .map(|scored| episode_dict(py, &scored.py()?))
+        .map(|scored| { let (ep, rep) = scored.py()?; episode_dict(py, &ep, Some(&rep)) })
         .collect()
 }
 
@@ -283,7 +289,7 @@ pub fn simulate_traced<'py>(
             Ok::<_, EnvError>(((ep, report.to_json()), trace))
         })
         .py()?;
-    Ok((episode_dict(py, &scored)?, trace))
+    Ok((episode_dict(py, &scored.0, Some(&scored.1))?, trace))
 }
 
 /// Policy names the factory knows.

@@ -1,5 +1,6 @@
-"""The thesis reproduction (colregs_gym.experiments.thesis): it writes its outputs, and every fact in its
-table agrees with the episode arrays, recomputed here independently of the module's own helpers."""
+"""The thesis reproduction (colregs_gym.experiments.thesis, with its parts runs, measure, figures and
+report): it writes its outputs, and every fact in its table agrees with the episode arrays, recomputed
+here independently of the module's own helpers."""
 
 import json
 import math
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
+from colregs_gym.experiments import measure, runs
 from colregs_gym.experiments import thesis as th
 
 SITUATIONS = ["head_on", "crossing_right"]
@@ -109,7 +111,7 @@ def test_thesis_chapter6_findings_that_must_hold(experiment):
     vo = written["thesis"]["head_on"]["vo:thesis"]
     sbg = written["thesis"]["head_on"]["sbg:thesis"]
     assert vo["t_manoeuvre_s"] < sbg["t_manoeuvre_s"]
-    assert sbg["r_manoeuvre_m"] < th.SBG_OUTER_M
+    assert sbg["r_manoeuvre_m"] < runs.SBG_OUTER_M
 
 
 def test_imazu_rows_match_the_arrays(experiment):
@@ -140,9 +142,23 @@ def test_reversals_detector():
     # 0 -> 5 -> -5 -> 5 -> 0 with a 2 deg hysteresis: turning points at 5, -5, 5 (the last extreme is
     # not reversed); ripples below the hysteresis are none.
     zig = [0.0, 2.5, 5.0, 2.0, -1.0, -5.0, -2.0, 1.0, 5.0, 3.0, 0.0]
-    assert [s for _, s in th.reversals(zig, 2.0)] == [5.0, 10.0, 10.0]
-    assert th.reversals([0.9, -0.9] * 50, 2.0) == []
-    assert th.reversals([], 2.0) == []
+    assert [s for _, s in measure.reversals(zig, 2.0)] == [5.0, 10.0, 10.0]
+    assert measure.reversals([0.9, -0.9] * 50, 2.0) == []
+    assert measure.reversals([], 2.0) == []
+
+
+@pytest.mark.parametrize("situation", SITUATIONS)
+@pytest.mark.parametrize("method", ["vo:thesis", "sbg:thesis"])
+def test_reversals_is_the_report_wiggle_detector(situation, method):
+    # The reversal detector behind the `reversals` columns is the COLREGs report's wiggle detector with
+    # every swing kept: on the course over ground, its swings inside the core's wiggle band are the
+    # report's Rule 8(b) count.
+    band = json.loads(cg._core.validate_scoring("{}"))["rule8"]
+    lo, hi = band["wiggle_min_deg"], band["wiggle_max_deg"]
+    ep, _ = _arrays(situation, method)
+    chi = np.degrees(np.unwrap(ep.own[:, 2] + np.arctan2(ep.own[:, 4], ep.own[:, 3])))
+    swings = [s for _, s in measure.reversals(chi, lo)]
+    assert sum(lo < s < hi for s in swings) == ep.colregs["wiggles"]
 
 
 def test_cli_writes_tables(tmp_path, capsys):

@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym.evaluation import model_runner, path_geometry  # noqa: E402
+from colregs_gym.evaluation import ModelPolicy, model_runner  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -32,6 +32,13 @@ def test_smoke_training_run_writes_models_and_evaluations(tmp_path):
     # The saved model runs through the benchmark's runner on a thesis scenario.
     ep = model_runner(str(out / "best_model.zip"))(cg.scenarios.thesis("head_on"))
     assert ep.colregs is not None and ep.own.shape[1] == 6
+    # ... and through evaluate, by path or loaded: one record at the simulation step, the same episode.
+    sc = cg.scenarios.thesis("head_on")
+    by_path = cg.evaluate(sc, str(out / "best_model.zip"))
+    loaded = cg.evaluate(sc, ModelPolicy.load(out / "best_model.zip"))
+    assert np.array_equal(by_path.own, loaded.own) and by_path.colregs == loaded.colregs
+    assert np.allclose(np.diff(by_path.t), sc.data["dt_s"])
+    assert by_path.effort_s is not None and by_path.effort_s > 0
 
 
 def test_bad_config_keys_are_refused(tmp_path):
@@ -40,13 +47,3 @@ def test_bad_config_keys_are_refused(tmp_path):
         capture_output=True, text=True, check=False,
     )
     assert r.returncode != 0 and "learning_rat" in r.stderr
-
-
-def test_path_geometry_is_the_signed_distance_to_the_polyline():
-    # An L-shaped path north then east. A point 10 m east of the first leg at 50 m along it is 10 m
-    # to starboard with progress 50; a point 5 m north of the second leg, 30 m along it, is 5 m to
-    # port (cross-track −5) with progress 100 + 30.
-    wps = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0]])
-    cross, prog = path_geometry(wps, np.array([[50.0, 10.0], [105.0, 30.0]]))
-    assert cross == pytest.approx([10.0, -5.0])
-    assert prog == pytest.approx([50.0, 130.0])

@@ -11,6 +11,13 @@
 //!
 //! Values outside `[−1, 1]` are clipped; NaN or infinite values are an error.
 //!
+//! Set-point: `a = [ψ_d, u_d]`, a course `[rad]` and a speed `[m/s]` passed to the low-level
+//! controllers as they are (the heading controller wraps `Γ(ψ_d − ψ)` itself), with `u_d` clipped
+//! to `[0, u_hi]`. For scripted pilots and planners that choose any course (VO's chosen heading
+//! may lie beyond `±θ_max` of the LOS course): a baseline measured through the env is then not
+//! distorted by the action space. Its box is `[−π, π] × [0, u_hi]`; a finite course outside `±π` is
+//! accepted unchanged.
+//!
 //! Discrete: `course_cells × speed_cells` cells (both odd), the grid of VO's candidate velocities
 //! (thesis §5.2.4) in the continuous coordinates: cell `k` has course index `i = k mod course_cells`
 //! and speed index `j = k div course_cells`, and stands for `a₀ = −1 + 2i/(course_cells − 1)`,
@@ -32,6 +39,9 @@ pub enum ActionKind {
     Continuous,
     /// `Discrete(course_cells · speed_cells)`; the index is passed as a float.
     Discrete,
+    /// `Box([−π, 0], [π, u_hi])`: a course `[rad]` and speed `[m/s]` set-point, held for the
+    /// decision period (for scripted pilots: see the module doc).
+    Setpoint,
 }
 
 /// Action settings.
@@ -103,7 +113,7 @@ impl ActionConfig {
     /// Length of an action vector: 2 (continuous) or 1 (discrete index).
     pub fn dim(&self) -> usize {
         match self.kind {
-            ActionKind::Continuous => 2,
+            ActionKind::Continuous | ActionKind::Setpoint => 2,
             ActionKind::Discrete => 1,
         }
     }
@@ -111,7 +121,7 @@ impl ActionConfig {
     /// Number of discrete actions (`course_cells · speed_cells`), `None` for continuous.
     pub fn n_discrete(&self) -> Option<usize> {
         match self.kind {
-            ActionKind::Continuous => None,
+            ActionKind::Continuous | ActionKind::Setpoint => None,
             ActionKind::Discrete => Some(self.course_cells * self.speed_cells),
         }
     }
@@ -169,8 +179,10 @@ impl ActionMap {
         }
     }
 
-    /// Validates `action` and returns its continuous equivalent `[a₀, a₁]`, clipped to `[−1, 1]`.
-    pub fn normalise(&self, action: &[f32]) -> Result<[f64; 2]> {
+    /// Validates `action` and returns the command it holds: for the continuous and discrete kinds
+    /// its continuous equivalent `[a₀, a₁]`, clipped to `[−1, 1]`; for the set-point kind
+    /// `[ψ_d, u_d]` with `u_d` clipped to `[0, u_hi]`.
+    pub fn normalise(&self, action: &[f64]) -> Result<[f64; 2]> {
         let dim = self.cfg.dim();
         if action.len() != dim {
             return Err(EnvError::invalid(
@@ -179,21 +191,26 @@ impl ActionMap {
                 format!("{dim} value(s)"),
             ));
         }
+        let finite = |i: usize, allowed: &str| -> Result<f64> {
+            let a = action[i];
+            if a.is_finite() {
+                Ok(a)
+            } else {
+                Err(EnvError::invalid(format!("action[{i}]"), a, allowed))
+            }
+        };
         match self.cfg.kind {
             ActionKind::Continuous => {
-                let mut out = [0.0; 2];
-                for (i, (&a, o)) in action.iter().zip(out.iter_mut()).enumerate() {
-                    if !a.is_finite() {
-                        return Err(EnvError::invalid(
-                            format!("action[{i}]"),
-                            a,
-                            "a finite number (values outside [-1, 1] are clipped)",
-                        ));
-                    }
-                    *o = f64::from(a).clamp(-1.0, 1.0);
-                }
-                Ok(out)
+                let allowed = "a finite number (values outside [-1, 1] are clipped)";
+                Ok([
+                    finite(0, allowed)?.clamp(-1.0, 1.0),
+                    finite(1, allowed)?.clamp(-1.0, 1.0),
+                ])
             }
+            ActionKind::Setpoint => Ok([
+                finite(0, "a finite course [rad]")?,
+                finite(1, "a finite speed [m/s] (clipped to [0, u_hi])")?.clamp(0.0, self.u_hi),
+            ]),
             ActionKind::Discrete => {
                 let n = self.cfg.course_cells * self.cfg.speed_cells;
                 let a = action[0];
@@ -210,6 +227,22 @@ impl ActionMap {
                     grid(k / self.cfg.course_cells, self.cfg.speed_cells),
                 ])
             }
+        }
+    }
+
+    /// The action box `(low, high)`: `[−1, 1]²` for the continuous kind, `[−π, π] × [0, u_hi]` for
+    /// the set-point kind, `[0, n − 1]` for the discrete one.
+    pub fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        match self.cfg.kind {
+            ActionKind::Continuous => (vec![-1.0, -1.0], vec![1.0, 1.0]),
+            ActionKind::Setpoint => (
+                vec![-std::f64::consts::PI, 0.0],
+                vec![std::f64::consts::PI, self.u_hi],
+            ),
+            ActionKind::Discrete => (
+                vec![0.0],
+                vec![(self.cfg.course_cells * self.cfg.speed_cells - 1) as f64],
+            ),
         }
     }
 
@@ -233,6 +266,9 @@ impl ActionMap {
     /// not wrapped (within `±(π + θ_max)`).
     #[inline]
     pub fn setpoint(&self, a: [f64; 2], psi_los: f64) -> SetPoint {
+        if self.cfg.kind == ActionKind::Setpoint {
+            return SetPoint::new(a[1], a[0]);
+        }
         // Not wrapped: the heading controller wraps the error Γ(ψ_d − ψ) itself (eq. 5.3), and the
         // zero offset passes the LOS heading through bit for bit.
         SetPoint::new(self.speed(a[1]), psi_los + self.course_offset(a[0]))
@@ -264,8 +300,10 @@ impl ActionMap {
     }
 
     /// Writes the env action nearest to `sp` into `out` (length [`ActionConfig::dim`]): the
-    /// continuous inverse, or for the discrete grid the nearest cell in `(a₀, a₁)` coordinates.
-    pub fn action_from_setpoint(&self, sp: SetPoint, psi_los: f64, out: &mut [f32]) -> Result<()> {
+    /// continuous inverse, for the discrete grid the nearest cell in `(a₀, a₁)` coordinates, for
+    /// the set-point kind `[ψ_d, u_d]` itself (non-finite parts replaced by the LOS heading and the
+    /// cruise speed, as the world does).
+    pub fn action_from_setpoint(&self, sp: SetPoint, psi_los: f64, out: &mut [f64]) -> Result<()> {
         let dim = self.cfg.dim();
         if out.len() != dim {
             return Err(EnvError::invalid(
@@ -274,16 +312,22 @@ impl ActionMap {
                 format!("{dim} value(s)"),
             ));
         }
+        if self.cfg.kind == ActionKind::Setpoint {
+            out[0] = if sp.psi_d.is_finite() { sp.psi_d } else { psi_los };
+            out[1] = if sp.u_d.is_finite() { sp.u_d } else { self.cruise };
+            return Ok(());
+        }
         let [a0, a1] = self.continuous_from_setpoint(sp, psi_los);
         match self.cfg.kind {
-            ActionKind::Continuous => {
-                out[0] = a0 as f32;
-                out[1] = a1 as f32;
+            ActionKind::Continuous | ActionKind::Setpoint => {
+                // Rounded to the float32 of the learning action space.
+                out[0] = f64::from(a0 as f32);
+                out[1] = f64::from(a1 as f32);
             }
             ActionKind::Discrete => {
                 let i = nearest(a0, self.cfg.course_cells);
                 let j = nearest(a1, self.cfg.speed_cells);
-                out[0] = (j * self.cfg.course_cells + i) as f32;
+                out[0] = (j * self.cfg.course_cells + i) as f64;
             }
         }
         Ok(())
@@ -318,8 +362,8 @@ mod tests {
         let m = ActionMap::new(&cfg, 8.0, 9.67);
         let z = cfg.zero_cell();
         assert_eq!(z, 2 * 13 + 6);
-        assert_eq!(m.normalise(&[z as f32]).unwrap(), [0.0, 0.0]);
-        let mut out = [0.0f32];
+        assert_eq!(m.normalise(&[z as f64]).unwrap(), [0.0, 0.0]);
+        let mut out = [0.0f64];
         m.action_from_setpoint(SetPoint::new(8.0, 0.1), 0.1, &mut out)
             .unwrap();
         assert_eq!(out[0] as usize, z);

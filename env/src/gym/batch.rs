@@ -215,7 +215,7 @@ impl BatchEnv {
                 ));
             }
             env.action_map()
-                .normalise(&actions[i * ad..(i + 1) * ad])
+                .normalise(widen(&actions[i * ad..(i + 1) * ad]).as_slice())
                 .map_err(|e| match e {
                     EnvError::InvalidValue {
                         field,
@@ -305,6 +305,31 @@ impl BatchEnv {
     }
 }
 
+/// A float32 action row (at most 2 values) as float64, exactly.
+#[derive(Debug, Clone, Copy)]
+struct Wide {
+    v: [f64; 2],
+    n: usize,
+}
+
+impl Wide {
+    fn as_slice(&self) -> &[f64] {
+        &self.v[..self.n]
+    }
+}
+
+#[inline]
+fn widen(a: &[f32]) -> Wide {
+    let mut v = [0.0; 2];
+    for (o, &x) in v.iter_mut().zip(a) {
+        *o = f64::from(x);
+    }
+    Wide {
+        v,
+        n: a.len().min(2),
+    }
+}
+
 /// One env's row of a batch step: (env, slot, action, obs, reward, terminated, truncated, terms,
 /// final_obs).
 type Row<'a> = (
@@ -334,7 +359,7 @@ fn step_row(mode: Autoreset, row: Row<'_>) -> Result<()> {
         terms.fill(0.0);
         return Ok(());
     }
-    let o = env.step(action, obs)?;
+    let o = env.step(widen(action).as_slice(), obs)?;
     *reward = o.reward;
     *terminated = o.terminated;
     *truncated = o.truncated;

@@ -154,10 +154,15 @@ pub struct EnvConfig {
     pub reward: RewardConfig,
     /// Encounter classifier for the observation and the COLREGs reward. Default `two_angle`.
     pub classifier: Classifier,
-    /// Record the own and target states at every decision step (`GymEnv::history_*`, for scoring
-    /// and rendering); off, only the actions are kept (~200 B per step less for 3 targets).
-    /// Default true.
+    /// Record the episode ([`crate::sim::Episode`]: states, set-points, forces, cross-track and
+    /// progress, for scoring and rendering); off, only the actions, the effort and the contact are
+    /// kept. Default true.
     pub record_tracks: bool,
+    /// Simulation steps between recorded samples, 1..=10000 (the final sample is always kept).
+    /// Default 1: the record has the resolution of `sim::simulate`'s, and the COLREGs report is
+    /// the one `simulate` gives for the same trajectory. `decision_steps` records at the decision
+    /// rate (less memory; the report then sees a coarser track).
+    pub record_every: usize,
 }
 
 impl Default for EnvConfig {
@@ -171,6 +176,7 @@ impl Default for EnvConfig {
             reward: RewardConfig::default(),
             classifier: Classifier::default(),
             record_tracks: true,
+            record_every: 1,
         }
     }
 }
@@ -183,6 +189,13 @@ impl EnvConfig {
             return Err(EnvError::invalid(
                 "decision_steps",
                 self.decision_steps,
+                "an integer in 1..=10000",
+            ));
+        }
+        if self.record_every < 1 || self.record_every > 10_000 {
+            return Err(EnvError::invalid(
+                "record_every",
+                self.record_every,
                 "an integer in 1..=10000",
             ));
         }

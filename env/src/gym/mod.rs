@@ -33,6 +33,7 @@ use crate::pilot::{CoreFactory, Observed, Pilot, PilotFactory};
 use crate::presets::{self, IMAZU_CASES, THESIS_NAMES};
 use crate::reward::{RewardState, RewardTerms, TargetAssessment};
 use crate::scenario::Scenario;
+use crate::sim::{Episode, RecordConfig, Runner};
 use crate::world::{Contact, World};
 
 /// A pilot factory that can be shared across threads.
@@ -53,74 +54,6 @@ pub struct StepOutcome {
     pub collision: bool,
     /// The own ship has reached its last waypoint.
     pub goal: bool,
-}
-
-/// The tracks of one episode, one sample per decision step (the reset state first). On collision
-/// the last sample is the first in contact. With `EnvConfig::record_tracks` off, only the actions
-/// and the contact are kept.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct EpisodeRecord {
-    /// `(n,)` times `[s]`.
-    pub t: Vec<f64>,
-    /// `(n, 6)` own states `[x, y, ψ, u, v, r]`.
-    pub own: Vec<[f64; 6]>,
-    /// `(k, n, 6)` target states.
-    pub targets: Vec<Vec<[f64; 6]>>,
-    /// `(n − 1,)` the actions taken, as given (validated, before clipping).
-    pub actions: Vec<[f32; 2]>,
-    /// The first hull contact.
-    pub contact: Option<Contact>,
-    /// The own ship's control effort over every simulation step so far,
-    /// `∫ (|F_x| / F_x,max + |F_y| / F_y,max) dt` `[s]`, each force scaled by the larger magnitude of
-    /// its actuator range (kept with or without tracks: the tracks sample only the decision steps).
-    pub effort_s: f64,
-}
-
-/// The effort rate `|F_x| / F_x,max + |F_y| / F_y,max` of a force vector (a zero range adds 0).
-fn effort_rate(tau: &[f64; 3], a: &crate::vessel::ActuatorLimits) -> f64 {
-    let part = |f: f64, lo: f64, hi: f64| {
-        let scale = lo.abs().max(hi.abs());
-        if scale > 0.0 {
-            f.abs() / scale
-        } else {
-            0.0
-        }
-    };
-    part(tau[0], a.fx_min, a.fx_max) + part(tau[1], a.fy_min, a.fy_max)
-}
-
-impl EpisodeRecord {
-    /// Empties the record and reserves room for `capacity` samples (tracks only if `tracks`).
-    fn clear(&mut self, n_targets: usize, capacity: usize, tracks: bool) {
-        self.t.clear();
-        self.own.clear();
-        self.actions.clear();
-        self.targets
-            .resize_with(if tracks { n_targets } else { 0 }, Vec::new);
-        self.contact = None;
-        self.effort_s = 0.0;
-        self.actions.reserve(capacity);
-        if tracks {
-            self.t.reserve(capacity);
-            self.own.reserve(capacity);
-            for v in &mut self.targets {
-                v.clear();
-                v.reserve(capacity);
-            }
-        }
-    }
-
-    fn push(&mut self, world: &World, tracks: bool) {
-        self.contact = world.contact;
-        if !tracks {
-            return;
-        }
-        self.t.push(world.t);
-        self.own.push(world.own.state.as_array());
-        for (v, t) in self.targets.iter_mut().zip(&world.targets) {
-            v.push(t.ship.state.as_array());
-        }
-    }
 }
 
 /// Where the env is in its episode.
@@ -170,7 +103,7 @@ pub struct EnvSnapshot {
     pub status: Status,
     pub rng_before_reset: RngState,
     pub forced_case: Option<usize>,
-    pub actions: Vec<[f32; 2]>,
+    pub actions: Vec<[f64; 2]>,
     pub rng_now: RngState,
 }
 
@@ -196,12 +129,16 @@ struct Presets {
 
 /// One Gymnasium environment.
 ///
+/// An episode is run by the project's one [`Runner`] (the same that [`crate::sim::simulate`]
+/// uses), so its record is a [`crate::sim::Episode`].
+///
 /// [`GymEnv::step`] runs this pipeline:
-/// 1. decode the action (validate, clip) into a held command: course offset and speed;
+/// 1. decode the action (validate, clip) into a held command: course offset and speed, or a
+///    set-point;
 /// 2. for each of `decision_steps` simulation steps, stopping early on contact, goal or the time
 ///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position) and
-///    `World::step`, in which 3. the targets act and every vessel's controller gives τ and is
-///    integrated, then 4. LOS bookkeeping and the contact check;
+///    `Runner::step`, in which 3. the targets act and every vessel's controller gives τ and is
+///    integrated, then 4. LOS bookkeeping, the contact check and the record;
 /// 5. COLREGs assessment: CPA, risk, encounter roles ([`RewardState::step`]);
 /// 6. reward terms;
 /// 7. termination (collision, or goal when the scenario stops there) and truncation (duration);
@@ -215,14 +152,15 @@ pub struct GymEnv {
     rng_before_reset: RngState,
     forced_case: Option<usize>,
     scenario: Scenario,
-    world: World,
-    n_steps: usize,
+    run: Runner,
     map: ActionMap,
     reward: RewardState,
     status: Status,
     last_action: [f64; 2],
-    history: EpisodeRecord,
-    last_episode: EpisodeRecord,
+    /// The actions of the present episode, as given (validated, before clipping).
+    actions: Vec<[f64; 2]>,
+    last_episode: Episode,
+    last_actions: Vec<[f64; 2]>,
     observed: Vec<Observed>,
     order: Vec<usize>,
     sector_edges: Vec<Vec2>,
@@ -243,11 +181,11 @@ impl GymEnv {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let rng_before_reset = RngState::of(&rng);
         let scenario = draw(&config, &presets, &mut rng, None)?;
-        let world = World::from_scenario(&scenario, &*factory)?;
+        let run = runner(&config, &scenario, &*factory)?;
         let map = action_map(&config, &scenario);
         let sector_edges = obs::sector_edges(config.observation.sectors);
+        let last_episode = run.episode().clone();
         let mut env = GymEnv {
-            n_steps: scenario.n_steps(),
             config,
             factory,
             presets,
@@ -255,13 +193,14 @@ impl GymEnv {
             rng_before_reset,
             forced_case: None,
             scenario,
-            world,
+            run,
             map,
             reward: RewardState::new(),
             status: Status::NeedsReset,
             last_action: [0.0; 2],
-            history: EpisodeRecord::default(),
-            last_episode: EpisodeRecord::default(),
+            actions: Vec::new(),
+            last_episode,
+            last_actions: Vec::new(),
             observed: Vec::new(),
             order: Vec::new(),
             sector_edges,
@@ -319,32 +258,33 @@ impl GymEnv {
         };
         let before = RngState::of(&rng);
         let scenario = draw(&self.config, &self.presets, &mut rng, case)?;
-        let world = World::from_scenario(&scenario, &*self.factory)?;
+        let run = runner(&self.config, &scenario, &*self.factory)?;
         self.rng = rng;
         self.rng_before_reset = before;
         self.forced_case = case;
         self.scenario = scenario;
-        self.world = world;
+        let mut old = std::mem::replace(&mut self.run, run);
         if self.status != Status::NeedsReset {
-            std::mem::swap(&mut self.history, &mut self.last_episode);
+            old.finish();
+            self.last_episode = old.into_episode();
+            std::mem::swap(&mut self.actions, &mut self.last_actions);
         }
         self.begin_episode();
         self.write_obs(obs);
         Ok(())
     }
 
-    /// Resets the episode state for the freshly built `self.world`.
+    /// Resets the episode state for the freshly built `self.run`.
     fn begin_episode(&mut self) {
-        self.n_steps = self.scenario.n_steps();
         self.map = action_map(&self.config, &self.scenario);
         let c = &self.config;
-        self.reward
-            .reset(&self.world, &c.reward, &c.risk, c.classifier);
+        let world = self.run.world();
+        self.reward.reset(world, &c.reward, &c.risk, c.classifier);
         self.last_action = [0.0; 2];
-        let k = self.world.targets.len();
-        let cap = self.n_steps / c.decision_steps + 2;
-        self.history.clear(k, cap, c.record_tracks);
-        self.history.push(&self.world, c.record_tracks);
+        let k = world.targets.len();
+        self.actions.clear();
+        self.actions
+            .reserve(self.run.n_steps() / c.decision_steps + 2);
         self.observed.clear();
         self.observed.reserve(k);
         self.order.clear();
@@ -355,7 +295,7 @@ impl GymEnv {
     /// Advances one decision step (the pipeline in the type's doc) and writes the observation into
     /// `obs`. A non-finite action, a wrong length, or a step outside a running episode is an error
     /// and leaves the env untouched.
-    pub fn step(&mut self, action: &[f32], obs: &mut [f32]) -> Result<StepOutcome> {
+    pub fn step(&mut self, action: &[f64], obs: &mut [f32]) -> Result<StepOutcome> {
         self.check_obs_len(obs)?;
         match self.status {
             Status::Running => {}
@@ -378,33 +318,27 @@ impl GymEnv {
         let a = self.map.normalise(action)?;
         let raw = [action[0], action.get(1).copied().unwrap_or(0.0)];
         let stop_at_goal = self.scenario.stop_at_goal;
-        let had_contact = self.world.contact.is_some();
-        let had_goal = self.world.goal_reached();
+        let had_contact = self.run.world().contact.is_some();
+        let had_goal = self.run.world().goal_reached();
 
         // 2-4. Simulation steps with the command held.
         let decision_steps = self.config.decision_steps;
         let mut ran = 0;
-        while ran < decision_steps {
-            if self.world.contact.is_some()
-                || (stop_at_goal && self.world.goal_reached())
-                || self.world.step_count >= self.n_steps
-            {
-                break;
-            }
-            let sp = self.map.setpoint(a, self.world.own_guide.los_out.psi_d);
-            self.world.step(sp);
-            let w = &self.world;
-            self.history.effort_s +=
-                effort_rate(&w.own.tau, &w.config.vessel.actuator) * w.config.dt;
+        while ran < decision_steps && self.run.outcome().is_none() {
+            let sp = self
+                .map
+                .setpoint(a, self.run.world().own_guide.los_out.psi_d);
+            self.run.step(sp);
             ran += 1;
         }
-        let collision = self.world.contact.is_some();
-        let goal = self.world.goal_reached();
+        let world = self.run.world();
+        let collision = world.contact.is_some();
+        let goal = world.goal_reached();
 
         // 5-6. COLREGs assessment and reward terms.
         let c = &self.config;
         let terms = self.reward.step(
-            &self.world,
+            world,
             &c.reward,
             &c.risk,
             c.classifier,
@@ -416,15 +350,15 @@ impl GymEnv {
 
         // 7. Termination and truncation.
         let terminated = collision || (stop_at_goal && goal);
-        let truncated = !terminated && self.world.step_count >= self.n_steps;
+        let truncated = !terminated && world.step_count >= self.run.n_steps();
         if terminated || truncated {
             self.status = Status::Done;
+            self.run.finish();
         }
 
         // 8. History and observation.
         self.last_action = a;
-        self.history.push(&self.world, self.config.record_tracks);
-        self.history.actions.push(raw);
+        self.actions.push(raw);
         self.write_obs(obs);
         Ok(StepOutcome {
             reward: terms.total(),
@@ -458,7 +392,7 @@ impl GymEnv {
         };
         obs::write(
             out,
-            &self.world,
+            self.run.world(),
             self.reward.assessments(),
             &mut self.order,
             &inp,
@@ -474,16 +408,17 @@ impl GymEnv {
 
     /// The env action nearest to set-point `sp` in the present state (see
     /// [`ActionMap::action_from_setpoint`]), written into `action` (length [`GymEnv::action_dim`]).
-    pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f32]) -> Result<()> {
+    pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f64]) -> Result<()> {
         self.map
-            .action_from_setpoint(sp, self.world.own_guide.los_out.psi_d, action)
+            .action_from_setpoint(sp, self.run.world().own_guide.los_out.psi_d, action)
     }
 
     /// Asks `pilot` for its set-point in the present world (as `sim::simulate` would) and writes the
     /// nearest env action into `action`. The caller resets the pilot at each episode start.
-    pub fn pilot_action(&mut self, pilot: &mut dyn Pilot, action: &mut [f32]) -> Result<()> {
-        self.world.fill_target_observations(&mut self.observed);
-        let sp = pilot.decide(&self.world.own_input(&self.observed));
+    pub fn pilot_action(&mut self, pilot: &mut dyn Pilot, action: &mut [f64]) -> Result<()> {
+        let world = self.run.world();
+        world.fill_target_observations(&mut self.observed);
+        let sp = pilot.decide(&world.own_input(&self.observed));
         self.action_from_setpoint(sp, action)
     }
 
@@ -493,7 +428,7 @@ impl GymEnv {
 
     /// The world of the present episode.
     pub fn world(&self) -> &World {
-        &self.world
+        self.run.world()
     }
 
     /// The scenario of the present episode.
@@ -511,40 +446,30 @@ impl GymEnv {
         &self.map
     }
 
-    /// `(n,)` sample times of the present episode `[s]`, one per decision step.
-    pub fn history_t(&self) -> &[f64] {
-        &self.history.t
-    }
-
-    /// `(n, 6)` own states `[x, y, ψ, u, v, r]` at the samples.
-    pub fn history_own(&self) -> &[[f64; 6]] {
-        &self.history.own
-    }
-
-    /// `(k, n, 6)` target states at the samples.
-    pub fn history_targets(&self) -> &[Vec<[f64; 6]>] {
-        &self.history.targets
+    /// The present episode's record (closed once the episode has ended).
+    pub fn history(&self) -> &Episode {
+        self.run.episode()
     }
 
     /// The actions taken in the present episode.
-    pub fn history_actions(&self) -> &[[f32; 2]] {
-        &self.history.actions
-    }
-
-    /// The present episode's record.
-    pub fn history(&self) -> &EpisodeRecord {
-        &self.history
+    pub fn history_actions(&self) -> &[[f64; 2]] {
+        &self.actions
     }
 
     /// The record of the episode before the last reset (empty before the second reset); with
     /// same-step autoreset this is the episode that has just ended.
-    pub fn last_episode(&self) -> &EpisodeRecord {
+    pub fn last_episode(&self) -> &Episode {
         &self.last_episode
+    }
+
+    /// The actions of [`GymEnv::last_episode`].
+    pub fn last_actions(&self) -> &[[f64; 2]] {
+        &self.last_actions
     }
 
     /// The first hull contact of the present episode.
     pub fn contact(&self) -> Option<Contact> {
-        self.world.contact
+        self.run.world().contact
     }
 
     /// A serialisable image of the env (see [`EnvSnapshot`]).
@@ -554,7 +479,7 @@ impl GymEnv {
             status: self.status,
             rng_before_reset: self.rng_before_reset,
             forced_case: self.forced_case,
-            actions: self.history.actions.clone(),
+            actions: self.actions.clone(),
             rng_now: RngState::of(&self.rng),
         }
     }
@@ -596,6 +521,15 @@ impl GymEnv {
     pub fn restore_json(text: &str, factory: SharedFactory) -> Result<GymEnv> {
         GymEnv::restore(&EnvSnapshot::from_json(text)?, factory)
     }
+}
+
+/// The runner of an episode of `s` under `config`'s record settings.
+fn runner(config: &EnvConfig, s: &Scenario, factory: &dyn PilotFactory) -> Result<Runner> {
+    let record = RecordConfig {
+        tracks: config.record_tracks,
+        every: config.record_every,
+    };
+    Runner::new(s, factory, "env".into(), record)
 }
 
 fn action_map(config: &EnvConfig, s: &Scenario) -> ActionMap {

@@ -148,11 +148,6 @@ fn geometry(o: &VesselState, g: &VesselState) -> PairGeometry {
     )
 }
 
-/// Range between the ships at sample `k` `[m]`.
-pub(crate) fn range_at(own: &[[f64; 6]], tgt: &[[f64; 6]], k: usize) -> f64 {
-    (pos(&tgt[k]) - pos(&own[k])).norm()
-}
-
 /// Own-ship course and speed changes over the samples `kd..=kc` (`[t_detect, t_cpa]`), relative to
 /// sample `kd`; `k_maneuver` is the tracker's manoeuvre onset when it lies in that window.
 #[derive(Debug, Clone, Copy)]

@@ -2,7 +2,10 @@
 
 * :mod:`colregs_gym.experiments.thesis`: the thesis's Chapter 6 (VO and SBG in the head-on, overtaking,
   crossing and combined situations, Figures 6.1-6.13), the 22 Imazu cases, and the measurements behind
-  each claim of its Chapters 6-8. Run ``python -m colregs_gym.experiments.thesis --out DIR``.
+  each claim of its Chapters 6-8. Run ``python -m colregs_gym.experiments.thesis --out DIR``. Its parts:
+  :mod:`~colregs_gym.experiments.runs` (situations, methods, ablation variants, the runs),
+  :mod:`~colregs_gym.experiments.measure` (the measurements), :mod:`~colregs_gym.experiments.figures`
+  (matplotlib drawing) and :mod:`~colregs_gym.experiments.report` (Markdown).
 
 Submodules are imported on first use, so that ``python -m colregs_gym.experiments.thesis`` does not
 import the module twice.
@@ -11,7 +14,7 @@ import the module twice.
 import importlib
 from typing import Any
 
-__all__ = ["thesis"]
+__all__ = ["thesis", "runs", "measure", "figures", "report"]
 
 
 def __getattr__(name: str) -> Any:
