@@ -30,7 +30,7 @@ except ImportError:  # Python < 3.11
 
 DEFAULTS: dict[str, Any] = {
     "algo": "ppo",
-    "env_id": "colregs_gym/Encounter-v0",
+    "env_id": "colregs_gym/Encounter-v1",
     "env": {},
     "num_envs": 16,
     "seed": 0,

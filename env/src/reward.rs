@@ -9,22 +9,28 @@
 //! | `cross_track` | `−min(\|e\| / e_s, 1)`, `e` the LOS cross-track error (eq. 3.25); times `cross_track_in_encounter` (default 1) while any target's role is frozen | 0.02 |
 //! | `risk` | `−max_i ρ_i`, the largest [`collision_risk`] over the targets | 0.1 |
 //! | `colregs` | `−max_i c_i`, the largest role-aware COLREGs penalty in `[0, 1]` (below) | 0.1 |
-//! | `rule8` | `−1` on a step that completes a Rule 8(b) "wiggle" (a heading reversal after a swing between 2° and 30°), else 0 | 0.2 |
+//! | `rule8` | `−n`, `n` the Rule 8(b) wiggles the encounter tracker confirmed during the step (the same reversals the scorer counts: [`crate::scoring::tracker::WiggleDetector`]) | 0.2 |
 //! | `collision` | `−1` on the step of the first hull contact | 10 |
 //! | `goal` | `+1` on the step the last waypoint is reached without contact | 10 |
 //! | `time` | `−n / N` | 0.01 |
 //!
-//! COLREGs penalty `c_i` for a target whose role is frozen (see [`TargetAssessment::role`]), with
-//! `Δψ = Γ(ψ − ψ_ref)` the own heading change since the role was frozen (positive to starboard) and
-//! `ramp(x) = clip((x − 4°)/(30° − 4°), 0, 1)` (the thresholds of `colregs-scoring.md` §4, §6):
-//! * HO (Rule 14) and CR-GW (Rule 15): turning to port, `ramp(−Δψ)`;
+//! Every rule of the road comes from the one encounter tracker ([`crate::scoring::tracker`]),
+//! stepped at every simulation step with the env's [`ScoringConfig`] (`scoring` in the env config):
+//! when a target is engaged (detected), its frozen situation, the reference course `χ₀` and speed
+//! `U₀` at detection, and when the pair is past and clear (the role is then released). The penalty
+//! shapes below use the scoring reference's own functions and constants.
+//!
+//! COLREGs penalty `c_i` for a target whose role is frozen, with `Δχ = χ − χ₀` the own course change
+//! over ground since detection (positive to starboard, unwrapped) and `port = 1 − P_Δψ,app(max(−Δχ, 0))`
+//! (0 up to 4°, 1 from 30° to port: scoring §4's apparent-change band):
+//! * HO (Rule 14) and CR-GW (Rule 15): turning to port, `port`;
 //! * CR-GW (Rule 15) and OT-GW (Rule 13): crossing ahead of the stand-on vessel,
 //!   `(1 − d_CPA/d_s)₊ min(1, d_CPA/L)` (`L` the hull length: the side is undefined on a dead
 //!   collision course) when the predicted CPA (0 ≤ t_CPA ≤ T) puts the own ship ahead of the target
-//!   (`−25° < α_CPA < 165°` for CR-GW, `|α_CPA| < 45°` for OT-GW, scoring §5);
-//! * CR-SO and OT-SO (Rule 17): manoeuvring when not needed,
-//!   `P17_Δ(r) (1.5 ramp(|Δψ|) + 0.25 ramp_U(|ΔU|))` with `P17_Δ` of scoring §6 (1 beyond close
-//!   quarters `L_max`, falling to 0 at `L_min`); for CR-SO also a port turn `ramp(−Δψ)` (Rule 17(c)).
+//!   (`α_CPA` inside S15's or S13's ahead sector, scoring §5);
+//! * CR-SO and OT-SO (Rule 17): manoeuvring when not needed, S17's timing term evaluated now,
+//!   `P17_Δ(r) (w_Δψ P17_Δψ(|Δχ|) + w_ΔU P17_ΔU(|U − U₀|, U₀))` (scoring §6: 1 beyond close quarters
+//!   `L_max`, falling to 0 at `L_min`); for CR-SO also `port` (Rule 17(c)).
 //!
 //! Each `c_i` is clipped to `[0, 1]`.
 //!
@@ -33,11 +39,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cpa::{cpa, Cpa};
+use crate::cpa::Cpa;
 use crate::encounter::{classify, Classifier, PairGeometry, Situation};
 use crate::error::{check, EnvError, Result};
-use crate::frame::{bearing, ned_to_body, unit, wrap_180, wrap_pi, Vec2};
-use crate::world::{Motion, World};
+use crate::frame::{bearing, ned_to_body, wrap_180, Vec2};
+use crate::scoring::tracker::{EncounterTracker, ShipSample};
+use crate::scoring::ScoringConfig;
+use crate::world::World;
 
 /// Parameters of the collision-risk measure [`collision_risk`], shared by the observation (target
 /// ranking) and the reward.
@@ -163,7 +171,8 @@ impl RewardWeights {
     }
 }
 
-/// Reward settings.
+/// Reward settings. The rules of the road (detection, roles, thresholds) are not here: they are
+/// the env's `scoring` config, read through the encounter tracker.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RewardConfig {
@@ -175,23 +184,6 @@ pub struct RewardConfig {
     /// way), in `[0, 1]`: 0 leaves the own ship free to stand off its path for an encounter and asks
     /// only for the return once every target is past and clear `[1]`. Default 1 (always the same).
     pub cross_track_in_encounter: f64,
-    /// A target's role is frozen when it comes within this range `[m]` with a predicted DCPA below
-    /// `detect_dcpa_m` while closing. Default 2500 (`r_detect`, scoring §2).
-    pub detect_range_m: f64,
-    /// Predicted DCPA below which a target engages `[m]`. Default 100 (`R_min`, scoring §2).
-    pub detect_dcpa_m: f64,
-    /// `L_max`, close quarters `[m]`: beyond it a stand-on manoeuvre is not needed. Default 1100.
-    pub close_quarters_m: f64,
-    /// `L_min`, immediate danger `[m]`: inside it a stand-on manoeuvre is free. Default 200.
-    pub immediate_danger_m: f64,
-    /// Heading change below which no manoeuvre is counted `[deg]`. Default 4 (scoring §4, §6).
-    pub course_tolerance_deg: f64,
-    /// Heading change at which a COLREGs penalty saturates `[deg]`. Default 30 (scoring §4, §6).
-    pub course_full_deg: f64,
-    /// Smallest heading swing counted as a Rule 8(b) wiggle `[deg]`. Default 2 (scoring §4).
-    pub wiggle_min_deg: f64,
-    /// Largest heading swing counted as a Rule 8(b) wiggle `[deg]`. Default 30 (scoring §4).
-    pub wiggle_max_deg: f64,
 }
 
 impl Default for RewardConfig {
@@ -200,14 +192,6 @@ impl Default for RewardConfig {
             weights: RewardWeights::default(),
             cross_track_scale_m: 100.0,
             cross_track_in_encounter: 1.0,
-            detect_range_m: 2500.0,
-            detect_dcpa_m: 100.0,
-            close_quarters_m: 1100.0,
-            immediate_danger_m: 200.0,
-            course_tolerance_deg: 4.0,
-            course_full_deg: 30.0,
-            wiggle_min_deg: 2.0,
-            wiggle_max_deg: 30.0,
         }
     }
 }
@@ -225,45 +209,6 @@ impl RewardConfig {
             self.cross_track_in_encounter,
             0.0,
             1.0,
-        )?;
-        check::positive(&f("detect_range_m"), self.detect_range_m)?;
-        check::positive(&f("detect_dcpa_m"), self.detect_dcpa_m)?;
-        check::non_negative(&f("immediate_danger_m"), self.immediate_danger_m)?;
-        if !(self.close_quarters_m.is_finite() && self.close_quarters_m > self.immediate_danger_m) {
-            return Err(EnvError::invalid(
-                f("close_quarters_m"),
-                self.close_quarters_m,
-                format!(
-                    "a finite number > immediate_danger_m ({})",
-                    self.immediate_danger_m
-                ),
-            ));
-        }
-        check::in_range(
-            &f("course_tolerance_deg"),
-            self.course_tolerance_deg,
-            0.0,
-            180.0,
-        )?;
-        if !(self.course_full_deg.is_finite()
-            && self.course_full_deg > self.course_tolerance_deg
-            && self.course_full_deg <= 180.0)
-        {
-            return Err(EnvError::invalid(
-                f("course_full_deg"),
-                self.course_full_deg,
-                format!(
-                    "a number in ({}, 180] (above course_tolerance_deg)",
-                    self.course_tolerance_deg
-                ),
-            ));
-        }
-        check::in_range(&f("wiggle_min_deg"), self.wiggle_min_deg, 0.0, 180.0)?;
-        check::in_range(
-            &f("wiggle_max_deg"),
-            self.wiggle_max_deg,
-            self.wiggle_min_deg,
-            360.0,
         )?;
         Ok(())
     }
@@ -358,13 +303,13 @@ pub struct TargetAssessment {
     /// The classifier's situation: evaluated at every step while no role is frozen; while one is,
     /// it keeps the value it had when the role froze.
     pub situation: Situation,
-    /// The frozen situation: set when the target engages (within `detect_range_m`, predicted DCPA
-    /// below `detect_dcpa_m`, closing), kept until the pair is past and clear (both velocities point
-    /// away from the other ship by more than 112.5°, or the range opens beyond `detect_range_m`).
+    /// The frozen situation while the encounter is under way: the tracker's
+    /// ([`crate::scoring::tracker::PairTrack::role`]), from detection until past and clear.
     pub role: Option<Situation>,
-    /// Own heading when the role was frozen `[rad]`.
-    pub heading_ref: f64,
-    /// Own speed over ground when the role was frozen `[m/s]`.
+    /// Own course change over ground since detection `χ − χ₀` while the role is frozen (unwrapped,
+    /// positive to starboard; 0 otherwise) `[rad]`.
+    pub course_change: f64,
+    /// Own speed over ground at detection `U₀` `[m/s]` (0 before detection).
     pub speed_ref: f64,
     /// `α` at the predicted CPA `[deg]` (the own ship's bearing from the target, relative to the
     /// target's heading), for a frozen CR-GW or OT-GW role when the CPA lies ahead within the risk
@@ -387,7 +332,7 @@ impl TargetAssessment {
             risk: 0.0,
             situation: Situation::None,
             role: None,
-            heading_ref: 0.0,
+            course_change: 0.0,
             speed_ref: 0.0,
             alpha_cpa_deg: None,
             colregs_penalty: 0.0,
@@ -395,101 +340,26 @@ impl TargetAssessment {
     }
 }
 
-/// Tracks heading reversals for Rule 8(b): the signed heading change accumulated since the last
-/// reversal (unwrapped, so a swing beyond 180° is not mistaken for a small one) and the turning
-/// direction.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Wiggle {
-    swing: f64,
-    dir: i8,
-}
-
-/// Heading changes per decision step below this `[rad]` do not count as turning.
-const TURN_EPS_RAD: f64 = 1e-4;
-/// Past and clear: both velocities point away from the other ship by more than this `[deg]`.
-const CLEAR_ANGLE_DEG: f64 = 112.5;
-
-/// What the assessment needs of a vessel: position `[m]`, velocity over ground `[m/s]`, heading
-/// `[rad]`, speed `[m/s]`, and the unit direction of motion (the heading's when still).
-#[derive(Debug, Clone, Copy)]
-struct Kinematics {
-    position: Vec2,
-    velocity: Vec2,
-    heading: f64,
-    speed: f64,
-    direction: Vec2,
-}
-
-/// Kinematics of world vessel `id` (0 own ship, `i + 1` target `i`); a constant-velocity target's
-/// velocity is read from its motion rather than recomputed from its state.
-#[inline]
-fn kinematics(world: &World, id: usize) -> Kinematics {
-    let (state, velocity) = if id == 0 {
-        (&world.own.state, world.own.state.velocity())
-    } else {
-        let t = &world.targets[id - 1];
-        let v = match &t.motion {
-            Motion::Constant { velocity } => *velocity,
-            Motion::Guided { .. } => t.ship.state.velocity(),
-        };
-        (&t.ship.state, v)
-    };
-    let speed = velocity.norm();
-    let direction = if speed > 1e-9 {
-        velocity / speed
-    } else {
-        unit(state.psi)
-    };
-    Kinematics {
-        position: state.position(),
-        velocity,
-        heading: state.psi,
-        speed,
-        direction,
-    }
-}
-
-impl Wiggle {
-    fn reset(&mut self) {
-        *self = Wiggle::default();
-    }
-
-    /// Feeds the heading after a step; true when this step reverses the turn after a swing in
-    /// `(lo, hi)` `[rad]`. Changes below `TURN_EPS_RAD` are ignored.
-    fn update(&mut self, prev_psi: f64, psi: f64, lo: f64, hi: f64) -> bool {
-        let d = wrap_pi(psi - prev_psi);
-        if d.abs() < TURN_EPS_RAD {
-            return false;
-        }
-        let s: i8 = if d > 0.0 { 1 } else { -1 };
-        if self.dir == 0 || s == self.dir {
-            self.dir = s;
-            self.swing += d;
-            false
-        } else {
-            let swing = self.swing.abs();
-            self.swing = d;
-            self.dir = s;
-            swing > lo && swing < hi
-        }
-    }
-}
-
-/// The reward's memory across steps: per-target assessments and frozen roles, the Rule 8(b)
-/// tracker, and the previous progress and heading. Buffers are sized at [`RewardState::reset`] and
-/// reused, so a step does not allocate.
-#[derive(Debug, Clone, Default)]
+/// The reward's memory across steps: the encounter tracker (stepped at every simulation step), the
+/// per-target assessments, and the previous progress and wiggle count. Buffers are sized at
+/// [`RewardState::reset`] and reused, so a step does not allocate.
+#[derive(Debug, Clone)]
 pub struct RewardState {
+    tracker: EncounterTracker,
     targets: Vec<TargetAssessment>,
-    wiggle: Wiggle,
+    wiggles_seen: u32,
     prev_progress: f64,
-    prev_psi: f64,
 }
 
-/// `clip((x − a)/(b − a), 0, 1)`.
-#[inline]
-fn ramp(x: f64, a: f64, b: f64) -> f64 {
-    ((x - a) / (b - a)).clamp(0.0, 1.0)
+impl Default for RewardState {
+    fn default() -> Self {
+        RewardState {
+            tracker: EncounterTracker::new(&ScoringConfig::default(), Classifier::default(), 0),
+            targets: Vec::new(),
+            wiggles_seen: 0,
+            prev_progress: 0.0,
+        }
+    }
 }
 
 impl RewardState {
@@ -502,75 +372,81 @@ impl RewardState {
         &self.targets
     }
 
-    /// Starts an episode on `world` (sizes the buffers and assesses the initial geometry).
+    /// The encounter tracker.
+    pub fn tracker(&self) -> &EncounterTracker {
+        &self.tracker
+    }
+
+    /// Starts an episode on `world`: a tracker with the rules `scoring` and `classifier`, fed the
+    /// first sample, and the initial assessment.
     pub fn reset(
         &mut self,
         world: &World,
-        cfg: &RewardConfig,
-        risk: &RiskParams,
+        scoring: &ScoringConfig,
         classifier: Classifier,
+        risk: &RiskParams,
     ) {
+        let n = world.targets.len();
+        if self.tracker.config() == scoring && self.tracker.classifier() == classifier {
+            self.tracker.reset(n);
+        } else {
+            self.tracker = EncounterTracker::new(scoring, classifier, n);
+        }
         self.targets.clear();
-        self.targets
-            .resize(world.targets.len(), TargetAssessment::empty());
-        self.wiggle.reset();
+        self.targets.resize(n, TargetAssessment::empty());
+        self.wiggles_seen = 0;
         self.prev_progress = world.own_guide.los_out.progress;
-        self.prev_psi = world.own.state.psi;
-        self.assess(world, cfg, risk, classifier);
+        self.observe(world);
+        self.assess(world, risk);
     }
 
-    /// COLREGs assessment of every target in the present world: CPA, risk, situation, role freezing
-    /// and release, and each target's COLREGs penalty.
-    pub fn assess(
-        &mut self,
-        world: &World,
-        cfg: &RewardConfig,
-        risk: &RiskParams,
-        classifier: Classifier,
-    ) {
-        let own = kinematics(world, 0);
+    /// Feeds the tracker the world's present sample (after every simulation step).
+    #[inline]
+    pub fn observe(&mut self, world: &World) {
+        self.tracker.observe(
+            &world.own.state.as_array(),
+            world.targets.iter().map(|t| t.ship.state.as_array()),
+        );
+    }
+
+    /// COLREGs assessment of every target in the present world from the tracker's state: CPA,
+    /// risk, situation and role, and each target's COLREGs penalty.
+    pub fn assess(&mut self, world: &World, risk: &RiskParams) {
+        let cfg = *self.tracker.config();
+        let classifier = self.tracker.classifier();
+        let own = ShipSample::of(&world.own.state.as_array());
         let psi = own.heading;
-        let tol = cfg.course_tolerance_deg.to_radians();
-        let full = cfg.course_full_deg.to_radians();
-        let cos_clear = CLEAR_ANGLE_DEG.to_radians().cos();
-        for (i, a) in self.targets.iter_mut().enumerate() {
-            let t = kinematics(world, i + 1);
+        let course = self.tracker.own().course;
+        let length = world.config.vessel.length;
+        for ((a, p), tgt) in self
+            .targets
+            .iter_mut()
+            .zip(self.tracker.pairs())
+            .zip(&world.targets)
+        {
+            let t = ShipSample::of(&tgt.ship.state.as_array());
             let d = t.position - own.position;
-            let range = d.norm();
-            let c = cpa(own.position, own.velocity, t.position, t.velocity);
+            let range = p.range;
+            let c = p.cpa;
             a.range = range;
             a.rel_pos_body = ned_to_body(psi, d);
             a.rel_vel_body = ned_to_body(psi, t.velocity - own.velocity);
             a.cpa = c;
             a.risk = collision_risk(range, &c, risk);
-
-            // Release a frozen role once past and clear: each velocity makes more than 112.5° with
-            // the line of sight to the other ship (cos < cos 112.5°), or the range opens beyond
-            // detection.
-            if a.role.is_some() {
-                let clear = (range > 0.0
-                    && own.direction.dot(&d) < cos_clear * range
-                    && t.direction.dot(&-d) < cos_clear * range)
-                    || (range > cfg.detect_range_m && c.t_cpa < 0.0);
-                if clear {
-                    a.role = None;
+            a.role = p.role();
+            match (p.detection, a.role) {
+                (Some(det), Some(role)) => {
+                    a.situation = role;
+                    a.course_change = course - det.course;
+                    a.speed_ref = det.speed;
                 }
-            }
-            // Without a frozen role: classify now, and freeze the role on engagement.
-            if a.role.is_none() {
-                let g = PairGeometry::new(
-                    own.position,
-                    own.heading,
-                    own.speed,
-                    t.position,
-                    t.heading,
-                    t.speed,
-                );
-                a.situation = classify(classifier, &g);
-                if range <= cfg.detect_range_m && c.d_cpa < cfg.detect_dcpa_m && c.t_cpa > 0.0 {
-                    a.role = Some(a.situation);
-                    a.heading_ref = psi;
-                    a.speed_ref = own.speed;
+                _ => {
+                    let g = PairGeometry::new(
+                        own.position, own.heading, own.speed, t.position, t.heading, t.speed,
+                    );
+                    a.situation = classify(classifier, &g);
+                    a.course_change = 0.0;
+                    a.speed_ref = p.detection.map_or(0.0, |d| d.speed);
                 }
             }
 
@@ -592,35 +468,29 @@ impl RewardState {
             a.colregs_penalty = match a.role {
                 None => 0.0,
                 Some(role) => {
-                    let dpsi = wrap_pi(psi - a.heading_ref);
-                    let port = ramp(-dpsi, tol, full);
+                    let dchi = a.course_change.to_degrees();
+                    let port = 1.0 - cfg.p_course_app((-dchi).max(0.0));
                     // Which side the own ship passes on is only defined away from a hit: the
                     // factor min(1, d_CPA/L) fades the crossing-ahead penalty out on a dead
                     // collision course (the risk term covers that case).
-                    let side = (c.d_cpa / world.config.vessel.length).min(1.0);
+                    let side = (c.d_cpa / length).min(1.0);
                     let closeness = (1.0 - c.d_cpa / risk.safe_distance_m).max(0.0) * side;
-                    let ahead = |lo: f64, hi: f64| match a.alpha_cpa_deg {
-                        Some(al) if lo < al && al < hi => closeness,
+                    let ahead = |inside: &dyn Fn(f64) -> bool| match a.alpha_cpa_deg {
+                        Some(al) if inside(al) => closeness,
                         _ => 0.0,
                     };
-                    let need = if range > cfg.close_quarters_m {
-                        1.0
-                    } else if range >= cfg.immediate_danger_m {
-                        let x = (range - cfg.close_quarters_m)
-                            / (cfg.close_quarters_m - cfg.immediate_danger_m);
-                        1.0 - x * x
-                    } else {
-                        0.0
-                    };
-                    // Speed ramp of scoring §6: 0.2 m/s to half the reference speed.
-                    let u_hi = (0.5 * a.speed_ref).max(0.3);
-                    let stand_on = need
-                        * (1.5 * ramp(dpsi.abs(), tol, full)
-                            + 0.25 * ramp((own.speed - a.speed_ref).abs(), 0.2, u_hi));
+                    let gw = &cfg.give_way;
+                    let so = &cfg.stand_on;
+                    // S17's timing term as if the own ship manoeuvred now, at this range.
+                    let stand_on = cfg.p17_timing(Some(range))
+                        * (so.w_course * cfg.p17_course(dchi)
+                            + so.w_speed * cfg.p17_speed(own.speed - a.speed_ref, a.speed_ref));
                     let p = match role {
                         Situation::HeadOn => port,
-                        Situation::CrossingGiveWay => port + ahead(-25.0, 165.0),
-                        Situation::OvertakingGiveWay => ahead(-45.0, 45.0),
+                        Situation::CrossingGiveWay => {
+                            port + ahead(&|al| gw.s15_alpha_min_deg < al && al < gw.s15_alpha_max_deg)
+                        }
+                        Situation::OvertakingGiveWay => ahead(&|al| al.abs() < gw.s13_ahead_alpha_deg),
                         Situation::CrossingStandOn => stand_on + port,
                         Situation::OvertakenStandOn => stand_on,
                         Situation::None => 0.0,
@@ -631,24 +501,23 @@ impl RewardState {
         }
     }
 
-    /// The terms of the decision step that has just been run on `world`: assesses the new geometry,
-    /// then forms the weighted contributions. `ran` simulation steps of the `decision_steps` were
-    /// run; `collided` and `goal` say whether this step made first contact / first reached the goal.
+    /// The terms of the decision step that has just been run on `world` (the tracker has been fed
+    /// each of its simulation steps): assesses the new geometry, then forms the weighted
+    /// contributions. `ran` simulation steps of the `decision_steps` were run; `collided` and
+    /// `goal` say whether this step made first contact / first reached the goal.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
         world: &World,
         cfg: &RewardConfig,
         risk: &RiskParams,
-        classifier: Classifier,
         ran: usize,
         decision_steps: usize,
         collided: bool,
         goal: bool,
     ) -> RewardTerms {
-        self.assess(world, cfg, risk, classifier);
+        self.assess(world, risk);
         let los = &world.own_guide.los_out;
-        let psi = world.own.state.psi;
         let dt = world.config.dt;
         let u_ref = world.own_guide.cruise_speed.max(1.0);
         let nominal = u_ref * decision_steps as f64 * dt;
@@ -666,20 +535,16 @@ impl RewardState {
             .targets
             .iter()
             .fold(0.0_f64, |m, a| m.max(a.colregs_penalty));
-        let wiggle = self.wiggle.update(
-            self.prev_psi,
-            psi,
-            cfg.wiggle_min_deg.to_radians(),
-            cfg.wiggle_max_deg.to_radians(),
-        );
+        let wiggles = self.tracker.wiggles();
+        let new_wiggles = f64::from(wiggles - self.wiggles_seen);
+        self.wiggles_seen = wiggles;
         self.prev_progress = los.progress;
-        self.prev_psi = psi;
         let raw = [
             progress,
             cross_track,
             -max_risk,
             -max_colregs,
-            if wiggle { -1.0 } else { 0.0 },
+            -new_wiggles,
             if collided { -1.0 } else { 0.0 },
             if goal && !collided { 1.0 } else { 0.0 },
             -(ran as f64) / decision_steps as f64,
@@ -715,26 +580,6 @@ mod tests {
             d_cpa: 95.0,
         };
         assert!((collision_risk(2000.0, &near, &p) - 0.5).abs() < 1e-12);
-    }
-
-    #[test]
-    fn wiggle_counts_small_reversals_only() {
-        let (lo, hi) = (2f64.to_radians(), 30f64.to_radians());
-        let mut w = Wiggle::default();
-        // Turn 10° to starboard, then back: the reversal completes a 10° swing.
-        assert!(!w.update(0.0, 5f64.to_radians(), lo, hi));
-        assert!(!w.update(5f64.to_radians(), 10f64.to_radians(), lo, hi));
-        assert!(w.update(10f64.to_radians(), 8f64.to_radians(), lo, hi));
-        // Continue to port 40° past the start, then reverse: a 50° swing is not a wiggle.
-        assert!(!w.update(8f64.to_radians(), (-40f64).to_radians(), lo, hi));
-        assert!(!w.update((-40f64).to_radians(), (-39f64).to_radians(), lo, hi));
-        // A 350° turn to starboard in 10° steps, then a reversal: not a 10° wiggle.
-        let mut w = Wiggle::default();
-        for k in 0..35 {
-            let (a, b) = ((k * 10) as f64, ((k + 1) * 10) as f64);
-            assert!(!w.update(a.to_radians(), b.to_radians(), lo, hi));
-        }
-        assert!(!w.update(350f64.to_radians(), 349f64.to_radians(), lo, hi));
     }
 
     #[test]

@@ -3,7 +3,8 @@
 
 use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig, StepOutcome, ThesisSource};
 use colregs_env::reward::{RewardConfig, RewardWeights, TERM_NAMES};
-use colregs_env::Scenario;
+use colregs_env::scoring::{score_episode, ScoringConfig, WiggleDetector};
+use colregs_env::{Scenario, VesselState};
 
 /// Return, per-term sums, and the last outcome of one episode.
 struct Run {
@@ -12,6 +13,8 @@ struct Run {
     steps: usize,
     last: StepOutcome,
     env: GymEnv,
+    /// The decision steps (1-based) whose `rule8` term fired, once per wiggle.
+    rule8_steps: Vec<usize>,
 }
 
 fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
@@ -21,11 +24,17 @@ fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
     let mut ret = 0.0;
     let mut sums = [0.0; TERM_NAMES.len()];
     let mut k = 0;
+    let mut rule8_steps = Vec::new();
+    let w8 = env.config().reward.weights.rule8;
     loop {
         let a = policy(k).map(f64::from);
         let r = env.step(&a, &mut o).unwrap();
         k += 1;
         ret += r.reward;
+        if w8 > 0.0 {
+            let n = (-r.terms.rule8 / w8).round() as usize;
+            rule8_steps.extend(std::iter::repeat_n(k, n));
+        }
         for (s, v) in sums.iter_mut().zip(r.terms.to_array()) {
             *s += v;
         }
@@ -38,6 +47,7 @@ fn run(config: EnvConfig, mut policy: impl FnMut(usize) -> [f32; 2]) -> Run {
                 steps: k,
                 last: r,
                 env,
+                rule8_steps,
             };
         }
     }
@@ -163,31 +173,6 @@ fn in_an_empty_sea_every_trick_earns_less_than_path_following() {
     }
 }
 
-/// The Rule 8(b) wiggle count of a heading track, written independently of `reward.rs`: split
-/// the per-sample heading changes (ignoring those below 1e-4 rad) into runs of one sign; a run that
-/// is followed by a run of the other sign is a completed swing; count those of 2°-30°.
-fn wiggle_count(own: &[[f64; 6]]) -> usize {
-    let mut runs: Vec<f64> = Vec::new();
-    for w in own.windows(2) {
-        let d = colregs_env::frame::wrap_pi(w[1][2] - w[0][2]);
-        if d.abs() < 1e-4 {
-            continue;
-        }
-        match runs.last_mut() {
-            Some(r) if r.signum() == d.signum() => *r += d,
-            _ => runs.push(d),
-        }
-    }
-    let n = runs.len().saturating_sub(1);
-    runs[..n]
-        .iter()
-        .filter(|r| {
-            let deg = r.abs().to_degrees();
-            deg > 2.0 && deg < 30.0
-        })
-        .count()
-}
-
 #[test]
 fn small_course_alternations_are_rule8_wiggles() {
     let w = RewardConfig::default().weights.rule8;
@@ -206,16 +191,40 @@ fn small_course_alternations_are_rule8_wiggles() {
         ),
         ("path following", Box::new(|_| [0.0, 0.0])),
     ];
+    let decision_steps = EnvConfig::default().decision_steps;
     for (name, policy) in patterns {
         let r = run(empty_sea(), policy);
         let wiggles = -r.sums[term("rule8")] / w;
-        let want = wiggle_count(&r.env.history().own);
+        // The scorer's count on the episode's record: the reward is trained on the Rule 8(b) it is
+        // scored by.
+        let report = score_episode(r.env.history(), &ScoringConfig::default()).unwrap();
+        let want = report.wiggles as usize;
         assert!(
             (wiggles - want as f64).abs() < 1e-9,
-            "{name}: term {wiggles} vs count {want}"
+            "{name}: term {wiggles} vs report {want}"
         );
+        // ... and on the very steps: the decision step that contains each confirming sample of the
+        // scorer's detector (sample k lies in decision step ⌈k / N⌉) is the one whose term fired.
+        let mut det = WiggleDetector::new(2.0, 30.0);
+        let mut course = Vec::new();
+        let mut prev: Option<(f64, f64)> = None;
+        for s in &r.env.history().own {
+            let c = VesselState::from_array(*s).course();
+            let u = match prev {
+                None => c,
+                Some((pw, pu)) => pu + colregs_env::frame::wrap_pi(c - pw),
+            };
+            prev = Some((c, u));
+            course.push(u.to_degrees());
+        }
+        let scored: Vec<usize> = course
+            .iter()
+            .enumerate()
+            .filter_map(|(k, &x)| det.push(x).then_some(k.div_ceil(decision_steps)))
+            .collect();
+        assert_eq!(scored, r.rule8_steps, "{name}: steps of the penalty");
         match name {
-            "±9° every 1.5 s" => assert!(want >= 10, "{name}: {want}"),
+            "±9° every 1.5 s" => assert!(want > 0, "{name}: a small zig-zag is a wiggle"),
             "path following" => assert_eq!(want, 0),
             _ => {}
         }
@@ -287,18 +296,21 @@ fn stand_on_manoeuvres_before_close_quarters_are_penalised() {
         [if k < 10 { 0.5 } else { 0.0 }, 0.0]
     });
     assert!(turn.sums[term("colregs")] < 0.0);
-    // Check one step against the documented formula, computed here from the recorded tracks:
-    // c = P17_Δ(r) (1.5 ramp(|Δψ|) + 0.25 ramp_U(|ΔU|)) with the role frozen at t = 0.
+    // Check one step against the documented formula, computed here from the recorded tracks with
+    // the scoring reference's §6 constants (L_max 1100 m, L_min 200 m, 4°-30°, 0.2 m/s to U₀/2,
+    // weights 1.5 and 0.25): c = P17_Δ(r) (1.5 P17_Δψ(|Δχ|) + 0.25 P17_ΔU(|ΔU|)) + port, with the
+    // role frozen at t = 0 (the target is detected at the first sample).
     let env = &turn.env;
     let own = &env.history().own;
     let tgt = &env.history().targets[0];
     let j = 10; // after 5 s of turning
     // The record holds every simulation step: decision step j is sample j · decision_steps.
     let s = j * EnvConfig::default().decision_steps;
-    let dpsi = colregs_env::frame::wrap_pi(own[s][2] - own[0][2]).to_degrees();
+    let cog = |x: &[f64; 6]| x[2] + x[4].atan2(x[3]);
+    let dpsi = colregs_env::frame::wrap_pi(cog(&own[s]) - cog(&own[0])).to_degrees();
     let ramp = |x: f64, a: f64, b: f64| ((x - a) / (b - a)).clamp(0.0, 1.0);
     let r = (own[s][0] - tgt[s][0]).hypot(own[s][1] - tgt[s][1]);
-    let (lmax, lmin) = (cfg.close_quarters_m, cfg.immediate_danger_m);
+    let (lmax, lmin) = (1100.0, 200.0);
     let need = if r > lmax {
         1.0
     } else if r >= lmin {

@@ -4,8 +4,8 @@
 * :mod:`colregs_gym.scenarios` builds the thesis situations, the Imazu cases and random encounters.
 * :func:`evaluate` runs any policy (a baseline name or object, a saved SB3 model, a callable
   ``obs -> action``) on a scenario through the one runner and scorer.
-* :class:`ColregsEnv` is the Gymnasium environment (ids ``colregs_gym/Encounter-v0``,
-  ``colregs_gym/Imazu-v0``, ``colregs_gym/HeadOn-v0`` ...), :func:`make_vec` the native vector env.
+* :class:`ColregsEnv` is the Gymnasium environment (ids ``colregs_gym/Encounter-v1``,
+  ``colregs_gym/Imazu-v1``, ``colregs_gym/HeadOn-v1`` ...), :func:`make_vec` the native vector env.
 
 The submodules ``baselines``, ``benchmark``, ``datasets``, ``evaluation``, ``metrics``, ``plots``,
 ``sb3`` and ``experiments`` are attributes of the package, imported on first use.
@@ -14,7 +14,7 @@ The submodules ``baselines``, ``benchmark``, ``datasets``, ``evaluation``, ``met
 import importlib
 from typing import Any
 
-from . import scenarios
+from . import baselines, scenarios
 from ._core import (
     ColregsError,
     ColregsIOError,
@@ -25,14 +25,13 @@ from ._core import (
     classify_encounter,
     cpa,
 )
+from .env import ColregsEnv
 from .episode import Episode
+from .evaluation import evaluate, evaluate_many
+from .registration import ENV_IDS, register_envs
 from .scenarios import Scenario
 from .sim import Policy, policy_names, simulate, simulate_many
-from .env import ColregsEnv
 from .vector import ColregsVectorEnv, make_vec
-from .registration import ENV_IDS, register_envs
-from .evaluation import evaluate, evaluate_many
-from . import baselines
 
 register_envs()
 

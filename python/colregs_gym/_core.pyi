@@ -5,7 +5,7 @@ methods and properties, and every parameter list. JSON arguments and results are
 numpy arrays of the stated dtype.
 """
 
-from typing import Any, Optional, final
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
@@ -77,7 +77,7 @@ def imazu_scenario(case: int, own_speed: float = ..., meeting_time: float = ...)
     """Imazu case ``case`` (1..=22) rescaled to ``own_speed`` [m/s] (default 8) and ``meeting_time``
     [s] (default 150)."""
 
-def random_scenario(seed: int, config_json: Optional[str] = None) -> str:
+def random_scenario(seed: int, config_json: str | None = None) -> str:
     """A random encounter for ``seed``; ``config_json`` holds RandomConfig fields."""
 
 def random_config_defaults() -> str:
@@ -86,24 +86,24 @@ def random_config_defaults() -> str:
 def simulate(
     scenario_json: str,
     policy: str = "los",
-    params_json: Optional[str] = None,
-    scoring_json: Optional[str] = None,
+    params_json: str | None = None,
+    scoring_json: str | None = None,
 ) -> dict[str, Any]:
     """Runs one scenario with a policy; the episode as a dict of arrays (``colregs``: report JSON)."""
 
 def simulate_many(
     scenarios_json: list[str],
     policy: str = "los",
-    params_json: Optional[str] = None,
+    params_json: str | None = None,
     threads: int = 0,
-    scoring_json: Optional[str] = None,
+    scoring_json: str | None = None,
 ) -> list[dict[str, Any]]:
     """Runs many scenarios in parallel (GIL released); episodes in input order."""
 
 def simulate_traced(
     scenario_json: str,
     policy: str = "los",
-    params_json: Optional[str] = None,
+    params_json: str | None = None,
     trace_every: int = 10,
 ) -> tuple[dict[str, Any], list[tuple[float, str]]]:
     """Like :func:`simulate`, plus ``(t, pilot debug JSON)`` every ``trace_every`` samples."""
@@ -140,7 +140,7 @@ def reward_term_names() -> list[str]:
 def env_config_defaults() -> str:
     """The default env config as JSON."""
 
-def obs_features(config_json: Optional[str] = None) -> list[tuple[str, str, float, float]]:
+def obs_features(config_json: str | None = None) -> list[tuple[str, str, float, float]]:
     """``(name, description, low, high)`` of every observation index for a config."""
 
 def validate_render_config(json: str) -> str:
@@ -153,7 +153,7 @@ def validate_scoring(json: str) -> str:
 class PilotCore:
     """A scripted pilot (path following, VO, SBG) with its own state across steps."""
 
-    def __new__(cls, name: str, params_json: Optional[str] = None) -> "PilotCore": ...
+    def __new__(cls, name: str, params_json: str | None = None) -> PilotCore: ...
     @property
     def name(self) -> str: ...
     def reset(self) -> None: ...
@@ -164,7 +164,7 @@ class PilotCore:
 class GymCore:
     """One environment."""
 
-    def __new__(cls, config_json: str) -> "GymCore": ...
+    def __new__(cls, config_json: str) -> GymCore: ...
     def config_json(self) -> str:
         """The complete config (every default filled in) as JSON."""
     @property
@@ -177,12 +177,12 @@ class GymCore:
     def action_bounds(self) -> tuple[list[float], list[float]]:
         """The action box ``(low, high)`` of the present episode."""
     @property
-    def n_discrete(self) -> Optional[int]:
+    def n_discrete(self) -> int | None:
         """The number of discrete actions, or None for the continuous action space."""
     def obs_names(self) -> list[str]: ...
     def obs_low(self) -> npt.NDArray[np.float32]: ...
     def obs_high(self) -> npt.NDArray[np.float32]: ...
-    def reset(self, seed: Optional[int] = None, case: Optional[int] = None) -> npt.NDArray[np.float32]:
+    def reset(self, seed: int | None = None, case: int | None = None) -> npt.NDArray[np.float32]:
         """Starts an episode and returns the first observation."""
     def step(
         self, action: npt.NDArray[np.float64]
@@ -194,35 +194,35 @@ class GymCore:
         """The action a scripted pilot takes now, in this env's action space."""
     def history(self) -> dict[str, Any]:
         """The current episode's record (as ``simulate``'s episode dict) and its ``actions``."""
-    def score_json(self, scoring_json: Optional[str] = None) -> str:
+    def score_json(self, scoring_json: str | None = None) -> str:
         """The COLREGs report of the current episode so far, as JSON."""
     def scenario_json(self) -> str:
         """The scenario of the current episode, as JSON."""
     def world_state(self) -> dict[str, Any]:
         """``t``, ``own`` and ``targets`` states ``[x, y, psi, u, v, r]`` and the ``setpoint``."""
-    def render(self, render_json: Optional[str] = None) -> npt.NDArray[np.uint8]:
+    def render(self, render_json: str | None = None) -> npt.NDArray[np.uint8]:
         """An ``(H, W, 3)`` uint8 frame."""
     def snapshot_json(self) -> str:
         """The full state as JSON (for pickling)."""
     @staticmethod
-    def restore(json: str) -> "GymCore":
+    def restore(json: str) -> GymCore:
         """Rebuilds an env from :meth:`snapshot_json` bit-identically."""
 
 @final
 class BatchCore:
     """N environments stepped in parallel in Rust, writing into caller-owned numpy buffers."""
 
-    def __new__(cls, config_json: str, num_envs: int, autoreset: str = "next_step") -> "BatchCore": ...
+    def __new__(cls, config_json: str, num_envs: int, autoreset: str = "next_step") -> BatchCore: ...
     @property
     def num_envs(self) -> int: ...
     @property
     def obs_dim(self) -> int: ...
     @property
     def action_dim(self) -> int: ...
-    def reset(self, obs: npt.NDArray[np.float32], seed: Optional[int] = None) -> None:
+    def reset(self, obs: npt.NDArray[np.float32], seed: int | None = None) -> None:
         """Resets every env (env i with ``seed + i``) into ``obs`` (N × obs_dim, float32)."""
     def reset_env(
-        self, i: int, obs: npt.NDArray[np.float32], seed: Optional[int] = None, case: Optional[int] = None
+        self, i: int, obs: npt.NDArray[np.float32], seed: int | None = None, case: int | None = None
     ) -> None:
         """Resets env ``i`` alone into its row ``obs`` (obs_dim float32)."""
     def step(
@@ -232,7 +232,7 @@ class BatchCore:
         rewards: npt.NDArray[np.float64],
         terminated: npt.NDArray[np.bool_],
         truncated: npt.NDArray[np.bool_],
-        terms: npt.NDArray[np.float32],
+        terms: npt.NDArray[np.float64],
     ) -> None:
         """Steps every env in parallel with the GIL released, writing into the given buffers."""
     def final_observations(self) -> npt.NDArray[np.float32]:
@@ -243,9 +243,9 @@ class BatchCore:
     def goals(self) -> npt.NDArray[np.bool_]: ...
     def history(self, i: int, last: bool = False) -> dict[str, Any]:
         """Env i's current (or, just after an autoreset, previous) episode record."""
-    def score_json(self, i: int, last: bool = False, scoring_json: Optional[str] = None) -> str:
+    def score_json(self, i: int, last: bool = False, scoring_json: str | None = None) -> str:
         """The COLREGs report (JSON) of env i's current episode, or of its previous one (``last``)."""
     def scenario_json(self, i: int) -> str: ...
-    def render(self, i: int, render_json: Optional[str] = None) -> npt.NDArray[np.uint8]: ...
+    def render(self, i: int, render_json: str | None = None) -> npt.NDArray[np.uint8]: ...
     def env_copy(self, i: int) -> GymCore:
         """Env i as a standalone GymCore (a copy)."""

@@ -1,6 +1,6 @@
 """Scripted baselines as policies in the env's own action space.
 
-    env = gymnasium.make("colregs_gym/Imazu-v0")
+    env = gymnasium.make("colregs_gym/Imazu-v1")
     policy = SetBasedGuidance(preset="improved")
     obs, info = env.reset(seed=0)
     while True:
@@ -17,7 +17,7 @@ env the baseline is bound to (``policy.bind(env)``).
 from __future__ import annotations
 
 import json
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -27,7 +27,7 @@ from .scenarios import dumps_checked
 __all__ = ["Baseline", "PathFollowing", "VelocityObstacle", "SetBasedGuidance", "baseline"]
 
 
-def _core_env(env: Any) -> "_core.GymCore":
+def _core_env(env: Any) -> _core.GymCore:
     u = getattr(env, "unwrapped", env)
     core = getattr(u, "core", None)
     if not isinstance(core, _core.GymCore):
@@ -43,19 +43,19 @@ class Baseline:
     #: Core policy name, e.g. "vo".
     method = "los"
 
-    def __init__(self, preset: Optional[str] = None, **params: Any):
+    def __init__(self, preset: str | None = None, **params: Any):
         self.preset = preset
         self.params = dict(params)
         self._pilot = _core.PilotCore(self.policy_name, dumps_checked(self.params, "policy params") if self.params else None)
         self._env: Any = None
-        self._last_t: Optional[float] = None
+        self._last_t: float | None = None
 
     @property
     def policy_name(self) -> str:
         """The name :func:`colregs_gym.simulate` takes, e.g. ``vo:improved``."""
         return self.method if self.preset is None else f"{self.method}:{self.preset}"
 
-    def bind(self, env: Any) -> "Baseline":
+    def bind(self, env: Any) -> Baseline:
         """Binds the env whose state :meth:`predict` reads."""
         _core_env(env)
         self._env = env

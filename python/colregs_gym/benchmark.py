@@ -13,15 +13,16 @@ import math
 import os
 import sys
 import time
-from typing import Any, Callable, Iterable, Optional, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
 from . import scenarios
 from .episode import Episode
+from .evaluation import evaluate_many
 from .metrics import RULES, episode_metrics
 from .scenarios import Scenario
-from .evaluation import evaluate_many
 
 __all__ = ["DEFAULT_METHODS", "SUITES", "suite_scenarios", "run_benchmark", "summarise", "format_table", "format_markdown"]
 
@@ -30,7 +31,7 @@ SUITES = ("thesis", "imazu", "random")
 
 
 def suite_scenarios(
-    suite: str, n_random: int = 100, seed: int = 0, random_config: Optional[dict] = None
+    suite: str, n_random: int = 100, seed: int = 0, random_config: dict | None = None
 ) -> list[Scenario]:
     """The scenarios of a built-in suite; ``random_config`` overrides the random generator's settings
     (:func:`colregs_gym.scenarios.random_defaults`) for the random suite."""
@@ -77,17 +78,16 @@ class _Progress:
 
 
 def _run_method(
-    method: str, scs: list[Scenario], threads: int, model_runner: Optional[Callable], progress: _Progress, label: str
+    method: str, scs: list[Scenario], threads: int, model_runner: Callable | None, progress: _Progress, label: str
 ) -> list[Episode]:
+    eps: list[Episode] = []
     if method.startswith("model:"):
         if model_runner is None:
             raise ValueError("a model method needs a model runner")
-        eps = []
         for s in scs:
             eps.append(model_runner(s))
             progress.update(1, label)
         return eps
-    eps: list[Episode] = []
     chunk = max(4, 4 * (threads or os.cpu_count() or 1))
     for i in range(0, len(scs), chunk):
         part = scs[i : i + chunk]
@@ -102,10 +102,10 @@ def run_benchmark(
     n_random: int = 100,
     seed: int = 0,
     threads: int = 0,
-    model_runner: Optional[Callable[[Scenario], Episode]] = None,
+    model_runner: Callable[[Scenario], Episode] | None = None,
     model_name: str = "model",
     progress: bool = True,
-    random_config: Optional[dict] = None,
+    random_config: dict | None = None,
 ) -> dict[str, Any]:
     """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``.
     ``random_config`` overrides the random generator's settings for the random suite."""
@@ -222,7 +222,7 @@ def format_table(summary: list[dict[str, Any]], suite: str) -> str:
     """A plain-text table of one suite."""
     table = [[h for _, h, _ in _COLUMNS]] + _cells(summary, suite)
     widths = [max(len(r[i]) for r in table) for i in range(len(_COLUMNS))]
-    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths))) for r in table]
+    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(r, widths, strict=True))) for r in table]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 

@@ -27,14 +27,15 @@ import math
 import os
 import sys
 import time
-from typing import Any, Iterator, Optional, Union
+from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
 from . import _core, scenarios
 from .episode import Episode
-from .scenarios import Scenario
 from .evaluation import evaluate_many
+from .scenarios import Scenario
 
 __all__ = ["SCHEMA", "generate", "load", "iter_records", "suite_scenario"]
 
@@ -51,7 +52,7 @@ _ROLES = {
 }
 
 
-def suite_scenario(suite: str, index: int, seed: int, random_config: Optional[dict] = None) -> Scenario:
+def suite_scenario(suite: str, index: int, seed: int, random_config: dict | None = None) -> Scenario:
     """Episode ``index`` of a suite: random encounters use seed ``seed + index`` (and ``random_config``
     over the generator's defaults); the Imazu and thesis suites cycle through their cases."""
     if suite == "random":
@@ -123,15 +124,15 @@ def _open_write(path: str, compress: bool) -> io.TextIOBase:
 
 def generate(
     n: int,
-    out: Union[str, os.PathLike],
+    out: str | os.PathLike,
     policy: str = "vo:thesis",
     suite: str = "random",
     seed: int = 0,
     sample_dt: float = 1.0,
     threads: int = 0,
     progress: bool = True,
-    runner: Optional[Any] = None,
-    random_config: Optional[dict] = None,
+    runner: Any | None = None,
+    random_config: dict | None = None,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out`` (``.jsonl`` or ``.jsonl.gz``).
 
@@ -182,7 +183,7 @@ def generate(
             idx = range(start, min(n, start + chunk))
             scs = [suite_scenario(suite, i, seed, random_config) for i in idx]
             eps = [runner(s) for s in scs] if runner is not None else evaluate_many(scs, policy, threads)
-            for i, ep in zip(idx, eps):
+            for i, ep in zip(idx, eps, strict=True):
                 f.write(json.dumps(_record(ep, i, suite, seed, sample_dt), allow_nan=False) + "\n")
             done += len(eps)
             if bar is not None:
@@ -200,7 +201,7 @@ def generate(
     return {"episodes": done, "seconds": secs, "episodes_per_s": done / secs if secs > 0 else math.inf, "path": out}
 
 
-def iter_records(path: Union[str, os.PathLike]) -> Iterator[dict[str, Any]]:
+def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
     """Yields the records of a dataset file, as dicts (arrays still lists)."""
     path = os.fspath(path)
     opener = gzip.open if path.endswith(".gz") else open
@@ -216,7 +217,7 @@ def iter_records(path: Union[str, os.PathLike]) -> Iterator[dict[str, Any]]:
         raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
 
 
-def load(path: Union[str, os.PathLike]) -> list[dict[str, Any]]:
+def load(path: str | os.PathLike) -> list[dict[str, Any]]:
     """Reads a dataset into a list of records whose trajectories are numpy arrays: ``t`` (n,),
     ``own`` (n, 6), ``targets`` (k, n, 6); ``scenario`` becomes a :class:`Scenario`."""
     out = []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -13,11 +13,14 @@ from gymnasium import spaces
 from . import _core
 from .scenarios import Scenario, dumps_checked
 
+if TYPE_CHECKING:
+    import pygame  # optional (render_mode="human"), imported when first shown
+
 __all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table", "reset_case"]
 
 DEFAULTS = json.loads(_core.env_config_defaults())
 #: Keyword arguments that are not part of the core config.
-_PY_KWARGS = ("render_mode", "render_config", "scoring")
+_PY_KWARGS = ("render_mode", "render_config")
 
 
 def build_config(kwargs: dict[str, Any]) -> str:
@@ -29,7 +32,7 @@ def build_config(kwargs: dict[str, Any]) -> str:
     return dumps_checked(cfg, "env config")
 
 
-def reset_case(options: Optional[dict]) -> Optional[int]:
+def reset_case(options: dict | None) -> int | None:
     """The forced case of ``reset(options=...)``: ``{"case": n}`` (an Imazu case 1-22 or a thesis
     situation 1-5, checked by the core) or None; any other key is refused."""
     if not options:
@@ -50,7 +53,7 @@ def reset_case(options: Optional[dict]) -> Optional[int]:
     return case
 
 
-def observation_table(config_json: Optional[str] = None) -> str:
+def observation_table(config_json: str | None = None) -> str:
     """The observation table (index, name, description, bounds), from the Rust constants."""
     rows = ["| index | name | description | low | high |", "|---|---|---|---|---|"]
     feats = _core.obs_features(config_json)
@@ -155,14 +158,20 @@ class ColregsEnv(gym.Env):
     ``record_tracks=False``, which keeps no tracks to score, for speed).
 
     ## Arguments
-    ``gymnasium.make("colregs_gym/Encounter-v0", **config)`` with any of ``source``,
+    ``gymnasium.make("colregs_gym/Encounter-v1", **config)`` with any of ``source``,
     ``decision_steps``, ``action``, ``observation``, ``risk``, ``reward``, ``classifier``,
     ``record_tracks`` (see ``colregs_gym._core.env_config_defaults()``), plus ``render_mode``
-    (``"rgb_array"`` or ``"human"``), ``render_config`` (width, height, view) and ``scoring``
-    (COLREGs scoring overrides). Unknown keys or bad values raise a ``ValueError`` subclass naming
+    (``"rgb_array"`` or ``"human"``) and ``render_config`` (width, height, view); ``scoring`` holds
+    the COLREGs scoring constants that the reward's encounter tracker and the report both use. Unknown keys or bad values raise a ``ValueError`` subclass naming
     the field. ``reset(options={"case": n})`` forces an Imazu case (1-22) or a thesis situation (1-5).
 
     ## Version History
+    * v1: one encounter tracker for the reward, the observation and the report: a role freezes at
+      the scoring reference's detection (``scoring`` config) and is released when past and clear;
+      manoeuvres are measured on the course over ground since detection; the ``rule8`` term fires on
+      the Rule 8(b) wiggles the scorer counts (with hysteresis); the reward's copies of the scoring
+      thresholds are gone from ``reward``; the record holds every simulation step
+      (``record_every``); a ``setpoint`` action kind for scripted pilots.
     * v0: initial release.
     """
 
@@ -174,17 +183,27 @@ class ColregsEnv(gym.Env):
 
     def __init__(
         self,
-        render_mode: Optional[str] = None,
-        render_config: Optional[dict] = None,
-        scoring: Optional[dict] = None,
+        render_mode: str | None = None,
+        render_config: dict | None = None,
+        scoring: dict | None = None,
         **config: Any,
     ):
+        self._setup(render_mode, render_config, scoring, config)
+
+    def _setup(
+        self, render_mode: str | None, render_config: dict | None, scoring: dict | None, config: dict[str, Any]
+    ) -> None:
+        """The constructor's body; :meth:`__setstate__` runs it too, to rebuild an unpickled env."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _core.InvalidValueError(
                 f"invalid value for `render_mode`: {render_mode!r} (allowed: None, "
                 + ", ".join(repr(m) for m in self.metadata["render_modes"])
                 + "; 'human' needs pygame)"
             )
+        if scoring:
+            # The rules of the road are part of the core config: the reward's encounter tracker and the
+            # final COLREGs report read the same constants.
+            config = dict(config, scoring=scoring)
         self._config_json = build_config(config)
         self._core = _core.GymCore(self._config_json)
         self._config_json = self._core.config_json()
@@ -194,9 +213,6 @@ class ColregsEnv(gym.Env):
         self._render_json = None
         if render_config:
             self._render_json = _core.validate_render_config(dumps_checked(self._render_user, "render_config"))
-        self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
-        if self._scoring_json is not None:
-            _core.validate_scoring(self._scoring_json)
         self.render_mode = render_mode
         low, high = self._core.obs_low(), self._core.obs_high()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
@@ -207,8 +223,8 @@ class ColregsEnv(gym.Env):
             self.action_space = spaces.Discrete(n)
         elif self._setpoint:
             # The pilot's course [rad] and speed [m/s] set-point, exactly (float64).
-            low, high = self._core.action_bounds()
-            self.action_space = spaces.Box(low=np.array(low), high=np.array(high), dtype=np.float64)
+            sp_low, sp_high = self._core.action_bounds()
+            self.action_space = spaces.Box(low=np.array(sp_low), high=np.array(sp_high), dtype=np.float64)
         else:
             self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._term_names = tuple(_core.reward_term_names())
@@ -217,8 +233,8 @@ class ColregsEnv(gym.Env):
         self.metadata = {**type(self).metadata, "render_fps": 1.0 / decision_s}
         self._seeded = False
         self._needs_reset = True
-        self._window = None
-        self._clock = None
+        self._window: pygame.Surface | None = None
+        self._clock: pygame.time.Clock | None = None
 
     # -- config ------------------------------------------------------------------------------
     @property
@@ -227,12 +243,12 @@ class ColregsEnv(gym.Env):
         return json.loads(self._config_json)
 
     @property
-    def core(self) -> "_core.GymCore":
+    def core(self) -> _core.GymCore:
         """The Rust env (for baselines and tools)."""
         return self._core
 
     # -- Gymnasium API -------------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
                 raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
@@ -264,15 +280,16 @@ class ColregsEnv(gym.Env):
                 raise _core.InvalidValueError(f"invalid value for `action`: {k} (allowed: an integer in [0, {n}))")
             return np.array([k], dtype=np.float64)
         if self._setpoint:
+            sp: np.ndarray | None
             try:
-                a = np.asarray(action, dtype=np.float64)
+                sp = np.asarray(action, dtype=np.float64)
             except (TypeError, ValueError):
-                a = None
-            if a is None or a.shape != (2,):
+                sp = None
+            if sp is None or sp.shape != (2,):
                 raise _core.InvalidValueError(
                     f"invalid value for `action`: {action!r} (allowed: [course rad, speed m/s], shape (2,))"
                 )
-            return np.ascontiguousarray(a)
+            return np.ascontiguousarray(sp)
         return _as_box_actions(action, (2,), "action").astype(np.float64)
 
     def step(self, action: Any):
@@ -287,14 +304,14 @@ class ColregsEnv(gym.Env):
             self.render()
         return obs, float(reward), bool(terminated), bool(truncated), info
 
-    def _info(self, final: bool, terms: Optional[dict] = None, collision: bool = False, goal: bool = False) -> dict:
+    def _info(self, final: bool, terms: dict | None = None, collision: bool = False, goal: bool = False) -> dict:
         info: dict[str, Any] = {
             "rewards": terms if terms is not None else dict.fromkeys(self._term_names, 0.0),
             "collision": bool(collision),
             "goal": bool(goal),
         }
         if final and self._tracks:
-            info["colregs"] = json.loads(self._core.score_json(self._scoring_json))
+            info["colregs"] = json.loads(self._core.score_json())
         return info
 
     # -- rendering -----------------------------------------------------------------------------
@@ -321,6 +338,7 @@ class ColregsEnv(gym.Env):
             self._window = pygame.display.set_mode((frame.shape[1], frame.shape[0]))
             pygame.display.set_caption("colregs-gym")
             self._clock = pygame.time.Clock()
+        assert self._window is not None and self._clock is not None  # created together, just above
         surf = pygame.surfarray.make_surface(np.transpose(frame, (1, 0, 2)))
         self._window.blit(surf, (0, 0))
         pygame.event.pump()
@@ -356,7 +374,7 @@ class ColregsEnv(gym.Env):
                 "invalid value for `record_tracks`: False (allowed: True, to score the episode: "
                 "colregs_report needs the tracks)"
             )
-        return json.loads(self._core.score_json(self._scoring_json))
+        return json.loads(self._core.score_json())
 
     # -- pickling ------------------------------------------------------------------------------
     def __getstate__(self):
@@ -364,7 +382,6 @@ class ColregsEnv(gym.Env):
             "snapshot": self._core.snapshot_json(),
             "render_mode": self.render_mode,
             "render_user": self._render_user,
-            "scoring_json": self._scoring_json,
             "np_random": self._np_random,
             "np_random_seed": self._np_random_seed,
             "spec": self.spec,
@@ -374,10 +391,8 @@ class ColregsEnv(gym.Env):
         }
 
     def __setstate__(self, state):
-        self.__init__(render_mode=state["render_mode"], render_config=state["render_user"] or None,
-                      **json.loads(state["config_json"]))
+        self._setup(state["render_mode"], state["render_user"] or None, None, json.loads(state["config_json"]))
         self._core = _core.GymCore.restore(state["snapshot"])
-        self._scoring_json = state["scoring_json"]
         self._np_random = state["np_random"]
         self._np_random_seed = state.get("np_random_seed")
         self.spec = state.get("spec")
@@ -385,6 +400,7 @@ class ColregsEnv(gym.Env):
         self._needs_reset = state["needs_reset"]
 
 
-ColregsEnv.__doc__ = ColregsEnv.__doc__.replace(
-    "{observation_table}", observation_table().replace("\n", "\n    ")
-).replace("{reward_table}", reward_table().replace("\n", "\n    "))
+if ColregsEnv.__doc__ is not None:  # None under python -OO
+    ColregsEnv.__doc__ = ColregsEnv.__doc__.replace(
+        "{observation_table}", observation_table().replace("\n", "\n    ")
+    ).replace("{reward_table}", reward_table().replace("\n", "\n    "))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Optional, Union
+from typing import Any
 
 import numpy as np
 
@@ -46,13 +46,13 @@ class Episode:
     cross_track: np.ndarray
     progress: np.ndarray
     collision: bool
-    contact: Optional[dict]
+    contact: dict | None
     outcome: str
-    colregs: Optional[dict] = field(default=None)
-    effort_s: Optional[float] = field(default=None)
+    colregs: dict | None = field(default=None)
+    effort_s: float | None = field(default=None)
 
     @classmethod
-    def _from_core(cls, scenario: Scenario, d: dict) -> "Episode":
+    def _from_core(cls, scenario: Scenario, d: dict) -> Episode:
         report = d.get("colregs")
         return cls(
             scenario=scenario,
@@ -106,7 +106,7 @@ class Episode:
     def to_json(self) -> str:
         return json.dumps(self.to_dict())
 
-    def save(self, path: Union[str, os.PathLike]) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Writes :meth:`to_json` to ``path``."""
         with open(path, "w", encoding="utf-8") as f:
             f.write(self.to_json())

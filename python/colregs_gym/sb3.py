@@ -4,7 +4,7 @@
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
     from colregs_gym.sb3 import ColregsVecEnv
 
-    venv = VecNormalize(VecMonitor(ColregsVecEnv("colregs_gym/Encounter-v0", num_envs=16, seed=0)))
+    venv = VecNormalize(VecMonitor(ColregsVecEnv("colregs_gym/Encounter-v1", num_envs=16, seed=0)))
     PPO("MlpPolicy", venv).learn(100_000)
 
 It follows SB3's conventions: episodes reset inside the ending step, the final observation is in
@@ -15,7 +15,8 @@ episode's COLREGs report is in ``infos[i]["colregs"]``. Rewards are float32.
 from __future__ import annotations
 
 import json
-from typing import Any, Iterable, Optional, Sequence, Union
+from collections.abc import Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -51,11 +52,11 @@ class ColregsVecEnv(VecEnv):
 
     def __init__(
         self,
-        env_id: str = "colregs_gym/Encounter-v0",
+        env_id: str = "colregs_gym/Encounter-v1",
         num_envs: int = 8,
-        seed: Optional[int] = None,
-        render_mode: Optional[str] = None,
-        colregs_info: Optional[bool] = None,
+        seed: int | None = None,
+        render_mode: str | None = None,
+        colregs_info: bool | None = None,
         **config: Any,
     ):
         if env_id not in ENV_IDS:
@@ -75,14 +76,14 @@ class ColregsVecEnv(VecEnv):
         self._single = self._venv._single
         self._single.spec = gym.spec(env_id)
         self._attrs: list[dict[str, Any]] = [{} for _ in range(num_envs)]
-        self._actions: Optional[np.ndarray] = None
+        self._actions: np.ndarray | None = None
         self._discrete = isinstance(self._venv.single_action_space, gym.spaces.Discrete)
         super().__init__(num_envs, self._venv.single_observation_space, self._venv.single_action_space)
         if seed is not None:
             self.seed(seed)
 
     @property
-    def core(self) -> "_core.BatchCore":
+    def core(self) -> _core.BatchCore:
         return self._venv.core
 
     # -- stepping ------------------------------------------------------------------------------
@@ -112,7 +113,7 @@ class ColregsVecEnv(VecEnv):
         names = self._venv._term_names
         # The native env's (N, terms) buffer holds every env's terms of this step, the ending step's
         # for an env that ended and was reset (SAME_STEP); one tolist() beats indexing per env and term.
-        out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row))} for row in self._venv._terms.tolist()]
+        out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row, strict=True))} for row in self._venv._terms.tolist()]
         if dones.any():
             final = infos["final_info"]
             final_obs = infos["final_obs"]
@@ -151,7 +152,7 @@ class ColregsVecEnv(VecEnv):
                 f"unknown env method `{method_name}` (known: {', '.join(_ENV_METHODS)})"
             )
         core = self._venv.core
-        out = []
+        out: list[Any] = []
         for i in self._get_indices(indices):
             if method_name == "scenario":
                 from .scenarios import Scenario
@@ -173,7 +174,7 @@ class ColregsVecEnv(VecEnv):
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]
 
-    def get_images(self) -> Sequence[Optional[np.ndarray]]:
+    def get_images(self) -> Sequence[np.ndarray | None]:
         if self.render_mode != "rgb_array":
             return [None] * self.num_envs
         return list(self._venv.render())

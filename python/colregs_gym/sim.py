@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Optional, Union
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 from . import _core
 from .episode import Episode
@@ -24,7 +25,7 @@ class Policy:
         self.name = name
         self.params = dict(params)
 
-    def _params_json(self) -> Optional[str]:
+    def _params_json(self) -> str | None:
         return dumps_checked(self.params, "policy params") if self.params else None
 
     def __repr__(self) -> str:
@@ -37,7 +38,7 @@ def policy_names() -> list[str]:
     return list(_core.policy_names())
 
 
-def _as_policy(policy: Union[str, Policy, Any]) -> Policy:
+def _as_policy(policy: str | Policy | Any) -> Policy:
     if isinstance(policy, str):
         return Policy(policy)
     if isinstance(policy, Policy):
@@ -51,15 +52,15 @@ def _as_policy(policy: Union[str, Policy, Any]) -> Policy:
     )
 
 
-def _scoring_json(scoring: Optional[Mapping[str, Any]]) -> Optional[str]:
+def _scoring_json(scoring: Mapping[str, Any] | None) -> str | None:
     return dumps_checked(scoring, "scoring config") if scoring else None
 
 
 def simulate(
     scenario: ScenarioLike,
-    policy: Union[str, Policy, Any] = "los",
+    policy: str | Policy | Any = "los",
     seed: int = 0,
-    scoring: Optional[Mapping[str, Any]] = None,
+    scoring: Mapping[str, Any] | None = None,
 ) -> Episode:
     """Runs ``scenario`` with ``policy`` on the own ship until collision, goal or its duration.
 
@@ -82,11 +83,11 @@ def simulate(
 
 
 def simulate_many(
-    scenarios: "list[ScenarioLike]",
-    policy: Union[str, Policy, Any] = "los",
+    scenarios: Sequence[ScenarioLike],
+    policy: str | Policy | Any = "los",
     threads: int = 0,
-    scoring: Optional[Mapping[str, Any]] = None,
-) -> "list[Episode]":
+    scoring: Mapping[str, Any] | None = None,
+) -> list[Episode]:
     """Runs every scenario with ``policy`` in parallel across cores (the GIL is released) and returns
     the episodes in input order. ``threads=0`` uses every core; the results do not depend on it and are
     bit-identical to calling :func:`simulate` one by one."""
@@ -95,4 +96,4 @@ def simulate_many(
     scs = [resolve(s) for s in scenarios]
     pol = _as_policy(policy)
     dicts = _core.simulate_many([s.to_json() for s in scs], pol.name, pol._params_json(), threads, _scoring_json(scoring))
-    return [Episode._from_core(s, d) for s, d in zip(scs, dicts)]
+    return [Episode._from_core(s, d) for s, d in zip(scs, dicts, strict=True)]

@@ -8,7 +8,8 @@ N :class:`~colregs_gym.env.ColregsEnv` with those seeds.
 from __future__ import annotations
 
 import json
-from typing import Any, Optional, Sequence, Union
+from collections.abc import Sequence
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -58,12 +59,12 @@ class ColregsVectorEnv(VectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        autoreset_mode: Union[AutoresetMode, str] = AutoresetMode.NEXT_STEP,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         copy: bool = True,
-        render_mode: Optional[str] = None,
-        render_config: Optional[dict] = None,
-        scoring: Optional[dict] = None,
-        colregs_info: Optional[bool] = None,
+        render_mode: str | None = None,
+        render_config: dict | None = None,
+        scoring: dict | None = None,
+        colregs_info: bool | None = None,
         **config: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
@@ -83,6 +84,8 @@ class ColregsVectorEnv(VectorEnv):
             raise _core.InvalidValueError(
                 f"invalid value for `render_mode`: {render_mode!r} (allowed: None, 'rgb_array')"
             )
+        if scoring:
+            config = dict(config, scoring=scoring)  # the rules of the reward's tracker and of the report
         self._config_json = build_config(config)
         self._batch = _core.BatchCore(self._config_json, int(num_envs), _MODES[autoreset_mode])
         self._single = ColregsEnv(**config)  # spaces and docs; never stepped
@@ -98,7 +101,6 @@ class ColregsVectorEnv(VectorEnv):
         self._render_json = (
             _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
         )
-        self._scoring_json = dumps_checked(scoring, "scoring") if scoring else None
         tracks = self._single._tracks
         if colregs_info and not tracks:
             raise _core.InvalidValueError(
@@ -106,8 +108,6 @@ class ColregsVectorEnv(VectorEnv):
                 "(allowed: False or None, or record_tracks=True: the report is scored from the tracks)"
             )
         self.colregs_info = tracks if colregs_info is None else bool(colregs_info)
-        if self._scoring_json is not None:
-            _core.validate_scoring(self._scoring_json)
         self.copy = bool(copy)
         self.single_observation_space = self._single.observation_space
         self.single_action_space = self._single.action_space
@@ -130,14 +130,14 @@ class ColregsVectorEnv(VectorEnv):
         self._reset_called = False
 
     @property
-    def core(self) -> "_core.BatchCore":
+    def core(self) -> _core.BatchCore:
         return self._batch
 
     @property
     def config(self) -> dict:
         return json.loads(self._config_json)
 
-    def reset(self, *, seed: Optional[Union[int, Sequence[Optional[int]]]] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: int | Sequence[int | None] | None = None, options: dict | None = None):
         """Resets every env; ``seed`` an int (env i gets ``seed + i``) or a list of N seeds;
         ``options={"case": n}`` forces an Imazu case or thesis situation in every env."""
         case = reset_case(options)
@@ -176,16 +176,17 @@ class ColregsVectorEnv(VectorEnv):
     def step(self, actions: Any):
         if not self._reset_called:
             raise gym.error.ResetNeeded("Cannot call step() before reset()")
-        if self._discrete:
+        space = self.single_action_space
+        if isinstance(space, spaces.Discrete):
             a = np.asarray(actions)
             if a.shape != (self.num_envs,) or not np.issubdtype(a.dtype, np.integer):
                 raise _core.InvalidValueError(
                     f"invalid value for `actions`: shape {a.shape}, dtype {a.dtype} "
-                    f"(allowed: {self.num_envs} integers in [0, {self.single_action_space.n}))"
+                    f"(allowed: {self.num_envs} integers in [0, {space.n}))"
                 )
-            if np.any((a < 0) | (a >= self.single_action_space.n)):
+            if np.any((a < 0) | (a >= space.n)):
                 raise _core.InvalidValueError(
-                    f"invalid value for `actions`: {a.tolist()} (allowed: integers in [0, {self.single_action_space.n}))"
+                    f"invalid value for `actions`: {a.tolist()} (allowed: integers in [0, {space.n}))"
                 )
             self._actions[:, 0] = a
         else:
@@ -230,7 +231,7 @@ class ColregsVectorEnv(VectorEnv):
             reports = np.full(n, None, dtype=object)
             for i in np.flatnonzero(ended):
                 # SAME_STEP has already reset the env: its finished episode is the "last" one.
-                reports[i] = json.loads(self._batch.score_json(int(i), same_step, self._scoring_json))
+                reports[i] = json.loads(self._batch.score_json(int(i), same_step))
         if not same_step:
             infos = self._step_infos(terms, collision, goal)
             if reports is not None:
@@ -264,7 +265,7 @@ class ColregsVectorEnv(VectorEnv):
             return None
         return tuple(self._batch.render(i, self._render_json) for i in range(self.num_envs))
 
-    def env_copy(self, i: int) -> "_core.GymCore":
+    def env_copy(self, i: int) -> _core.GymCore:
         """A standalone copy of env ``i``'s core."""
         return self._batch.env_copy(int(i))
 
@@ -272,7 +273,7 @@ class ColregsVectorEnv(VectorEnv):
         self._single.close()
 
 
-def _check_seed(seed: Any, name: str) -> Optional[int]:
+def _check_seed(seed: Any, name: str) -> int | None:
     if seed is None:
         return None
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -280,7 +281,10 @@ def _check_seed(seed: Any, name: str) -> Optional[int]:
     return int(seed)
 
 
-def make_vec(env_id: str = "colregs_gym/Encounter-v0", num_envs: int = 1, **kwargs: Any) -> ColregsVectorEnv:
-    """The native vector env of a registered id, e.g. ``make_vec("colregs_gym/Imazu-v0", 64)``;
+def make_vec(env_id: str = "colregs_gym/Encounter-v1", num_envs: int = 1, **kwargs: Any) -> ColregsVectorEnv:
+    """The native vector env of a registered id, e.g. ``make_vec("colregs_gym/Imazu-v1", 64)``;
     same as ``gymnasium.make_vec(env_id, num_envs, vectorization_mode="vector_entry_point", **kwargs)``."""
-    return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    # Every colregs_gym id's vector_entry_point is ColregsVectorEnv, and gymnasium applies no wrapper
+    # in the vector_entry_point mode, so the env is the entry point's instance itself.
+    return cast(ColregsVectorEnv, env)

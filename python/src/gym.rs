@@ -301,7 +301,10 @@ impl PyGymEnv {
     /// The COLREGs report of the current episode so far, as JSON.
     #[pyo3(signature = (scoring_json = None))]
     fn score_json(&self, py: Python<'_>, scoring_json: Option<&str>) -> PyResult<String> {
-        let cfg = scoring_config(scoring_json)?;
+        let cfg = match scoring_json {
+            None => self.inner.config().scoring,
+            Some(_) => scoring_config(scoring_json)?,
+        };
         let rec = self.inner.history();
         py.detach(|| score_record(rec, &cfg)).py()
     }
@@ -495,8 +498,11 @@ impl PyBatchEnv {
         last: bool,
         scoring_json: Option<&str>,
     ) -> PyResult<String> {
-        let cfg = scoring_config(scoring_json)?;
         let env = self.env(i)?;
+        let cfg = match scoring_json {
+            None => env.config().scoring,
+            Some(_) => scoring_config(scoring_json)?,
+        };
         let rec = if last {
             env.last_episode()
         } else {

@@ -106,7 +106,7 @@ def test_simulate_many_equals_one_by_one_for_any_thread_count():
     for threads in (1, 2, 0):
         many = cg.simulate_many(specs, threads=threads)
         assert [e.scenario.name for e in many] == [e.scenario.name for e in single]
-        for a, b in zip(many, single):
+        for a, b in zip(many, single, strict=True):
             assert np.array_equal(a.own, b.own) and np.array_equal(a.targets, b.targets)
     with pytest.raises(cg.InvalidValueError, match="threads"):
         cg.simulate_many(specs, threads=-1)

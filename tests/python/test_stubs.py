@@ -54,8 +54,8 @@ def stub_params(fn: ast.FunctionDef) -> list[tuple[str, object]]:
     args = fn.args
     positional = args.posonlyargs + args.args
     defaults = [NO] * (len(positional) - len(args.defaults)) + [_literal(d) for d in args.defaults]
-    params = list(zip([a.arg for a in positional], defaults))
-    params += [(a.arg, NO if d is None else _literal(d)) for a, d in zip(args.kwonlyargs, args.kw_defaults)]
+    params = list(zip([a.arg for a in positional], defaults, strict=True))
+    params += [(a.arg, NO if d is None else _literal(d)) for a, d in zip(args.kwonlyargs, args.kw_defaults, strict=True)]
     if params and params[0][0] in ("self", "cls") and "staticmethod" not in decorators(fn):
         params = params[1:]
     return params
@@ -89,7 +89,7 @@ def _literal(node: ast.AST) -> object:
 def same_params(stub_p, compiled_p) -> bool:
     if [n for n, _ in stub_p] != [n for n, _ in compiled_p]:
         return False
-    for (_, s), (_, c) in zip(stub_p, compiled_p):
+    for (_, s), (_, c) in zip(stub_p, compiled_p, strict=True):
         if (s is NO) != (c is NO):
             return False
         # PyO3 shows a default it cannot print as `...`; the stub then holds the real value.

@@ -22,6 +22,7 @@ use crate::presets::{
 };
 use crate::reward::{RewardConfig, RiskParams};
 use crate::scenario::Scenario;
+use crate::scoring::ScoringConfig;
 
 /// Where each episode's scenario comes from (`"type"`-tagged).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,7 +153,12 @@ pub struct EnvConfig {
     pub risk: RiskParams,
     /// Reward terms and weights.
     pub reward: RewardConfig,
-    /// Encounter classifier for the observation and the COLREGs reward. Default `two_angle`.
+    /// The rules of the road: the COLREGs scoring constants (`shared/reference/colregs-scoring.md`),
+    /// read by the encounter tracker that the reward and the observation use, and by the episode's
+    /// COLREGs report. Default: the reference's.
+    pub scoring: ScoringConfig,
+    /// Encounter classifier that freezes the roles of the reward and the observation. Default
+    /// `two_angle` (the scoring reference's; the COLREGs report always uses it).
     pub classifier: Classifier,
     /// Record the episode ([`crate::sim::Episode`]: states, set-points, forces, cross-track and
     /// progress, for scoring and rendering); off, only the actions, the effort and the contact are
@@ -174,6 +180,7 @@ impl Default for EnvConfig {
             observation: ObsConfig::default(),
             risk: RiskParams::default(),
             reward: RewardConfig::default(),
+            scoring: ScoringConfig::default(),
             classifier: Classifier::default(),
             record_tracks: true,
             record_every: 1,
@@ -203,6 +210,9 @@ impl EnvConfig {
         self.observation.validate("observation")?;
         self.risk.validate("risk")?;
         self.reward.validate("reward")?;
+        self.scoring
+            .validate()
+            .map_err(|e| prefix_field(e, "scoring"))?;
         Ok(())
     }
 

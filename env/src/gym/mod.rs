@@ -139,7 +139,8 @@ struct Presets {
 ///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position) and
 ///    `Runner::step`, in which 3. the targets act and every vessel's controller gives τ and is
 ///    integrated, then 4. LOS bookkeeping, the contact check and the record;
-/// 5. COLREGs assessment: CPA, risk, encounter roles ([`RewardState::step`]);
+/// 5. COLREGs assessment: the encounter tracker has seen every simulation step; CPA, risk and the
+///    roles' penalties from it ([`RewardState::step`]);
 /// 6. reward terms;
 /// 7. termination (collision, or goal when the scenario stops there) and truncation (duration);
 /// 8. the history sample and the observation.
@@ -279,7 +280,7 @@ impl GymEnv {
         self.map = action_map(&self.config, &self.scenario);
         let c = &self.config;
         let world = self.run.world();
-        self.reward.reset(world, &c.reward, &c.risk, c.classifier);
+        self.reward.reset(world, &c.scoring, c.classifier, &c.risk);
         self.last_action = [0.0; 2];
         let k = world.targets.len();
         self.actions.clear();
@@ -329,6 +330,7 @@ impl GymEnv {
                 .map
                 .setpoint(a, self.run.world().own_guide.los_out.psi_d);
             self.run.step(sp);
+            self.reward.observe(self.run.world());
             ran += 1;
         }
         let world = self.run.world();
@@ -341,7 +343,6 @@ impl GymEnv {
             world,
             &c.reward,
             &c.risk,
-            c.classifier,
             ran,
             decision_steps,
             collision && !had_contact,

@@ -166,7 +166,7 @@ pub const TARGET_FEATURES: [Feature; TARGET_DIM] = [
     ),
     feat(
         "engaged",
-        "1 when the target's COLREGs role is frozen (reward.detect_*)",
+        "1 while the target's COLREGs role is frozen (the encounter tracker: detected, not yet past and clear)",
         0.0,
         1.0,
     ),
@@ -217,7 +217,7 @@ pub const TARGET_FEATURES: [Feature; TARGET_DIM] = [
     ),
     feat(
         "course_change",
-        "Γ(ψ − ψ_ref) / π, own heading change since the role froze (0 if not engaged)",
+        "(χ − χ₀) / π, own course change over ground since detection (0 if not engaged)",
         -1.0,
         1.0,
     ),
@@ -390,11 +390,7 @@ pub fn write(
             (0.0, 1.0)
         };
         let (engaged, change, sit) = match a.role {
-            Some(role) => (
-                1.0,
-                wrap_pi(s.psi - a.heading_ref) / std::f64::consts::PI,
-                role,
-            ),
+            Some(role) => (1.0, a.course_change / std::f64::consts::PI, role),
             None => (0.0, 0.0, a.situation),
         };
         let mut hot = [0.0; 6];

@@ -288,6 +288,11 @@ impl EncounterTracker {
         &self.pairs
     }
 
+    /// The classifier that freezes the situations.
+    pub fn classifier(&self) -> Classifier {
+        self.classifier
+    }
+
     /// The own ship's signals at the latest sample.
     pub fn own(&self) -> &OwnTrack {
         &self.own
@@ -300,11 +305,7 @@ impl EncounterTracker {
 
     /// Feeds the next sample: the own state and one state per target, `[x, y, ψ, u, v, r]`.
     /// Returns whether this sample confirmed a Rule 8(b) wiggle.
-    pub fn observe<'a>(
-        &mut self,
-        own: &[f64; 6],
-        targets: impl IntoIterator<Item = &'a [f64; 6]>,
-    ) -> bool {
+    pub fn observe(&mut self, own: &[f64; 6], targets: impl IntoIterator<Item = [f64; 6]>) -> bool {
         let k = self.k;
         let o = ShipSample::of(own);
         // 1. Own signals.
@@ -319,7 +320,7 @@ impl EncounterTracker {
         let (ranges, enc) = (&self.cfg.ranges, &self.cfg.encounter);
         let cos_clear = enc.clear_angle_deg.to_radians().cos();
         for (p, tgt) in self.pairs.iter_mut().zip(targets) {
-            let g = ShipSample::of(tgt);
+            let g = ShipSample::of(&tgt);
             let d = g.position - o.position;
             let r = d.norm();
             p.range = r;
@@ -381,7 +382,7 @@ impl EncounterTracker {
     ) -> EncounterTracker {
         let mut tr = EncounterTracker::new(cfg, classifier, targets.len());
         for (k, s) in own.iter().enumerate() {
-            tr.observe(s, targets.iter().map(|t| &t[k]));
+            tr.observe(s, targets.iter().map(|t| t[k]));
         }
         tr
     }
