@@ -241,14 +241,12 @@ pub fn overtake_angle(a: Vec2, c: Vec2, w: Vec2) -> f64 {
     wrap_2pi(bearing(c, a) - bearing(c, w))
 }
 
-/// Upper bound on the world ids kept distinct in cluster keys (ids are folded modulo this).
-const KEY_BITS: usize = 128;
-
 /// One obstacle (a target, or a cluster of targets) as SBG sees it this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Obstacle {
-    /// Bit set of member ids.
-    key: u128,
+    /// The member ids, ascending: `members[start..start + count]` of the pilot's scratch list (the
+    /// obstacle's identity, exact for any number of targets).
+    start: usize,
     /// Union-find root (index into `others`) of the members.
     root: usize,
     count: usize,
@@ -263,7 +261,8 @@ struct Obstacle {
 /// The obstacle SBG is avoiding, and its plan.
 #[derive(Debug, Clone, PartialEq)]
 struct Active {
-    key: u128,
+    /// The member ids of the obstacle when it was planned, ascending.
+    members: Vec<usize>,
     /// The id of the member nearest the own ship at planning: it identifies the obstacle while clusters
     /// form and split.
     anchor: usize,
@@ -293,6 +292,8 @@ pub struct SetBasedGuidance {
     oa_los: Los,
     /// Scratch, reused every step.
     obstacles: Vec<Obstacle>,
+    /// Member ids of this step's obstacles (see [`Obstacle::start`]).
+    members: Vec<usize>,
     parent: Vec<usize>,
 }
 
@@ -309,6 +310,7 @@ impl SetBasedGuidance {
             oa_path: None,
             oa_los: Los::default(),
             obstacles: Vec::new(),
+            members: Vec::new(),
             parent: Vec::new(),
         })
     }
@@ -373,15 +375,16 @@ impl SetBasedGuidance {
             self.parent[i] = r;
         }
         self.obstacles.clear();
+        self.members.clear();
         for i in 0..n {
             if !usable(&others[i]) || self.parent[i] != i {
                 continue;
             }
-            let (mut key, mut count, mut sp, mut sv) =
-                (0u128, 0usize, Vec2::zeros(), Vec2::zeros());
+            let start = self.members.len();
+            let (mut count, mut sp, mut sv) = (0usize, Vec2::zeros(), Vec2::zeros());
             for (j, o) in others.iter().enumerate().skip(i) {
                 if usable(o) && self.parent[j] == i {
-                    key |= 1u128 << (o.id % KEY_BITS);
+                    self.members.push(o.id);
                     count += 1;
                     sp += o.position;
                     sv += o.velocity;
@@ -403,8 +406,9 @@ impl SetBasedGuidance {
                 )
             };
             let (sigma, sigma_dot) = sigma_and_rate(p, v_pf, centre, velocity);
+            self.members[start..].sort_unstable();
             self.obstacles.push(Obstacle {
-                key,
+                start,
                 root: i,
                 count,
                 centre,
@@ -415,6 +419,11 @@ impl SetBasedGuidance {
                 sigma_dot,
             });
         }
+    }
+
+    /// The member ids of `ob`, ascending.
+    fn members_of(&self, ob: &Obstacle) -> &[usize] {
+        &self.members[ob.start..ob.start + ob.count]
     }
 
     /// Step 1 for an obstacle: the governing situation (for a cluster, the most demanding member:
@@ -528,7 +537,7 @@ impl SetBasedGuidance {
             self.oa_path = Path::new("sbg.oa_waypoints", &pts[..plan.count + 2]).ok();
         }
         self.active = Some(Active {
-            key: ob.key,
+            members: self.members_of(&ob).to_vec(),
             anchor,
             situation,
             side,
@@ -556,12 +565,17 @@ impl SetBasedGuidance {
     /// Algorithm 2 for this step.
     fn mode_switch(&mut self, input: &PilotInput) {
         if self.mode == Mode::ObstacleAvoidance {
-            let Some(active) = self.active.clone() else {
+            // The fields this needs, not a clone of the plan (a step does not allocate).
+            let Some((anchor, stand_on, net_fired)) = self
+                .active
+                .as_ref()
+                .map(|a| (a.anchor, a.side.is_none(), a.net_fired))
+            else {
                 self.enter_path_following();
                 return;
             };
             // The obstacle that now contains the anchor.
-            let anchor_idx = input.others.iter().position(|o| o.id == active.anchor);
+            let anchor_idx = input.others.iter().position(|o| o.id == anchor);
             let ob = anchor_idx.and_then(|j| {
                 let root = *self.parent.get(j)?;
                 self.obstacles.iter().copied().find(|o| o.root == root)
@@ -570,12 +584,16 @@ impl SetBasedGuidance {
                 None => self.enter_path_following(),
                 Some(ob) if ob.sigma_dot >= 0.0 => self.enter_path_following(),
                 Some(ob) if ob.sigma <= ob.outer => {
-                    if ob.key != active.key {
+                    let same = self
+                        .active
+                        .as_ref()
+                        .is_some_and(|a| a.members.as_slice() == self.members_of(&ob));
+                    if !same {
                         // The cluster changed: plan again for the new obstacle.
                         self.plan(input, ob, false);
                     } else if self.params.stand_on_net
-                        && active.side.is_none()
-                        && !active.net_fired
+                        && stand_on
+                        && !net_fired
                         && ob.sigma <= self.params.net_radius_m
                     {
                         self.plan(input, ob, true);
@@ -654,7 +672,7 @@ impl Pilot for SetBasedGuidance {
             .obstacles
             .iter()
             .map(|o| {
-                let ids: Vec<usize> = (0..KEY_BITS).filter(|b| o.key >> b & 1 == 1).collect();
+                let ids = self.members_of(o).to_vec();
                 json!({
                     "centre": [o.centre.x, o.centre.y],
                     "inner_m": o.inner,
@@ -663,7 +681,10 @@ impl Pilot for SetBasedGuidance {
                     "ids": ids,
                     "sigma_m": o.sigma,
                     "sigma_dot_mps": o.sigma_dot,
-                    "active": self.active.as_ref().is_some_and(|a| a.key == o.key),
+                    "active": self
+                        .active
+                        .as_ref()
+                        .is_some_and(|a| a.members.as_slice() == self.members_of(o)),
                 })
             })
             .collect();
@@ -909,5 +930,28 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("net_radius_m"));
+    }
+
+    #[test]
+    fn obstacle_identity_is_exact_for_ids_128_apart() {
+        // Two far-apart targets whose world ids differ by 128 (a bit set of 128 bits would fold them
+        // onto one key): each is its own obstacle, with its own member list.
+        let obs = |id: usize, x: f64| Observed {
+            id,
+            position: Vec2::new(x, 0.0),
+            velocity: Vec2::zeros(),
+            heading: 0.0,
+            course: 0.0,
+            speed: 0.0,
+            length: 8.5,
+            beam: 2.9,
+        };
+        let mut p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        let others = [obs(1, 1000.0), obs(129, -1000.0)];
+        p.build_obstacles(Vec2::zeros(), Vec2::new(5.0, 0.0), &others);
+        assert_eq!(p.obstacles.len(), 2);
+        assert_eq!(p.members_of(&p.obstacles[0]), &[1]);
+        assert_eq!(p.members_of(&p.obstacles[1]), &[129]);
+        assert_ne!(p.members_of(&p.obstacles[0]), p.members_of(&p.obstacles[1]));
     }
 }

@@ -30,6 +30,7 @@ use colregs_env::encounter::{classify, Classifier, PairGeometry, Situation};
 use colregs_env::error::{check, EnvError, Result};
 use colregs_env::frame::{body_to_ned, cross, unit, wrap_pi, Vec2};
 use colregs_env::pilot::{Pilot, PilotInput};
+use colregs_env::scoring::RoleMemory;
 use colregs_env::vessel::VesselParams;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -343,11 +344,10 @@ struct Threat {
     standing_on: bool,
 }
 
-/// Per-target memory: the frozen situation, and whether a stand-on action has started (with the
-/// course the own ship stood on until then).
+/// Per-threat stand-on state (beside its frozen situation in the [`RoleMemory`]): whether a stand-on
+/// action has started, with the course the own ship stood on until then.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Memory {
-    situation: Option<Situation>,
     acting: bool,
     stood_on_course: f64,
 }
@@ -374,8 +374,8 @@ pub struct VelocityObstacle {
     /// heading is used until the next decision).
     held: SetPoint,
     following: bool,
-    /// `(target id, memory)` of the present threats.
-    memory: Vec<(usize, Memory)>,
+    /// The frozen situation and stand-on state of each present threat.
+    memory: RoleMemory<Memory>,
     threats: Vec<Threat>,
     choice: Choice,
     /// `(vessel, top speed)`: the top speed is a bisection, computed once per vessel model.
@@ -394,7 +394,7 @@ impl VelocityObstacle {
             last_t: f64::NEG_INFINITY,
             held: SetPoint::default(),
             following: true,
-            memory: Vec::new(),
+            memory: RoleMemory::default(),
             threats: Vec::new(),
             choice: Choice::default(),
             top_speed: None,
@@ -413,24 +413,6 @@ impl VelocityObstacle {
                 self.top_speed = Some((*v, u));
                 u
             }
-        }
-    }
-
-    /// The memory of target `id`, created if needed (a short list: only current threats have one).
-    fn memory_mut(&mut self, id: usize) -> &mut Memory {
-        let k = match self.memory.iter().position(|(i, _)| *i == id) {
-            Some(k) => k,
-            None => {
-                self.memory.push((id, Memory::default()));
-                self.memory.len() - 1
-            }
-        };
-        &mut self.memory[k].1
-    }
-
-    fn forget(&mut self, id: usize) {
-        if let Some(k) = self.memory.iter().position(|(i, _)| *i == id) {
-            self.memory.swap_remove(k);
         }
     }
 
@@ -463,22 +445,16 @@ impl VelocityObstacle {
             let threat_cur = is_threat(&c_cur);
             let threat_nom = threat_on_nominal && is_threat(&c_nom);
             if !(threat_cur || threat_nom) {
-                self.forget(o.id);
+                self.memory.release(o.id);
                 continue;
             }
-            let mem = self.memory_mut(o.id);
+            // The situation is classified when the target first becomes a threat and frozen.
+            let (situation, mem) = self.memory.engage(o.id, || {
+                let g = PairGeometry::new(p_a, s.psi, s.speed(), o.position, o.heading, o.speed);
+                classify(classifier, &g)
+            });
             // The CPA that makes it a threat (the present one first).
             let c = if threat_cur { c_cur } else { c_nom };
-            let situation = match mem.situation {
-                Some(sit) => sit,
-                None => {
-                    let g =
-                        PairGeometry::new(p_a, s.psi, s.speed(), o.position, o.heading, o.speed);
-                    let sit = classify(classifier, &g);
-                    mem.situation = Some(sit);
-                    sit
-                }
-            };
             let range = (o.position - p_a).norm();
             let mut standing_on = false;
             let mut ban_port = false;

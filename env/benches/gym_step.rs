@@ -41,7 +41,9 @@ fn single(c: &mut Criterion) {
         g.throughput(Throughput::Elements(1));
         g.bench_function(name, |b| {
             b.iter(|| {
-                let r = env.step(black_box(&ACTION.map(f64::from)), &mut obs).expect("step");
+                let r = env
+                    .step(black_box(&ACTION.map(f64::from)), &mut obs)
+                    .expect("step");
                 // Episodes last ~500 steps; the reset is amortised into the figure.
                 if r.terminated || r.truncated {
                     env.reset(None, None, &mut obs).expect("reset");

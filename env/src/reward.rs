@@ -39,7 +39,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cpa::Cpa;
+use crate::cpa::{cpa, Cpa};
 use crate::encounter::{classify, Classifier, PairGeometry, Situation};
 use crate::error::{check, EnvError, Result};
 use crate::frame::{bearing, ned_to_body, wrap_180, Vec2};
@@ -377,6 +377,12 @@ impl RewardState {
         &self.tracker
     }
 
+    /// Exchanges the tracker with `other` (an env keeps the finished episode's tracker for its
+    /// report; [`RewardState::reset`] then starts the one it received afresh).
+    pub fn swap_tracker(&mut self, other: &mut EncounterTracker) {
+        std::mem::swap(&mut self.tracker, other);
+    }
+
     /// Starts an episode on `world`: a tracker with the rules `scoring` and `classifier`, fed the
     /// first sample, and the initial assessment.
     pub fn reset(
@@ -404,6 +410,7 @@ impl RewardState {
     #[inline]
     pub fn observe(&mut self, world: &World) {
         self.tracker.observe(
+            world.t,
             &world.own.state.as_array(),
             world.targets.iter().map(|t| t.ship.state.as_array()),
         );
@@ -426,8 +433,8 @@ impl RewardState {
         {
             let t = ShipSample::of(&tgt.ship.state.as_array());
             let d = t.position - own.position;
-            let range = p.range;
-            let c = p.cpa;
+            let range = d.norm();
+            let c = cpa(own.position, own.velocity, t.position, t.velocity);
             a.range = range;
             a.rel_pos_body = ned_to_body(psi, d);
             a.rel_vel_body = ned_to_body(psi, t.velocity - own.velocity);
@@ -442,7 +449,12 @@ impl RewardState {
                 }
                 _ => {
                     let g = PairGeometry::new(
-                        own.position, own.heading, own.speed, t.position, t.heading, t.speed,
+                        own.position,
+                        own.heading,
+                        own.speed,
+                        t.position,
+                        t.heading,
+                        t.speed,
                     );
                     a.situation = classify(classifier, &g);
                     a.course_change = 0.0;
@@ -488,9 +500,13 @@ impl RewardState {
                     let p = match role {
                         Situation::HeadOn => port,
                         Situation::CrossingGiveWay => {
-                            port + ahead(&|al| gw.s15_alpha_min_deg < al && al < gw.s15_alpha_max_deg)
+                            port + ahead(&|al| {
+                                gw.s15_alpha_min_deg < al && al < gw.s15_alpha_max_deg
+                            })
                         }
-                        Situation::OvertakingGiveWay => ahead(&|al| al.abs() < gw.s13_ahead_alpha_deg),
+                        Situation::OvertakingGiveWay => {
+                            ahead(&|al| al.abs() < gw.s13_ahead_alpha_deg)
+                        }
                         Situation::CrossingStandOn => stand_on + port,
                         Situation::OvertakenStandOn => stand_on,
                         Situation::None => 0.0,

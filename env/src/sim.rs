@@ -56,6 +56,27 @@ pub struct Episode {
     pub outcome: Outcome,
 }
 
+impl Default for Episode {
+    /// An empty record.
+    fn default() -> Self {
+        Episode {
+            scenario: String::new(),
+            policy: String::new(),
+            dt: 0.0,
+            t: Vec::new(),
+            own: Vec::new(),
+            targets: Vec::new(),
+            tau: Vec::new(),
+            setpoint: Vec::new(),
+            cross_track: Vec::new(),
+            progress: Vec::new(),
+            effort_s: 0.0,
+            collision: None,
+            outcome: Outcome::TimeLimit,
+        }
+    }
+}
+
 impl Episode {
     pub fn len(&self) -> usize {
         self.t.len()
@@ -153,24 +174,25 @@ impl Runner {
         policy: String,
         record: RecordConfig,
     ) -> Result<Runner> {
+        Runner::reusing(scenario, factory, policy, record, &mut Episode::default())
+    }
+
+    /// [`Runner::new`], recording into `buffers`' allocations (taken, and cleared; left alone on an
+    /// error): an env that runs episode after episode reuses its previous record's memory.
+    pub fn reusing(
+        scenario: &Scenario,
+        factory: &dyn PilotFactory,
+        policy: String,
+        record: RecordConfig,
+        buffers: &mut Episode,
+    ) -> Result<Runner> {
         let world = World::from_scenario(scenario, factory)?;
         let every = record.every.max(1);
         let n_steps = scenario.n_steps();
-        let mut ep = Episode {
-            scenario: scenario.name.clone(),
-            policy,
-            dt: scenario.dt_s,
-            t: Vec::new(),
-            own: Vec::new(),
-            targets: Vec::new(),
-            tau: Vec::new(),
-            setpoint: Vec::new(),
-            cross_track: Vec::new(),
-            progress: Vec::new(),
-            effort_s: 0.0,
-            collision: None,
-            outcome: Outcome::TimeLimit,
-        };
+        let mut ep = std::mem::take(buffers);
+        ep.scenario.clone_from(&scenario.name);
+        ep.policy = policy;
+        ep.dt = scenario.dt_s;
         ep.clear(world.targets.len(), n_steps / every + 2, record.tracks);
         let mut run = Runner {
             world,
@@ -235,7 +257,7 @@ impl Runner {
             self.ep.tau.push(w.own.tau);
             self.row_open = false;
         }
-        if self.world.step_count % self.record.every == 0 || self.outcome().is_some() {
+        if self.world.step_count.is_multiple_of(self.record.every) || self.outcome().is_some() {
             self.push_sample();
         }
     }

@@ -13,10 +13,10 @@ use colregs_env::gym::{
 };
 use colregs_env::presets::{RandomConfig, THESIS_NAMES};
 use colregs_env::reward::N_TERMS;
+use colregs_env::scoring::{score_episode, ScoringConfig};
 use colregs_env::{simulate, CoreFactory, Outcome, PathFollowing, Scenario};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
 
 /// A float32 action as the float64 the core takes (exactly).
 fn act(a: &[f32]) -> Vec<f64> {
@@ -555,7 +555,9 @@ fn run_singles(config: &EnvConfig, n: usize, mode: Autoreset, actions: &[Vec<f32
                 pending[i] = false;
                 (0.0, false, false, [0.0f64; N_TERMS])
             } else {
-                let o = envs[i].step(&act(&a[2 * i..2 * i + 2]), &mut obs[i]).unwrap();
+                let o = envs[i]
+                    .step(&act(&a[2 * i..2 * i + 2]), &mut obs[i])
+                    .unwrap();
                 let terms = o.terms.to_array();
                 if o.terminated || o.truncated {
                     match mode {
@@ -856,7 +858,12 @@ fn record_every_decision_step_samples_the_decisions() {
     env.reset(Some(3), None, &mut o).unwrap();
     while !env.step(&[0.2, 0.0], &mut o).unwrap().truncated {}
     // The reset sample and one per decision step of 0.5 s.
-    let t: Vec<f64> = env.history().t.iter().map(|t| (t * 10.0).round() / 10.0).collect();
+    let t: Vec<f64> = env
+        .history()
+        .t
+        .iter()
+        .map(|t| (t * 10.0).round() / 10.0)
+        .collect();
     assert_eq!(t, [0.0, 0.5, 1.0, 1.5, 2.0]);
 }
 
@@ -1004,4 +1011,44 @@ fn a_batch_step_without_resets_does_not_allocate() {
         }
         assert!(checked > 100);
     });
+}
+
+// ---- the COLREGs report ----------------------------------------------------------------------
+
+#[test]
+fn the_online_report_is_the_scorer_on_the_record_with_or_without_tracks() {
+    for (source, case) in [
+        (imazu(), Some(7)),
+        (imazu(), Some(16)),
+        (thesis(None), Some(3)),
+        (short_random(120.0), None),
+    ] {
+        let mut reports = Vec::new();
+        for tracks in [true, false] {
+            let mut c = with_source(source.clone());
+            c.record_tracks = tracks;
+            let mut env = GymEnv::new(c).unwrap();
+            let mut o = vec![0.0f32; env.obs_dim()];
+            env.reset(Some(5), case, &mut o).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(2);
+            let mut a = [0.0f32; 2];
+            loop {
+                random_action(&mut rng, 2, &mut a);
+                let r = env.step(&act(&a), &mut o).unwrap();
+                if r.terminated || r.truncated {
+                    break;
+                }
+            }
+            let online = env.colregs_report(false).unwrap();
+            if tracks {
+                let offline = score_episode(env.history(), &ScoringConfig::default()).unwrap();
+                assert_eq!(online, offline, "{}", env.scenario().name);
+            }
+            // After the next reset the finished episode's report is still there.
+            env.reset(None, case, &mut o).unwrap();
+            assert_eq!(env.colregs_report(true).unwrap(), online);
+            reports.push(online);
+        }
+        assert_eq!(reports[0], reports[1], "tracks on and off");
+    }
 }

@@ -304,7 +304,7 @@ fn stand_on_manoeuvres_before_close_quarters_are_penalised() {
     let own = &env.history().own;
     let tgt = &env.history().targets[0];
     let j = 10; // after 5 s of turning
-    // The record holds every simulation step: decision step j is sample j · decision_steps.
+                // The record holds every simulation step: decision step j is sample j · decision_steps.
     let s = j * EnvConfig::default().decision_steps;
     let cog = |x: &[f64; 6]| x[2] + x[4].atan2(x[3]);
     let dpsi = colregs_env::frame::wrap_pi(cog(&own[s]) - cog(&own[0])).to_degrees();

@@ -154,8 +154,8 @@ class ColregsEnv(gym.Env):
     ## Episode End
     Terminated on hull contact with a target or on reaching the last waypoint; truncated when the
     scenario's duration runs out (the core's own limit: no extra ``TimeLimit``). The final step's
-    ``info["colregs"]`` holds the episode's COLREGs compliance report (not with
-    ``record_tracks=False``, which keeps no tracks to score, for speed).
+    ``info["colregs"]`` holds the episode's COLREGs compliance report, from the encounter tracker that
+    has seen every simulation step (with or without ``record_tracks``).
 
     ## Arguments
     ``gymnasium.make("colregs_gym/Encounter-v1", **config)`` with any of ``source``,
@@ -207,8 +207,11 @@ class ColregsEnv(gym.Env):
         self._config_json = build_config(config)
         self._core = _core.GymCore(self._config_json)
         self._config_json = self._core.config_json()
-        # Without tracks there is nothing to score: no report in the final info.
-        self._tracks = bool(json.loads(self._config_json)["record_tracks"])
+        cfg = json.loads(self._config_json)
+        self._tracks = bool(cfg["record_tracks"])
+        # The report comes from the online encounter tracker (no tracks needed) with the reference's
+        # classifier; with the thesis classifier it is scored from the record.
+        self._reportable = self._tracks or cfg["classifier"] == "two_angle"
         self._render_user = dict(render_config or {})
         self._render_json = None
         if render_config:
@@ -310,7 +313,7 @@ class ColregsEnv(gym.Env):
             "collision": bool(collision),
             "goal": bool(goal),
         }
-        if final and self._tracks:
+        if final and self._reportable:
             info["colregs"] = json.loads(self._core.score_json())
         return info
 
@@ -368,11 +371,12 @@ class ColregsEnv(gym.Env):
         return self._core.history()
 
     def colregs_report(self) -> dict:
-        """The COLREGs report of the episode so far (needs ``record_tracks``, the default)."""
-        if not self._tracks:
+        """The COLREGs report of the episode so far (from the online encounter tracker; with
+        ``classifier="thesis"`` it needs ``record_tracks``, the default)."""
+        if not self._reportable:
             raise _core.InvalidValueError(
-                "invalid value for `record_tracks`: False (allowed: True, to score the episode: "
-                "colregs_report needs the tracks)"
+                "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, or the "
+                "classifier 'two_angle', to score the episode)"
             )
         return json.loads(self._core.score_json())
 

@@ -41,8 +41,8 @@ class ColregsVecEnv(VecEnv):
         num_envs: number of environments.
         seed: env ``i`` is seeded ``seed + i`` at the first reset (None: drawn from entropy).
         render_mode: ``None`` or ``"rgb_array"``.
-        colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default:
-            unless ``record_tracks=False``; False is faster).
+        colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default
+            True, from the online encounter tracker; False is a little faster).
         **config: the env config (see :class:`colregs_gym.ColregsEnv`).
 
     ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
@@ -161,10 +161,10 @@ class ColregsVecEnv(VecEnv):
             elif method_name == "history":
                 out.append(core.history(i))
             elif method_name == "colregs_report":
-                if not self._single._tracks:
+                if not self._single._reportable:
                     raise _core.InvalidValueError(
-                        "invalid value for `record_tracks`: False (allowed: True, to score the episode: "
-                        "colregs_report needs the tracks)"
+                        "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, "
+                        "or the classifier 'two_angle', to score the episode)"
                     )
                 out.append(json.loads(core.score_json(i)))
             else:

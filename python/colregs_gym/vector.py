@@ -41,11 +41,10 @@ class ColregsVectorEnv(VectorEnv):
         copy: return copies of the observation and reward buffers (default True); with False the same
             arrays are returned every step and overwritten by the next one (fastest).
         render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
-        colregs_info: score every finished episode and put its COLREGs report in the infos (default:
-            when tracks are recorded, i.e. unless ``record_tracks=False``); False saves the scoring
-            cost in training. ``record_tracks=False`` as well skips the tracks (about 1.2× faster at
-            16 and 1024 envs); True with ``record_tracks=False`` is refused, as there is nothing to
-            score.
+        colregs_info: put every finished episode's COLREGs report in the infos (default True: the
+            online encounter tracker has it, tracks or not; with ``classifier="thesis"`` it is scored
+            from the tracks, so it then needs ``record_tracks``). ``record_tracks=False`` skips the
+            per-simulation-step record, which training does not read (faster).
         **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
 
     Infos are dicts of arrays with boolean masks (``infos["_key"]``), laid out as Gymnasium's
@@ -101,13 +100,13 @@ class ColregsVectorEnv(VectorEnv):
         self._render_json = (
             _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
         )
-        tracks = self._single._tracks
-        if colregs_info and not tracks:
+        reportable = self._single._reportable
+        if colregs_info and not reportable:
             raise _core.InvalidValueError(
-                "invalid value for `colregs_info`: True with record_tracks=False "
-                "(allowed: False or None, or record_tracks=True: the report is scored from the tracks)"
+                "invalid value for `colregs_info`: True with record_tracks=False and classifier 'thesis' "
+                "(allowed: False or None, record_tracks=True, or the classifier 'two_angle')"
             )
-        self.colregs_info = tracks if colregs_info is None else bool(colregs_info)
+        self.colregs_info = reportable if colregs_info is None else bool(colregs_info)
         self.copy = bool(copy)
         self.single_observation_space = self._single.observation_space
         self.single_action_space = self._single.action_space

@@ -3,13 +3,11 @@
 
 use std::sync::Arc;
 
-use colregs_env::gym::{
-    Autoreset, BatchBuffers, BatchEnv, EnvConfig, GymEnv, SharedFactory,
-};
-use colregs_env::sim::Episode;
+use colregs_env::gym::{Autoreset, BatchBuffers, BatchEnv, EnvConfig, GymEnv, SharedFactory};
 use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
 use colregs_env::scoring::{score_episode, ScoringConfig};
+use colregs_env::sim::Episode;
 use colregs_env::{EnvError, Pilot, Vec2, VesselState};
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
@@ -298,15 +296,18 @@ impl PyGymEnv {
         record_dict(py, self.inner.history(), self.inner.history_actions())
     }
 
-    /// The COLREGs report of the current episode so far, as JSON.
+    /// The COLREGs report of the current episode so far, as JSON: the env's own (its `scoring`
+    /// config, from the online encounter tracker), or the record scored under `scoring_json`.
     #[pyo3(signature = (scoring_json = None))]
     fn score_json(&self, py: Python<'_>, scoring_json: Option<&str>) -> PyResult<String> {
-        let cfg = match scoring_json {
-            None => self.inner.config().scoring,
-            Some(_) => scoring_config(scoring_json)?,
-        };
-        let rec = self.inner.history();
-        py.detach(|| score_record(rec, &cfg)).py()
+        match scoring_json {
+            None => Ok(self.inner.colregs_report(false).py()?.to_json()),
+            Some(_) => {
+                let cfg = scoring_config(scoring_json)?;
+                let rec = self.inner.history();
+                py.detach(|| score_record(rec, &cfg)).py()
+            }
+        }
     }
 
     /// The scenario of the current episode, as JSON.
@@ -499,10 +500,10 @@ impl PyBatchEnv {
         scoring_json: Option<&str>,
     ) -> PyResult<String> {
         let env = self.env(i)?;
-        let cfg = match scoring_json {
-            None => env.config().scoring,
-            Some(_) => scoring_config(scoring_json)?,
-        };
+        if scoring_json.is_none() {
+            return Ok(env.colregs_report(last).py()?.to_json());
+        }
+        let cfg = scoring_config(scoring_json)?;
         let rec = if last {
             env.last_episode()
         } else {

@@ -242,7 +242,10 @@ pub fn simulate_many<'py>(
         .py()?;
     episodes
         .into_iter()
-        .map(|scored| { let (ep, rep) = scored.py()?; episode_dict(py, &ep, Some(&rep)) })
+        .map(|scored| {
+            let (ep, rep) = scored.py()?;
+            episode_dict(py, &ep, Some(&rep))
+        })
         .collect()
 }
 

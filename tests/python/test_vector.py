@@ -403,35 +403,46 @@ def test_colregs_info_can_be_switched_off_without_changing_the_episodes():
 
 
 @pytest.mark.parametrize("mode", MODES)
-def test_without_tracks_episodes_are_the_same_and_carry_no_report(mode):
-    # record_tracks=False keeps no tracks, so nothing is scored: colregs_info follows it by default,
-    # and asking for reports anyway is refused up front (not at the first episode end).
+def test_without_tracks_episodes_and_reports_are_the_same(mode):
+    # record_tracks=False keeps no record, but the COLREGs report comes from the online encounter
+    # tracker, which has seen every simulation step: the same episodes, the same reports.
     src = {"type": "thesis", "name": "head_on"}
     a = cg.ColregsVectorEnv(num_envs=3, autoreset_mode=mode, source=src)
     b = cg.ColregsVectorEnv(num_envs=3, autoreset_mode=mode, source=src, record_tracks=False)
-    assert a.colregs_info and not b.colregs_info
+    assert a.colregs_info and b.colregs_info
     a.reset(seed=4)
     b.reset(seed=4)
     zero = np.zeros((3, 2), np.float32)
-    ended = False
+    reports = 0
     for _ in range(200):
         ra, rb = a.step(zero), b.step(zero)
         for x, y in zip(ra[:4], rb[:4], strict=True):
             np.testing.assert_array_equal(x, y)
-        ended |= bool((ra[2] | ra[3]).any())
-        assert "colregs" not in rb[4] and "colregs" not in rb[4].get("final_info", {})
-    assert ended
+        for ia, ib in ((ra[4], rb[4]), (ra[4].get("final_info", {}), rb[4].get("final_info", {}))):
+            if "colregs" in ia:
+                # Gymnasium's vector infos: an object array of reports (None where none ended).
+                assert list(ia["colregs"]) == list(ib["colregs"])
+                reports += sum(r is not None for r in ia["colregs"])
+    assert reports > 0
+    # With the thesis classifier the report is scored from the record: none without it.
     with pytest.raises(cg.InvalidValueError, match="colregs_info"):
-        cg.ColregsVectorEnv(num_envs=2, source=src, record_tracks=False, colregs_info=True)
+        cg.ColregsVectorEnv(num_envs=2, source=src, record_tracks=False, classifier="thesis", colregs_info=True)
 
 
-def test_single_env_without_tracks_has_no_final_report():
-    env = cg.ColregsEnv(source={"type": "thesis", "name": "head_on"}, record_tracks=False)
-    env.reset(seed=0)
-    while True:
-        _, _, terminated, truncated, info = env.step(np.zeros(2, np.float32))
-        if terminated or truncated:
-            break
-    assert "colregs" not in info and info["collision"]
+def test_single_env_without_tracks_reports_from_the_tracker():
+    def final_info(**kw):
+        env = cg.ColregsEnv(source={"type": "thesis", "name": "head_on"}, **kw)
+        env.reset(seed=0)
+        while True:
+            _, _, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+            if terminated or truncated:
+                return env, info
+
+    env, with_tracks = final_info()
+    env, without = final_info(record_tracks=False)
+    assert without["collision"] and without["colregs"] == with_tracks["colregs"]
+    assert env.colregs_report() == with_tracks["colregs"]
+    env, thesis = final_info(record_tracks=False, classifier="thesis")
+    assert "colregs" not in thesis
     with pytest.raises(cg.InvalidValueError, match="record_tracks"):
         env.colregs_report()

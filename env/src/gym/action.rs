@@ -313,8 +313,16 @@ impl ActionMap {
             ));
         }
         if self.cfg.kind == ActionKind::Setpoint {
-            out[0] = if sp.psi_d.is_finite() { sp.psi_d } else { psi_los };
-            out[1] = if sp.u_d.is_finite() { sp.u_d } else { self.cruise };
+            out[0] = if sp.psi_d.is_finite() {
+                sp.psi_d
+            } else {
+                psi_los
+            };
+            out[1] = if sp.u_d.is_finite() {
+                sp.u_d
+            } else {
+                self.cruise
+            };
             return Ok(());
         }
         let [a0, a1] = self.continuous_from_setpoint(sp, psi_los);

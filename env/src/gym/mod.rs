@@ -27,12 +27,14 @@ pub use obs::{
 };
 
 use crate::control::SetPoint;
+use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
 use crate::pilot::{CoreFactory, Observed, Pilot, PilotFactory};
 use crate::presets::{self, IMAZU_CASES, THESIS_NAMES};
 use crate::reward::{RewardState, RewardTerms, TargetAssessment};
 use crate::scenario::Scenario;
+use crate::scoring::{self, ColregsReport, EncounterTracker};
 use crate::sim::{Episode, RecordConfig, Runner};
 use crate::world::{Contact, World};
 
@@ -162,6 +164,8 @@ pub struct GymEnv {
     actions: Vec<[f64; 2]>,
     last_episode: Episode,
     last_actions: Vec<[f64; 2]>,
+    /// The encounter tracker of the episode before the last reset (for its report).
+    last_tracker: EncounterTracker,
     observed: Vec<Observed>,
     order: Vec<usize>,
     sector_edges: Vec<Vec2>,
@@ -182,7 +186,7 @@ impl GymEnv {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let rng_before_reset = RngState::of(&rng);
         let scenario = draw(&config, &presets, &mut rng, None)?;
-        let run = runner(&config, &scenario, &*factory)?;
+        let run = runner(&config, &scenario, &*factory, &mut Episode::default())?;
         let map = action_map(&config, &scenario);
         let sector_edges = obs::sector_edges(config.observation.sectors);
         let last_episode = run.episode().clone();
@@ -202,6 +206,7 @@ impl GymEnv {
             actions: Vec::new(),
             last_episode,
             last_actions: Vec::new(),
+            last_tracker: RewardState::new().tracker().clone(),
             observed: Vec::new(),
             order: Vec::new(),
             sector_edges,
@@ -259,7 +264,13 @@ impl GymEnv {
         };
         let before = RngState::of(&rng);
         let scenario = draw(&self.config, &self.presets, &mut rng, case)?;
-        let run = runner(&self.config, &scenario, &*self.factory)?;
+        // The new record reuses the memory of the record before last (the last stays readable).
+        let recycled = if self.status != Status::NeedsReset {
+            &mut self.last_episode
+        } else {
+            &mut Episode::default()
+        };
+        let run = runner(&self.config, &scenario, &*self.factory, recycled)?;
         self.rng = rng;
         self.rng_before_reset = before;
         self.forced_case = case;
@@ -269,6 +280,7 @@ impl GymEnv {
             old.finish();
             self.last_episode = old.into_episode();
             std::mem::swap(&mut self.actions, &mut self.last_actions);
+            self.reward.swap_tracker(&mut self.last_tracker);
         }
         self.begin_episode();
         self.write_obs(obs);
@@ -473,6 +485,32 @@ impl GymEnv {
         self.run.world().contact
     }
 
+    /// The COLREGs report of the present episode so far (`last`: of the episode before the last
+    /// reset), under the env's `scoring` config. With the reference's classifier (`two_angle`, the
+    /// default) it is the online encounter tracker's, which has seen every simulation step, so no
+    /// record is needed; with the thesis classifier the record is scored (`record_tracks` needed).
+    /// Either way it equals [`crate::scoring::score_episode`] on a full record.
+    pub fn colregs_report(&self, last: bool) -> Result<ColregsReport> {
+        let (tracker, ep) = if last {
+            (&self.last_tracker, &self.last_episode)
+        } else {
+            (self.reward.tracker(), self.run.episode())
+        };
+        let contact = ep.collision.map(|c| c.target);
+        if self.config.classifier == Classifier::TwoAngle {
+            scoring::report(tracker, contact)
+        } else if self.config.record_tracks && !ep.is_empty() {
+            scoring::score_episode(ep, &self.config.scoring)
+        } else {
+            Err(EnvError::invalid(
+                "record_tracks",
+                false,
+                "true, to score an episode whose roles are frozen by the thesis classifier \
+                 (the report uses the reference's two-angle classifier)",
+            ))
+        }
+    }
+
     /// A serialisable image of the env (see [`EnvSnapshot`]).
     pub fn snapshot(&self) -> EnvSnapshot {
         EnvSnapshot {
@@ -524,13 +562,19 @@ impl GymEnv {
     }
 }
 
-/// The runner of an episode of `s` under `config`'s record settings.
-fn runner(config: &EnvConfig, s: &Scenario, factory: &dyn PilotFactory) -> Result<Runner> {
+/// The runner of an episode of `s` under `config`'s record settings, recording into `buffers`'
+/// memory (see [`Runner::reusing`]).
+fn runner(
+    config: &EnvConfig,
+    s: &Scenario,
+    factory: &dyn PilotFactory,
+    buffers: &mut Episode,
+) -> Result<Runner> {
     let record = RecordConfig {
         tracks: config.record_tracks,
         every: config.record_every,
     };
-    Runner::new(s, factory, "env".into(), record)
+    Runner::reusing(s, factory, "env".into(), record, buffers)
 }
 
 fn action_map(config: &EnvConfig, s: &Scenario) -> ActionMap {

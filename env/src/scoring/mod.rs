@@ -92,8 +92,8 @@ use crate::encounter::{Classifier, Situation};
 use crate::error::{EnvError, Result};
 use crate::sim::Episode;
 
-use track::OwnSignals;
-pub use tracker::{count_wiggles, EncounterTracker, PairTrack, WiggleDetector};
+pub use track::{Changes, Closest};
+pub use tracker::{count_wiggles, EncounterTracker, PairTrack, RoleMemory, WiggleDetector};
 
 /// Largest magnitude accepted for a time `[s]` or a state component (`[m]`, `[rad]`, `[m/s]`,
 /// `[rad/s]`), so that differences and squares stay finite.
@@ -174,24 +174,20 @@ fn check_inputs(
 }
 
 /// Scores one pair from its tracker state; the second value is the pair's minimum range over the
-/// whole episode `[m]`.
+/// whole episode `[m]`. `last` is the index of the last sample.
 fn score_pair(
     target: usize,
-    t: &[f64],
-    own: &[[f64; 6]],
-    tgt: &[[f64; 6]],
     track: &PairTrack,
-    sig: &OwnSignals,
+    last: usize,
     cfg: &ScoringConfig,
 ) -> (PairReport, f64) {
     let det = track.detection;
-    let kd = det.map(|d| d.k);
-    let closest = track::closest(own, tgt, kd.unwrap_or(0));
-    let episode_min = match kd {
-        Some(k) if k > 0 => track::closest(own, tgt, 0).r,
-        _ => closest.r,
-    };
-    let geo = track::cpa_geometry(t, own, tgt, &closest);
+    let whole = track
+        .closest_all
+        .expect("the tracker has seen at least one sample");
+    let closest = track.closest.unwrap_or(whole);
+    let episode_min = whole.r;
+    let geo = closest.geometry();
     let safety = cfg.safety_score(closest.r, geo.alpha_deg, geo.beta_deg);
     let mut pair = PairReport {
         target,
@@ -218,32 +214,30 @@ fn score_pair(
             ..Scores::default()
         },
     };
-    let Some(det) = det else {
+    let (Some(det), Some(ch)) = (det, track.changes()) else {
         return (pair, episode_min);
     };
-    let kd = det.k;
     let situation = det.situation;
     // The closest approach lies in [t_k, t_k+1): the window runs through sample k + 1.
-    let kc = (closest.k + 1).min(t.len() - 1);
-    let ch = track::changes(sig, kd, kc, track.maneuver);
-    let r_detect = det.range;
-    let r_maneuver = ch.k_maneuver.and(track.maneuver_range);
+    let kc = (closest.k + 1).min(last);
+    let k_maneuver = track.maneuver.filter(|&k| k <= kc);
+    let r_maneuver = k_maneuver.and(track.maneuver_range);
     pair.situation = situation;
     pair.role = Role::of(situation);
-    pair.t_detect_s = Some(t[kd]);
-    pair.r_detect_m = Some(r_detect);
-    pair.t_maneuver_s = ch.k_maneuver.map(|k| t[k]);
+    pair.t_detect_s = Some(det.t);
+    pair.r_detect_m = Some(det.range);
+    pair.t_maneuver_s = k_maneuver.and(track.maneuver_t);
     pair.r_maneuver_m = r_maneuver;
-    pair.t_clear_s = track.cleared.map(|k| t[k]);
+    pair.t_clear_s = track.cleared_t;
     pair.dpsi_deg = Some(ch.dpsi_deg);
     pair.dpsi_starboard_deg = Some(ch.starboard_deg);
     pair.dpsi_port_deg = Some(ch.port_deg);
     pair.u0_mps = Some(ch.u0);
-    pair.du_rel = Some(ch.du_rel);
+    pair.du_rel = Some(ch.du_rel());
     pair.du_abs_mps = Some(ch.du_abs);
     let inputs = rules::Inputs {
         situation,
-        r_detect,
+        r_detect: det.range,
         r_maneuver,
         r_cpa: closest.r,
         alpha_cpa: geo.alpha_deg,
@@ -254,6 +248,66 @@ fn score_pair(
     pair.penalties = penalties;
     pair.scores = scores;
     (pair, episode_min)
+}
+
+/// The COLREGs report of the samples a tracker has seen (at least one), with hull contact with
+/// target `collision` if any. This is the reference's report when the tracker classifies with
+/// [`Classifier::TwoAngle`] (as [`score_tracks`]'s does).
+pub fn report(tracker: &EncounterTracker, collision: Option<usize>) -> Result<ColregsReport> {
+    let cfg = tracker.config();
+    let n = tracker.samples();
+    if n == 0 {
+        return Err(EnvError::invalid(
+            "t",
+            "[] (no samples)",
+            "at least one sample",
+        ));
+    }
+    if let Some(i) = collision {
+        if i >= tracker.pairs().len() {
+            return Err(EnvError::invalid(
+                "collision",
+                i,
+                if tracker.pairs().is_empty() {
+                    "none: there are no targets".to_string()
+                } else {
+                    format!("a target index in 0..{}", tracker.pairs().len())
+                },
+            ));
+        }
+    }
+    let mut pairs = Vec::with_capacity(tracker.pairs().len());
+    let mut min_range: Option<f64> = None;
+    for (i, track) in tracker.pairs().iter().enumerate() {
+        let (pair, r_min) = score_pair(i, track, n - 1, cfg);
+        min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
+        pairs.push(pair);
+    }
+    for p in &mut pairs {
+        // Reference §2: a pass inside R_col "is scored as a collision" (the pair's scores are 0);
+        // hull contact zeroes every pair of the episode.
+        if collision.is_some() || p.r_cpa_m < cfg.ranges.r_col_m {
+            p.scores.zero();
+        }
+    }
+    let overall = if collision.is_some() {
+        0.0
+    } else {
+        pairs
+            .iter()
+            .flat_map(|p| p.scores.rules())
+            .filter_map(|(_, s)| s)
+            .fold(1.0_f64, f64::min)
+    };
+    Ok(ColregsReport {
+        collision: collision.is_some(),
+        collision_target: collision,
+        min_range_m: min_range,
+        overall,
+        wiggles: tracker.wiggles(),
+        rules: RuleSummary::of(&pairs),
+        pairs,
+    })
 }
 
 /// Scores an episode from its logged tracks.
@@ -275,41 +329,8 @@ pub fn score_tracks(
 ) -> Result<ColregsReport> {
     cfg.validate()?;
     check_inputs(t, own, targets, collision)?;
-    let sig = OwnSignals::new(own);
-    let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, own, targets);
-    let mut pairs = Vec::with_capacity(targets.len());
-    let mut min_range: Option<f64> = None;
-    for (i, (tgt, track)) in targets.iter().zip(tracker.pairs()).enumerate() {
-        let (pair, r_min) = score_pair(i, t, own, tgt, track, &sig, cfg);
-        min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
-        pairs.push(pair);
-    }
-    for p in &mut pairs {
-        // Reference §2: a pass inside R_col "is scored as a collision" (the pair's scores are 0);
-        // hull contact zeroes every pair of the episode.
-        if collision.is_some() || p.r_cpa_m < cfg.ranges.r_col_m {
-            p.scores.zero();
-        }
-    }
-    let overall = if collision.is_some() {
-        0.0
-    } else {
-        pairs
-            .iter()
-            .flat_map(|p| p.scores.rules())
-            .filter_map(|(_, s)| s)
-            .fold(1.0_f64, f64::min)
-    };
-    let wiggles = tracker.wiggles();
-    Ok(ColregsReport {
-        collision: collision.is_some(),
-        collision_target: collision,
-        min_range_m: min_range,
-        overall,
-        wiggles,
-        rules: RuleSummary::of(&pairs),
-        pairs,
-    })
+    let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, t, own, targets);
+    report(&tracker, collision)
 }
 
 /// Scores a recorded episode: [`score_tracks`] on its arrays, with the first hull contact as the

@@ -33,7 +33,7 @@ pub(crate) fn score(cfg: &ScoringConfig, x: &Inputs, safety: f64) -> (Penalties,
             // Reference §4.
             let p_delay = cfg.p_delay(x.r_detect, x.r_maneuver, x.r_cpa);
             let p_dpsi = cfg.p_course_app(ch.dpsi_deg);
-            let p_du = cfg.p_speed_app(ch.du_rel);
+            let p_du = cfg.p_speed_app(ch.du_rel());
             let p_app = p_dpsi * p_du;
             let r8 = &cfg.rule8;
             s.s8 = Some(

@@ -23,12 +23,13 @@
 //! One encounter per target: once past and clear, the pair's role is released and the pair is not
 //! detected again (the scorer scores a pair from its first detection).
 
-use crate::cpa::{cpa, Cpa};
+use crate::cpa::cpa;
 use crate::encounter::{classify, Classifier, PairGeometry, Situation};
 use crate::frame::{unit, wrap_pi, Vec2};
 use crate::vessel::VesselState;
 
 use super::config::ScoringConfig;
+use super::track::{Changes, Closest, Sample};
 
 /// Speeds below this `[m/s]` count as "at rest": the heading stands in for the direction of motion.
 pub(crate) const EPS_SPEED: f64 = 1e-9;
@@ -40,6 +41,56 @@ pub(crate) fn unwrap_course(prev: Option<(f64, f64)>, c: f64) -> f64 {
     match prev {
         None => c,
         Some((pw, pu)) => pu + wrap_pi(c - pw),
+    }
+}
+
+/// Frozen roles keyed by vessel id, for a pilot that decides with its own engagement criterion
+/// (VO's threat test, thesis eq. 3.34): the situation is classified once, when the pair engages,
+/// and kept until it disengages, as the [`EncounterTracker`] keeps a pair's role from detection to
+/// past and clear. Each entry carries the pilot's own per-encounter state `E`. A short list: only
+/// engaged pairs have an entry; no allocation once it has grown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoleMemory<E> {
+    entries: Vec<(usize, Situation, E)>,
+}
+
+impl<E> Default for RoleMemory<E> {
+    fn default() -> Self {
+        RoleMemory {
+            entries: Vec::new(),
+        }
+    }
+}
+
+impl<E: Default> RoleMemory<E> {
+    /// The frozen situation of vessel `id` and its encounter state; on first engagement the
+    /// situation is `classify()`, frozen from then on.
+    pub fn engage(
+        &mut self,
+        id: usize,
+        classify: impl FnOnce() -> Situation,
+    ) -> (Situation, &mut E) {
+        let k = match self.entries.iter().position(|(i, _, _)| *i == id) {
+            Some(k) => k,
+            None => {
+                self.entries.push((id, classify(), E::default()));
+                self.entries.len() - 1
+            }
+        };
+        let (_, sit, e) = &mut self.entries[k];
+        (*sit, e)
+    }
+
+    /// Vessel `id` disengaged: its role is released (classified afresh on the next engagement).
+    pub fn release(&mut self, id: usize) {
+        if let Some(k) = self.entries.iter().position(|(i, _, _)| *i == id) {
+            self.entries.swap_remove(k);
+        }
+    }
+
+    /// Forgets every role.
+    pub fn clear(&mut self) {
+        self.entries.clear();
     }
 }
 
@@ -176,6 +227,8 @@ impl ShipSample {
 pub struct Detection {
     /// Sample index of detection.
     pub k: usize,
+    /// Time of detection `[s]`.
+    pub t: f64,
     /// The situation classified at detection (frozen).
     pub situation: Situation,
     /// Range at detection `[m]`.
@@ -189,35 +242,71 @@ pub struct Detection {
 /// The tracker's state for one (own ship, target) pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairTrack {
-    /// Range at the latest sample `[m]`.
-    pub range: f64,
-    /// Predicted CPA at the latest sample (both ships holding their velocities over ground).
-    pub cpa: Cpa,
     /// The encounter's start, once detected.
     pub detection: Option<Detection>,
     /// Sample index of the own ship's manoeuvre onset (from detection on).
     pub maneuver: Option<usize>,
     /// Range at the manoeuvre onset `[m]`.
     pub maneuver_range: Option<f64>,
+    /// Time of the manoeuvre onset `[s]`.
+    pub maneuver_t: Option<f64>,
     /// Sample index at which the pair was first past and clear (after detection).
     pub cleared: Option<usize>,
+    /// Time at which the pair was first past and clear `[s]`.
+    pub cleared_t: Option<f64>,
+    /// The realised closest approach over the whole record (from sample 0).
+    pub closest_all: Option<Closest>,
+    /// The realised closest approach from detection on.
+    pub closest: Option<Closest>,
+    /// Own course and speed changes from detection through the latest sample.
+    changes_now: Option<Changes>,
+    /// ... and through the sample after the closest approach from detection (the scoring window).
+    changes_window: Option<Changes>,
+    changes_window_through: Option<usize>,
+    /// Range at the latest sample `[m]`.
+    range: f64,
     prev_range: f64,
+    /// The previous sample's target state and relative position.
+    prev_tgt: [f64; 6],
+    prev_rel: Vec2,
+    velocity: VelocityCache,
 }
 
 impl PairTrack {
     fn new() -> PairTrack {
         PairTrack {
-            range: 0.0,
-            cpa: Cpa {
-                t_cpa: 0.0,
-                d_cpa: 0.0,
-            },
             detection: None,
             maneuver: None,
             maneuver_range: None,
+            maneuver_t: None,
             cleared: None,
+            cleared_t: None,
+            closest_all: None,
+            closest: None,
+            changes_now: None,
+            changes_window: None,
+            changes_window_through: None,
+            range: 0.0,
             prev_range: 0.0,
+            prev_tgt: [0.0; 6],
+            prev_rel: Vec2::zeros(),
+            velocity: VelocityCache::default(),
         }
+    }
+
+    /// The own ship's changes over the scoring window, `[detection, the sample after the closest
+    /// approach]` (through the last sample seen, if that comes first).
+    pub fn changes(&self) -> Option<Changes> {
+        let c = self.closest?;
+        match self.changes_window {
+            Some(w) if self.window_closed(c) => Some(w),
+            _ => self.changes_now,
+        }
+    }
+
+    /// Whether the window's last sample (the one after the closest approach) has been seen.
+    fn window_closed(&self, c: Closest) -> bool {
+        self.changes_window_through == Some(c.k + 1)
     }
 
     /// The frozen role while the encounter is under way: detected and not yet past and clear.
@@ -229,6 +318,37 @@ impl PairTrack {
     }
 }
 
+/// The NED velocity of the last state seen, kept while `ψ`, `u`, `v` are bit-for-bit the same (a
+/// constant-velocity target needs no trigonometry after its first sample).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct VelocityCache {
+    key: Option<[u64; 3]>,
+    velocity: Vec2,
+}
+
+impl VelocityCache {
+    #[inline]
+    fn of(&mut self, s: &[f64; 6]) -> Vec2 {
+        let key = [s[2].to_bits(), s[3].to_bits(), s[4].to_bits()];
+        if self.key != Some(key) {
+            self.key = Some(key);
+            self.velocity = VesselState::from_array(*s).velocity();
+        }
+        self.velocity
+    }
+}
+
+/// The direction of motion: the velocity's, or the heading's for a ship at rest.
+#[inline]
+fn direction(velocity: Vec2, psi: f64) -> Vec2 {
+    let n = velocity.norm();
+    if n < EPS_SPEED {
+        unit(psi)
+    } else {
+        velocity / n
+    }
+}
+
 /// The own ship's signals at the latest sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OwnTrack {
@@ -237,6 +357,7 @@ pub struct OwnTrack {
     /// Speed over ground `[m/s]`.
     pub speed: f64,
     course_wrapped: f64,
+    velocity: VelocityCache,
 }
 
 /// The encounter tracker of one own ship against any number of targets (see the module doc).
@@ -244,9 +365,14 @@ pub struct OwnTrack {
 pub struct EncounterTracker {
     cfg: ScoringConfig,
     classifier: Classifier,
+    /// `cos(encounter.clear_angle_deg)`.
+    cos_clear: f64,
     /// Samples seen.
     k: usize,
     own: OwnTrack,
+    /// The previous sample's own state and time.
+    prev_own: [f64; 6],
+    prev_t: f64,
     wiggle: WiggleDetector,
     pairs: Vec<PairTrack>,
 }
@@ -258,8 +384,11 @@ impl EncounterTracker {
         EncounterTracker {
             cfg: *cfg,
             classifier,
+            cos_clear: cfg.encounter.clear_angle_deg.to_radians().cos(),
             k: 0,
             own: OwnTrack::default(),
+            prev_own: [0.0; 6],
+            prev_t: 0.0,
             wiggle: WiggleDetector::new(cfg.rule8.wiggle_min_deg, cfg.rule8.wiggle_max_deg),
             pairs: vec![PairTrack::new(); n_targets],
         }
@@ -269,7 +398,10 @@ impl EncounterTracker {
     pub fn reset(&mut self, n_targets: usize) {
         self.k = 0;
         self.own = OwnTrack::default();
-        self.wiggle = WiggleDetector::new(self.cfg.rule8.wiggle_min_deg, self.cfg.rule8.wiggle_max_deg);
+        self.prev_own = [0.0; 6];
+        self.prev_t = 0.0;
+        self.wiggle =
+            WiggleDetector::new(self.cfg.rule8.wiggle_min_deg, self.cfg.rule8.wiggle_max_deg);
         self.pairs.clear();
         self.pairs.resize(n_targets, PairTrack::new());
     }
@@ -303,86 +435,158 @@ impl EncounterTracker {
         self.wiggle.count()
     }
 
-    /// Feeds the next sample: the own state and one state per target, `[x, y, ψ, u, v, r]`.
-    /// Returns whether this sample confirmed a Rule 8(b) wiggle.
-    pub fn observe(&mut self, own: &[f64; 6], targets: impl IntoIterator<Item = [f64; 6]>) -> bool {
+    /// Feeds the next sample at time `t` `[s]`: the own state and one state per target,
+    /// `[x, y, ψ, u, v, r]`. Returns whether this sample confirmed a Rule 8(b) wiggle. Beyond the
+    /// own signals, a pair costs a relative position per sample; the velocities and the predicted CPA
+    /// are formed only while detection is pending within range or the encounter is under way.
+    pub fn observe(
+        &mut self,
+        t: f64,
+        own: &[f64; 6],
+        targets: impl IntoIterator<Item = [f64; 6]>,
+    ) -> bool {
         let k = self.k;
-        let o = ShipSample::of(own);
-        // 1. Own signals.
-        let c = VesselState::from_array(*own).course();
+        let os = VesselState::from_array(*own);
+        let ov = self.own.velocity.of(own);
+        // 1. Own signals: the course over ground as `VesselState::course` gives it.
+        let speed = os.speed();
+        let c = if speed < 1e-9 {
+            os.psi
+        } else {
+            ov.y.atan2(ov.x)
+        };
         let prev = (k > 0).then_some((self.own.course_wrapped, self.own.course));
         self.own.course = unwrap_course(prev, c);
         self.own.course_wrapped = c;
-        self.own.speed = o.speed;
+        self.own.speed = speed;
         // 2. Rule 8(b).
         let wiggle = self.wiggle.push(self.own.course.to_degrees());
         // 3-4. Pairs.
         let (ranges, enc) = (&self.cfg.ranges, &self.cfg.encounter);
-        let cos_clear = enc.clear_angle_deg.to_radians().cos();
+        let cos_clear = self.cos_clear;
+        let op = os.position();
+        let mut own_dir: Option<Vec2> = None;
         for (p, tgt) in self.pairs.iter_mut().zip(targets) {
-            let g = ShipSample::of(&tgt);
-            let d = g.position - o.position;
+            let tp = Vec2::new(tgt[0], tgt[1]);
+            let d = tp - op;
             let r = d.norm();
             p.range = r;
-            p.cpa = cpa(o.position, o.velocity, g.position, g.velocity);
+            let cur = Sample {
+                k,
+                t,
+                own,
+                tgt: &tgt,
+                rel: d,
+                range: r,
+            };
+            let prev_tgt = p.prev_tgt;
+            let prev = Sample {
+                k: k.wrapping_sub(1),
+                t: self.prev_t,
+                own: &self.prev_own,
+                tgt: &prev_tgt,
+                rel: p.prev_rel,
+                range: p.prev_range,
+            };
+            // The realised closest approach over the whole record.
+            match &mut p.closest_all {
+                None => p.closest_all = Some(Closest::start(&cur)),
+                Some(c) => c.update(&prev, &cur),
+            }
             match p.detection {
                 None => {
-                    if r <= ranges.r_detect_m && p.cpa.t_cpa > 0.0 && p.cpa.d_cpa < ranges.r_min_m {
-                        let geo = PairGeometry::new(
-                            o.position, o.heading, o.speed, g.position, g.heading, g.speed,
-                        );
-                        p.detection = Some(Detection {
-                            k,
-                            situation: classify(self.classifier, &geo),
-                            range: r,
-                            course: self.own.course,
-                            speed: o.speed,
-                        });
-                        p.prev_range = r;
-                        Self::maneuver(p, &self.own, enc, k);
-                    }
-                }
-                Some(_) => {
-                    Self::maneuver(p, &self.own, enc, k);
-                    if p.cleared.is_none() {
-                        let opening_beyond = r > p.prev_range && r > ranges.r_detect_m;
-                        let own_away = o.direction.dot(&d) < cos_clear * r;
-                        let tgt_away = g.direction.dot(&(-d)) < cos_clear * r;
-                        if (own_away && tgt_away) || opening_beyond {
-                            p.cleared = Some(k);
+                    if r <= ranges.r_detect_m {
+                        let tv = p.velocity.of(&tgt);
+                        let c = cpa(op, ov, tp, tv);
+                        if c.t_cpa > 0.0 && c.d_cpa < ranges.r_min_m {
+                            let ts = VesselState::from_array(tgt);
+                            let geo = PairGeometry::new(op, os.psi, speed, tp, ts.psi, ts.speed());
+                            p.detection = Some(Detection {
+                                k,
+                                t,
+                                situation: classify(self.classifier, &geo),
+                                range: r,
+                                course: self.own.course,
+                                speed,
+                            });
+                            Self::maneuver(p, &self.own, enc, k, t);
+                            p.closest = Some(Closest::start(&cur));
+                            let mut ch = Changes::start(speed);
+                            ch.push(0.0, speed);
+                            p.changes_now = Some(ch);
                         }
                     }
-                    p.prev_range = r;
+                }
+                Some(det) => {
+                    Self::maneuver(p, &self.own, enc, k, t);
+                    if let Some(c) = &mut p.closest {
+                        c.update(&prev, &cur);
+                    }
+                    if let Some(ch) = &mut p.changes_now {
+                        ch.push((self.own.course - det.course).to_degrees(), speed);
+                    }
+                    if p.cleared.is_none() {
+                        let od = *own_dir.get_or_insert_with(|| direction(ov, os.psi));
+                        let td = direction(p.velocity.of(&tgt), tgt[2]);
+                        let opening_beyond = r > p.prev_range && r > ranges.r_detect_m;
+                        let own_away = od.dot(&d) < cos_clear * r;
+                        let tgt_away = td.dot(&(-d)) < cos_clear * r;
+                        if (own_away && tgt_away) || opening_beyond {
+                            p.cleared = Some(k);
+                            p.cleared_t = Some(t);
+                        }
+                    }
                 }
             }
+            // The scoring window closes at the sample after the closest approach.
+            if let Some(c) = p.closest {
+                if c.k + 1 == k {
+                    p.changes_window = p.changes_now;
+                    p.changes_window_through = Some(k);
+                }
+            }
+            p.prev_range = r;
+            p.prev_tgt = tgt;
+            p.prev_rel = d;
         }
+        self.prev_own = *own;
+        self.prev_t = t;
         self.k += 1;
         wiggle
     }
 
-    fn maneuver(p: &mut PairTrack, own: &OwnTrack, enc: &super::config::EncounterConfig, k: usize) {
+    fn maneuver(
+        p: &mut PairTrack,
+        own: &OwnTrack,
+        enc: &super::config::EncounterConfig,
+        k: usize,
+        t: f64,
+    ) {
         let Some(det) = p.detection else { return };
         if p.maneuver.is_some() {
             return;
         }
+        // `p.range` is this sample's: `observe` computes it first.
         let dchi = (own.course - det.course).to_degrees();
         let du = own.speed - det.speed;
         if dchi.abs() >= enc.maneuver_course_deg || du.abs() >= enc.maneuver_speed_mps {
             p.maneuver = Some(k);
             p.maneuver_range = Some(p.range);
+            p.maneuver_t = Some(t);
         }
     }
 
-    /// Replays the tracker over recorded tracks (`own` `(n, 6)`, `targets` `(k, n, 6)`).
+    /// Replays the tracker over recorded tracks (`t` `(n,)`, `own` `(n, 6)`, `targets` `(k, n, 6)`).
     pub fn replay(
         cfg: &ScoringConfig,
         classifier: Classifier,
+        t: &[f64],
         own: &[[f64; 6]],
         targets: &[Vec<[f64; 6]>],
     ) -> EncounterTracker {
         let mut tr = EncounterTracker::new(cfg, classifier, targets.len());
         for (k, s) in own.iter().enumerate() {
-            tr.observe(s, targets.iter().map(|t| t[k]));
+            tr.observe(t[k], s, targets.iter().map(|tg| tg[k]));
         }
         tr
     }

@@ -1,0 +1,84 @@
+//! The crate's layers (docs/architecture.md): the pure simulation imports nothing from the rules of
+//! the road, the reward, the gym env or the renderer; the rules import nothing from the reward, the gym
+//! env or the renderer; the renderer imports nothing from the rules, the reward or the gym env.
+
+const SIMULATION: [(&str, &str); 13] = [
+    ("frame.rs", include_str!("../src/frame.rs")),
+    ("vessel.rs", include_str!("../src/vessel.rs")),
+    ("control.rs", include_str!("../src/control.rs")),
+    ("guidance.rs", include_str!("../src/guidance.rs")),
+    ("cpa.rs", include_str!("../src/cpa.rs")),
+    ("encounter.rs", include_str!("../src/encounter.rs")),
+    ("collision.rs", include_str!("../src/collision.rs")),
+    ("scenario.rs", include_str!("../src/scenario.rs")),
+    ("presets.rs", include_str!("../src/presets.rs")),
+    ("pilot.rs", include_str!("../src/pilot.rs")),
+    ("world.rs", include_str!("../src/world.rs")),
+    ("sim.rs", include_str!("../src/sim.rs")),
+    ("error.rs", include_str!("../src/error.rs")),
+];
+
+const RULES: [(&str, &str); 7] = [
+    ("scoring/mod.rs", include_str!("../src/scoring/mod.rs")),
+    (
+        "scoring/config.rs",
+        include_str!("../src/scoring/config.rs"),
+    ),
+    (
+        "scoring/formulas.rs",
+        include_str!("../src/scoring/formulas.rs"),
+    ),
+    (
+        "scoring/report.rs",
+        include_str!("../src/scoring/report.rs"),
+    ),
+    ("scoring/rules.rs", include_str!("../src/scoring/rules.rs")),
+    ("scoring/track.rs", include_str!("../src/scoring/track.rs")),
+    (
+        "scoring/tracker.rs",
+        include_str!("../src/scoring/tracker.rs"),
+    ),
+];
+
+const RENDER: [(&str, &str); 7] = [
+    ("render/mod.rs", include_str!("../src/render/mod.rs")),
+    ("render/config.rs", include_str!("../src/render/config.rs")),
+    ("render/draw.rs", include_str!("../src/render/draw.rs")),
+    ("render/font.rs", include_str!("../src/render/font.rs")),
+    ("render/raster.rs", include_str!("../src/render/raster.rs")),
+    ("render/scene.rs", include_str!("../src/render/scene.rs")),
+    ("render/view.rs", include_str!("../src/render/view.rs")),
+];
+
+fn uses(src: &str, module: &str) -> bool {
+    src.contains(&format!("crate::{module}")) || src.contains(&format!("super::{module}"))
+}
+
+fn check(layer: &[(&str, &str)], forbidden: &[&str]) {
+    for (file, src) in layer {
+        for m in forbidden {
+            assert!(!uses(src, m), "{file} uses `{m}`, a layer above it");
+        }
+    }
+}
+
+#[test]
+fn the_simulation_uses_no_layer_above_it() {
+    check(&SIMULATION, &["scoring", "reward", "gym", "render"]);
+}
+
+#[test]
+fn the_rules_use_only_the_simulation() {
+    check(&RULES, &["reward", "gym", "render"]);
+}
+
+#[test]
+fn the_renderer_uses_only_the_simulation() {
+    check(&RENDER, &["scoring", "reward", "gym"]);
+}
+
+#[test]
+fn the_check_sees_a_use() {
+    assert!(uses("use crate::gym::GymEnv;", "gym"));
+    assert!(!uses("use crate::world::World;", "gym"));
+}
