@@ -93,7 +93,9 @@ use crate::error::{EnvError, Result};
 use crate::sim::Episode;
 
 pub use track::{Changes, Closest};
-pub use tracker::{count_wiggles, EncounterTracker, PairTrack, RoleMemory, WiggleDetector};
+pub use tracker::{
+    count_wiggles, reversals, EncounterTracker, PairTrack, Reversal, RoleMemory, WiggleDetector,
+};
 
 /// Largest magnitude accepted for a time `[s]` or a state component (`[m]`, `[rad]`, `[m/s]`,
 /// `[rad/s]`), so that differences and squares stay finite.
@@ -123,12 +125,8 @@ fn check_track(name: &str, track: &[[f64; 6]], n: usize) -> Result<()> {
     Ok(())
 }
 
-fn check_inputs(
-    t: &[f64],
-    own: &[[f64; 6]],
-    targets: &[Vec<[f64; 6]>],
-    collision: Option<usize>,
-) -> Result<()> {
+/// The checks of [`score_tracks`]' tracks (the collision index is checked by [`report`]).
+fn check_inputs(t: &[f64], own: &[[f64; 6]], targets: &[Vec<[f64; 6]>]) -> Result<()> {
     let n = t.len();
     if n == 0 {
         return Err(EnvError::invalid(
@@ -156,19 +154,6 @@ fn check_inputs(
     check_track("own", own, n)?;
     for (i, tr) in targets.iter().enumerate() {
         check_track(&format!("targets[{i}]"), tr, n)?;
-    }
-    if let Some(i) = collision {
-        if i >= targets.len() {
-            return Err(EnvError::invalid(
-                "collision",
-                i,
-                if targets.is_empty() {
-                    "none: there are no targets".to_string()
-                } else {
-                    format!("a target index in 0..{}", targets.len())
-                },
-            ));
-        }
     }
     Ok(())
 }
@@ -328,7 +313,7 @@ pub fn score_tracks(
     cfg: &ScoringConfig,
 ) -> Result<ColregsReport> {
     cfg.validate()?;
-    check_inputs(t, own, targets, collision)?;
+    check_inputs(t, own, targets)?;
     let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, t, own, targets);
     report(&tracker, collision)
 }

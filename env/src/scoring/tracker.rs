@@ -109,22 +109,35 @@ impl<E: Default> RoleMemory<E> {
 pub struct WiggleDetector {
     min_deg: f64,
     max_deg: f64,
-    started: bool,
+    /// Samples seen.
+    n: usize,
     pivot: f64,
     extreme: f64,
+    /// Sample index of `extreme`.
+    k_extreme: usize,
     dir: i8,
     count: u32,
 }
 
+/// A confirmed turning point of a signal: its sample index and the swing that led to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reversal {
+    /// Sample index of the turning point (the extreme).
+    pub k: usize,
+    /// Distance from the previous turning point to this one (signal units).
+    pub swing: f64,
+}
+
 impl WiggleDetector {
-    /// A detector counting swings in `(min_deg, max_deg)` `[deg]`.
+    /// A detector counting swings in `(min_deg, max_deg)` `[deg]`; `min_deg` is also the hysteresis.
     pub fn new(min_deg: f64, max_deg: f64) -> WiggleDetector {
         WiggleDetector {
             min_deg,
             max_deg,
-            started: false,
+            n: 0,
             pivot: 0.0,
             extreme: 0.0,
+            k_extreme: 0,
             dir: 0,
             count: 0,
         }
@@ -135,47 +148,69 @@ impl WiggleDetector {
         self.count
     }
 
-    /// Feeds the next sample `[deg]`; true when it confirms a wiggle.
-    pub fn push(&mut self, x: f64) -> bool {
+    /// Feeds the next sample; the reversal it confirms, if any (counted as a wiggle when its swing
+    /// lies in `(min_deg, max_deg)`).
+    pub fn step(&mut self, x: f64) -> Option<Reversal> {
         let h = self.min_deg;
-        if !self.started {
-            self.started = true;
+        let k = self.n;
+        self.n += 1;
+        if k == 0 {
             self.pivot = x;
             self.extreme = x;
-            return false;
+            self.k_extreme = 0;
+            return None;
         }
         match self.dir {
             0 => {
                 if x - self.pivot >= h {
                     self.dir = 1;
-                    self.extreme = x;
                 } else if self.pivot - x >= h {
                     self.dir = -1;
-                    self.extreme = x;
+                } else {
+                    return None;
                 }
-                false
+                self.extreme = x;
+                self.k_extreme = k;
+                None
             }
             _ => {
                 let d = f64::from(self.dir);
                 if d * (x - self.extreme) > 0.0 {
                     self.extreme = x;
-                    false
+                    self.k_extreme = k;
+                    None
                 } else if d * (self.extreme - x) >= h {
-                    let swing = (self.extreme - self.pivot).abs();
-                    let wiggle = swing > self.min_deg && swing < self.max_deg;
-                    if wiggle {
+                    let r = Reversal {
+                        k: self.k_extreme,
+                        swing: (self.extreme - self.pivot).abs(),
+                    };
+                    if r.swing > self.min_deg && r.swing < self.max_deg {
                         self.count += 1;
                     }
                     self.pivot = self.extreme;
                     self.extreme = x;
+                    self.k_extreme = k;
                     self.dir = -self.dir;
-                    wiggle
+                    Some(r)
                 } else {
-                    false
+                    None
                 }
             }
         }
     }
+
+    /// Feeds the next sample `[deg]`; true when it confirms a wiggle.
+    pub fn push(&mut self, x: f64) -> bool {
+        self.step(x)
+            .is_some_and(|r| r.swing > self.min_deg && r.swing < self.max_deg)
+    }
+}
+
+/// Every reversal of a continuous signal confirmed with hysteresis `h` (the detector of the Rule 8(b)
+/// wiggle count, with no upper bound on the swing): for measuring swings of any size, e.g. of speed.
+pub fn reversals(signal: impl IntoIterator<Item = f64>, h: f64) -> Vec<Reversal> {
+    let mut w = WiggleDetector::new(h, f64::INFINITY);
+    signal.into_iter().filter_map(|x| w.step(x)).collect()
 }
 
 /// The Rule 8(b) wiggle count of a whole course signal `[deg]` (continuous, i.e. unwrapped).
@@ -612,6 +647,16 @@ mod tests {
         // Swing exactly 2° is not "larger than 2°"; a return of exactly 2° confirms the reversal.
         assert_eq!(count_wiggles([0.0, 2.0, 0.0, 2.5, 0.0], 2.0, 30.0), 1);
         assert_eq!(count_wiggles(std::iter::empty(), 2.0, 30.0), 0);
+    }
+
+    #[test]
+    fn reversals_keep_every_swing_with_its_turning_point() {
+        let zig = [0.0, 2.5, 5.0, 2.0, -1.0, -5.0, -2.0, 1.0, 5.0, 3.0, 0.0];
+        let r = reversals(zig, 2.0);
+        let got: Vec<(usize, f64)> = r.iter().map(|r| (r.k, r.swing)).collect();
+        // Turning points at 5 (sample 2, swing 5), −5 (sample 5, 10) and 5 (sample 8, 10).
+        assert_eq!(got, vec![(2, 5.0), (5, 10.0), (8, 10.0)]);
+        assert!(reversals([0.9, -0.9, 0.9, -0.9], 2.0).is_empty());
     }
 
     #[test]
