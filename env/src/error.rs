@@ -103,17 +103,21 @@ pub mod check {
 /// (e.g. `at decision_steps: invalid type: string "5", expected usize`).
 pub fn parse_json<T: serde::de::DeserializeOwned>(what: &str, text: &str) -> Result<T> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    let value: T = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        EnvError::Parse {
-            what: what.into(),
-            message: if path.is_empty() || path == "." {
-                inner.to_string()
-            } else {
-                format!("at `{path}`: {inner}")
-            },
-        }
-    })?;
-    Ok(value)
+    serde_path_to_error::deserialize(de).map_err(|e| path_error(what, e))
+}
+
+/// The [`EnvError::Parse`] of a deserialisation error with its field path, worded once for every
+/// reader of documents (JSON text here, Python objects in the binding):
+/// ``at `reward.weights.goal`: invalid type: string "x", expected f64``.
+pub fn path_error<E: std::fmt::Display>(what: &str, e: serde_path_to_error::Error<E>) -> EnvError {
+    let path = e.path().to_string();
+    let inner = e.into_inner();
+    EnvError::Parse {
+        what: what.into(),
+        message: if path.is_empty() || path == "." {
+            inner.to_string()
+        } else {
+            format!("at `{path}`: {inner}")
+        },
+    }
 }

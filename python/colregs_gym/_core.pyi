@@ -1,10 +1,13 @@
 """Type stubs of ``colregs_gym._core``, the compiled PyO3 binding (``python/src``).
 
 Kept in step with the module by ``tests/python/test_stubs.py``: every public name, every class's
-methods and properties, and every parameter list. JSON arguments and results are text; arrays are
-numpy arrays of the stated dtype.
+methods and properties, and every parameter list. Documents (scenarios, configs, reports) cross as
+plain dicts and lists (``json.loads``'s data model); a wrong type or an unknown key raises
+:class:`ParseError` naming its path. Arrays are numpy arrays of the stated dtype. Only the pickling
+snapshot (:meth:`GymCore.snapshot_json`) is text, an opaque blob.
 """
 
+from collections.abc import Mapping, Sequence
 from typing import Any, final
 
 import numpy as np
@@ -29,6 +32,7 @@ __all__ = [
     "policy_names",
     "cpa",
     "classify_encounter",
+    "reversals",
     "PilotCore",
     "GymCore",
     "BatchCore",
@@ -64,49 +68,49 @@ class ColregsIOError(OSError):
 
 # -- scenarios and simulation (python/src/sim.rs) ------------------------------------------------
 
-def validate_scenario(json: str) -> str:
-    """Parses and validates a scenario; returns its normalised JSON (every default filled in)."""
+def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]:
+    """Validates a scenario; returns it with every default filled in."""
 
-def thesis_scenario(name: str) -> str:
-    """The thesis preset ``name`` as scenario JSON."""
+def thesis_scenario(name: str) -> dict[str, Any]:
+    """The thesis preset ``name`` as a scenario dict."""
 
 def thesis_names() -> list[str]:
     """The names of the thesis presets."""
 
-def imazu_scenario(case: int, own_speed: float = ..., meeting_time: float = ...) -> str:
+def imazu_scenario(case: int, own_speed: float = ..., meeting_time: float = ...) -> dict[str, Any]:
     """Imazu case ``case`` (1..=22) rescaled to ``own_speed`` [m/s] (default 8) and ``meeting_time``
     [s] (default 150)."""
 
-def random_scenario(seed: int, config_json: str | None = None) -> str:
-    """A random encounter for ``seed``; ``config_json`` holds RandomConfig fields."""
+def random_scenario(seed: int, config: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """A random encounter for ``seed``; ``config`` holds RandomConfig fields."""
 
-def random_config_defaults() -> str:
-    """The default RandomConfig as JSON."""
+def random_config_defaults() -> dict[str, Any]:
+    """The default RandomConfig."""
 
 def simulate(
-    scenario_json: str,
+    scenario: Mapping[str, Any],
     policy: str = "los",
-    params_json: str | None = None,
-    scoring_json: str | None = None,
+    params: Mapping[str, Any] | None = None,
+    scoring: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Runs one scenario with a policy; the episode as a dict of arrays (``colregs``: report JSON)."""
+    """Runs one scenario with a policy; the episode as a dict of arrays (``colregs``: the report)."""
 
 def simulate_many(
-    scenarios_json: list[str],
+    scenarios: Sequence[Mapping[str, Any]],
     policy: str = "los",
-    params_json: str | None = None,
+    params: Mapping[str, Any] | None = None,
     threads: int = 0,
-    scoring_json: str | None = None,
+    scoring: Mapping[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
     """Runs many scenarios in parallel (GIL released); episodes in input order."""
 
 def simulate_traced(
-    scenario_json: str,
+    scenario: Mapping[str, Any],
     policy: str = "los",
-    params_json: str | None = None,
+    params: Mapping[str, Any] | None = None,
     trace_every: int = 10,
-) -> tuple[dict[str, Any], list[tuple[float, str]]]:
-    """Like :func:`simulate`, plus ``(t, pilot debug JSON)`` every ``trace_every`` samples."""
+) -> tuple[dict[str, Any], list[tuple[float, Any]]]:
+    """Like :func:`simulate`, plus ``(t, pilot debug state)`` every ``trace_every`` samples."""
 
 def policy_names() -> list[str]:
     """Policy names the pilot factory knows (``los``, ``vo``, ``vo:improved``, ...)."""
@@ -132,41 +136,44 @@ def classify_encounter(
 ) -> str:
     """The own ship's situation label (``HO``, ``OT-GW``, ``OT-SO``, ``CR-GW``, ``CR-SO``, ``none``)."""
 
+def reversals(signal: npt.NDArray[np.float64], h: float) -> list[tuple[int, float]]:
+    """Every reversal of a continuous signal confirmed with hysteresis ``h``: ``(index, swing)``."""
+
 # -- the Gymnasium core (python/src/gym.rs) ------------------------------------------------------
 
 def reward_term_names() -> list[str]:
     """The reward terms, in the order of the terms arrays."""
 
-def env_config_defaults() -> str:
-    """The default env config as JSON."""
+def env_config_defaults() -> dict[str, Any]:
+    """The default env config."""
 
-def obs_features(config_json: str | None = None) -> list[tuple[str, str, float, float]]:
+def obs_features(config: Mapping[str, Any] | None = None) -> list[tuple[str, str, float, float]]:
     """``(name, description, low, high)`` of every observation index for a config."""
 
-def validate_render_config(json: str) -> str:
+def validate_render_config(config: Mapping[str, Any]) -> dict[str, Any]:
     """Checks a render config; returns it with every default filled in."""
 
-def validate_scoring(json: str) -> str:
+def validate_scoring(config: Mapping[str, Any]) -> dict[str, Any]:
     """Checks scoring overrides; returns the complete scoring config."""
 
 @final
 class PilotCore:
     """A scripted pilot (path following, VO, SBG) with its own state across steps."""
 
-    def __new__(cls, name: str, params_json: str | None = None) -> PilotCore: ...
+    def __new__(cls, name: str, params: Mapping[str, Any] | None = None) -> PilotCore: ...
     @property
     def name(self) -> str: ...
     def reset(self) -> None: ...
-    def debug_state_json(self) -> str:
-        """The pilot's internal state (VO cones, SBG mode and waypoints...) as JSON."""
+    def debug_state(self) -> Any:
+        """The pilot's internal state (VO cones, SBG mode and waypoints...): a dict, or None."""
 
 @final
 class GymCore:
     """One environment."""
 
-    def __new__(cls, config_json: str) -> GymCore: ...
-    def config_json(self) -> str:
-        """The complete config (every default filled in) as JSON."""
+    def __new__(cls, config: Mapping[str, Any]) -> GymCore: ...
+    def config(self) -> dict[str, Any]:
+        """The complete config (every default filled in)."""
     @property
     def obs_dim(self) -> int: ...
     @property
@@ -185,25 +192,26 @@ class GymCore:
     def reset(self, seed: int | None = None, case: int | None = None) -> npt.NDArray[np.float32]:
         """Starts an episode and returns the first observation."""
     def step(
-        self, action: npt.NDArray[np.float64]
+        self, action: npt.NDArray[np.float32] | npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, float], bool, bool]:
-        """One decision step: ``(obs, reward, terminated, truncated, terms, collision, goal)``."""
+        """One decision step: ``(obs, reward, terminated, truncated, terms, collision, goal)``;
+        ``action`` float32 (learning action spaces) or float64 (the set-point kind)."""
     def observe(self) -> npt.NDArray[np.float32]:
         """The current observation (without stepping)."""
     def pilot_action(self, pilot: PilotCore) -> npt.NDArray[np.float64]:
         """The action a scripted pilot takes now, in this env's action space."""
     def history(self) -> dict[str, Any]:
         """The current episode's record (as ``simulate``'s episode dict) and its ``actions``."""
-    def score_json(self, scoring_json: str | None = None) -> str:
-        """The COLREGs report of the current episode so far, as JSON."""
-    def scenario_json(self) -> str:
-        """The scenario of the current episode, as JSON."""
+    def score(self, scoring: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The COLREGs report of the current episode so far."""
+    def scenario(self) -> dict[str, Any]:
+        """The scenario of the current episode."""
     def world_state(self) -> dict[str, Any]:
         """``t``, ``own`` and ``targets`` states ``[x, y, psi, u, v, r]`` and the ``setpoint``."""
-    def render(self, render_json: str | None = None) -> npt.NDArray[np.uint8]:
-        """An ``(H, W, 3)`` uint8 frame."""
+    def render(self, config: Mapping[str, Any] | None = None) -> npt.NDArray[np.uint8]:
+        """An ``(H, W, 3)`` uint8 frame drawn with the render config ``config``."""
     def snapshot_json(self) -> str:
-        """The full state as JSON (for pickling)."""
+        """The full state as JSON text (for pickling; an opaque blob)."""
     @staticmethod
     def restore(json: str) -> GymCore:
         """Rebuilds an env from :meth:`snapshot_json` bit-identically."""
@@ -212,7 +220,7 @@ class GymCore:
 class BatchCore:
     """N environments stepped in parallel in Rust, writing into caller-owned numpy buffers."""
 
-    def __new__(cls, config_json: str, num_envs: int, autoreset: str = "next_step") -> BatchCore: ...
+    def __new__(cls, config: Mapping[str, Any], num_envs: int, autoreset: str = "next_step") -> BatchCore: ...
     @property
     def num_envs(self) -> int: ...
     @property
@@ -243,9 +251,10 @@ class BatchCore:
     def goals(self) -> npt.NDArray[np.bool_]: ...
     def history(self, i: int, last: bool = False) -> dict[str, Any]:
         """Env i's current (or, just after an autoreset, previous) episode record."""
-    def score_json(self, i: int, last: bool = False, scoring_json: str | None = None) -> str:
-        """The COLREGs report (JSON) of env i's current episode, or of its previous one (``last``)."""
-    def scenario_json(self, i: int) -> str: ...
-    def render(self, i: int, render_json: str | None = None) -> npt.NDArray[np.uint8]: ...
+    def score(self, i: int, last: bool = False, scoring: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The COLREGs report of env i's current episode, or of its previous one (``last``)."""
+    def scenario(self, i: int) -> dict[str, Any]:
+        """The scenario of env i's current episode."""
+    def render(self, i: int, config: Mapping[str, Any] | None = None) -> npt.NDArray[np.uint8]: ...
     def env_copy(self, i: int) -> GymCore:
         """Env i as a standalone GymCore (a copy)."""

@@ -16,13 +16,11 @@ env the baseline is bound to (``policy.bind(env)``).
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from .scenarios import dumps_checked
 
 __all__ = ["Baseline", "PathFollowing", "VelocityObstacle", "SetBasedGuidance", "baseline"]
 
@@ -46,7 +44,7 @@ class Baseline:
     def __init__(self, preset: str | None = None, **params: Any):
         self.preset = preset
         self.params = dict(params)
-        self._pilot = _core.PilotCore(self.policy_name, dumps_checked(self.params, "policy params") if self.params else None)
+        self._pilot = _core.PilotCore(self.policy_name, self.params or None)
         self._env: Any = None
         self._last_t: float | None = None
 
@@ -87,7 +85,7 @@ class Baseline:
 
     def debug_state(self) -> dict:
         """The pilot's internal state (VO cones, SBG mode, waypoints and safety circles)."""
-        return json.loads(self._pilot.debug_state_json())
+        return self._pilot.debug_state()
 
     def __repr__(self) -> str:
         args = "".join(f", {k}={v!r}" for k, v in self.params.items())
@@ -125,7 +123,7 @@ def baseline(name: str, **params: Any) -> Baseline:
     """The baseline object of a policy name (``"los"``, ``"vo"``, ``"vo:improved"``, ``"sbg:thesis"`` ...)
     with parameter overrides."""
     # The core checks the name and the parameters (and names what is allowed).
-    _core.PilotCore(name, dumps_checked(params, "policy params") if params else None)
+    _core.PilotCore(name, params or None)
     method, _, preset = name.partition(":")
     if method == "los":
         return PathFollowing()

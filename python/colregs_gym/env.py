@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import importlib.util
-import json
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
@@ -11,25 +10,26 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _core
-from .scenarios import Scenario, dumps_checked
+from .scenarios import Scenario
 
 if TYPE_CHECKING:
     import pygame  # optional (render_mode="human"), imported when first shown
 
 __all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table", "reset_case"]
 
-DEFAULTS = json.loads(_core.env_config_defaults())
+DEFAULTS = _core.env_config_defaults()
 #: Keyword arguments that are not part of the core config.
 _PY_KWARGS = ("render_mode", "render_config")
 
 
-def build_config(kwargs: dict[str, Any]) -> str:
-    """The core config JSON for constructor keyword arguments (the core rejects unknown keys)."""
-    cfg = {k: v for k, v in kwargs.items()}
+def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The core config dict for constructor keyword arguments (the core rejects unknown keys and
+    wrong types, naming the field)."""
+    cfg = dict(kwargs)
     src = cfg.get("source")
     if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
         cfg["source"] = dict(src, scenario=src["scenario"].data)
-    return dumps_checked(cfg, "env config")
+    return cfg
 
 
 def reset_case(options: dict | None) -> int | None:
@@ -53,10 +53,10 @@ def reset_case(options: dict | None) -> int | None:
     return case
 
 
-def observation_table(config_json: str | None = None) -> str:
+def observation_table(config: dict[str, Any] | None = None) -> str:
     """The observation table (index, name, description, bounds), from the Rust constants."""
     rows = ["| index | name | description | low | high |", "|---|---|---|---|---|"]
-    feats = _core.obs_features(config_json)
+    feats = _core.obs_features(config)
     shown = 0
     for i, (name, desc, lo, hi) in enumerate(feats):
         if name.startswith("target") and not name.startswith("target0."):
@@ -204,18 +204,16 @@ class ColregsEnv(gym.Env):
             # The rules of the road are part of the core config: the reward's encounter tracker and the
             # final COLREGs report read the same constants.
             config = dict(config, scoring=scoring)
-        self._config_json = build_config(config)
-        self._core = _core.GymCore(self._config_json)
-        self._config_json = self._core.config_json()
-        cfg = json.loads(self._config_json)
+        self._core = _core.GymCore(build_config(config))
+        cfg = self._core.config()
         self._tracks = bool(cfg["record_tracks"])
         # The report comes from the online encounter tracker (no tracks needed) with the reference's
         # classifier; with the thesis classifier it is scored from the record.
         self._reportable = self._tracks or cfg["classifier"] == "two_angle"
         self._render_user = dict(render_config or {})
-        self._render_json = None
+        self._render: dict[str, Any] | None = None
         if render_config:
-            self._render_json = _core.validate_render_config(dumps_checked(self._render_user, "render_config"))
+            self._render = _core.validate_render_config(self._render_user)
         self.render_mode = render_mode
         low, high = self._core.obs_low(), self._core.obs_high()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
@@ -232,7 +230,7 @@ class ColregsEnv(gym.Env):
             self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._term_names = tuple(_core.reward_term_names())
         # One frame per decision step plays back in real time (the presets' dt is 0.1 s).
-        decision_s = self.config["decision_steps"] * Scenario(self._core.scenario_json()).data["dt_s"]
+        decision_s = cfg["decision_steps"] * self._core.scenario()["dt_s"]
         self.metadata = {**type(self).metadata, "render_fps": 1.0 / decision_s}
         self._seeded = False
         self._needs_reset = True
@@ -242,8 +240,8 @@ class ColregsEnv(gym.Env):
     # -- config ------------------------------------------------------------------------------
     @property
     def config(self) -> dict:
-        """The complete core config (every default filled in)."""
-        return json.loads(self._config_json)
+        """The complete core config (every default filled in; a copy)."""
+        return self._core.config()
 
     @property
     def core(self) -> _core.GymCore:
@@ -272,7 +270,8 @@ class ColregsEnv(gym.Env):
         return obs, self._info(final=False)
 
     def _as_core_action(self, action: Any) -> np.ndarray:
-        """The action as the float64 array the core takes (float32 values convert exactly)."""
+        """The action as the core takes it: float32 for the learning action spaces, float64 for the
+        set-point kind (the core widens float32 exactly)."""
         if isinstance(self.action_space, spaces.Discrete):
             n = int(self.action_space.n)
             a = np.asarray(action)
@@ -281,7 +280,7 @@ class ColregsEnv(gym.Env):
             k = int(a.reshape(()))
             if not 0 <= k < n:
                 raise _core.InvalidValueError(f"invalid value for `action`: {k} (allowed: an integer in [0, {n}))")
-            return np.array([k], dtype=np.float64)
+            return np.array([k], dtype=np.float32)
         if self._setpoint:
             sp: np.ndarray | None
             try:
@@ -293,7 +292,7 @@ class ColregsEnv(gym.Env):
                     f"invalid value for `action`: {action!r} (allowed: [course rad, speed m/s], shape (2,))"
                 )
             return np.ascontiguousarray(sp)
-        return _as_box_actions(action, (2,), "action").astype(np.float64)
+        return _as_box_actions(action, (2,), "action")
 
     def step(self, action: Any):
         if self._needs_reset:
@@ -314,7 +313,7 @@ class ColregsEnv(gym.Env):
             "goal": bool(goal),
         }
         if final and self._reportable:
-            info["colregs"] = json.loads(self._core.score_json())
+            info["colregs"] = self._core.score()
         return info
 
     # -- rendering -----------------------------------------------------------------------------
@@ -322,7 +321,7 @@ class ColregsEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
             return None
-        frame = self._core.render(self._render_json)
+        frame = self._core.render(self._render)
         if self.render_mode == "rgb_array":
             return frame
         self._show(frame)
@@ -360,7 +359,7 @@ class ColregsEnv(gym.Env):
     @property
     def scenario(self) -> Scenario:
         """The scenario of the current episode."""
-        return Scenario(self._core.scenario_json())
+        return Scenario._from_core(self._core.scenario())
 
     def history(self) -> dict:
         """The current episode's record, as :func:`colregs_gym.simulate` records it (one sample per
@@ -378,7 +377,7 @@ class ColregsEnv(gym.Env):
                 "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, or the "
                 "classifier 'two_angle', to score the episode)"
             )
-        return json.loads(self._core.score_json())
+        return self._core.score()
 
     # -- pickling ------------------------------------------------------------------------------
     def __getstate__(self):
@@ -391,11 +390,11 @@ class ColregsEnv(gym.Env):
             "spec": self.spec,
             "seeded": self._seeded,
             "needs_reset": self._needs_reset,
-            "config_json": self._config_json,
+            "config": self._core.config(),
         }
 
     def __setstate__(self, state):
-        self._setup(state["render_mode"], state["render_user"] or None, None, json.loads(state["config_json"]))
+        self._setup(state["render_mode"], state["render_user"] or None, None, state["config"])
         self._core = _core.GymCore.restore(state["snapshot"])
         self._np_random = state["np_random"]
         self._np_random_seed = state.get("np_random_seed")

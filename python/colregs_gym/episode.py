@@ -53,7 +53,6 @@ class Episode:
 
     @classmethod
     def _from_core(cls, scenario: Scenario, d: dict) -> Episode:
-        report = d.get("colregs")
         return cls(
             scenario=scenario,
             policy=d["policy"],
@@ -68,7 +67,7 @@ class Episode:
             collision=bool(d["collision"]),
             contact=d["contact"],
             outcome=d["outcome"],
-            colregs=json.loads(report) if isinstance(report, str) else report,
+            colregs=d.get("colregs"),
             effort_s=d.get("effort_s"),
         )
 

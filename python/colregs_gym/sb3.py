@@ -14,7 +14,6 @@ episode's COLREGs report is in ``infos[i]["colregs"]``. Rewards are float32.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from typing import Any
 
@@ -157,7 +156,7 @@ class ColregsVecEnv(VecEnv):
             if method_name == "scenario":
                 from .scenarios import Scenario
 
-                out.append(Scenario(core.scenario_json(i)))
+                out.append(Scenario._from_core(core.scenario(i)))
             elif method_name == "history":
                 out.append(core.history(i))
             elif method_name == "colregs_report":
@@ -166,7 +165,7 @@ class ColregsVecEnv(VecEnv):
                         "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, "
                         "or the classifier 'two_angle', to score the episode)"
                     )
-                out.append(json.loads(core.score_json(i)))
+                out.append(core.score(i))
             else:
                 out.append(core.render(i, None))
         return out

@@ -14,7 +14,6 @@ Frame: NED, ``x`` north, ``y`` east, headings in compass degrees (clockwise from
 from __future__ import annotations
 
 import json
-import math
 import os
 from collections.abc import Mapping
 from typing import Any, Union
@@ -38,43 +37,6 @@ __all__ = [
 IMAZU_CASES = 22
 
 
-def _find_non_finite(value: Any, path: str = "") -> str | None:
-    """The path of the first NaN or infinite number in a JSON-like value, or None."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return path or "<root>"
-    if isinstance(value, Mapping):
-        for k, v in value.items():
-            found = _find_non_finite(v, f"{path}.{k}" if path else str(k))
-            if found:
-                return found
-    elif isinstance(value, (list, tuple)):
-        for i, v in enumerate(value):
-            found = _find_non_finite(v, f"{path}[{i}]")
-            if found:
-                return found
-    return None
-
-
-def _to_plain(value: Any) -> Any:
-    """Converts numpy scalars/arrays inside a JSON-like value to plain Python types."""
-    if isinstance(value, Mapping):
-        return {str(k): _to_plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_to_plain(v) for v in value]
-    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
-        return _to_plain(value.tolist())
-    return value
-
-
-def dumps_checked(value: Any, what: str) -> str:
-    """JSON text of ``value``; a NaN or infinity anywhere raises InvalidValueError naming its path."""
-    value = _to_plain(value)
-    bad = _find_non_finite(value)
-    if bad is not None:
-        raise InvalidValueError(f"invalid value for `{bad}` in {what}: not finite (allowed: a finite number)")
-    return json.dumps(value, allow_nan=False)
-
-
 class Scenario:
     """A validated scenario. ``Scenario(x)`` accepts a dict, a JSON string, a path, or a Scenario.
 
@@ -83,39 +45,47 @@ class Scenario:
     every default is filled in: ``scenario.data`` is the complete document.
     """
 
-    __slots__ = ("_json", "_data")
-    _json: str  # the validated, defaults-filled JSON text from the Rust core
-    _data: dict[str, Any]  # the same document, parsed
+    __slots__ = ("_data",)
+    #: The validated, defaults-filled document from the Rust core. Passed to the core as it is (the
+    #: core never writes to it); :attr:`data` hands out copies.
+    _data: dict[str, Any]
 
     def __init__(self, source: ScenarioLike):
         if isinstance(source, Scenario):
-            self._json, self._data = source._json, source._data
+            self._data = source._data
             return
+        doc: Any
         if isinstance(source, os.PathLike) or (
             isinstance(source, str) and not source.lstrip().startswith("{")
         ):
             path = os.fspath(source)
             try:
                 with open(path, encoding="utf-8") as f:
-                    text = f.read()
+                    doc = _parse(f.read(), path)
             except OSError as e:
                 raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
         elif isinstance(source, str):
-            text = source
+            doc = _parse(source, "scenario")
         elif isinstance(source, Mapping):
-            text = dumps_checked(source, "scenario")
+            doc = source
         else:
             raise ColregsError(
                 f"invalid value for `scenario`: a {type(source).__name__} "
                 "(allowed: a dict, a JSON string, a path, or a Scenario)"
             )
-        self._json = _core.validate_scenario(text)
-        self._data = json.loads(self._json)
+        self._data = _core.validate_scenario(doc)
+
+    @classmethod
+    def _from_core(cls, data: dict[str, Any]) -> Scenario:
+        """A Scenario of a document the core has just produced (validated, defaults filled in)."""
+        s = cls.__new__(cls)
+        s._data = data
+        return s
 
     @property
     def data(self) -> dict:
         """The complete scenario document (a copy)."""
-        return json.loads(self._json)
+        return _copy_doc(self._data)
 
     @property
     def name(self) -> str:
@@ -126,7 +96,7 @@ class Scenario:
         return len(self._data["targets"])
 
     def to_json(self, indent: int | None = None) -> str:
-        return self._json if indent is None else json.dumps(self._data, indent=indent)
+        return json.dumps(self._data, indent=indent)
 
     def save(self, path: str | os.PathLike) -> None:
         with open(path, "w", encoding="utf-8") as f:
@@ -142,13 +112,34 @@ class Scenario:
         return isinstance(other, Scenario) and self._data == other._data
 
     def __hash__(self) -> int:
-        return hash(self._json)
+        return hash(json.dumps(self._data, sort_keys=True))
 
     def __repr__(self) -> str:
         return f"Scenario(name={self.name!r}, targets={self.n_targets}, duration_s={self._data['duration_s']})"
 
     def __reduce__(self):
-        return (Scenario, (self._json,))
+        return (Scenario, (self._data,))
+
+
+def _copy_doc(doc: Any) -> Any:
+    """A deep copy of a JSON-like document (dicts, lists and scalars; 3x faster than deepcopy)."""
+    if isinstance(doc, dict):
+        return {k: _copy_doc(v) for k, v in doc.items()}
+    if isinstance(doc, list):
+        return [_copy_doc(v) for v in doc]
+    return doc
+
+
+def _parse(text: str, what: str) -> Any:
+    """A JSON document (strict: no NaN or Infinity); malformed text raises ParseError."""
+
+    def refuse(constant: str) -> Any:
+        raise ValueError(f"{constant} is not JSON")
+
+    try:
+        return json.loads(text, parse_constant=refuse)
+    except ValueError as e:  # json.JSONDecodeError is a ValueError
+        raise _core.ParseError(f"could not parse {what}: {e}") from None
 
 
 ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
@@ -166,7 +157,7 @@ def thesis_names() -> list[str]:
 
 def thesis(name: str) -> Scenario:
     """A thesis situation (Chapter 6); see :func:`thesis_names`."""
-    return Scenario(_core.thesis_scenario(name))
+    return Scenario._from_core(_core.thesis_scenario(name))
 
 
 def imazu(case: int, own_speed: float = 8.0, meeting_time: float = 150.0) -> Scenario:
@@ -174,12 +165,12 @@ def imazu(case: int, own_speed: float = 8.0, meeting_time: float = 150.0) -> Sce
     ``meeting_time`` seconds at ``own_speed`` m/s if nobody manoeuvres."""
     if isinstance(case, bool) or not isinstance(case, int):
         raise InvalidValueError(f"invalid value for `case`: {case!r} (allowed: an integer in 1..=22)")
-    return Scenario(_core.imazu_scenario(case, float(own_speed), float(meeting_time)))
+    return Scenario._from_core(_core.imazu_scenario(case, float(own_speed), float(meeting_time)))
 
 
 def random_defaults() -> dict:
     """The random generator's default settings."""
-    return json.loads(_core.random_config_defaults())
+    return _core.random_config_defaults()
 
 
 def random(seed: int, **config: Any) -> Scenario:
@@ -187,8 +178,7 @@ def random(seed: int, **config: Any) -> Scenario:
     (e.g. ``max_targets=2, situations=["HO", "CR-GW"]``). Same seed, same scenario."""
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:
         raise InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer in [0, 2**64))")
-    text = dumps_checked(config, "random scenario config") if config else None
-    return Scenario(_core.random_scenario(seed, text))
+    return Scenario._from_core(_core.random_scenario(seed, config or None))
 
 
 def from_spec(spec: str, seed: int = 0) -> Scenario:

@@ -7,7 +7,7 @@ from typing import Any
 
 from . import _core
 from .episode import Episode
-from .scenarios import ScenarioLike, dumps_checked, resolve
+from .scenarios import ScenarioLike, resolve
 
 __all__ = ["simulate", "simulate_many", "Policy", "policy_names"]
 
@@ -24,9 +24,6 @@ class Policy:
             raise _core.InvalidValueError(f"invalid value for `policy`: {name!r} (allowed: a policy name)")
         self.name = name
         self.params = dict(params)
-
-    def _params_json(self) -> str | None:
-        return dumps_checked(self.params, "policy params") if self.params else None
 
     def __repr__(self) -> str:
         args = "".join(f", {k}={v!r}" for k, v in self.params.items())
@@ -52,10 +49,6 @@ def _as_policy(policy: str | Policy | Any) -> Policy:
     )
 
 
-def _scoring_json(scoring: Mapping[str, Any] | None) -> str | None:
-    return dumps_checked(scoring, "scoring config") if scoring else None
-
-
 def simulate(
     scenario: ScenarioLike,
     policy: str | Policy | Any = "los",
@@ -78,7 +71,7 @@ def simulate(
     """
     sc = resolve(scenario, seed)
     pol = _as_policy(policy)
-    d = _core.simulate(sc.to_json(), pol.name, pol._params_json(), _scoring_json(scoring))
+    d = _core.simulate(sc._data, pol.name, pol.params or None, scoring or None)
     return Episode._from_core(sc, d)
 
 
@@ -95,5 +88,5 @@ def simulate_many(
         raise _core.InvalidValueError(f"invalid value for `threads`: {threads!r} (allowed: an integer >= 0)")
     scs = [resolve(s) for s in scenarios]
     pol = _as_policy(policy)
-    dicts = _core.simulate_many([s.to_json() for s in scs], pol.name, pol._params_json(), threads, _scoring_json(scoring))
+    dicts = _core.simulate_many([s._data for s in scs], pol.name, pol.params or None, threads, scoring or None)
     return [Episode._from_core(s, d) for s, d in zip(scs, dicts, strict=True)]

@@ -7,7 +7,6 @@ N :class:`~colregs_gym.env.ColregsEnv` with those seeds.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from typing import Any, cast
 
@@ -19,7 +18,6 @@ from gymnasium.vector.utils import batch_space
 
 from . import _core
 from .env import ColregsEnv, _as_box_actions, build_config, reset_case
-from .scenarios import dumps_checked
 
 __all__ = ["ColregsVectorEnv", "make_vec"]
 
@@ -45,6 +43,10 @@ class ColregsVectorEnv(VectorEnv):
             online encounter tracker has it, tracks or not; with ``classifier="thesis"`` it is scored
             from the tracks, so it then needs ``record_tracks``). ``record_tracks=False`` skips the
             per-simulation-step record, which training does not read (faster).
+        record_tracks: keep each env's record (``call("history")``, the tracks drawn by ``render``).
+            Default **False** here (the single env's default is True): an RL batch reads no record,
+            and its COLREGs reports come from the encounter tracker either way; episodes, rewards
+            and reports are the same with and without it (tested).
         **config: the env config, as for :class:`~colregs_gym.env.ColregsEnv`.
 
     Infos are dicts of arrays with boolean masks (``infos["_key"]``), laid out as Gymnasium's
@@ -85,10 +87,11 @@ class ColregsVectorEnv(VectorEnv):
             )
         if scoring:
             config = dict(config, scoring=scoring)  # the rules of the reward's tracker and of the report
-        self._config_json = build_config(config)
-        self._batch = _core.BatchCore(self._config_json, int(num_envs), _MODES[autoreset_mode])
+        # Training reads no record and the reports come from the encounter tracker: by default the
+        # vector env keeps none (the single env does).
+        config.setdefault("record_tracks", False)
+        self._batch = _core.BatchCore(build_config(config), int(num_envs), _MODES[autoreset_mode])
         self._single = ColregsEnv(**config)  # spaces and docs; never stepped
-        self._config_json = self._single._config_json
         self.num_envs = int(num_envs)
         self.autoreset_mode = autoreset_mode
         self.metadata = {
@@ -97,9 +100,7 @@ class ColregsVectorEnv(VectorEnv):
             "render_fps": self._single.metadata["render_fps"],
         }
         self.render_mode = render_mode
-        self._render_json = (
-            _core.validate_render_config(dumps_checked(render_config, "render_config")) if render_config else None
-        )
+        self._render = _core.validate_render_config(render_config) if render_config else None
         reportable = self._single._reportable
         if colregs_info and not reportable:
             raise _core.InvalidValueError(
@@ -134,7 +135,8 @@ class ColregsVectorEnv(VectorEnv):
 
     @property
     def config(self) -> dict:
-        return json.loads(self._config_json)
+        """The complete core config (every default filled in; a copy)."""
+        return self._single.config
 
     def reset(self, *, seed: int | Sequence[int | None] | None = None, options: dict | None = None):
         """Resets every env; ``seed`` an int (env i gets ``seed + i``) or a list of N seeds;
@@ -230,7 +232,7 @@ class ColregsVectorEnv(VectorEnv):
             reports = np.full(n, None, dtype=object)
             for i in np.flatnonzero(ended):
                 # SAME_STEP has already reset the env: its finished episode is the "last" one.
-                reports[i] = json.loads(self._batch.score_json(int(i), same_step))
+                reports[i] = self._batch.score(int(i), same_step)
         if not same_step:
             infos = self._step_infos(terms, collision, goal)
             if reports is not None:
@@ -262,7 +264,7 @@ class ColregsVectorEnv(VectorEnv):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode")
             return None
-        return tuple(self._batch.render(i, self._render_json) for i in range(self.num_envs))
+        return tuple(self._batch.render(i, self._render) for i in range(self.num_envs))
 
     def env_copy(self, i: int) -> _core.GymCore:
         """A standalone copy of env ``i``'s core."""

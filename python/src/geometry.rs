@@ -1,4 +1,5 @@
-//! Small geometry helpers exposed for users and tests: CPA and encounter classification.
+//! Small geometry helpers exposed for users and tests: CPA, encounter classification, and the
+//! reversal detector of the Rule 8(b) wiggle count.
 
 use colregs_env::cpa::cpa as core_cpa;
 use colregs_env::encounter::{classify, Classifier, PairGeometry};
@@ -54,8 +55,24 @@ pub fn classify_encounter(
     Ok(classify(c, &g).label())
 }
 
+/// Every reversal of a continuous signal confirmed with hysteresis `h`, as `(index of the turning
+/// point, swing)`: the detector of the COLREGs report's Rule 8(b) wiggle count
+/// (`colregs_env::scoring::reversals`), with no upper bound on the swing.
+#[pyfunction]
+pub fn reversals(signal: numpy::PyReadonlyArray1<'_, f64>, h: f64) -> PyResult<Vec<(usize, f64)>> {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(to_py(EnvError::invalid("h", h, "a finite number > 0")));
+    }
+    let v = signal.as_array();
+    Ok(colregs_env::scoring::reversals(v.iter().copied(), h)
+        .into_iter()
+        .map(|r| (r.k, r.swing))
+        .collect())
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cpa, m)?)?;
+    m.add_function(wrap_pyfunction!(reversals, m)?)?;
     m.add_function(wrap_pyfunction!(classify_encounter, m)?)?;
     Ok(())
 }

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use colregs_env::gym::{Autoreset, BatchBuffers, BatchEnv, EnvConfig, GymEnv, SharedFactory};
 use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
-use colregs_env::scoring::{score_episode, ScoringConfig};
+use colregs_env::scoring::score_episode;
 use colregs_env::sim::Episode;
 use colregs_env::{EnvError, Pilot, Vec2, VesselState};
 use numpy::{
@@ -16,6 +16,7 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::convert::{self, from_py_or_default};
 use crate::errors::{to_py, IntoPy};
 use crate::sim::{episode_dict, make_pilot, scoring_config};
 
@@ -64,8 +65,11 @@ fn record_dict<'py>(
     Ok(d)
 }
 
-fn score_record(ep: &Episode, cfg: &ScoringConfig) -> colregs_env::Result<String> {
-    Ok(score_episode(ep, cfg)?.to_json())
+/// Converts and validates an env config dict (None: the defaults).
+fn env_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<EnvConfig> {
+    let c: EnvConfig = from_py_or_default("env config", obj)?;
+    c.validate().py()?;
+    Ok(c)
 }
 
 /// Renders the env's current frame: the world, the nominal path, and the tracks so far.
@@ -115,15 +119,56 @@ fn render_env<'py>(
     PyArray1::from_vec(py, rgb).reshape([hh, ww, 3])
 }
 
-fn render_config(json: Option<&str>) -> PyResult<RenderConfig> {
-    match json {
-        None => Ok(RenderConfig::default()),
-        Some(text) => {
-            let c: RenderConfig = colregs_env::error::parse_json("render config", text).py()?;
-            c.validate().py()?;
-            Ok(c)
+/// Converts and validates a render config dict (None: the defaults).
+fn render_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<RenderConfig> {
+    let c: RenderConfig = from_py_or_default("render config", obj)?;
+    c.validate().py()?;
+    Ok(c)
+}
+
+/// The COLREGs report of `env` as a dict: the env's own (online tracker), or the record (`last`:
+/// the previous episode's) scored under `scoring` overrides.
+fn report<'py>(
+    py: Python<'py>,
+    env: &GymEnv,
+    last: bool,
+    scoring: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let report = match scoring {
+        None => env.colregs_report(last).py()?,
+        Some(_) => {
+            let cfg = scoring_config(scoring)?;
+            let rec = if last {
+                env.last_episode()
+            } else {
+                env.history()
+            };
+            py.detach(|| score_episode(rec, &cfg)).py()?
         }
+    };
+    convert::to_py(py, &report)
+}
+
+/// Copies an action (a contiguous array of at most 2 values) into `buf` as f64; its length.
+fn widen_into<T: Copy + Into<f64>, E>(a: Result<&[T], E>, buf: &mut [f64; 2]) -> PyResult<usize> {
+    let v = a.map_err(|_| {
+        to_py(EnvError::invalid(
+            "action",
+            "a non-contiguous array",
+            "a contiguous float32 or float64 array",
+        ))
+    })?;
+    if v.len() > buf.len() {
+        return Err(to_py(EnvError::invalid(
+            "action",
+            format!("{} value(s)", v.len()),
+            "at most 2 values",
+        )));
     }
+    for (b, &x) in buf.iter_mut().zip(v) {
+        *b = x.into();
+    }
+    Ok(v.len())
 }
 
 /// A scripted pilot (path following, VO, SBG) with its own state across steps.
@@ -135,10 +180,10 @@ pub struct PyPilot {
 #[pymethods]
 impl PyPilot {
     #[new]
-    #[pyo3(signature = (name, params_json = None))]
-    fn new(name: &str, params_json: Option<&str>) -> PyResult<Self> {
+    #[pyo3(signature = (name, params = None))]
+    fn new(name: &str, params: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         Ok(PyPilot {
-            inner: make_pilot(name, params_json)?,
+            inner: make_pilot(name, params)?,
         })
     }
 
@@ -151,9 +196,9 @@ impl PyPilot {
         self.inner.reset();
     }
 
-    /// The pilot's internal state (VO cones, SBG mode and waypoints...) as JSON.
-    fn debug_state_json(&self) -> String {
-        self.inner.debug_state().to_string()
+    /// The pilot's internal state (VO cones, SBG mode and waypoints...) as a dict.
+    fn debug_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_py(py, &self.inner.debug_state())
     }
 }
 
@@ -166,16 +211,16 @@ pub struct PyGymEnv {
 #[pymethods]
 impl PyGymEnv {
     #[new]
-    fn new(config_json: &str) -> PyResult<Self> {
-        let cfg = EnvConfig::from_json(config_json).py()?;
+    fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let cfg = env_config(Some(config))?;
         Ok(PyGymEnv {
             inner: GymEnv::with_factory(cfg, shared_factory()).py()?,
         })
     }
 
-    /// The complete config (every default filled in) as JSON.
-    fn config_json(&self) -> String {
-        self.inner.config().to_json()
+    /// The complete config (every default filled in) as a dict.
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_py(py, self.inner.config())
     }
 
     #[getter]
@@ -238,7 +283,7 @@ impl PyGymEnv {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        action: PyReadonlyArray1<'py, f64>,
+        action: &Bound<'py, PyAny>,
     ) -> PyResult<(
         Bound<'py, PyArray1<f32>>,
         f64,
@@ -248,13 +293,16 @@ impl PyGymEnv {
         bool,
         bool,
     )> {
-        let a = action.as_slice().map_err(|_| {
-            to_py(EnvError::invalid(
-                "action",
-                "a non-contiguous array",
-                "a contiguous array",
-            ))
-        })?;
+        // float32 (the learning action spaces) or float64 (the set-point kind); float32 converts
+        // exactly. At most 2 values; the core checks the length against the action space.
+        let mut buf = [0f64; 2];
+        let n = if let Ok(a) = action.extract::<PyReadonlyArray1<'py, f32>>() {
+            widen_into(a.as_slice(), &mut buf)?
+        } else {
+            let a: PyReadonlyArray1<'py, f64> = action.extract()?;
+            widen_into(a.as_slice(), &mut buf)?
+        };
+        let a = &buf[..n];
         let mut obs = vec![0f32; self.inner.obs_dim()];
         let out = self.inner.step(a, &mut obs).py()?;
         let terms = PyDict::new(py);
@@ -296,23 +344,20 @@ impl PyGymEnv {
         record_dict(py, self.inner.history(), self.inner.history_actions())
     }
 
-    /// The COLREGs report of the current episode so far, as JSON: the env's own (its `scoring`
-    /// config, from the online encounter tracker), or the record scored under `scoring_json`.
-    #[pyo3(signature = (scoring_json = None))]
-    fn score_json(&self, py: Python<'_>, scoring_json: Option<&str>) -> PyResult<String> {
-        match scoring_json {
-            None => Ok(self.inner.colregs_report(false).py()?.to_json()),
-            Some(_) => {
-                let cfg = scoring_config(scoring_json)?;
-                let rec = self.inner.history();
-                py.detach(|| score_record(rec, &cfg)).py()
-            }
-        }
+    /// The COLREGs report of the current episode so far, as a dict: the env's own (its `scoring`
+    /// config, from the online encounter tracker), or the record scored under `scoring` overrides.
+    #[pyo3(signature = (scoring = None))]
+    fn score<'py>(
+        &self,
+        py: Python<'py>,
+        scoring: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        report(py, &self.inner, false, scoring)
     }
 
-    /// The scenario of the current episode, as JSON.
-    fn scenario_json(&self) -> String {
-        self.inner.scenario().to_json()
+    /// The scenario of the current episode, as a dict.
+    fn scenario<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_py(py, self.inner.scenario())
     }
 
     /// The own ship's and the targets' states `[x, y, psi, u, v, r]` and the time.
@@ -334,18 +379,19 @@ impl PyGymEnv {
         Ok(d)
     }
 
-    /// An `(H, W, 3)` uint8 frame.
-    #[pyo3(signature = (render_json = None))]
+    /// An `(H, W, 3)` uint8 frame drawn with the render config `config` (a dict).
+    #[pyo3(signature = (config = None))]
     fn render<'py>(
         &self,
         py: Python<'py>,
-        render_json: Option<&str>,
+        config: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let cfg = render_config(render_json)?;
+        let cfg = render_config(config)?;
         render_env(py, &self.inner, &cfg)
     }
 
-    /// The full state as JSON (for pickling); `GymCore.restore(json)` rebuilds it bit-identically.
+    /// The full state as JSON text (for pickling: an opaque blob, not a document to edit);
+    /// `GymCore.restore(text)` rebuilds it bit-identically.
     fn snapshot_json(&self) -> String {
         self.inner.snapshot_json()
     }
@@ -367,9 +413,9 @@ pub struct PyBatchEnv {
 #[pymethods]
 impl PyBatchEnv {
     #[new]
-    #[pyo3(signature = (config_json, num_envs, autoreset = "next_step"))]
-    fn new(config_json: &str, num_envs: usize, autoreset: &str) -> PyResult<Self> {
-        let cfg = EnvConfig::from_json(config_json).py()?;
+    #[pyo3(signature = (config, num_envs, autoreset = "next_step"))]
+    fn new(config: &Bound<'_, PyAny>, num_envs: usize, autoreset: &str) -> PyResult<Self> {
+        let cfg = env_config(Some(config))?;
         let mode = match autoreset {
             "next_step" => Autoreset::NextStep,
             "same_step" => Autoreset::SameStep,
@@ -490,40 +536,31 @@ impl PyBatchEnv {
         }
     }
 
-    /// The COLREGs report (JSON) of env i's current episode, or of its previous one (`last`).
-    #[pyo3(signature = (i, last = false, scoring_json = None))]
-    fn score_json(
+    /// The COLREGs report (a dict) of env i's current episode, or of its previous one (`last`).
+    #[pyo3(signature = (i, last = false, scoring = None))]
+    fn score<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         i: usize,
         last: bool,
-        scoring_json: Option<&str>,
-    ) -> PyResult<String> {
-        let env = self.env(i)?;
-        if scoring_json.is_none() {
-            return Ok(env.colregs_report(last).py()?.to_json());
-        }
-        let cfg = scoring_config(scoring_json)?;
-        let rec = if last {
-            env.last_episode()
-        } else {
-            env.history()
-        };
-        py.detach(|| score_record(rec, &cfg)).py()
+        scoring: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        report(py, self.env(i)?, last, scoring)
     }
 
-    fn scenario_json(&self, i: usize) -> PyResult<String> {
-        Ok(self.env(i)?.scenario().to_json())
+    /// The scenario (a dict) of env i's current episode.
+    fn scenario<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_py(py, self.env(i)?.scenario())
     }
 
-    #[pyo3(signature = (i, render_json = None))]
+    #[pyo3(signature = (i, config = None))]
     fn render<'py>(
         &self,
         py: Python<'py>,
         i: usize,
-        render_json: Option<&str>,
+        config: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let cfg = render_config(render_json)?;
+        let cfg = render_config(config)?;
         render_env(py, self.env(i)?, &cfg)
     }
 
@@ -551,35 +588,37 @@ fn reward_term_names() -> Vec<&'static str> {
 
 /// `(name, description, low, high)` of every observation index for a config.
 #[pyfunction]
-#[pyo3(signature = (config_json = None))]
-fn obs_features(config_json: Option<&str>) -> PyResult<Vec<(String, String, f32, f32)>> {
-    let cfg = match config_json {
-        None => EnvConfig::default(),
-        Some(t) => EnvConfig::from_json(t).py()?,
-    };
+#[pyo3(signature = (config = None))]
+fn obs_features(config: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String, f32, f32)>> {
+    let cfg = env_config(config)?;
     Ok(colregs_env::gym::obs::features(&cfg.observation)
         .into_iter()
         .map(|(name, f)| (name, f.description.to_string(), f.low, f.high))
         .collect())
 }
 
-/// Checks a render config (JSON); returns it with every default filled in.
+/// Checks a render config (a dict); returns it with every default filled in.
 #[pyfunction]
-fn validate_render_config(json: &str) -> PyResult<String> {
-    let c = render_config(Some(json))?;
-    Ok(serde_json::to_string(&c).expect("serialisable"))
+fn validate_render_config<'py>(
+    py: Python<'py>,
+    config: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    convert::to_py(py, &render_config(Some(config))?)
 }
 
-/// Checks scoring overrides (JSON); returns the complete scoring config.
+/// Checks scoring overrides (a dict); returns the complete scoring config.
 #[pyfunction]
-fn validate_scoring(json: &str) -> PyResult<String> {
-    let c = scoring_config(Some(json))?;
-    Ok(serde_json::to_string(&c).expect("serialisable"))
+fn validate_scoring<'py>(
+    py: Python<'py>,
+    config: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    convert::to_py(py, &scoring_config(Some(config))?)
 }
 
+/// The default env config as a dict.
 #[pyfunction]
-fn env_config_defaults() -> String {
-    EnvConfig::default().to_json()
+fn env_config_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    convert::to_py(py, &EnvConfig::default())
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,7 +1,7 @@
 //! Scenarios, presets and `simulate`.
 
 use colregs_env::presets::{self, RandomConfig};
-use colregs_env::scoring::{score_episode, ScoringConfig};
+use colregs_env::scoring::{score_episode, ColregsReport, ScoringConfig};
 use colregs_env::sim::{simulate as run, Episode, Outcome};
 use colregs_env::world::Contact;
 use colregs_env::{EnvError, Pilot, PilotFactory, Scenario};
@@ -9,6 +9,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::convert::{self, from_py, from_py_or_default};
 use crate::errors::IntoPy;
 
 /// The factory that knows every policy name (path following and the baselines).
@@ -16,31 +17,32 @@ pub fn factory() -> &'static dyn PilotFactory {
     &colregs_baselines::BaselineFactory
 }
 
-/// Builds a pilot from a name and a JSON object of parameter overrides.
-pub fn make_pilot(name: &str, params_json: Option<&str>) -> PyResult<Box<dyn Pilot>> {
-    let params = parse_json("policy params", params_json.unwrap_or("null"))?;
+/// Builds a pilot from a name and a dict of parameter overrides (None: the defaults).
+pub fn make_pilot(name: &str, params: Option<&Bound<'_, PyAny>>) -> PyResult<Box<dyn Pilot>> {
+    let params: serde_json::Value = from_py_or_default("policy params", params)?;
     factory().make(name, &params).py()
 }
 
-pub fn parse_json(what: &str, text: &str) -> PyResult<serde_json::Value> {
-    serde_json::from_str(text)
-        .map_err(|e| EnvError::Parse {
-            what: what.into(),
-            message: e.to_string(),
-        })
-        .py()
+/// Converts and validates a scenario dict.
+pub fn scenario(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    let s: Scenario = from_py("scenario", obj)?;
+    s.validate().py()?;
+    Ok(s)
 }
 
-/// Parses and validates a scenario; returns its normalised JSON (every default filled in).
+/// Validates a scenario dict; returns it with every default filled in.
 #[pyfunction]
-pub fn validate_scenario(json: &str) -> PyResult<String> {
-    Ok(Scenario::from_json(json).py()?.to_json())
+pub fn validate_scenario<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    convert::to_py(py, &self::scenario(scenario)?)
 }
 
-/// The thesis preset `name` as scenario JSON.
+/// The thesis preset `name` as a scenario dict.
 #[pyfunction]
-pub fn thesis_scenario(name: &str) -> PyResult<String> {
-    Ok(presets::thesis(name).py()?.to_json())
+pub fn thesis_scenario<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    convert::to_py(py, &presets::thesis(name).py()?)
 }
 
 /// The names of the thesis presets.
@@ -49,39 +51,46 @@ pub fn thesis_names() -> Vec<&'static str> {
     presets::THESIS_NAMES.to_vec()
 }
 
-/// Imazu case `case` rescaled to `own_speed` `[m/s]` and `meeting_time` `[s]`, as scenario JSON.
+/// Imazu case `case` rescaled to `own_speed` `[m/s]` and `meeting_time` `[s]`, as a scenario dict.
 #[pyfunction]
 #[pyo3(signature = (case, own_speed = presets::IMAZU_OWN_SPEED_MPS, meeting_time = presets::IMAZU_MEETING_TIME_S))]
-pub fn imazu_scenario(case: i64, own_speed: f64, meeting_time: f64) -> PyResult<String> {
+pub fn imazu_scenario(
+    py: Python<'_>,
+    case: i64,
+    own_speed: f64,
+    meeting_time: f64,
+) -> PyResult<Bound<'_, PyAny>> {
     if !(1..=presets::IMAZU_CASES as i64).contains(&case) {
         return Err(crate::errors::to_py(EnvError::invalid(
             "case", case, "1..=22",
         )));
     }
-    Ok(presets::imazu(case as usize, own_speed, meeting_time)
-        .py()?
-        .to_json())
+    convert::to_py(
+        py,
+        &presets::imazu(case as usize, own_speed, meeting_time).py()?,
+    )
 }
 
-/// A random encounter for `seed`; `config_json` holds `RandomConfig` fields (unknown keys refused).
+/// A random encounter for `seed`; `config` holds `RandomConfig` fields (unknown keys refused).
 #[pyfunction]
-#[pyo3(signature = (seed, config_json = None))]
-pub fn random_scenario(seed: u64, config_json: Option<&str>) -> PyResult<String> {
-    let cfg: RandomConfig = match config_json {
-        None => RandomConfig::default(),
-        Some(text) => colregs_env::error::parse_json("random scenario config", text).py()?,
-    };
-    Ok(presets::random(seed, &cfg).py()?.to_json())
+#[pyo3(signature = (seed, config = None))]
+pub fn random_scenario<'py>(
+    py: Python<'py>,
+    seed: u64,
+    config: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let cfg: RandomConfig = from_py_or_default("random scenario config", config)?;
+    convert::to_py(py, &presets::random(seed, &cfg).py()?)
 }
 
-/// The default `RandomConfig` as JSON.
+/// The default `RandomConfig` as a dict.
 #[pyfunction]
-pub fn random_config_defaults() -> String {
-    serde_json::to_string(&RandomConfig::default()).expect("serialisable")
+pub fn random_config_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    convert::to_py(py, &RandomConfig::default())
 }
 
-/// An episode and its COLREGs report (JSON).
-pub type Scored = (Episode, String);
+/// An episode and its COLREGs report.
+pub type Scored = (Episode, ColregsReport);
 
 /// Runs one episode and scores it (no GIL needed).
 fn run_scored(
@@ -91,15 +100,14 @@ fn run_scored(
 ) -> colregs_env::Result<Scored> {
     let ep = run(scenario, pilot, factory())?;
     let report = score_episode(&ep, scoring)?;
-    Ok((ep, report.to_json()))
+    Ok((ep, report))
 }
 
-/// Parses scoring overrides (a JSON object of `ScoringConfig` fields) or the defaults.
-pub fn scoring_config(json: Option<&str>) -> PyResult<ScoringConfig> {
-    match json {
-        None => Ok(ScoringConfig::default()),
-        Some(text) => ScoringConfig::from_json(text).py(),
-    }
+/// Converts and validates scoring overrides (a dict of `ScoringConfig` fields), or the defaults.
+pub fn scoring_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<ScoringConfig> {
+    let c: ScoringConfig = from_py_or_default("scoring config", obj)?;
+    c.validate().py()?;
+    Ok(c)
 }
 
 fn rows<const W: usize>(py: Python<'_>, rows: &[[f64; W]]) -> PyResult<Py<PyAny>> {
@@ -122,15 +130,18 @@ pub fn contact_dict(py: Python<'_>, c: Option<Contact>) -> PyResult<Py<PyAny>> {
     })
 }
 
-/// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report's JSON
-/// (None when not scored).
+/// Converts an episode into a dict of numpy arrays and plain values; `colregs` is the report as a
+/// dict (None when not scored).
 pub fn episode_dict<'py>(
     py: Python<'py>,
     ep: &Episode,
-    report: Option<&str>,
+    report: Option<&ColregsReport>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("colregs", report)?;
+    match report {
+        Some(r) => d.set_item("colregs", convert::to_py(py, r)?)?,
+        None => d.set_item("colregs", py.None())?,
+    }
     d.set_item("scenario", &ep.scenario)?;
     d.set_item("policy", &ep.policy)?;
     d.set_item("dt", ep.dt)?;
@@ -160,19 +171,20 @@ pub fn episode_dict<'py>(
     Ok(d)
 }
 
-/// Runs `scenario_json` with the policy `policy` (name, optional `:preset`) and parameter overrides.
+/// Runs `scenario` (a dict) with the policy `policy` (name, optional `:preset`), its parameter
+/// overrides `params` and scoring overrides `scoring` (dicts).
 #[pyfunction]
-#[pyo3(signature = (scenario_json, policy = "los", params_json = None, scoring_json = None))]
+#[pyo3(signature = (scenario, policy = "los", params = None, scoring = None))]
 pub fn simulate<'py>(
     py: Python<'py>,
-    scenario_json: &str,
+    scenario: &Bound<'py, PyAny>,
     policy: &str,
-    params_json: Option<&str>,
-    scoring_json: Option<&str>,
+    params: Option<&Bound<'py, PyAny>>,
+    scoring: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let scenario = Scenario::from_json(scenario_json).py()?;
-    let mut pilot = make_pilot(policy, params_json)?;
-    let scoring = scoring_config(scoring_json)?;
+    let scenario = self::scenario(scenario)?;
+    let mut pilot = make_pilot(policy, params)?;
+    let scoring = scoring_config(scoring)?;
     let scored = py
         .detach(|| run_scored(&scenario, pilot.as_mut(), &scoring))
         .py()?;
@@ -182,36 +194,39 @@ pub fn simulate<'py>(
 /// Runs many scenarios with the same policy in parallel (rayon, GIL released) and returns the
 /// episodes in input order. `threads` = 0 uses every core. Results do not depend on `threads`.
 #[pyfunction]
-#[pyo3(signature = (scenarios_json, policy = "los", params_json = None, threads = 0, scoring_json = None))]
+#[pyo3(signature = (scenarios, policy = "los", params = None, threads = 0, scoring = None))]
 pub fn simulate_many<'py>(
     py: Python<'py>,
-    scenarios_json: Vec<String>,
+    scenarios: Vec<Bound<'py, PyAny>>,
     policy: &str,
-    params_json: Option<&str>,
+    params: Option<&Bound<'py, PyAny>>,
     threads: usize,
-    scoring_json: Option<&str>,
+    scoring: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let scoring = scoring_config(scoring_json)?;
-    let scenarios = scenarios_json
+    let scoring = scoring_config(scoring)?;
+    let scenarios = scenarios
         .iter()
         .enumerate()
-        .map(|(i, text)| {
-            Scenario::from_json(text).map_err(|e| match e {
-                EnvError::InvalidValue {
-                    field,
-                    value,
-                    allowed,
-                } => EnvError::InvalidValue {
-                    field: format!("scenarios[{i}].{field}"),
-                    value,
-                    allowed,
-                },
-                other => other,
-            })
+        .map(|(i, obj)| {
+            let s: Scenario = from_py("scenario", obj)?;
+            s.validate()
+                .map_err(|e| match e {
+                    EnvError::InvalidValue {
+                        field,
+                        value,
+                        allowed,
+                    } => EnvError::InvalidValue {
+                        field: format!("scenarios[{i}].{field}"),
+                        value,
+                        allowed,
+                    },
+                    other => other,
+                })
+                .py()?;
+            Ok(s)
         })
-        .collect::<colregs_env::Result<Vec<_>>>()
-        .py()?;
-    let prototype = make_pilot(policy, params_json)?;
+        .collect::<PyResult<Vec<_>>>()?;
+    let prototype = make_pilot(policy, params)?;
     let pilots: Vec<Box<dyn Pilot>> = scenarios.iter().map(|_| prototype.clone_box()).collect();
     let episodes = py
         .detach(move || {
@@ -249,18 +264,18 @@ pub fn simulate_many<'py>(
         .collect()
 }
 
-/// An episode dict and the pilot's debug trace `[(t, debug_json), ...]`.
-type Traced<'py> = (Bound<'py, PyDict>, Vec<(f64, String)>);
+/// An episode dict and the pilot's debug trace `[(t, debug_state), ...]`.
+type Traced<'py> = (Bound<'py, PyDict>, Vec<(f64, Bound<'py, PyAny>)>);
 
-/// Like `simulate`, plus the pilot's debug state (JSON text) every `trace_every` samples:
-/// returns `(episode, [(t, debug_json), ...])`.
+/// Like `simulate`, plus the pilot's debug state (a dict) every `trace_every` samples:
+/// returns `(episode, [(t, debug_state), ...])`.
 #[pyfunction]
-#[pyo3(signature = (scenario_json, policy = "los", params_json = None, trace_every = 10))]
+#[pyo3(signature = (scenario, policy = "los", params = None, trace_every = 10))]
 pub fn simulate_traced<'py>(
     py: Python<'py>,
-    scenario_json: &str,
+    scenario: &Bound<'py, PyAny>,
     policy: &str,
-    params_json: Option<&str>,
+    params: Option<&Bound<'py, PyAny>>,
     trace_every: usize,
 ) -> PyResult<Traced<'py>> {
     if trace_every == 0 {
@@ -270,8 +285,8 @@ pub fn simulate_traced<'py>(
             "an integer >= 1",
         )));
     }
-    let scenario = Scenario::from_json(scenario_json).py()?;
-    let mut pilot = make_pilot(policy, params_json)?;
+    let scenario = self::scenario(scenario)?;
+    let mut pilot = make_pilot(policy, params)?;
     let scoring = ScoringConfig::default();
     let (scored, trace) = py
         .detach(|| {
@@ -283,15 +298,19 @@ pub fn simulate_traced<'py>(
                 factory(),
                 &mut |w, p| {
                     if i.is_multiple_of(trace_every) {
-                        trace.push((w.t, p.debug_state().to_string()));
+                        trace.push((w.t, p.debug_state()));
                     }
                     i += 1;
                 },
             )?;
             let report = score_episode(&ep, &scoring)?;
-            Ok::<_, EnvError>(((ep, report.to_json()), trace))
+            Ok::<_, EnvError>(((ep, report), trace))
         })
         .py()?;
+    let trace = trace
+        .iter()
+        .map(|(t, state)| Ok((*t, convert::to_py(py, state)?)))
+        .collect::<PyResult<Vec<_>>>()?;
     Ok((episode_dict(py, &scored.0, Some(&scored.1))?, trace))
 }
 

@@ -169,7 +169,7 @@ def test_the_core_truncates_at_the_scenario_duration(decision_steps):
 
 
 def test_make_takes_the_whole_config():
-    cfg = json.loads(_core.env_config_defaults())
+    cfg = _core.env_config_defaults()
     cfg["source"] = {"type": "imazu", "case": 7, "own_speed_mps": 6.0, "meeting_time_s": 120.0}
     cfg["decision_steps"] = 3
     cfg["action"].update(kind="discrete", course_cells=7, speed_cells=3, max_course_offset_deg=60.0)
@@ -194,6 +194,10 @@ def test_make_takes_the_whole_config():
         ({"decision_steps": 10_001}, "decision_steps"),
         ({"decision_steps": "5"}, "decision_steps"),
         ({"decision_steps": float("nan")}, "decision_steps"),
+        ({"record_tracks": "no"}, "record_tracks"),  # a bool is not read by truthiness
+        ({"reward": {"weights": {"goal": "x"}}}, r"at `reward\.weights\.goal`: invalid type: string"),
+        ({"reward": {"weights": {"goal": float("inf")}}}, r"reward\.weights\.goal"),
+        ({"reward": {"weights": {"goal": object()}}}, r"reward\.weights\.goal"),
         ({"observation": {"max_targets": 99}}, "max_targets"),
         ({"observation": {"sectors": 361}}, "sectors"),
         ({"observation": {"max_rang_m": 10}}, "max_rang_m"),
@@ -276,7 +280,7 @@ def test_the_reward_is_the_weighted_sum_of_its_terms():
     # Doubling one weight doubles that term and nothing else (reward = Σ w_k x_k, class docstring).
     actions = random_actions(gym.spaces.Box(-1, 1, (2,), np.float32), 60, seed=3)
     base = rollout(gym.make("colregs_gym/CrossingRight-v1"), actions, seed=0)
-    w = json.loads(_core.env_config_defaults())["reward"]["weights"]
+    w = _core.env_config_defaults()["reward"]["weights"]
     doubled = {"weights": {"risk": 2 * w["risk"]}}
     twice = rollout(gym.make("colregs_gym/CrossingRight-v1", reward=doubled), actions, seed=0)
     for a, b in zip(base["infos"], twice["infos"], strict=True):

@@ -153,7 +153,7 @@ def test_reversals_is_the_report_wiggle_detector(situation, method):
     # The reversal detector behind the `reversals` columns is the COLREGs report's wiggle detector with
     # every swing kept: on the course over ground, its swings inside the core's wiggle band are the
     # report's Rule 8(b) count.
-    band = json.loads(cg._core.validate_scoring("{}"))["rule8"]
+    band = cg._core.validate_scoring({})["rule8"]
     lo, hi = band["wiggle_min_deg"], band["wiggle_max_deg"]
     ep, _ = _arrays(situation, method)
     chi = np.degrees(np.unwrap(ep.own[:, 2] + np.arctan2(ep.own[:, 4], ep.own[:, 3])))

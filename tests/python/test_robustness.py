@@ -5,7 +5,6 @@ config, run through ``simulate`` and the env with extreme actions."""
 from __future__ import annotations
 
 import copy
-import json
 import math
 import random
 from collections.abc import Iterator
@@ -86,7 +85,7 @@ def test_mutated_scenarios_are_refused_or_run_finite(seed):
 @pytest.mark.parametrize("seed", range(3))
 def test_mutated_env_configs_are_refused_or_step_finite(seed):
     rng = random.Random(100 + seed)
-    base = json.loads(gym.make("colregs_gym/Encounter-v1").unwrapped._core.config_json())
+    base = gym.make("colregs_gym/Encounter-v1").unwrapped._core.config()
     ran = 0
     for _ in range(40):
         d, path, value = mutated(base, rng)
@@ -116,7 +115,7 @@ def test_mutated_configs_in_the_vector_and_sb3_envs(mode):
     from colregs_gym.sb3 import ColregsVecEnv
 
     rng = random.Random(7 if mode == "NextStep" else 8)
-    base = json.loads(gym.make("colregs_gym/Encounter-v1").unwrapped._core.config_json())
+    base = gym.make("colregs_gym/Encounter-v1").unwrapped._core.config()
     base["decision_steps"] = 50  # short episodes, so that many end within the run
     ran = 0
     for k in range(80):

@@ -141,7 +141,7 @@ def test_get_attr_set_attr_env_method_and_env_is_wrapped():
     env_id = "colregs_gym/CrossingLeft-v1"
     venv = ColregsVecEnv(env_id, num_envs=3, seed=2)
     venv.reset()
-    single = gym.make(env_id)
+    single = gym.make(env_id, record_tracks=False)  # the vector env keeps no record by default
     assert venv.get_attr("render_mode") == [None] * 3
     assert venv.get_attr("observation_space", indices=[0, 2]) == [single.observation_space] * 2
     assert [s.id for s in venv.get_attr("spec")] == [env_id] * 3
@@ -158,7 +158,10 @@ def test_get_attr_set_attr_env_method_and_env_is_wrapped():
     reports = venv.env_method("colregs_report", indices=[0])
     assert len(reports) == 1 and {"collision", "overall", "pairs"} <= set(reports[0])
     hist = venv.env_method("history", indices=2)[0]
-    assert hist["own"].shape == (1, 6)  # the reset sample only
+    assert hist["own"].shape == (0, 6)  # no record by default
+    with_tracks = ColregsVecEnv(env_id, num_envs=1, seed=2, record_tracks=True)
+    with_tracks.reset()
+    assert with_tracks.env_method("history")[0]["own"].shape == (1, 6)  # the reset sample only
     with pytest.raises(cg.ColregsError, match="nope"):
         venv.env_method("nope")
     assert venv.env_is_wrapped(Monitor) == [False] * 3

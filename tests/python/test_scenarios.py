@@ -1,5 +1,6 @@
 """Scenario loading and validation: every refusal names the field, the value and what is allowed."""
 
+import json
 import math
 import pickle
 
@@ -95,3 +96,31 @@ def test_wrong_types_name_the_field_path():
     d["targets"][0]["speed_mps"] = "fast"
     with pytest.raises(cg.ParseError, match=r"targets\[0\]\.speed_mps"):
         cg.Scenario(d)
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("speed_mps", float("nan")),
+        ("speed_mps", math.inf),
+        ("speed_mps", True),  # JSON's data model: a bool is not a number
+        ("speed_mps", object()),
+        ("position_m", {1.0, 2.0, 3.0}),
+    ],
+)
+def test_values_outside_json_name_the_field_path(field, value):
+    # Dicts cross into the core as objects, read in JSON's data model: a value a JSON document cannot
+    # hold is refused as the same document's text would be, naming its path.
+    d = scenarios.thesis("head_on").data
+    d["targets"][0][field] = value
+    with pytest.raises(cg.ParseError, match=rf"could not parse scenario: at `targets\[0\]\.{field}`: "):
+        cg.Scenario(d)
+
+
+def test_documents_come_back_as_json_would_give_them():
+    # Lists, not tuples (positions are fixed-size arrays in the core), in the core's field order.
+    d = scenarios.thesis("head_on").data
+    assert type(d["own_ship"]["position_m"]) is list
+    assert all(type(w) is list for w in d["own_ship"]["waypoints_m"])
+    assert list(d)[:4] == ["name", "description", "dt_s", "duration_s"]
+    assert json.loads(scenarios.thesis("head_on").to_json()) == d

@@ -10,7 +10,6 @@ envs return, and vector wrappers that read ``metadata["autoreset_mode"]``
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -87,7 +86,7 @@ def test_make_vec_returns_a_native_vector_env(env_id):
         assert venv.num_envs == 3
         assert isinstance(venv.metadata["autoreset_mode"], AutoresetMode)
         assert venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
-        single = gym.make(env_id)
+        single = gym.make(env_id, record_tracks=False)  # the vector env keeps no record by default
         assert venv.single_observation_space == single.observation_space
         assert venv.single_action_space == single.action_space
         assert venv.observation_space == batch_space(single.observation_space, 3)
@@ -256,7 +255,7 @@ def test_options_case_resets_every_env_into_the_case():
     venv.reset(seed=0, options={"case": 5})
     want = cg.scenarios.imazu(5).data["targets"]
     for i in range(3):
-        assert json.loads(venv.unwrapped.env_copy(i).scenario_json())["targets"] == want
+        assert venv.unwrapped.env_copy(i).scenario()["targets"] == want
     for bad in (0, -1, 23, 2**70, "5"):
         with pytest.raises(cg.ColregsError, match="case"):
             venv.reset(options={"case": bad})
@@ -362,7 +361,7 @@ def test_step_before_reset_is_refused():
 
 def test_render_gives_one_frame_per_env_as_the_single_env_draws_it():
     cfg = {"width": 96, "height": 64}
-    venv = cg.make_vec("colregs_gym/Encounter-v1", 2, render_mode="rgb_array", render_config=cfg)
+    venv = cg.make_vec("colregs_gym/Encounter-v1", 2, render_mode="rgb_array", render_config=cfg, record_tracks=True)
     venv.reset(seed=3)
     for _ in range(5):
         venv.step(np.zeros((2, 2), np.float32))

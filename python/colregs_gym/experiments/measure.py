@@ -12,7 +12,6 @@ Frame: NED, ``x`` north, ``y`` east, headings clockwise from north.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
@@ -51,7 +50,7 @@ __all__ = [
 
 def scoring_defaults() -> dict[str, Any]:
     """The Rust core's default scoring config (every section of ``ScoringConfig``), as a dict."""
-    return json.loads(_core.validate_scoring("{}"))
+    return _core.validate_scoring({})
 
 
 _SCORING = scoring_defaults()
@@ -210,32 +209,12 @@ def crossing_order(ep: Episode, k: int) -> str | None:
 
 
 def reversals(signal: npt.ArrayLike, h: float) -> list[tuple[int, float]]:
-    """Turning points of ``signal`` confirmed by the hysteresis ``h``, as ``(index, swing)``: a
-    direction is established once the signal has moved ``h`` from the last turning point; the running
-    extreme becomes a turning point once the signal has come back ``h`` from it; the swing is the
-    distance from the previous turning point.
-
-    This is the COLREGs report's wiggle detector (``count_wiggles`` in env/src/scoring/track.rs) with
-    every swing kept: the report counts only the swings in ``(h, rule8.wiggle_max_deg)``, on the
-    course over ground, and that count (``Episode.colregs["wiggles"]``) is the rows' ``wiggles``
-    column; this detector gives the ``reversals`` columns, which the report does not have."""
-    x = np.asarray(signal, dtype=float)
-    if x.size == 0:
-        return []
-    pivot = extreme = float(x[0])
-    i_ext, direction = 0, 0
-    out: list[tuple[int, float]] = []
-    for i in range(1, x.size):
-        v = float(x[i])
-        if direction == 0:
-            if abs(v - pivot) >= h:
-                direction, extreme, i_ext = (1 if v > pivot else -1), v, i
-        elif direction * (v - extreme) > 0.0:
-            extreme, i_ext = v, i
-        elif direction * (extreme - v) >= h:
-            out.append((i_ext, abs(extreme - pivot)))
-            pivot, extreme, i_ext, direction = extreme, v, i, -direction
-    return out
+    """Turning points of ``signal`` confirmed by the hysteresis ``h``, as ``(index, swing)``: the
+    core's detector of the COLREGs report's Rule 8(b) wiggle count (``_core.reversals``) with every
+    swing kept. The report counts only the swings in ``(h, rule8.wiggle_max_deg)`` on the course over
+    ground (``Episode.colregs["wiggles"]``, the rows' ``wiggles`` column); the ``reversals`` columns
+    count them all."""
+    return list(_core.reversals(np.ascontiguousarray(signal, dtype=np.float64), float(h)))
 
 
 def _runs(mask: np.ndarray, gap: int = 0) -> list[tuple[int, int]]:

@@ -7,7 +7,6 @@ Nothing is simulated in Python: every run is the Rust core's (:func:`colregs_gym
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -95,10 +94,9 @@ def run_traced(scenario: Scenario, label: str, trace_every: int = 10, situation:
     """Runs ``scenario`` with the method ``label`` (a policy name, or a key of :data:`SBG_ABLATION` /
     :data:`VO_ABLATION`), recording the pilot's debug state every ``trace_every`` samples."""
     name, params = policy_for(label)
-    params_json = json.dumps(params) if params else None
-    d, raw = _core.simulate_traced(scenario.to_json(), name, params_json, trace_every)
+    d, trace = _core.simulate_traced(scenario._data, name, params or None, trace_every)
     ep = Episode._from_core(scenario, d)
-    return Run(situation or scenario.name, label, ep, [(t, json.loads(s)) for t, s in raw])
+    return Run(situation or scenario.name, label, ep, trace)
 
 
 def _los_without_targets(scenario: Scenario, stop_at_goal: bool, duration_s: float | None = None) -> Episode:
