@@ -19,7 +19,11 @@
 //! In obstacle avoidance the pilot follows its own waypoint list `[p at the switch, wp_oa…, next
 //! path waypoint]` with LOS ([`Los`]) at the cruise speed; in path following it returns the nominal
 //! LOS set-point. With several obstacles the thesis handles them in turn: the nearest one that
-//! triggers takes charge until Algorithm 2 releases it.
+//! triggers takes charge until Algorithm 2 releases it. A plan without waypoints (standing on for a
+//! crossing-from-the-left or overtaking target) is path following ("if wp_list_oa is empty, the mode
+//! is path following", thesis §4.3): the own ship keeps its path and the next-nearest triggering
+//! obstacle may take charge, so standing on for one target never locks out the avoidance of another.
+//! (The `improved` preset's stand-on net keeps the stand-on target in charge, to fire on it.)
 //!
 //! Options (Chapter 9), off in `thesis`, on in `improved`:
 //! * `merge_obstacles`: obstacles whose outer circles overlap form one cluster, treated as one
@@ -294,6 +298,8 @@ pub struct SetBasedGuidance {
     obstacles: Vec<Obstacle>,
     /// Member ids of this step's obstacles (see [`Obstacle::start`]).
     members: Vec<usize>,
+    /// Indices of the obstacles that may trigger avoidance this step, nearest first.
+    candidates: Vec<usize>,
     parent: Vec<usize>,
 }
 
@@ -311,6 +317,7 @@ impl SetBasedGuidance {
             oa_los: Los::default(),
             obstacles: Vec::new(),
             members: Vec::new(),
+            candidates: Vec::new(),
             parent: Vec::new(),
         })
     }
@@ -536,8 +543,13 @@ impl SetBasedGuidance {
             // A degenerate list (coincident points) falls back to path following.
             self.oa_path = Path::new("sbg.oa_waypoints", &pts[..plan.count + 2]).ok();
         }
+        // The previous plan's member list is reused (no allocation once it has grown).
+        let mut members = self.active.take().map(|a| a.members).unwrap_or_default();
+        members.clear();
+        members.extend_from_slice(self.members_of(&ob));
+        let empty = self.oa_path.is_none();
         self.active = Some(Active {
-            members: self.members_of(&ob).to_vec(),
+            members,
             anchor,
             situation,
             side,
@@ -552,7 +564,15 @@ impl SetBasedGuidance {
             },
             obstacle: ob,
         });
-        self.mode = Mode::ObstacleAvoidance;
+        // Algorithm 2: "if wp_list_oa is empty, the mode is path following" (thesis §4.3): a
+        // stand-on plan keeps the own ship on its path, and every other obstacle can still trigger
+        // avoidance. The stand-on net (`improved`) keeps the stand-on obstacle as its active one
+        // instead, to fire on it.
+        self.mode = if empty && !net && !self.params.stand_on_net {
+            Mode::PathFollowing
+        } else {
+            Mode::ObstacleAvoidance
+        };
     }
 
     fn enter_path_following(&mut self) {
@@ -605,19 +625,32 @@ impl SetBasedGuidance {
             }
         }
         if self.mode == Mode::PathFollowing {
-            let trigger = self
-                .obstacles
-                .iter()
-                .filter(|o| o.sigma_dot < 0.0 && o.sigma <= o.outer)
-                .copied()
-                .min_by(|x, y| x.sigma.total_cmp(&y.sigma));
-            if let Some(ob) = trigger {
+            // The obstacles inside their outer circle and closing, nearest first (ties: world
+            // order); the first whose plan has waypoints switches to obstacle avoidance.
+            self.candidates.clear();
+            self.candidates
+                .extend((0..self.obstacles.len()).filter(|&i| {
+                    self.obstacles[i].sigma_dot < 0.0
+                        && self.obstacles[i].sigma <= self.obstacles[i].outer
+                }));
+            let obstacles = &self.obstacles;
+            self.candidates.sort_by(|&x, &y| {
+                obstacles[x]
+                    .sigma
+                    .total_cmp(&obstacles[y].sigma)
+                    .then(x.cmp(&y))
+            });
+            for c in 0..self.candidates.len() {
+                let ob = self.obstacles[self.candidates[c]];
                 self.plan(input, ob, false);
                 let net_now = self.params.stand_on_net
                     && self.active.as_ref().is_some_and(|a| a.side.is_none())
                     && ob.sigma <= self.params.net_radius_m;
                 if net_now {
                     self.plan(input, ob, true);
+                }
+                if self.mode == Mode::ObstacleAvoidance {
+                    break;
                 }
             }
         }
@@ -843,7 +876,8 @@ mod tests {
         let t = target(1, 45.0, -25.0, 90.0, 5.0);
         let mut thesis = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
         let sp = decide_once(&mut thesis, &[t]);
-        assert_eq!(thesis.mode(), Mode::ObstacleAvoidance);
+        // Algorithm 2: an empty wp_list_oa is path following (thesis §4.3).
+        assert_eq!(thesis.mode(), Mode::PathFollowing);
         assert!(thesis.oa_waypoints().is_empty());
         assert_eq!(sp.psi_d, 0.0);
         // Improved: 51.5 m is inside the 80 m net: a 60° starboard leg.
@@ -853,6 +887,28 @@ mod tests {
         assert!((wp.y.atan2(wp.x) - 60f64.to_radians()).abs() < 1e-9);
         assert!((wp.norm() - 100.0).abs() < 1e-9);
         assert!((sp.psi_d - 60f64.to_radians()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn standing_on_for_one_target_does_not_lock_out_another() {
+        // The stand-on target of the previous test, and a head-on target 60 m ahead, farther than it
+        // (σ 60 > 51.5) but inside the outer circle: the thesis's SBG stands on for the first (no
+        // waypoints: path following) and avoids the second to starboard.
+        let stand_on = target(1, 45.0, -25.0, 90.0, 5.0);
+        let head_on = target(2, 60.0, 1.0, 180.0, 5.0);
+        let mut p = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        let sp = decide_once(&mut p, &[stand_on, head_on]);
+        assert_eq!(p.mode(), Mode::ObstacleAvoidance);
+        assert!(!p.oa_waypoints().is_empty());
+        assert!(p.oa_waypoints()[0].y > 0.0, "{:?}", p.oa_waypoints());
+        assert!(
+            sp.psi_d > 0.0,
+            "turns to starboard for the head-on target: {}",
+            sp.psi_d
+        );
+        // With the stand-on target alone it keeps its course.
+        let mut q = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        assert_eq!(decide_once(&mut q, &[stand_on]).psi_d, 0.0);
     }
 
     #[test]
