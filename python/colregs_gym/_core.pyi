@@ -20,6 +20,9 @@ __all__ = [
     "ParseError",
     "UnknownNameError",
     "ColregsIOError",
+    "invalid_value",
+    "unknown_name",
+    "io_error",
     "validate_scenario",
     "thesis_scenario",
     "thesis_names",
@@ -65,6 +68,19 @@ class UnknownNameError(ColregsError):
 
 class ColregsIOError(OSError):
     """A file could not be read or written."""
+
+def invalid_value(field: str, value: str, allowed: str) -> InvalidValueError:
+    """The :class:`InvalidValueError` for a bad argument checked on the Python side, worded by the core
+    (``invalid value for `field`: value (allowed: ...)``): ``raise _core.invalid_value(...)``. ``value``
+    is shown as given (pass ``repr(x)`` for a Python value)."""
+
+def unknown_name(kind: str, name: str, known: str) -> UnknownNameError:
+    """The :class:`UnknownNameError` for an unknown name checked on the Python side, worded by the core
+    (``unknown kind `name` (known: ...)``): ``raise _core.unknown_name(...)``."""
+
+def io_error(path: str, message: str) -> ColregsIOError:
+    """The :class:`ColregsIOError` for a file the Python side cannot read or write, worded by the core
+    (``i/o error on `path`: message``): ``raise _core.io_error(...)``."""
 
 # -- scenarios and simulation (python/src/sim.rs) ------------------------------------------------
 

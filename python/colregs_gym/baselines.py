@@ -29,9 +29,7 @@ def _core_env(env: Any) -> _core.GymCore:
     u = getattr(env, "unwrapped", env)
     core = getattr(u, "core", None)
     if not isinstance(core, _core.GymCore):
-        raise _core.InvalidValueError(
-            f"invalid value for `env`: {type(env).__name__} (allowed: a colregs_gym.ColregsEnv, possibly wrapped)"
-        )
+        raise _core.invalid_value("env", type(env).__name__, "a colregs_gym.ColregsEnv, possibly wrapped")
     return core
 
 
@@ -80,7 +78,7 @@ class Baseline:
     def predict(self, observation: Any = None, state: Any = None, episode_start: Any = None, deterministic: bool = True):
         """SB3-style ``(action, state)`` for the bound env (the observation is not needed)."""
         if self._env is None:
-            raise _core.InvalidValueError("invalid value for `env`: none bound (allowed: call policy.bind(env) first)")
+            raise _core.invalid_value("env", "none bound", "call policy.bind(env) first")
         return self(self._env), None
 
     def debug_state(self) -> dict:

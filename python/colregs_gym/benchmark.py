@@ -41,9 +41,9 @@ def suite_scenarios(
         return [scenarios.imazu(c) for c in range(1, scenarios.IMAZU_CASES + 1)]
     if suite == "random":
         if n_random <= 0:
-            raise scenarios.InvalidValueError(f"invalid value for `n_random`: {n_random} (allowed: an integer > 0)")
+            raise scenarios._core.invalid_value("n_random", str(n_random), "an integer > 0")
         return [scenarios.random(seed + i, **(random_config or {})) for i in range(n_random)]
-    raise scenarios._core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+    raise scenarios._core.unknown_name("suite", suite, ", ".join(SUITES))
 
 
 class _Progress:
@@ -110,8 +110,8 @@ def run_benchmark(
     """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...}``.
     ``random_config`` overrides the random generator's settings for the random suite."""
     if random_config is not None and "random" not in suites:
-        raise scenarios.InvalidValueError(
-            f"invalid value for `random_config`: given with suites {list(suites)} (allowed: only with the random suite)"
+        raise scenarios._core.invalid_value(
+            "random_config", f"given with suites {list(suites)}", "only with the random suite"
         )
     plan = [(suite, suite_scenarios(suite, n_random, seed, random_config)) for suite in suites]
     all_methods = list(methods) + ([f"model:{model_name}"] if model_runner is not None else [])

@@ -44,9 +44,9 @@ def _random_config(text: str | None) -> dict | None:
     try:
         cfg = json.loads(text)
     except json.JSONDecodeError as e:
-        raise _core.InvalidValueError(f"invalid value for `--random-config`: {text!r} (allowed: a JSON object; {e})") from None
+        raise _core.invalid_value("--random-config", repr(text), f"a JSON object; {e}") from None
     if not isinstance(cfg, dict):
-        raise _core.InvalidValueError(f"invalid value for `--random-config`: {text!r} (allowed: a JSON object)")
+        raise _core.invalid_value("--random-config", repr(text), "a JSON object")
     return cfg
 
 
@@ -72,11 +72,11 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     suites = [s.strip() for s in args.suites.split(",") if s.strip()]
     for s in suites:
         if s not in benchmark.SUITES:
-            raise _core.UnknownNameError(f"unknown suite `{s}` (known: {', '.join(benchmark.SUITES)})")
+            raise _core.unknown_name("suite", s, ", ".join(benchmark.SUITES))
     known = set(_core.policy_names())
     for m in methods:
         if m not in known:
-            raise _core.UnknownNameError(f"unknown policy `{m}` (known: {', '.join(sorted(known))})")
+            raise _core.unknown_name("policy", m, ", ".join(sorted(known)))
     runner, model_name = None, "model"
     if args.model:
         from .evaluation import model_runner

@@ -62,7 +62,7 @@ def suite_scenario(suite: str, index: int, seed: int, random_config: dict | None
     if suite == "thesis":
         names = scenarios.thesis_names()
         return scenarios.thesis(names[index % len(names)])
-    raise _core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+    raise _core.unknown_name("suite", suite, ", ".join(SUITES))
 
 
 def _round(a: np.ndarray, digits: int = 4) -> Any:
@@ -145,28 +145,24 @@ def generate(
     """
     out = os.fspath(out)
     if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
-        raise _core.InvalidValueError(f"invalid value for `n`: {n!r} (allowed: an integer > 0)")
+        raise _core.invalid_value("n", repr(n), "an integer > 0")
     if suite not in SUITES:
-        raise _core.UnknownNameError(f"unknown suite `{suite}` (known: {', '.join(SUITES)})")
+        raise _core.unknown_name("suite", suite, ", ".join(SUITES))
     if not (isinstance(sample_dt, (int, float)) and math.isfinite(sample_dt) and sample_dt > 0):
-        raise _core.InvalidValueError(f"invalid value for `sample_dt`: {sample_dt!r} (allowed: a number > 0)")
+        raise _core.invalid_value("sample_dt", repr(sample_dt), "a number > 0")
     if runner is None and policy not in _core.policy_names():
-        raise _core.UnknownNameError(f"unknown policy `{policy}` (known: {', '.join(_core.policy_names())})")
+        raise _core.unknown_name("policy", str(policy), ", ".join(_core.policy_names()))
     if random_config is not None:
         if not isinstance(random_config, dict):
-            raise _core.InvalidValueError(
-                f"invalid value for `random_config`: {random_config!r} (allowed: a dict of random generator settings)"
-            )
+            raise _core.invalid_value("random_config", repr(random_config), "a dict of random generator settings")
         if suite != "random":
-            raise _core.InvalidValueError(
-                f"invalid value for `random_config`: given with suite `{suite}` (allowed: only with suite `random`)"
-            )
+            raise _core.invalid_value("random_config", f"given with suite `{suite}`", "only with suite `random`")
         suite_scenario(suite, 0, seed, random_config)  # refuses a bad key or value now
     partial = out + ".partial"
     try:
         f = _open_write(partial, out.endswith(".gz"))
     except OSError as e:
-        raise _core.ColregsIOError(f"i/o error on `{out}`: {e.strerror or e}") from None
+        raise _core.io_error(out, str(e.strerror or e)) from None
     t0 = time.monotonic()
     done = 0
     chunk = max(8, 8 * (threads or os.cpu_count() or 1))
@@ -214,7 +210,7 @@ def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
                         raise _core.ParseError(f"could not parse {path}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
                     yield rec
     except OSError as e:
-        raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
+        raise _core.io_error(path, str(e.strerror or e)) from None
 
 
 def load(path: str | os.PathLike) -> list[dict[str, Any]]:

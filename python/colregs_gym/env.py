@@ -39,17 +39,15 @@ def reset_case(options: dict | None) -> int | None:
         return None
     unknown = set(options) - {"case"}
     if unknown:
-        raise _core.InvalidValueError(f"invalid value for `options`: unknown key(s) {sorted(unknown)} (allowed: 'case')")
+        raise _core.invalid_value("options", f"unknown key(s) {sorted(unknown)}", "'case'")
     case = options.get("case")
     if case is None:
         return None
     if isinstance(case, bool) or not isinstance(case, (int, np.integer)):
-        raise _core.InvalidValueError(f"invalid value for `options.case`: {case!r} (allowed: an integer)")
+        raise _core.invalid_value("options.case", repr(case), "an integer")
     case = int(case)
     if not 1 <= case < 2**32:
-        raise _core.InvalidValueError(
-            f"invalid value for `options.case`: {case} (allowed: 1..=22 for imazu, 1..=5 for thesis)"
-        )
+        raise _core.invalid_value("options.case", str(case), "1..=22 for imazu, 1..=5 for thesis")
     return case
 
 
@@ -86,13 +84,9 @@ def _as_box_actions(action: Any, shape: tuple, name: str) -> np.ndarray:
     except (TypeError, ValueError):
         a = None
     if a is None or a.dtype.kind not in "iuf":
-        raise _core.InvalidValueError(
-            f"invalid value for `{name}`: {action!r} (allowed: numbers in [-1, 1], shape {shape})"
-        )
+        raise _core.invalid_value(name, repr(action), f"numbers in [-1, 1], shape {shape}")
     if a.shape != shape:
-        raise _core.InvalidValueError(
-            f"invalid value for `{name}`: shape {a.shape} (allowed: shape {shape}, numbers in [-1, 1])"
-        )
+        raise _core.invalid_value(name, f"shape {a.shape}", f"shape {shape}, numbers in [-1, 1]")
     if a.dtype == np.float32:
         return np.ascontiguousarray(a)
     if a.dtype.kind != "f" or a.dtype.itemsize <= 4 or not np.abs(a).max() > _F32_MAX:
@@ -195,10 +189,10 @@ class ColregsEnv(gym.Env):
     ) -> None:
         """The constructor's body; :meth:`__setstate__` runs it too, to rebuild an unpickled env."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise _core.InvalidValueError(
-                f"invalid value for `render_mode`: {render_mode!r} (allowed: None, "
-                + ", ".join(repr(m) for m in self.metadata["render_modes"])
-                + "; 'human' needs pygame)"
+            raise _core.invalid_value(
+                "render_mode",
+                repr(render_mode),
+                "None, " + ", ".join(repr(m) for m in self.metadata["render_modes"]) + "; 'human' needs pygame",
             )
         if scoring:
             # The rules of the road are part of the core config: the reward's encounter tracker and the
@@ -252,7 +246,7 @@ class ColregsEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise _core.InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer >= 0)")
+                raise _core.invalid_value("seed", repr(seed), "an integer >= 0")
             seed = int(seed)
         super().reset(seed=seed)
         case = reset_case(options)
@@ -276,10 +270,10 @@ class ColregsEnv(gym.Env):
             n = int(self.action_space.n)
             a = np.asarray(action)
             if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
-                raise _core.InvalidValueError(f"invalid value for `action`: {action!r} (allowed: an integer in [0, {n}))")
+                raise _core.invalid_value("action", repr(action), f"an integer in [0, {n})")
             k = int(a.reshape(()))
             if not 0 <= k < n:
-                raise _core.InvalidValueError(f"invalid value for `action`: {k} (allowed: an integer in [0, {n}))")
+                raise _core.invalid_value("action", str(k), f"an integer in [0, {n})")
             return np.array([k], dtype=np.float32)
         if self._setpoint:
             sp: np.ndarray | None
@@ -288,9 +282,7 @@ class ColregsEnv(gym.Env):
             except (TypeError, ValueError):
                 sp = None
             if sp is None or sp.shape != (2,):
-                raise _core.InvalidValueError(
-                    f"invalid value for `action`: {action!r} (allowed: [course rad, speed m/s], shape (2,))"
-                )
+                raise _core.invalid_value("action", repr(action), "[course rad, speed m/s], shape (2,)")
             return np.ascontiguousarray(sp)
         return _as_box_actions(action, (2,), "action")
 
@@ -373,9 +365,10 @@ class ColregsEnv(gym.Env):
         """The COLREGs report of the episode so far (from the online encounter tracker; with
         ``classifier="thesis"`` it needs ``record_tracks``, the default)."""
         if not self._reportable:
-            raise _core.InvalidValueError(
-                "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, or the "
-                "classifier 'two_angle', to score the episode)"
+            raise _core.invalid_value(
+                "record_tracks",
+                "False with classifier 'thesis'",
+                "True, or the classifier 'two_angle', to score the episode",
             )
         return self._core.score()
 

@@ -110,7 +110,7 @@ def evaluate(
         deterministic: a model's deterministic action (``model.predict(..., deterministic=...)``).
     """
     if engine not in ENGINES:
-        raise _core.InvalidValueError(f"invalid value for `engine`: {engine!r} (allowed: {', '.join(ENGINES)})")
+        raise _core.invalid_value("engine", repr(engine), ", ".join(ENGINES))
     sc = resolve(scenario, seed)
     if isinstance(policy, str) and not _is_model_path(policy):
         policy = Policy(policy)
@@ -130,9 +130,10 @@ def evaluate(
         cfg["decision_steps"] = 1
         return _env_episode(sc, lambda obs, env: bl(env), cfg, bl.policy_name, seed, scoring)
     if engine == "native":
-        raise _core.InvalidValueError(
-            f"invalid value for `engine`: 'native' for {type(policy).__name__} (allowed: 'native' only for baselines; "
-            "a model or callable acts through the env)"
+        raise _core.invalid_value(
+            "engine",
+            f"'native' for {type(policy).__name__}",
+            "'native' only for baselines; a model or callable acts through the env",
         )
     if _is_model_path(policy):
         path = os.fspath(policy)
@@ -147,9 +148,8 @@ def evaluate(
         fn = policy
         name = getattr(fn, "__name__", "callable")
         return _env_episode(sc, lambda obs, env: fn(obs), dict(env_config or {}), f"callable:{name}", seed, scoring)
-    raise _core.InvalidValueError(
-        f"invalid value for `policy`: {policy!r} (allowed: a baseline name or object, a saved SB3 model, "
-        "or a callable obs -> action)"
+    raise _core.invalid_value(
+        "policy", repr(policy), "a baseline name or object, a saved SB3 model, or a callable obs -> action"
     )
 
 
@@ -191,7 +191,7 @@ def load_model(path: str) -> tuple[Any, Any | None, dict]:
     from stable_baselines3 import PPO, SAC
 
     if not os.path.exists(path):
-        raise _core.ColregsIOError(f"i/o error on `{path}`: no such model file")
+        raise _core.io_error(path, "no such model file")
     model = None
     for algo in (PPO, SAC):
         try:

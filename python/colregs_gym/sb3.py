@@ -59,7 +59,7 @@ class ColregsVecEnv(VecEnv):
         **config: Any,
     ):
         if env_id not in ENV_IDS:
-            raise _core.UnknownNameError(f"unknown env id `{env_id}` (known: {', '.join(ENV_IDS)})")
+            raise _core.unknown_name("env id", str(env_id), ", ".join(ENV_IDS))
         kwargs = dict(ENV_IDS[env_id])
         kwargs.update(config)
         self.env_id = env_id
@@ -147,9 +147,7 @@ class ColregsVecEnv(VecEnv):
 
     def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
         if method_name not in _ENV_METHODS:
-            raise _core.UnknownNameError(
-                f"unknown env method `{method_name}` (known: {', '.join(_ENV_METHODS)})"
-            )
+            raise _core.unknown_name("env method", str(method_name), ", ".join(_ENV_METHODS))
         core = self._venv.core
         out: list[Any] = []
         for i in self._get_indices(indices):
@@ -161,9 +159,10 @@ class ColregsVecEnv(VecEnv):
                 out.append(core.history(i))
             elif method_name == "colregs_report":
                 if not self._single._reportable:
-                    raise _core.InvalidValueError(
-                        "invalid value for `record_tracks`: False with classifier 'thesis' (allowed: True, "
-                        "or the classifier 'two_angle', to score the episode)"
+                    raise _core.invalid_value(
+                        "record_tracks",
+                        "False with classifier 'thesis'",
+                        "True, or the classifier 'two_angle', to score the episode",
                     )
                 out.append(core.score(i))
             else:

@@ -19,7 +19,6 @@ from collections.abc import Mapping
 from typing import Any, Union
 
 from . import _core
-from ._core import ColregsError, InvalidValueError
 
 __all__ = [
     "Scenario",
@@ -63,15 +62,14 @@ class Scenario:
                 with open(path, encoding="utf-8") as f:
                     doc = _parse(f.read(), path)
             except OSError as e:
-                raise _core.ColregsIOError(f"i/o error on `{path}`: {e.strerror or e}") from None
+                raise _core.io_error(path, str(e.strerror or e)) from None
         elif isinstance(source, str):
             doc = _parse(source, "scenario")
         elif isinstance(source, Mapping):
             doc = source
         else:
-            raise ColregsError(
-                f"invalid value for `scenario`: a {type(source).__name__} "
-                "(allowed: a dict, a JSON string, a path, or a Scenario)"
+            raise _core.invalid_value(
+                "scenario", f"a {type(source).__name__}", "a dict, a JSON string, a path, or a Scenario"
             )
         self._data = _core.validate_scenario(doc)
 
@@ -164,7 +162,7 @@ def imazu(case: int, own_speed: float = 8.0, meeting_time: float = 150.0) -> Sce
     """Imazu case 1-22, rescaled so the own ship meets every target at the origin after
     ``meeting_time`` seconds at ``own_speed`` m/s if nobody manoeuvres."""
     if isinstance(case, bool) or not isinstance(case, int):
-        raise InvalidValueError(f"invalid value for `case`: {case!r} (allowed: an integer in 1..=22)")
+        raise _core.invalid_value("case", repr(case), "an integer in 1..=22")
     return Scenario._from_core(_core.imazu_scenario(case, float(own_speed), float(meeting_time)))
 
 
@@ -177,7 +175,7 @@ def random(seed: int, **config: Any) -> Scenario:
     """A seeded random encounter with 1..K targets; ``config`` overrides :func:`random_defaults`
     (e.g. ``max_targets=2, situations=["HO", "CR-GW"]``). Same seed, same scenario."""
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:
-        raise InvalidValueError(f"invalid value for `seed`: {seed!r} (allowed: an integer in [0, 2**64))")
+        raise _core.invalid_value("seed", repr(seed), "an integer in [0, 2**64)")
     return Scenario._from_core(_core.random_scenario(seed, config or None))
 
 
@@ -191,7 +189,7 @@ def from_spec(spec: str, seed: int = 0) -> Scenario:
         try:
             case = int(arg)
         except ValueError:
-            raise InvalidValueError(f"invalid value for `case`: {arg!r} (allowed: an integer in 1..=22)") from None
+            raise _core.invalid_value("case", repr(arg), "an integer in 1..=22") from None
         return imazu(case)
     if kind == "random":
         if not arg:
@@ -199,9 +197,9 @@ def from_spec(spec: str, seed: int = 0) -> Scenario:
         try:
             return random(int(arg))
         except ValueError:
-            raise InvalidValueError(f"invalid value for `seed`: {arg!r} (allowed: a non-negative integer)") from None
-    raise _core.UnknownNameError(
-        f"unknown scenario spec `{spec}` (known: thesis:NAME, imazu:1..22, random, random:SEED, or a .json path)"
+            raise _core.invalid_value("seed", repr(arg), "a non-negative integer") from None
+    raise _core.unknown_name(
+        "scenario spec", spec, "thesis:NAME, imazu:1..22, random, random:SEED, or a .json path"
     )
 
 

@@ -21,7 +21,7 @@ class Policy:
 
     def __init__(self, name: str, **params: Any):
         if not isinstance(name, str) or not name:
-            raise _core.InvalidValueError(f"invalid value for `policy`: {name!r} (allowed: a policy name)")
+            raise _core.invalid_value("policy", repr(name), "a policy name")
         self.name = name
         self.params = dict(params)
 
@@ -44,9 +44,7 @@ def _as_policy(policy: str | Policy | Any) -> Policy:
     params = getattr(policy, "params", None)
     if isinstance(name, str) and isinstance(params, Mapping):
         return Policy(name, **params)
-    raise _core.InvalidValueError(
-        f"invalid value for `policy`: {policy!r} (allowed: a name such as 'los', 'vo:thesis', or a Policy)"
-    )
+    raise _core.invalid_value("policy", repr(policy), "a name such as 'los', 'vo:thesis', or a Policy")
 
 
 def simulate(
@@ -85,7 +83,7 @@ def simulate_many(
     the episodes in input order. ``threads=0`` uses every core; the results do not depend on it and are
     bit-identical to calling :func:`simulate` one by one."""
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
-        raise _core.InvalidValueError(f"invalid value for `threads`: {threads!r} (allowed: an integer >= 0)")
+        raise _core.invalid_value("threads", repr(threads), "an integer >= 0")
     scs = [resolve(s) for s in scenarios]
     pol = _as_policy(policy)
     dicts = _core.simulate_many([s._data for s in scs], pol.name, pol.params or None, threads, scoring or None)

@@ -69,22 +69,16 @@ class ColregsVectorEnv(VectorEnv):
         **config: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise _core.InvalidValueError(f"invalid value for `num_envs`: {num_envs!r} (allowed: an integer >= 1)")
+            raise _core.invalid_value("num_envs", repr(num_envs), "an integer >= 1")
         if isinstance(autoreset_mode, str):
             try:
                 autoreset_mode = AutoresetMode(autoreset_mode)
             except ValueError:
-                raise _core.InvalidValueError(
-                    f"invalid value for `autoreset_mode`: {autoreset_mode!r} (allowed: NextStep, SameStep)"
-                ) from None
+                raise _core.invalid_value("autoreset_mode", repr(autoreset_mode), "NextStep, SameStep") from None
         if autoreset_mode not in _MODES:
-            raise _core.InvalidValueError(
-                f"invalid value for `autoreset_mode`: {autoreset_mode} (allowed: NEXT_STEP, SAME_STEP)"
-            )
+            raise _core.invalid_value("autoreset_mode", str(autoreset_mode), "NEXT_STEP, SAME_STEP")
         if render_mode not in (None, "rgb_array"):
-            raise _core.InvalidValueError(
-                f"invalid value for `render_mode`: {render_mode!r} (allowed: None, 'rgb_array')"
-            )
+            raise _core.invalid_value("render_mode", repr(render_mode), "None, 'rgb_array'")
         if scoring:
             config = dict(config, scoring=scoring)  # the rules of the reward's tracker and of the report
         # Training reads no record and the reports come from the encounter tracker: by default the
@@ -103,9 +97,10 @@ class ColregsVectorEnv(VectorEnv):
         self._render = _core.validate_render_config(render_config) if render_config else None
         reportable = self._single._reportable
         if colregs_info and not reportable:
-            raise _core.InvalidValueError(
-                "invalid value for `colregs_info`: True with record_tracks=False and classifier 'thesis' "
-                "(allowed: False or None, record_tracks=True, or the classifier 'two_angle')"
+            raise _core.invalid_value(
+                "colregs_info",
+                "True with record_tracks=False and classifier 'thesis'",
+                "False or None, record_tracks=True, or the classifier 'two_angle'",
             )
         self.colregs_info = reportable if colregs_info is None else bool(colregs_info)
         self.copy = bool(copy)
@@ -144,9 +139,7 @@ class ColregsVectorEnv(VectorEnv):
         case = reset_case(options)
         if isinstance(seed, (list, tuple, np.ndarray)):
             if len(seed) != self.num_envs:
-                raise _core.InvalidValueError(
-                    f"invalid value for `seed`: {len(seed)} seeds (allowed: one per env, {self.num_envs})"
-                )
+                raise _core.invalid_value("seed", f"{len(seed)} seeds", f"one per env, {self.num_envs}")
             seeds = [_check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
             for i, s in enumerate(seeds):
                 self._batch.reset_env(i, self._obs[i], None if s is None else s % 2**64, case)
@@ -181,14 +174,11 @@ class ColregsVectorEnv(VectorEnv):
         if isinstance(space, spaces.Discrete):
             a = np.asarray(actions)
             if a.shape != (self.num_envs,) or not np.issubdtype(a.dtype, np.integer):
-                raise _core.InvalidValueError(
-                    f"invalid value for `actions`: shape {a.shape}, dtype {a.dtype} "
-                    f"(allowed: {self.num_envs} integers in [0, {space.n}))"
+                raise _core.invalid_value(
+                    "actions", f"shape {a.shape}, dtype {a.dtype}", f"{self.num_envs} integers in [0, {space.n})"
                 )
             if np.any((a < 0) | (a >= space.n)):
-                raise _core.InvalidValueError(
-                    f"invalid value for `actions`: {a.tolist()} (allowed: integers in [0, {space.n}))"
-                )
+                raise _core.invalid_value("actions", str(a.tolist()), f"integers in [0, {space.n})")
             self._actions[:, 0] = a
         else:
             self._actions[:] = _as_box_actions(actions, (self.num_envs, 2), "actions")
@@ -278,7 +268,7 @@ def _check_seed(seed: Any, name: str) -> int | None:
     if seed is None:
         return None
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise _core.InvalidValueError(f"invalid value for `{name}`: {seed!r} (allowed: an integer >= 0 or None)")
+        raise _core.invalid_value(name, repr(seed), "an integer >= 0 or None")
     return int(seed)
 
 

@@ -69,7 +69,44 @@ impl<T> IntoPy<T> for colregs_env::Result<T> {
     }
 }
 
+/// The `InvalidValueError` for a bad argument checked on the Python side, worded by the core
+/// (``invalid value for `field`: value (allowed: ...)``): `raise _core.invalid_value(...)`. `value` is
+/// shown as given (pass `repr(x)` for a Python value).
+#[pyfunction]
+fn invalid_value(py: Python<'_>, field: &str, value: &str, allowed: &str) -> Py<PyAny> {
+    to_py(EnvError::invalid(field, value, allowed))
+        .into_value(py)
+        .into_any()
+}
+
+/// The `UnknownNameError` for an unknown name checked on the Python side, worded by the core
+/// (``unknown kind `name` (known: ...)``): `raise _core.unknown_name(...)`.
+#[pyfunction]
+fn unknown_name(py: Python<'_>, kind: &str, name: &str, known: &str) -> Py<PyAny> {
+    to_py(EnvError::Unknown {
+        kind: kind.into(),
+        name: name.into(),
+        known: known.into(),
+    })
+    .into_value(py)
+    .into_any()
+}
+
+/// The `ColregsIOError` for a file the Python side cannot read or write, worded by the core.
+#[pyfunction]
+fn io_error(py: Python<'_>, path: &str, message: &str) -> Py<PyAny> {
+    to_py(EnvError::Io {
+        path: path.into(),
+        message: message.into(),
+    })
+    .into_value(py)
+    .into_any()
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(invalid_value, m)?)?;
+    m.add_function(wrap_pyfunction!(unknown_name, m)?)?;
+    m.add_function(wrap_pyfunction!(io_error, m)?)?;
     let py = m.py();
     m.add("ColregsError", py.get_type::<ColregsError>())?;
     m.add("InvalidValueError", py.get_type::<InvalidValueError>())?;

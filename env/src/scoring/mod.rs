@@ -162,15 +162,15 @@ fn check_inputs(t: &[f64], own: &[[f64; 6]], targets: &[Vec<[f64; 6]>]) -> Resul
 /// whole episode `[m]`. `last` is the index of the last sample.
 fn score_pair(
     target: usize,
-    track: &PairTrack,
+    tracker: &EncounterTracker,
     last: usize,
     cfg: &ScoringConfig,
 ) -> (PairReport, f64) {
+    let track = &tracker.pairs()[target];
     let det = track.detection;
-    let whole = track
-        .closest_all
-        .expect("the tracker has seen at least one sample");
-    let closest = track.closest.unwrap_or(whole);
+    let (whole, from_detection) = tracker.closest(target);
+    let whole = whole.expect("the tracker has seen at least one sample");
+    let closest = from_detection.unwrap_or(whole);
     let episode_min = whole.r;
     let geo = closest.geometry();
     let safety = cfg.safety_score(closest.r, geo.alpha_deg, geo.beta_deg);
@@ -263,8 +263,8 @@ pub fn report(tracker: &EncounterTracker, collision: Option<usize>) -> Result<Co
     }
     let mut pairs = Vec::with_capacity(tracker.pairs().len());
     let mut min_range: Option<f64> = None;
-    for (i, track) in tracker.pairs().iter().enumerate() {
-        let (pair, r_min) = score_pair(i, track, n - 1, cfg);
+    for i in 0..tracker.pairs().len() {
+        let (pair, r_min) = score_pair(i, tracker, n - 1, cfg);
         min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
         pairs.push(pair);
     }

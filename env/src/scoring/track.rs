@@ -21,6 +21,10 @@ pub struct Closest {
     own: [[f64; 6]; 2],
     tgt: [[f64; 6]; 2],
     t: [f64; 2],
+    /// The minimum is at the latest sample fed, whose poses are not copied yet (while a pair closes,
+    /// each sample is the new minimum: the copy waits until a sample is not); see
+    /// [`Closest::materialise`].
+    deferred: bool,
 }
 
 /// One sample as the closest-approach search reads it.
@@ -46,11 +50,25 @@ impl Closest {
             own: [*at.own; 2],
             tgt: [*at.tgt; 2],
             t: [at.t; 2],
+            deferred: false,
+        }
+    }
+
+    /// Copies the poses of a deferred minimum from `latest`, the sample it was found at.
+    #[inline]
+    pub(crate) fn materialise(&mut self, latest: &Sample) {
+        if self.deferred {
+            debug_assert_eq!(latest.k, self.k);
+            self.own[0] = *latest.own;
+            self.tgt[0] = *latest.tgt;
+            self.t[0] = latest.t;
+            self.deferred = false;
         }
     }
 
     /// The segment from `prev` to `cur` (consecutive samples).
     pub(crate) fn update(&mut self, prev: &Sample, cur: &Sample) {
+        self.materialise(prev);
         let (d0, d1) = (prev.rel, cur.rel);
         let e = d1 - d0;
         let ee = e.norm_squared();
@@ -66,17 +84,23 @@ impl Closest {
                         own: [*prev.own, *cur.own],
                         tgt: [*prev.tgt, *cur.tgt],
                         t: [prev.t, cur.t],
+                        deferred: false,
                     };
                 }
             }
         }
         if cur.range < self.r {
-            *self = Closest::start(cur);
+            self.r = cur.range;
+            self.k = cur.k;
+            self.s = 0.0;
+            self.deferred = true;
         }
     }
 
-    /// Time and relative bearings at the closest approach, the poses interpolated inside the segment.
+    /// Time and relative bearings at the closest approach, the poses interpolated inside the segment
+    /// (a deferred minimum must have been materialised).
     pub(crate) fn geometry(&self) -> CpaGeometry {
+        debug_assert!(!self.deferred);
         let (o, g, tc) = if self.s == 0.0 {
             (
                 VesselState::from_array(self.own[0]),
@@ -208,6 +232,7 @@ mod tests {
         let (s0, s1) = (sample(0, &A), sample(1, &B));
         let mut c = Closest::start(&s0);
         c.update(&s0, &s1);
+        c.materialise(&s1);
         assert!((c.r - 30.0).abs() < 1e-12 && c.k == 0 && (c.s - 0.5).abs() < 1e-12);
         assert!((c.geometry().t - 0.5).abs() < 1e-12);
     }

@@ -289,8 +289,9 @@ pub struct PairTrack {
     pub cleared: Option<usize>,
     /// Time at which the pair was first past and clear `[s]`.
     pub cleared_t: Option<f64>,
-    /// The realised closest approach over the whole record (from sample 0).
-    pub closest_all: Option<Closest>,
+    /// The realised closest approach from sample 0 up to detection (over the whole record for an
+    /// undetected pair); see [`PairTrack::closest_whole`].
+    pub closest_before: Option<Closest>,
     /// The realised closest approach from detection on.
     pub closest: Option<Closest>,
     /// Own course and speed changes from detection through the latest sample.
@@ -316,7 +317,7 @@ impl PairTrack {
             maneuver_t: None,
             cleared: None,
             cleared_t: None,
-            closest_all: None,
+            closest_before: None,
             closest: None,
             changes_now: None,
             changes_window: None,
@@ -326,6 +327,16 @@ impl PairTrack {
             prev_tgt: [0.0; 6],
             prev_rel: Vec2::zeros(),
             velocity: VelocityCache::default(),
+        }
+    }
+
+    /// The realised closest approach over the whole record: the one before detection, or the one from
+    /// detection on where it is strictly closer (the earliest on a tie, as a single search from sample
+    /// 0 finds it). `None` before the first sample. (Its poses: [`EncounterTracker::closest`].)
+    pub fn closest_whole(&self) -> Option<Closest> {
+        match (self.closest_before, self.closest) {
+            (Some(b), Some(c)) if c.r < b.r => Some(c),
+            (b, _) => b,
         }
     }
 
@@ -523,10 +534,12 @@ impl EncounterTracker {
                 rel: p.prev_rel,
                 range: p.prev_range,
             };
-            // The realised closest approach over the whole record.
-            match &mut p.closest_all {
-                None => p.closest_all = Some(Closest::start(&cur)),
-                Some(c) => c.update(&prev, &cur),
+            // The realised closest approach up to detection (after it, `closest` follows it).
+            if p.detection.is_none() {
+                match &mut p.closest_before {
+                    None => p.closest_before = Some(Closest::start(&cur)),
+                    Some(c) => c.update(&prev, &cur),
+                }
             }
             match p.detection {
                 None => {
@@ -545,6 +558,10 @@ impl EncounterTracker {
                                 speed,
                             });
                             Self::maneuver(p, &self.own, enc, k, t);
+                            // Frozen from here on: its poses are copied now.
+                            if let Some(c) = &mut p.closest_before {
+                                c.materialise(&cur);
+                            }
                             p.closest = Some(Closest::start(&cur));
                             let mut ch = Changes::start(speed);
                             ch.push(0.0, speed);
@@ -574,8 +591,8 @@ impl EncounterTracker {
                 }
             }
             // The scoring window closes at the sample after the closest approach.
-            if let Some(c) = p.closest {
-                if c.k + 1 == k {
+            if let Some(kc) = p.closest.as_ref().map(|c| c.k) {
+                if kc + 1 == k {
                     p.changes_window = p.changes_now;
                     p.changes_window_through = Some(k);
                 }
@@ -609,6 +626,27 @@ impl EncounterTracker {
             p.maneuver_range = Some(p.range);
             p.maneuver_t = Some(t);
         }
+    }
+
+    /// Pair `i`'s realised closest approaches `(over the whole record, from detection on)`, with their
+    /// poses (a minimum at the latest sample is completed from it).
+    pub fn closest(&self, i: usize) -> (Option<Closest>, Option<Closest>) {
+        let p = &self.pairs[i];
+        let latest = Sample {
+            k: self.k.wrapping_sub(1),
+            t: self.prev_t,
+            own: &self.prev_own,
+            tgt: &p.prev_tgt,
+            rel: p.prev_rel,
+            range: p.prev_range,
+        };
+        let done = |c: Option<Closest>| {
+            c.map(|mut c| {
+                c.materialise(&latest);
+                c
+            })
+        };
+        (done(p.closest_whole()), done(p.closest))
     }
 
     /// Replays the tracker over recorded tracks (`t` `(n,)`, `own` `(n, 6)`, `targets` `(k, n, 6)`).

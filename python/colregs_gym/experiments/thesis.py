@@ -93,7 +93,7 @@ def run_experiment(
     os.makedirs(out_dir, exist_ok=True)
     unknown = [s for s in situations if s not in SITUATIONS]
     if unknown:
-        raise scenarios.InvalidValueError(f"invalid value for `situations`: {unknown} (allowed: {', '.join(SITUATIONS)})")
+        raise _core.invalid_value("situations", str(unknown), ", ".join(SITUATIONS))
     runs: dict[tuple[str, str], Run] = {}
     refs: dict[str, Episode] = {}
     rows: dict[str, dict[str, Any]] = {}
