@@ -29,6 +29,23 @@ pub enum EnvError {
 }
 
 impl EnvError {
+    /// The same error with the field of an [`EnvError::InvalidValue`] put under `prefix`
+    /// (`prefix.field`), for a value checked inside a larger document; other errors unchanged.
+    pub fn within(self, prefix: &str) -> EnvError {
+        match self {
+            EnvError::InvalidValue {
+                field,
+                value,
+                allowed,
+            } => EnvError::InvalidValue {
+                field: format!("{prefix}.{field}"),
+                value,
+                allowed,
+            },
+            other => other,
+        }
+    }
+
     /// Shorthand for [`EnvError::InvalidValue`].
     pub fn invalid(
         field: impl Into<String>,

@@ -210,18 +210,7 @@ pub fn simulate_many<'py>(
         .map(|(i, obj)| {
             let s: Scenario = from_py("scenario", obj)?;
             s.validate()
-                .map_err(|e| match e {
-                    EnvError::InvalidValue {
-                        field,
-                        value,
-                        allowed,
-                    } => EnvError::InvalidValue {
-                        field: format!("scenarios[{i}].{field}"),
-                        value,
-                        allowed,
-                    },
-                    other => other,
-                })
+                .map_err(|e| e.within(&format!("scenarios[{i}]")))
                 .py()?;
             Ok(s)
         })

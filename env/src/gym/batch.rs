@@ -216,18 +216,7 @@ impl BatchEnv {
             }
             env.action_map()
                 .normalise(widen(&actions[i * ad..(i + 1) * ad]).as_slice())
-                .map_err(|e| match e {
-                    EnvError::InvalidValue {
-                        field,
-                        value,
-                        allowed,
-                    } => EnvError::InvalidValue {
-                        field: format!("actions[{i}].{field}"),
-                        value,
-                        allowed,
-                    },
-                    other => other,
-                })?;
+                .map_err(|e| e.within(&format!("actions[{i}]")))?;
         }
         let mode = self.autoreset;
         let result = if n < PARALLEL_FROM {

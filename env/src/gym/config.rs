@@ -95,7 +95,7 @@ pub struct FixedSource {
 impl SourceConfig {
     pub fn validate(&self) -> Result<()> {
         match self {
-            SourceConfig::Random(r) => r.validate().map_err(|e| prefix_field(e, "source")),
+            SourceConfig::Random(r) => r.validate().map_err(|e| e.within("source")),
             SourceConfig::Imazu(i) => {
                 if let Some(c) = i.case {
                     check::in_range("source.case", c as f64, 1.0, IMAZU_CASES as f64)?;
@@ -115,24 +115,8 @@ impl SourceConfig {
             SourceConfig::Fixed(f) => f
                 .scenario
                 .validate()
-                .map_err(|e| prefix_field(e, "source.scenario")),
+                .map_err(|e| e.within("source.scenario")),
         }
-    }
-}
-
-/// Prefixes the field of an `InvalidValue` error with `prefix.`.
-fn prefix_field(e: EnvError, prefix: &str) -> EnvError {
-    match e {
-        EnvError::InvalidValue {
-            field,
-            value,
-            allowed,
-        } => EnvError::InvalidValue {
-            field: format!("{prefix}.{field}"),
-            value,
-            allowed,
-        },
-        other => other,
     }
 }
 
@@ -210,9 +194,7 @@ impl EnvConfig {
         self.observation.validate("observation")?;
         self.risk.validate("risk")?;
         self.reward.validate("reward")?;
-        self.scoring
-            .validate()
-            .map_err(|e| prefix_field(e, "scoring"))?;
+        self.scoring.validate().map_err(|e| e.within("scoring"))?;
         Ok(())
     }
 

@@ -190,6 +190,7 @@ impl GymEnv {
         let map = action_map(&config, &scenario);
         let sector_edges = obs::sector_edges(config.observation.sectors);
         let last_episode = run.episode().clone();
+        let last_tracker = EncounterTracker::new(&config.scoring, config.classifier, 0);
         let mut env = GymEnv {
             config,
             factory,
@@ -206,7 +207,7 @@ impl GymEnv {
             actions: Vec::new(),
             last_episode,
             last_actions: Vec::new(),
-            last_tracker: RewardState::new().tracker().clone(),
+            last_tracker,
             observed: Vec::new(),
             order: Vec::new(),
             sector_edges,

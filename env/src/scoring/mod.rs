@@ -125,16 +125,10 @@ fn check_track(name: &str, track: &[[f64; 6]], n: usize) -> Result<()> {
     Ok(())
 }
 
-/// The checks of [`score_tracks`]' tracks (the collision index is checked by [`report`]).
+/// The checks of [`score_tracks`]' tracks ([`report`] checks that there is a sample and the
+/// collision index).
 fn check_inputs(t: &[f64], own: &[[f64; 6]], targets: &[Vec<[f64; 6]>]) -> Result<()> {
     let n = t.len();
-    if n == 0 {
-        return Err(EnvError::invalid(
-            "t",
-            "[] (no samples)",
-            "at least one sample",
-        ));
-    }
     for (k, &v) in t.iter().enumerate() {
         if !(v.is_finite() && v.abs() <= MAX_ABS_INPUT) {
             return Err(EnvError::invalid(
