@@ -700,6 +700,10 @@ impl Pilot for SetBasedGuidance {
         Box::new(self.clone())
     }
 
+    fn params(&self) -> serde_json::Value {
+        serde_json::to_value(&self.params).expect("parameters always serialise")
+    }
+
     fn debug_state(&self) -> serde_json::Value {
         let circles: Vec<_> = self
             .obstacles

@@ -633,6 +633,10 @@ impl Pilot for VelocityObstacle {
         Box::new(self.clone())
     }
 
+    fn params(&self) -> serde_json::Value {
+        serde_json::to_value(&self.params).expect("parameters always serialise")
+    }
+
     fn debug_state(&self) -> serde_json::Value {
         let deg = |v: Vec2| v.y.atan2(v.x).to_degrees();
         let threats: Vec<_> = self

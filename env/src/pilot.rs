@@ -66,6 +66,11 @@ pub trait Pilot: Send + Sync {
     fn debug_state(&self) -> serde_json::Value {
         serde_json::Value::Null
     }
+    /// The parameters in force (a preset with its overrides), as JSON; an empty object for a pilot
+    /// without parameters.
+    fn params(&self) -> serde_json::Value {
+        serde_json::Value::Object(serde_json::Map::new())
+    }
 }
 
 impl Clone for Box<dyn Pilot> {

@@ -182,6 +182,8 @@ class PilotCore:
     def reset(self) -> None: ...
     def debug_state(self) -> Any:
         """The pilot's internal state (VO cones, SBG mode and waypoints...): a dict, or None."""
+    def params(self) -> dict[str, Any]:
+        """The parameters in force (the preset with its overrides)."""
 
 @final
 class GymCore:

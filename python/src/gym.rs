@@ -200,6 +200,11 @@ impl PyPilot {
     fn debug_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         convert::to_py(py, &self.inner.debug_state())
     }
+
+    /// The parameters in force (the preset with its overrides) as a dict.
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::to_py(py, &self.inner.params())
+    }
 }
 
 /// One environment.

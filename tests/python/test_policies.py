@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
+from colregs_gym import _core
 from colregs_gym.baselines import Baseline, PathFollowing, SetBasedGuidance, VelocityObstacle
 
 
@@ -102,3 +103,11 @@ def test_policy_names_and_parameters():
         VelocityObstacle(preset="nonsense")
     with pytest.raises(cg.ColregsError, match="no_such_param"):
         VelocityObstacle(no_such_param=1.0)
+
+
+def test_a_pilot_reports_its_parameters():
+    # The thesis's SBG radii (§4: R_s,inner = 20 m, R_s,outer = 70 m); an override shows; LOS has none.
+    sbg = _core.PilotCore("sbg:thesis").params()
+    assert sbg["inner_radius_m"] == 20.0 and sbg["outer_radius_m"] == 70.0
+    assert _core.PilotCore("vo:thesis", {"t_max_s": 90.0}).params()["t_max_s"] == 90.0
+    assert _core.PilotCore("los").params() == {}

@@ -40,13 +40,13 @@ CHAPTER6 = ("head_on", "overtaking", "crossing_right", "combined")
 #: Pure path following, the thesis's two methods, and their Chapter 9 ("improved") presets.
 METHODS = ("los", "vo:thesis", "sbg:thesis", "vo:improved", "sbg:improved")
 
-# SBG's safety radii. These are parameters of the SBG pilot presets (baselines/src/sbg.rs,
-# ``SbgParams::thesis()`` / ``SbgParams::improved()``), not COLREGs rules; the binding exposes no
-# accessor for a pilot preset's parameters, so they are restated here.
-SBG_INNER_M = 20.0  #: SBG's inner safety radius in the thesis (§4) [m]
-SBG_OUTER_M = 70.0  #: SBG's outer safety radius in the thesis (§4) [m]
-SBG_IMPROVED_OUTER_M = 100.0  #: the ``sbg:improved`` preset's re-tuned outer radius [m]
-SBG_IMPROVED_NET_M = 80.0  #: the ``sbg:improved`` preset's stand-on net radius [m]
+# SBG's safety radii: parameters of the SBG pilot presets (baselines/src/sbg.rs), read from them.
+_SBG_THESIS = _core.PilotCore("sbg:thesis").params()
+_SBG_IMPROVED = _core.PilotCore("sbg:improved").params()
+SBG_INNER_M: float = _SBG_THESIS["inner_radius_m"]  #: SBG's inner safety radius in the thesis (§4) [m]
+SBG_OUTER_M: float = _SBG_THESIS["outer_radius_m"]  #: SBG's outer safety radius in the thesis (§4) [m]
+SBG_IMPROVED_OUTER_M: float = _SBG_IMPROVED["outer_radius_m"]  #: ``sbg:improved``'s re-tuned outer radius [m]
+SBG_IMPROVED_NET_M: float = _SBG_IMPROVED["net_radius_m"]  #: ``sbg:improved``'s stand-on net radius [m]
 
 _RADII = {"outer_radius_m": SBG_IMPROVED_OUTER_M, "net_radius_m": SBG_IMPROVED_NET_M}
 
