@@ -127,3 +127,18 @@ def test_scoring_overrides_are_validated(head_on):
         cg.simulate(head_on, scoring={"ranges": {"r_pref_m": -1}})
     with pytest.raises(cg.ColregsError, match="nonsense"):
         cg.simulate(head_on, scoring={"nonsense": 1})
+
+
+def test_every_documented_submodule_is_an_attribute_of_the_package():
+    # The README and docs write `colregs_gym.datasets.load(...)` etc. after a bare `import colregs_gym`
+    # (in a fresh interpreter: nothing imported the submodules before).
+    import subprocess
+    import sys
+
+    names = ("baselines", "benchmark", "datasets", "evaluation", "metrics", "plots", "sb3", "experiments", "scenarios")
+    code = "import colregs_gym as cg; " + "; ".join(f"cg.{n}" for n in names) + "; cg.datasets.load"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
+    assert cg.datasets.__name__ == "colregs_gym.datasets"
+    with pytest.raises(AttributeError):
+        cg.no_such_module  # noqa: B018
