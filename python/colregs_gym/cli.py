@@ -5,8 +5,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 from collections.abc import Sequence
+from typing import Any
 
 from . import _core, scenarios
 from .sim import simulate
@@ -105,13 +108,29 @@ def _cmd_generate(args: argparse.Namespace) -> int:
         from .evaluation import model_runner
 
         runner = model_runner(args.policy.removeprefix("model:"), deterministic=True)
-    r = datasets.generate(
-        args.n, args.out, policy=args.policy, suite=args.suite, seed=args.seed,
-        sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress, runner=runner,
-        random_config=_random_config(args.random_config),
-    )
-    print(f"wrote {r['episodes']} episodes to {r['path']} in {r['seconds']:.2f} s ({r['episodes_per_s']:.1f} episodes/s)")
+    try:
+        r = datasets.generate(
+            args.n, args.out, policy=args.policy, suite=args.suite, seed=args.seed,
+            sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress, runner=runner,
+            random_config=_random_config(args.random_config), resume=args.resume,
+        )
+    except (KeyboardInterrupt, _Terminated) as e:
+        code = 143 if isinstance(e, _Terminated) else 130
+        print(f"colregs-gym: interrupted: the complete records are in {args.out}.partial "
+              "(run the same command with --resume to continue)", file=sys.stderr)
+        return code
+    kept = f", {r['resumed']} of them kept from {args.out}.partial" if r["resumed"] else ""
+    print(f"wrote {r['episodes']} episodes to {r['path']}{kept} in {r['seconds']:.2f} s "
+          f"({r['episodes_per_s']:.1f} episodes/s)")
     return 0
+
+
+class _Terminated(Exception):
+    """SIGTERM, raised in the main thread so that a run ends as on Ctrl-C (exit code 143)."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise _Terminated()
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -151,6 +170,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
     g.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")
     g.add_argument("--out", required=True, help="output file, .jsonl or .jsonl.gz")
+    g.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run from OUT.partial (same arguments; the result is "
+                        "identical to an uninterrupted run)")
     g.add_argument("--no-progress", action="store_true")
     g.set_defaults(func=_cmd_generate)
 
@@ -165,6 +187,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return args.func(args)
     except (_core.ColregsError, _core.ColregsIOError) as e:

@@ -27,6 +27,7 @@ import math
 import os
 import sys
 import time
+import zlib
 from collections.abc import Iterator
 from typing import Any
 
@@ -107,8 +108,8 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
 class _GzipText(io.TextIOWrapper):
     """Text over gzip over a file, closing all three; mtime 0 so equal records give equal bytes."""
 
-    def __init__(self, path: str):
-        self._raw = open(path, "wb")
+    def __init__(self, path: str, mode: str = "wb"):
+        self._raw = open(path, mode)
         super().__init__(gzip.GzipFile(fileobj=self._raw, mode="wb", mtime=0, filename=""), encoding="utf-8")
 
     def close(self) -> None:
@@ -122,6 +123,53 @@ def _open_write(path: str, compress: bool) -> io.TextIOBase:
     return _GzipText(path) if compress else open(path, "w", encoding="utf-8")
 
 
+def _complete_lines(path: str, compress: bool) -> Iterator[str]:
+    """The complete lines (ending in a newline) of a file an interrupted run left, in order: for gzip,
+    as far as the stream decompresses (a run stopped mid-write leaves a stream without its end)."""
+    opener = gzip.open if compress else open
+    with opener(path, "rt", encoding="utf-8") as f:
+        try:
+            for line in f:
+                if not line.endswith("\n"):
+                    return  # the last record was cut off
+                yield line
+        except (EOFError, gzip.BadGzipFile, zlib.error):
+            return
+
+
+def _resume(partial: str, compress: bool, n: int, suite: str, seed: int) -> tuple[io.TextIOBase, int]:
+    """Continues an interrupted run of the same arguments: its complete records (checked: index, suite,
+    seed) are copied into a fresh stream, which then takes the ``.partial`` name and stays open for the
+    rest (a single gzip stream, so the result is byte-identical to an uninterrupted run). Returns the
+    open file and the number of records kept."""
+    fresh = partial + ".resume"
+    f = _open_write(fresh, compress)
+    done = 0
+    try:
+        for line in _complete_lines(partial, compress):
+            if done >= n:
+                break
+            try:
+                rec = json.loads(line)
+            except json.JSONDecodeError:
+                break
+            want = {"index": done, "suite": suite, "seed": seed + done if suite == "random" else None}
+            for field, value in want.items():
+                if rec.get(field) != value:
+                    raise _core.invalid_value(
+                        f"{partial}: record {done}.{field}", repr(rec.get(field)), f"{value!r}, as in the run being resumed"
+                    )
+            f.write(line)
+            done += 1
+    except BaseException:
+        f.close()
+        os.remove(fresh)
+        raise
+    # POSIX: the open file keeps its data when renamed; the old .partial is replaced only now.
+    os.replace(fresh, partial)
+    return f, done
+
+
 def generate(
     n: int,
     out: str | os.PathLike,
@@ -133,11 +181,17 @@ def generate(
     progress: bool = True,
     runner: Any | None = None,
     random_config: dict | None = None,
+    resume: bool = False,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out`` (``.jsonl`` or ``.jsonl.gz``).
 
-    The records are first written to ``out + ".partial"`` and renamed at the end; an interrupted run
-    leaves only complete records there. Returns ``{"episodes", "seconds", "episodes_per_s", "path"}``.
+    The records are written to ``out + ".partial"``, which takes the final name only once every record
+    is written and the file closed: a run that stops early (an error, Ctrl-C, SIGTERM) leaves no file
+    under the final name, and its complete records in the ``.partial`` file. ``resume=True`` continues
+    such a run from its ``.partial`` (same arguments; the records there are checked): episodes are
+    deterministic per index, so the result is byte-identical to an uninterrupted run. Returns
+    ``{"episodes", "seconds", "episodes_per_s", "path", "resumed"}`` (``resumed``: records kept from
+    the ``.partial``).
     ``runner`` (a callable ``Scenario -> Episode``) replaces the built-in policies, e.g. for an SB3
     model. ``random_config`` overrides the random generator's settings
     (:func:`colregs_gym.scenarios.random_defaults`, e.g. ``{"min_targets": 3, "max_targets": 3,
@@ -159,12 +213,17 @@ def generate(
             raise _core.invalid_value("random_config", f"given with suite `{suite}`", "only with suite `random`")
         suite_scenario(suite, 0, seed, random_config)  # refuses a bad key or value now
     partial = out + ".partial"
+    compress = out.endswith(".gz")
+    resumed = 0
     try:
-        f = _open_write(partial, out.endswith(".gz"))
+        if resume and os.path.exists(partial):
+            f, resumed = _resume(partial, compress, n, suite, seed)
+        else:
+            f = _open_write(partial, compress)
     except OSError as e:
         raise _core.io_error(out, str(e.strerror or e)) from None
     t0 = time.monotonic()
-    done = 0
+    done = resumed
     chunk = max(8, 8 * (threads or os.cpu_count() or 1))
     bar = None
     if progress:
@@ -174,8 +233,10 @@ def generate(
             bar = tqdm(total=n, unit="ep", file=sys.stderr, leave=False)
         except ImportError:
             pass
+    if bar is not None:
+        bar.update(done)
     try:
-        for start in range(0, n, chunk):
+        for start in range(done, n, chunk):
             idx = range(start, min(n, start + chunk))
             scs = [suite_scenario(suite, i, seed, random_config) for i in idx]
             eps = [runner(s) for s in scs] if runner is not None else evaluate_many(scs, policy, threads)
@@ -187,14 +248,17 @@ def generate(
             elif progress:
                 print(f"\r{done}/{n} episodes", end="", file=sys.stderr, flush=True)
     finally:
+        # Complete records stay in the .partial file whatever happened; only success renames it.
         f.close()
         if bar is not None:
             bar.close()
         elif progress:
             print(file=sys.stderr)
-        os.replace(partial, out)
+    os.replace(partial, out)
     secs = time.monotonic() - t0
-    return {"episodes": done, "seconds": secs, "episodes_per_s": done / secs if secs > 0 else math.inf, "path": out}
+    ran = done - resumed
+    return {"episodes": done, "seconds": secs, "episodes_per_s": ran / secs if secs > 0 else math.inf, "path": out,
+            "resumed": resumed}
 
 
 def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:

@@ -2,6 +2,10 @@
 
 import gzip
 import json
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -35,8 +39,9 @@ def test_records_replay_and_load_back(tmp_path):
     assert r["outcome"]["collision"] == ep.collision
 
 
-def test_interrupted_run_leaves_only_complete_records(tmp_path):
-    p = tmp_path / "i.jsonl"
+@pytest.mark.parametrize("name", ["i.jsonl", "i.jsonl.gz"])
+def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(tmp_path, name):
+    p = tmp_path / name
     calls = {"n": 0}
 
     def runner(s):
@@ -47,10 +52,51 @@ def test_interrupted_run_leaves_only_complete_records(tmp_path):
 
     with pytest.raises(KeyboardInterrupt):
         datasets.generate(40, p, runner=runner, threads=1, progress=False)
-    lines = p.read_text().splitlines()
-    assert len(lines) == 8  # with one thread records go out in chunks of 8: the second chunk never completed
-    for line in lines:
-        json.loads(line)
+    assert not p.exists()  # the final name appears only when every record is written
+    partial = tmp_path / (name + ".partial")
+    kept = list(datasets._complete_lines(str(partial), name.endswith(".gz")))
+    assert len(kept) == 8  # with one thread records go out in chunks of 8: the second chunk never completed
+    r = datasets.generate(40, p, runner=cg.simulate, threads=1, progress=False, resume=True)
+    assert r["resumed"] == 8 and r["episodes"] == 40 and not partial.exists()
+    ref = tmp_path / ("ref-" + name)
+    datasets.generate(40, ref, runner=cg.simulate, threads=1, progress=False)
+    assert p.read_bytes() == ref.read_bytes()
+
+
+def test_resume_refuses_the_records_of_another_run(tmp_path):
+    p = tmp_path / "r.jsonl"
+    calls = {"n": 0}
+
+    def runner(s):
+        calls["n"] += 1
+        if calls["n"] > 10:
+            raise KeyboardInterrupt
+        return cg.simulate(s)
+
+    with pytest.raises(KeyboardInterrupt):
+        datasets.generate(40, p, runner=runner, threads=1, progress=False, seed=0)
+    with pytest.raises(cg.InvalidValueError, match="seed"):
+        datasets.generate(40, p, runner=cg.simulate, threads=1, progress=False, seed=5, resume=True)
+    assert not p.exists() and (tmp_path / "r.jsonl.partial").exists()
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_the_cli_ends_a_signalled_run_with_one_line_and_its_exit_code(tmp_path, sig, code):
+    out = tmp_path / "s.jsonl"
+    args = [sys.executable, "-m", "colregs_gym", "generate", "--n", "100000", "--policy", "los", "--threads", "1",
+            "--out", str(out), "--no-progress"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    partial = tmp_path / "s.jsonl.partial"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (partial.exists() and b"\n" in partial.read_bytes()):
+        time.sleep(0.05)  # until a record has reached the file
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == code, err
+    assert err.strip().count("\n") == 0 and "--resume" in err, err
+    assert not out.exists() and partial.exists()
+    kept = list(datasets._complete_lines(str(partial), False))
+    assert kept and all(json.loads(line)["index"] == i for i, line in enumerate(kept))
 
 
 def test_bad_arguments_fail_at_once(tmp_path):
