@@ -400,8 +400,9 @@ def sbg_at_contact(run: Run) -> dict[str, Any] | None:
     contact): its mode, the target it was avoiding (the plan's anchor, as a target index), the
     situation and side it had chosen for it, and a diagnosis:
 
-    * ``stood on``: avoiding the target that hit it (or its merged cluster), by keeping course (crossing
-      from the left);
+    * ``stood on``: its plan was for the target that hit it (or its merged cluster), keeping course
+      (crossing from the left): a plan without waypoints, which is path following in the thesis's
+      Algorithm 2 and an obstacle-avoidance mode for the improved preset's stand-on net;
     * ``avoiding another target``: hit by a target while its plan was for a different one, not merged
       with it (SBG handles one obstacle at a time);
     * ``avoiding it``: hit by the target (or a member of the merged cluster) it was avoiding: the
@@ -413,7 +414,10 @@ def sbg_at_contact(run: Run) -> dict[str, Any] | None:
     hit = int(ep.contact["target"])
     before = [d for t, d in run.trace if t <= ep.contact["t"]]
     d = before[-1] if before else run.trace[0][1]
-    act = d.get("active") if d.get("mode") == "obstacle_avoidance" else None
+    # A stand-on plan (no side, no waypoints) is in force in path following too (Algorithm 2).
+    act = d.get("active")
+    if act is not None and d.get("mode") != "obstacle_avoidance" and act.get("side") is not None:
+        act = None
     anchor = int(act["anchor_id"]) - 1 if act and act.get("anchor_id") is not None else None
     members = {int(i) - 1 for c in d.get("circles", []) if c.get("active") for i in c["ids"]}
     if act is None:
