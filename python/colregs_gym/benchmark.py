@@ -33,7 +33,9 @@ SUITES = ("thesis", "imazu", "random")
 def suite_scenarios(
     suite: str, n_random: int = 100, seed: int = 0, random_config: dict | None = None
 ) -> list[Scenario]:
-    """The scenarios of a built-in suite; ``random_config`` overrides the random generator's settings
+    """The scenarios of a built-in suite, or of the user's own (a directory of scenario ``.json``
+    files, a glob pattern or one file: :func:`colregs_gym.scenarios.load_folder`, every file validated
+    first); ``random_config`` overrides the random generator's settings
     (:func:`colregs_gym.scenarios.random_defaults`) for the random suite."""
     if suite == "thesis":
         return [scenarios.thesis(n) for n in scenarios.thesis_names()]
@@ -43,7 +45,12 @@ def suite_scenarios(
         if n_random <= 0:
             raise scenarios._core.invalid_value("n_random", str(n_random), "an integer > 0")
         return [scenarios.random(seed + i, **(random_config or {})) for i in range(n_random)]
-    raise scenarios._core.unknown_name("suite", suite, ", ".join(SUITES))
+    own = scenarios.load_folder(suite)
+    if own is not None:
+        return own
+    raise scenarios._core.unknown_name(
+        "suite", suite, ", ".join(SUITES) + ", or a directory, glob or file of scenario .json files"
+    )
 
 
 class _Progress:

@@ -73,9 +73,9 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
 
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     suites = [s.strip() for s in args.suites.split(",") if s.strip()]
-    for s in suites:
+    for s in suites:  # a built-in suite, or the user's own scenario files (all validated now)
         if s not in benchmark.SUITES:
-            raise _core.unknown_name("suite", s, ", ".join(benchmark.SUITES))
+            benchmark.suite_scenarios(s)
     known = set(_core.policy_names())
     for m in methods:
         if m not in known:
@@ -147,7 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_simulate)
 
     b = sub.add_parser("benchmark", help="evaluate the baselines (and a model) on the built-in suites")
-    b.add_argument("--suites", default="thesis,imazu,random", help="comma-separated: thesis, imazu, random")
+    b.add_argument("--suites", default="thesis,imazu,random",
+                   help="comma-separated: thesis, imazu, random, or your own scenarios: a directory of "
+                        "scenario .json files, a glob pattern (quoted) or one file")
     b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved",
                    help="comma-separated policies (default: los and both presets of vo and sbg)")
     b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
@@ -164,7 +166,10 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("generate", help="write a labelled encounter dataset (JSON Lines)")
     g.add_argument("--n", type=int, required=True, help="number of episodes (> 0)")
     g.add_argument("--policy", default="vo:thesis", help="los, vo, sbg (with :thesis/:improved), or MODEL.zip")
-    g.add_argument("--suite", default="random", help="random, imazu or thesis (default random)")
+    g.add_argument("--suite", default="random",
+                   help="random, imazu or thesis (default random), or your own scenarios: a directory of "
+                        "scenario .json files, a glob pattern (quoted) or one file (episode i uses file "
+                        "i mod their number)")
     g.add_argument("--seed", type=int, default=0, help="random suite: episode i uses seed SEED+i")
     g.add_argument("--sample-dt", type=float, default=1.0, help="trajectory sample period [s] (default 1.0)")
     g.add_argument("--random-config", help=RANDOM_CONFIG_HELP)

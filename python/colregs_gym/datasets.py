@@ -53,9 +53,13 @@ _ROLES = {
 }
 
 
-def suite_scenario(suite: str, index: int, seed: int, random_config: dict | None = None) -> Scenario:
+def suite_scenario(suite: str, index: int, seed: int, random_config: dict | None = None,
+                   own: list[Scenario] | None = None) -> Scenario:
     """Episode ``index`` of a suite: random encounters use seed ``seed + index`` (and ``random_config``
-    over the generator's defaults); the Imazu and thesis suites cycle through their cases."""
+    over the generator's defaults); the Imazu and thesis suites cycle through their cases, and the
+    user's own scenarios ``own`` (:func:`colregs_gym.scenarios.load_folder`) through their files."""
+    if own is not None:
+        return own[index % len(own)]
     if suite == "random":
         return scenarios.random(seed + index, **(random_config or {}))
     if suite == "imazu":
@@ -200,8 +204,13 @@ def generate(
     out = os.fspath(out)
     if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
         raise _core.invalid_value("n", repr(n), "an integer > 0")
+    own = None
     if suite not in SUITES:
-        raise _core.unknown_name("suite", suite, ", ".join(SUITES))
+        own = scenarios.load_folder(suite)  # every file validated before anything is written
+        if own is None:
+            raise _core.unknown_name(
+                "suite", suite, ", ".join(SUITES) + ", or a directory, glob or file of scenario .json files"
+            )
     if not (isinstance(sample_dt, (int, float)) and math.isfinite(sample_dt) and sample_dt > 0):
         raise _core.invalid_value("sample_dt", repr(sample_dt), "a number > 0")
     if runner is None and policy not in _core.policy_names():
@@ -238,7 +247,7 @@ def generate(
     try:
         for start in range(done, n, chunk):
             idx = range(start, min(n, start + chunk))
-            scs = [suite_scenario(suite, i, seed, random_config) for i in idx]
+            scs = [suite_scenario(suite, i, seed, random_config, own) for i in idx]
             eps = [runner(s) for s in scs] if runner is not None else evaluate_many(scs, policy, threads)
             for i, ep in zip(idx, eps, strict=True):
                 f.write(json.dumps(_record(ep, i, suite, seed, sample_dt), allow_nan=False) + "\n")

@@ -30,6 +30,7 @@ __all__ = [
     "random",
     "random_defaults",
     "from_spec",
+    "load_folder",
     "IMAZU_CASES",
 ]
 
@@ -146,6 +147,35 @@ ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
 def load(path: str | os.PathLike) -> Scenario:
     """Reads and validates a scenario file."""
     return Scenario(os.fspath(path) if not isinstance(path, str) else path)
+
+
+def load_folder(spec: str | os.PathLike) -> list[Scenario] | None:
+    """The user's own suite: every ``*.json`` in a directory (sorted by name), the files a glob
+    pattern matches (sorted), or one scenario file; None when ``spec`` is none of these (a built-in
+    suite's name, say). Every file is read and validated here, before any work starts; an error names
+    the file and the field."""
+    import glob
+
+    spec = os.fspath(spec)
+    if os.path.isdir(spec):
+        paths = sorted(glob.glob(os.path.join(glob.escape(spec), "*.json")))
+    elif glob.has_magic(spec):
+        paths = sorted(glob.glob(spec))
+    elif spec.endswith(".json") and os.path.isfile(spec):
+        paths = [spec]
+    else:
+        return None
+    if not paths:
+        raise _core.invalid_value(
+            "suite", repr(spec), "a directory with scenario .json files, or a glob pattern that matches some"
+        )
+    out = []
+    for path in paths:
+        try:
+            out.append(Scenario(path))
+        except (_core.ColregsError, _core.ColregsIOError) as e:
+            raise type(e)(f"{path}: {e}") from None
+    return out
 
 
 def thesis_names() -> list[str]:

@@ -93,3 +93,23 @@ def test_version(capsys):
     with pytest.raises(SystemExit) as e:
         main(["--version"])
     assert e.value.code == 0 and capsys.readouterr().out.strip() == f"colregs-gym {cg.__version__}"
+
+
+def test_benchmark_and_generate_take_a_folder_of_ones_own_scenarios(tmp_path, capsys):
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    for c in (3, 7):
+        cg.scenarios.imazu(c).save(folder / f"imazu{c}.json")
+    out = tmp_path / "res"
+    assert main(["benchmark", "--suites", str(folder), "--methods", "los,vo:thesis", "--no-plots",
+                 "--no-progress", "--out", str(out)]) == 0
+    rows = json.loads((out / "summary.json").read_text())
+    assert {r["method"] for r in rows["summary"]} == {"los", "vo:thesis"}
+    assert all(r["episodes"] == 2 and r["suite"] == str(folder) for r in rows["summary"])
+    # Imazu cases are collision courses by construction (every target meets the own ship at the origin).
+    assert [r["collision_rate"] for r in rows["summary"] if r["method"] == "los"] == [1.0]
+    assert main(["generate", "--n", "2", "--suite", str(folder / "*.json"), "--policy", "los",
+                 "--out", str(tmp_path / "d.jsonl"), "--no-progress"]) == 0
+    (folder / "bad.json").write_text("{}")
+    assert main(["benchmark", "--suites", str(folder), "--methods", "los", "--no-plots", "--out", str(out)]) == 2
+    assert "bad.json" in capsys.readouterr().err

@@ -133,3 +133,45 @@ def test_bad_random_config_fails_before_writing(tmp_path):
     with pytest.raises(cg.InvalidValueError, match="only with suite `random`"):
         datasets.generate(2, p, policy="los", suite="imazu", random_config={"max_targets": 2})
     assert not p.exists() and not (tmp_path / "x.jsonl.partial").exists()
+
+
+def _write_own_suite(folder):
+    """Three scenario files of one's own (the thesis presets, renamed) in `folder`."""
+    folder.mkdir()
+    for i, name in enumerate(("head_on", "crossing_right", "overtaking")):
+        doc = cg.scenarios.thesis(name).data
+        doc["name"] = f"mine/{i}-{name}"
+        (folder / f"{i}-{name}.json").write_text(json.dumps(doc))
+    return sorted(folder.glob("*.json"))
+
+
+def test_a_folder_or_glob_of_ones_own_scenarios_is_a_suite(tmp_path):
+    files = _write_own_suite(tmp_path / "mine")
+    for spec in (str(tmp_path / "mine"), str(tmp_path / "mine" / "*.json")):
+        out = tmp_path / "own.jsonl"
+        datasets.generate(5, out, policy="vo:thesis", suite=spec, threads=1, progress=False)
+        recs = list(datasets.iter_records(out))
+        # Episode i uses file i mod 3, in name order; each is simulate's episode of that file.
+        assert [r["scenario"]["name"] for r in recs] == [cg.scenarios.load(files[i % 3]).name for i in range(5)]
+        ep = cg.simulate(cg.scenarios.load(files[1]), "vo:thesis")
+        assert recs[1]["colregs"] == ep.colregs and recs[1]["seed"] is None
+    from colregs_gym import benchmark
+
+    scs = benchmark.suite_scenarios(str(tmp_path / "mine"))
+    assert [s.name for s in scs] == [cg.scenarios.load(f).name for f in files]
+
+
+def test_a_bad_file_in_ones_own_suite_is_named_before_anything_is_written(tmp_path):
+    files = _write_own_suite(tmp_path / "mine")
+    doc = json.loads(files[2].read_text())
+    doc["targets"][0]["speedx"] = 1.0
+    files[2].write_text(json.dumps(doc))
+    out = tmp_path / "x.jsonl"
+    with pytest.raises(cg.ParseError, match=r"2-overtaking\.json.*targets\[0\]\.speedx"):
+        datasets.generate(5, out, suite=str(tmp_path / "mine"), progress=False)
+    assert not out.exists() and not (tmp_path / "x.jsonl.partial").exists()
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(cg.InvalidValueError, match="suite"):
+        datasets.generate(5, out, suite=str(tmp_path / "empty"), progress=False)
+    with pytest.raises(cg.UnknownNameError, match="suite"):
+        datasets.generate(5, out, suite="nowhere", progress=False)
