@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test and quality gate: formatting and lints (cargo fmt, clippy, ruff, mypy), the Rust crates
-# (cargo test) and the Python package (pytest, warnings are errors).
+# (cargo test), a smoke test with the oldest supported numpy and gymnasium (scripts/test_oldest.sh),
+# and the Python package (pytest, warnings are errors).
 # Installs what it needs (the package with its test extras; this builds the extension) into the Python
 # that scripts/python.sh picks: an active virtual environment, else ./.venv for a system-managed
 # Python, else python3.
@@ -13,4 +14,5 @@ cargo clippy --workspace --all-targets -- -D warnings
 "$PY" -m ruff check .
 "$PY" -m mypy
 cargo test --workspace --exclude colregs-gym-py
+bash scripts/test_oldest.sh
 "$PY" -m pytest tests/python -q
