@@ -39,17 +39,23 @@ def test_records_replay_and_load_back(tmp_path):
     assert r["outcome"]["collision"] == ep.collision
 
 
-@pytest.mark.parametrize("name", ["i.jsonl", "i.jsonl.gz"])
-def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(tmp_path, name):
-    p = tmp_path / name
+def _interrupted_after(n):
+    """A runner that simulates `n` episodes, then raises KeyboardInterrupt (as Ctrl-C would)."""
     calls = {"n": 0}
 
     def runner(s):
         calls["n"] += 1
-        if calls["n"] > 10:
+        if calls["n"] > n:
             raise KeyboardInterrupt
         return cg.simulate(s)
 
+    return runner
+
+
+@pytest.mark.parametrize("name", ["i.jsonl", "i.jsonl.gz"])
+def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(tmp_path, name):
+    p = tmp_path / name
+    runner = _interrupted_after(10)
     with pytest.raises(KeyboardInterrupt):
         datasets.generate(40, p, runner=runner, threads=1, progress=False)
     assert not p.exists()  # the final name appears only when every record is written
@@ -65,14 +71,7 @@ def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(t
 
 def test_resume_refuses_the_records_of_another_run(tmp_path):
     p = tmp_path / "r.jsonl"
-    calls = {"n": 0}
-
-    def runner(s):
-        calls["n"] += 1
-        if calls["n"] > 10:
-            raise KeyboardInterrupt
-        return cg.simulate(s)
-
+    runner = _interrupted_after(10)
     with pytest.raises(KeyboardInterrupt):
         datasets.generate(40, p, runner=runner, threads=1, progress=False, seed=0)
     with pytest.raises(cg.InvalidValueError, match="seed"):
