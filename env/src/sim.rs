@@ -257,7 +257,10 @@ impl Runner {
             self.ep.tau.push(w.own.tau);
             self.row_open = false;
         }
-        if self.world.step_count.is_multiple_of(self.record.every) || self.outcome().is_some() {
+        self.ep.collision = self.world.contact;
+        if self.record.tracks
+            && (self.world.step_count.is_multiple_of(self.record.every) || self.outcome().is_some())
+        {
             self.push_sample();
         }
     }
@@ -267,10 +270,11 @@ impl Runner {
     pub fn finish(&mut self) {
         if self.row_open {
             let w = &self.world;
-            let (sp, tau) = if w.step_count > 0 {
-                (w.own.setpoint, w.own.tau)
+            let sp = w.own.setpoint;
+            let tau = if w.step_count > 0 {
+                w.own.tau
             } else {
-                (w.own.setpoint, w.own_tau_for(w.own.setpoint))
+                w.own_tau_for(sp)
             };
             self.ep.setpoint.push([sp.u_d, sp.psi_d]);
             self.ep.tau.push(tau);

@@ -403,7 +403,6 @@ pub struct OwnTrack {
     /// Speed over ground `[m/s]`.
     pub speed: f64,
     course_wrapped: f64,
-    velocity: VelocityCache,
 }
 
 /// The encounter tracker of one own ship against any number of targets (see the module doc).
@@ -493,7 +492,7 @@ impl EncounterTracker {
     ) -> bool {
         let k = self.k;
         let os = VesselState::from_array(*own);
-        let ov = self.own.velocity.of(own);
+        let ov = os.velocity(); // the own heading changes every step: nothing to cache
         // 1. Own signals: the course over ground as `VesselState::course` gives it.
         let speed = os.speed();
         let c = if speed < 1e-9 {
