@@ -492,7 +492,8 @@ impl EncounterTracker {
     ) -> bool {
         let k = self.k;
         let os = VesselState::from_array(*own);
-        let ov = os.velocity(); // the own heading changes every step: nothing to cache
+        // The own heading changes every step: its velocity is not worth caching.
+        let ov = os.velocity();
         // 1. Own signals: the course over ground as `VesselState::course` gives it.
         let speed = os.speed();
         let c = if speed < 1e-9 {
