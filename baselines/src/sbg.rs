@@ -60,6 +60,11 @@
 //!   of approach with a member at the present velocities is inside the inner circle (the net leg's
 //!   course is kept instead), so the return to the path does not turn back across a target's bow
 //!   (Rule 17(c)).
+//! * `clear_time_s` (the project's own engineering, not a Chapter 9 item): every step the
+//!   commanded course is checked against every target at the present velocities, and one that
+//!   brings a target inside the inner circle within the horizon is replaced by the nearest clear
+//!   course (5° steps, starboard first, up to 90°), the velocity obstacle's collision-cone test
+//!   (thesis §3.7) used as a guard on SBG's plan, which Step 3 makes once from a prediction.
 
 use std::f64::consts::PI;
 
@@ -167,6 +172,25 @@ pub struct SbgParams {
     /// beside the own ship and Algorithm 2 released it on the cluster's mean motion (seeds 21,
     /// 75, 170).
     pub overtaken_stand_on: bool,
+    /// The clear-course check's horizon `[s]`, [0, 120]: every step, the course SBG commands (its
+    /// obstacle-avoidance leg, the net leg, or the path) is held against every target at the
+    /// present velocities, and if it brings one inside the inner circle within this time (the
+    /// relative velocity in the collision cone of `R_inner`, thesis §3.7, the velocity obstacle's
+    /// test) the nearest clear course is commanded instead, 5° steps up to 90° to starboard, then
+    /// to port. Default 0 (off: the thesis's SBG); 10 in `improved`. This is the project's own
+    /// engineering, not a Chapter 9 item: the thesis plans Step 3's waypoints once, from a
+    /// prediction at the switch, and Algorithm 2 does not look again until `σ̇ ≥ 0`, so a target
+    /// that moves into a later leg is not seen (random seed 150: the waypoint round a slow
+    /// overtaken target was reached while it was still 54 m ahead, and the leg to the next path
+    /// waypoint turned 50° to port across its bow; seeds 84 and 30: the return to the path, or a
+    /// plan round a merged cluster's centre, crossed a slow target; seed 14: a crossing member of
+    /// a cluster left the cluster's circle on its own course). Its Chapter 7 names what VO has and
+    /// SBG lacks: "by forbidding every velocity pair that lies within the cone, VO makes sure that
+    /// a velocity pair leading to a collision can't be chosen". Chosen by a sweep over the random
+    /// suite (seeds 0-199, 1000-1199 and 2000-2999: 8 s left 2, 6, 5 collisions; 10 s 0, 4, 6;
+    /// 12 s 1, 4, 8; 20 s 2, 4, 8; off 5, 6, 43), the Imazu cases (none at 8-20 s, 1 from 30 s)
+    /// and the thesis situations.
+    pub clear_time_s: f64,
 }
 
 impl Default for SbgParams {
@@ -174,6 +198,11 @@ impl Default for SbgParams {
         SbgParams::thesis()
     }
 }
+
+/// The clear-course check's heading step `[deg]` ...
+const CLEAR_STEP_DEG: f64 = 5.0;
+/// ... and the number of steps to each side (90°).
+const CLEAR_STEPS: u32 = 18;
 
 /// Names of the parameter presets.
 pub const PRESETS: [&str; 2] = ["thesis", "improved"];
@@ -197,6 +226,7 @@ impl SbgParams {
             net_time_s: 0.0,
             overtaken_stand_on: false,
             net_hold: false,
+            clear_time_s: 0.0,
         }
     }
 
@@ -212,6 +242,7 @@ impl SbgParams {
             net_time_s: 9.0,
             overtaken_stand_on: true,
             net_hold: true,
+            clear_time_s: 10.0,
             ..SbgParams::thesis()
         }
     }
@@ -262,6 +293,7 @@ impl SbgParams {
         check::non_negative("oa_acceptance_radius_m", self.oa_acceptance_radius_m)?;
         check::in_range("outer_time_s", self.outer_time_s, 0.0, 120.0)?;
         check::in_range("net_time_s", self.net_time_s, 0.0, 120.0)?;
+        check::in_range("clear_time_s", self.clear_time_s, 0.0, 120.0)?;
         check::in_range("net_turn_deg", self.net_turn_deg, 0.0, 180.0)?;
         check::in_range("net_speed_ratio", self.net_speed_ratio, 0.0, 1.0)?;
         check::in_range(
@@ -846,12 +878,54 @@ impl SetBasedGuidance {
     }
 }
 
-impl Pilot for SetBasedGuidance {
-    fn name(&self) -> String {
-        self.name.clone()
+impl SetBasedGuidance {
+    /// The clear-course check (`clear_time_s`): `sp` if, held at the present speed, its course
+    /// brings no target inside the inner circle within the horizon (closest point of approach at
+    /// `0 < t_CPA ≤ clear_time_s` with `d_CPA < R_inner`: the relative velocity inside the
+    /// collision cone of the inner radius, thesis §3.7), else the nearest clear course in 5° steps
+    /// up to 90° to starboard, then to port (Rules 8(a), 14, 15: an alteration to starboard first),
+    /// and `sp` itself when none is clear. A target the own ship is standing on for (before the
+    /// net fires) is not checked: the stand-on net (Rule 17) acts for it.
+    fn clear_course(&self, input: &PilotInput, sp: SetPoint) -> SetPoint {
+        let s = input.state;
+        let p = s.position();
+        let speed = s.speed();
+        let (horizon, inner) = (self.params.clear_time_s, self.params.inner_radius_m);
+        let standing = self
+            .active
+            .as_ref()
+            .filter(|a| self.mode == Mode::ObstacleAvoidance && a.side.is_none() && !a.net_fired);
+        let clear = |psi: f64| {
+            let v = colregs_env::frame::unit(psi) * speed;
+            input.others.iter().all(|o| {
+                let usable = o.position.x.is_finite()
+                    && o.position.y.is_finite()
+                    && o.velocity.x.is_finite()
+                    && o.velocity.y.is_finite();
+                let stood_on =
+                    standing.is_some_and(|a| a.anchor == o.id || a.members.contains(&o.id));
+                if !usable || stood_on {
+                    return true;
+                }
+                let c = cpa(p, v, o.position, o.velocity);
+                !(c.t_cpa > 0.0 && c.t_cpa <= horizon && c.d_cpa < inner)
+            })
+        };
+        if !(sp.psi_d.is_finite() && speed.is_finite()) || clear(sp.psi_d) {
+            return sp;
+        }
+        for sign in [1.0, -1.0] {
+            for k in 1..=CLEAR_STEPS {
+                let psi = sp.psi_d + sign * f64::from(k) * CLEAR_STEP_DEG.to_radians();
+                if clear(psi) {
+                    return SetPoint::new(sp.u_d, colregs_env::frame::wrap_pi(psi));
+                }
+            }
+        }
+        sp
     }
 
-    fn decide(&mut self, input: &PilotInput) -> SetPoint {
+    fn decide_plan(&mut self, input: &PilotInput) -> SetPoint {
         let s = input.state;
         let p = s.position();
         let u_d = input.cruise_speed.max(0.0);
@@ -911,6 +985,21 @@ impl Pilot for SetBasedGuidance {
             }
         }
         nominal
+    }
+}
+
+impl Pilot for SetBasedGuidance {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn decide(&mut self, input: &PilotInput) -> SetPoint {
+        let sp = self.decide_plan(input);
+        if self.params.clear_time_s > 0.0 {
+            self.clear_course(input, sp)
+        } else {
+            sp
+        }
     }
 
     fn reset(&mut self) {
@@ -1231,6 +1320,56 @@ mod tests {
             ],
         );
         assert_eq!(t.debug_state()["circles"].as_array().unwrap().len(), 2);
+    }
+
+    /// The clear-course check of `sp` for an own ship at the origin heading north at 10 m/s.
+    fn checked(p: &SetBasedGuidance, others: &[Observed], psi_deg: f64) -> f64 {
+        let state = VesselState {
+            u: 10.0,
+            ..Default::default()
+        };
+        let vessel = VesselParams::default();
+        let path = Path::new("wp", &[[0.0, 0.0], [1000.0, 0.0]]).unwrap();
+        let los_params = LosParams::default();
+        let input = PilotInput {
+            t: 0.0,
+            dt: 0.1,
+            state: &state,
+            vessel: &vessel,
+            controller: &colregs_env::control::ControllerParams::default(),
+            path: &path,
+            los_params: &los_params,
+            los: LosOutput::default(),
+            cruise_speed: 10.0,
+            others,
+            land: &[],
+        };
+        let sp = SetPoint::new(10.0, psi_deg.to_radians());
+        p.clear_course(&input, sp).psi_d.to_degrees()
+    }
+
+    #[test]
+    fn the_clear_course_check_takes_the_first_starboard_course_out_of_the_cone() {
+        let p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
+        // A still target 50 m dead ahead: at course ψ the closest approach is 50 |sin ψ| at
+        // t = 50 cos ψ / 10 ≤ 5 s, inside the 10 s horizon; it clears the 20 m inner circle from
+        // ψ = asin(20/50) = 23.6°, so the first 5° step out of the cone is 25° to starboard.
+        let ahead = target(1, 50.0, 0.0, 0.0, 0.0);
+        assert!((checked(&p, &[ahead], 0.0) - 25.0).abs() < 1e-9);
+        // A course already clear is kept.
+        assert!((checked(&p, &[ahead], 30.0) - 30.0).abs() < 1e-9);
+        // Beyond the horizon: 150 m ahead is 15 s away at 10 m/s, no change.
+        assert_eq!(checked(&p, &[target(1, 150.0, 0.0, 0.0, 0.0)], 0.0), 0.0);
+        // A second still target 30 m off at a bearing of 50° closes starboard: a course ψ passes
+        // it at 30 |sin(ψ − 50°)|, inside 20 m for |ψ − 50°| < asin(20/30) = 41.8°, i.e. every
+        // course from 10° to 90°. The nearest clear course is then to port, −25° (the first
+        // target at 50 sin 25° = 21.1 m, the second at 30 sin 75° = 29.0 m).
+        let b = 50f64.to_radians();
+        let beside = target(2, 30.0 * b.cos(), 30.0 * b.sin(), 0.0, 0.0);
+        assert!((checked(&p, &[ahead, beside], 0.0) + 25.0).abs() < 1e-9);
+        // The thesis preset has no check.
+        let t = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
+        assert_eq!(t.params().clear_time_s, 0.0);
     }
 
     #[test]

@@ -131,3 +131,36 @@ fn after_the_net_the_return_waits_until_it_clears_the_target() {
     let (d, _) = closest(&ep, 0);
     assert!(d > INNER_RADIUS_M, "passed at {d:.1} m");
 }
+
+/// Runs `scenario` with `sbg:improved` and parameter overrides.
+fn run_with(s: &Scenario, params: serde_json::Value) -> colregs_env::Episode {
+    use colregs_baselines::BaselineFactory;
+    use colregs_env::pilot::PilotFactory;
+    let f = BaselineFactory;
+    let mut pilot = f.make("sbg:improved", &params).unwrap();
+    colregs_env::sim::simulate(s, pilot.as_mut(), &f).unwrap()
+}
+
+#[test]
+fn the_leg_after_the_overtaking_waypoint_is_checked_against_the_target() {
+    // A slow vessel (4.4 m/s, heading 12°: drifting to starboard at 0.9 m/s) 470 m ahead, a little
+    // to port (random seed 150's target 1, which never gives way). SBG overtakes it on its
+    // starboard side (Step 2, θ ≤ 5π/4) with one waypoint tangent to its circles at the present
+    // and CPA positions, predicted once at the switch. The own ship reached that waypoint while
+    // the target was still 54 m ahead, and the leg to the next path waypoint turned 50° to port
+    // across its bow; Algorithm 2 neither released (σ̇ < 0) nor planned again. With the
+    // clear-course check the return waits until its course clears the inner circle.
+    let s = encounter(&[(468.0, -69.0, 12.0, 4.4)], 250.0);
+    let off = run_with(&s, json!({"clear_time_s": 0.0}));
+    assert_eq!(off.outcome, Outcome::Collision, "the plan-once failure");
+    let ep = run(&s, "sbg:improved");
+    assert_ne!(ep.outcome, Outcome::Collision);
+    // The overtaking pass stays on the target's starboard side (Step 2's side): while the own
+    // ship draws level, the target is on its port side.
+    let (_, i) = closest(&ep, 0);
+    assert!(
+        beta_deg(&ep, 0, i) < 0.0,
+        "β at the closest approach {:.1}°",
+        beta_deg(&ep, 0, i)
+    );
+}
