@@ -61,9 +61,8 @@ def measure_single(num_envs: int, steps: int, rounds: int) -> dict:
                        source={"type": "random", "min_targets": 3, "max_targets": 3})
     venv.reset(seed=0)
     acts = np.random.default_rng(0).uniform(-1, 1, (16, num_envs, 2)).astype(np.float32)
-    b = venv._batch
-    bufs = (venv._obs, venv._rewards, venv._terminated, venv._truncated, venv._terms)
-    return interleaved(lambda i: b.step(acts[i & 15], *bufs), lambda i: venv.step(acts[i & 15]), num_envs, steps * rounds)
+    b = venv.core  # its buffers are the vector env's, bound once
+    return interleaved(lambda i: b.step(acts[i & 15]), lambda i: venv.step(acts[i & 15]), num_envs, steps * rounds)
 
 
 def main() -> int:

@@ -166,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
 
         venv = MultiAgentVecEnv(num_worlds=int(cfg["num_envs"]), seed=int(cfg["seed"]), **cfg["multi"])
     else:
-        venv = ColregsVecEnv(cfg["env_id"], num_envs=int(cfg["num_envs"]), seed=int(cfg["seed"]), colregs_info=False, **cfg["env"])
+        venv = ColregsVecEnv(cfg["env_id"], num_envs=int(cfg["num_envs"]), seed=int(cfg["seed"]), colregs_info=False,
+                             term_infos=False, **cfg["env"])
     venv = VecMonitor(venv)
     vn = cfg["vecnormalize"]
     venv = VecNormalize(venv, norm_obs=vn["norm_obs"], norm_reward=vn["norm_reward"], clip_obs=vn["clip_obs"], gamma=vn["gamma"])

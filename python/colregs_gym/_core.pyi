@@ -247,7 +247,7 @@ class GymCore:
 
 @final
 class BatchCore:
-    """N environments stepped in parallel in Rust, writing into caller-owned numpy buffers."""
+    """N environments stepped in parallel in Rust, writing into numpy buffers bound once."""
 
     def __new__(cls, config: Mapping[str, Any], num_envs: int, autoreset: str = "next_step") -> BatchCore: ...
     @property
@@ -256,22 +256,27 @@ class BatchCore:
     def obs_dim(self) -> int: ...
     @property
     def action_dim(self) -> int: ...
-    def reset(self, obs: npt.NDArray[np.float32], seed: int | None = None) -> None:
-        """Resets every env (env i with ``seed + i``) into ``obs`` (N × obs_dim, float32)."""
-    def reset_env(
-        self, i: int, obs: npt.NDArray[np.float32], seed: int | None = None, case: int | None = None
-    ) -> None:
-        """Resets env ``i`` alone into its row ``obs`` (obs_dim float32)."""
-    def step(
+    def bind(
         self,
-        actions: npt.NDArray[np.float32],
         obs: npt.NDArray[np.float32],
         rewards: npt.NDArray[np.float64],
         terminated: npt.NDArray[np.bool_],
         truncated: npt.NDArray[np.bool_],
         terms: npt.NDArray[np.float64],
+        flags: npt.NDArray[np.bool_] | None = None,
+        columns: npt.NDArray[np.float64] | None = None,
     ) -> None:
-        """Steps every env in parallel with the GIL released, writing into the given buffers."""
+        """Binds the output arrays: obs ``(N, obs_dim)`` float32, rewards float64, terminated and
+        truncated bool ``(N,)``, terms ``(N, N_REWARD_TERMS)`` float64; optionally ``flags`` ``(3, N)``
+        bool (collision, goal, grounding) and ``columns`` ``(N_REWARD_TERMS, N)`` float64 (the terms
+        by column), both or neither."""
+    def reset(self, seed: int | None = None) -> None:
+        """Resets every env (env i with ``seed + i``) into the bound observations."""
+    def reset_env(self, i: int, seed: int | None = None, case: int | None = None) -> None:
+        """Resets env ``i`` alone into its row of the bound observations."""
+    def step(self, actions: npt.NDArray[np.float32]) -> int:
+        """Steps every env in parallel with the GIL released into the bound arrays; the number of
+        envs whose episode ended."""
     def final_observations(self) -> npt.NDArray[np.float32]:
         """SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim)."""
     def final_mask(self) -> npt.NDArray[np.bool_]: ...

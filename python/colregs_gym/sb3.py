@@ -42,6 +42,9 @@ class ColregsVecEnv(VecEnv):
         render_mode: ``None`` or ``"rgb_array"``.
         colregs_info: put each finished episode's COLREGs report in ``infos[i]["colregs"]`` (default
             True, from the online encounter tracker; False is a little faster).
+        term_infos: put each env's named reward terms in ``infos[i]["rewards"]`` every step (default
+            True; False builds no per-env dicts but for the envs whose episode ends, and is faster:
+            ``train.py`` uses it).
         **config: the env config (see :class:`colregs_gym.ColregsEnv`).
 
     ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
@@ -56,6 +59,7 @@ class ColregsVecEnv(VecEnv):
         seed: int | None = None,
         render_mode: str | None = None,
         colregs_info: bool | None = None,
+        term_infos: bool = True,
         **config: Any,
     ):
         if env_id not in ENV_IDS:
@@ -76,6 +80,7 @@ class ColregsVecEnv(VecEnv):
         self._single.spec = gym.spec(env_id)
         self._attrs: list[dict[str, Any]] = [{} for _ in range(num_envs)]
         self._actions: np.ndarray | None = None
+        self._term_infos = bool(term_infos)
         self._discrete = isinstance(self._venv.single_action_space, gym.spaces.Discrete)
         super().__init__(num_envs, self._venv.single_observation_space, self._venv.single_action_space)
         if seed is not None:
@@ -104,28 +109,36 @@ class ColregsVecEnv(VecEnv):
         self._actions = actions
 
     def step_wait(self):
+        venv = self._venv
         actions = self._actions
         if self._discrete:
             actions = np.asarray(actions).reshape(self.num_envs).astype(np.int64)
-        obs, rewards, terminated, truncated, infos = self._venv.step(actions)
+        # The vector env's step without its Gymnasium infos: SB3 wants one dict per env.
+        n_ended = venv._step_core(actions)
+        terminated, truncated = venv._terminated, venv._truncated
         dones = terminated | truncated
-        names = self._venv._term_names
-        # The native env's (N, terms) buffer holds every env's terms of this step, the ending step's
-        # for an env that ended and was reset (SAME_STEP); one tolist() beats indexing per env and term.
-        out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row, strict=True))} for row in self._venv._terms.tolist()]
-        if dones.any():
-            final = infos["final_info"]
-            final_obs = infos["final_obs"]
+        if self._term_infos:
+            # The (N, terms) buffer holds every env's terms of this step, the ending step's for an env
+            # that ended and was reset (SAME_STEP); one tolist() beats indexing per env and term.
+            names = venv._term_names
+            out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row, strict=True))} for row in venv._terms.tolist()]
+        else:
+            out_infos = [{} for _ in range(self.num_envs)]
+        if n_ended:
+            final_obs = venv.core.final_observations()
+            flags = venv._flags
             for i in np.flatnonzero(dones).tolist():
                 info = out_infos[i]
+                if not self._term_infos:
+                    info["rewards"] = dict(zip(venv._term_names, venv._terms[i].tolist(), strict=True))
                 info["terminal_observation"] = final_obs[i].copy()
                 info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
-                if "colregs" in final:
-                    info["colregs"] = final["colregs"][i]
-                info["collision"] = bool(final["collision"][i])
-                info["goal"] = bool(final["goal"][i])
-                info["grounding"] = bool(final["grounding"][i])
-        return obs.copy(), rewards.astype(np.float32), dones, out_infos
+                if venv.colregs_info:
+                    info["colregs"] = venv.core.score(i, True)
+                info["collision"] = bool(flags[2, i])
+                info["goal"] = bool(flags[3, i])
+                info["grounding"] = bool(flags[4, i])
+        return venv._obs.copy(), venv._rewards.astype(np.float32), dones, out_infos
 
     def close(self) -> None:
         self._venv.close()

@@ -7,7 +7,7 @@ N :class:`~colregs_gym.env.ColregsEnv` with those seeds.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any, cast
 
 import gymnasium as gym
@@ -36,8 +36,11 @@ class ColregsVectorEnv(VectorEnv):
             that env, ignores its action and returns the first observation with reward 0) or
             ``AutoresetMode.SAME_STEP`` (reset within the ending step; the final observation is in
             ``infos["final_obs"]`` and the final info in ``infos["final_info"]``).
-        copy: return copies of the observation and reward buffers (default True); with False the same
-            arrays are returned every step and overwritten by the next one (fastest).
+        copy: return copies of the buffers the core writes (default True); with False the same
+            arrays are returned every step and overwritten by the next one (fastest): the
+            observations, rewards, terminated and truncated flags, and the infos' reward terms and
+            ``collision``/``goal``/``grounding`` flags (the infos of an ending step are fresh arrays
+            but for those).
         render_mode: ``"rgb_array"`` renders env 0... N-1 as a tuple of frames.
         colregs_info: put every finished episode's COLREGs report in the infos (default True: the
             online encounter tracker has it, tracks or not; with ``classifier="thesis"`` it is scored
@@ -114,13 +117,26 @@ class ColregsVectorEnv(VectorEnv):
         self._term_masks = tuple(f"_{name}" for name in self._term_names)
         self._every = np.ones(n, dtype=bool)
         self._every.flags.writeable = False
+        # The buffers the native step writes, bound once: obs, rewards, terms and, one array, the
+        # step's flags (terminated, truncated, collision, goal, grounding), and the terms again by
+        # column (one row per term), the layout of the infos. With copy=False a step returns views
+        # of these (made once) and builds only the two info dicts; with copy=True it copies each
+        # array once and returns views of the copies.
         self._obs = np.zeros((n, d), dtype=np.float32)
         self._rewards = np.zeros(n, dtype=np.float64)
-        self._terminated = np.zeros(n, dtype=bool)
-        self._truncated = np.zeros(n, dtype=bool)
+        self._flags = np.zeros((5, n), dtype=bool)
+        self._terminated = self._flags[0]
+        self._truncated = self._flags[1]
         self._terms = np.zeros((n, len(self._term_names)), dtype=np.float64)
+        self._columns = np.zeros((len(self._term_names), n), dtype=np.float64)
+        self._batch.bind(self._obs, self._rewards, self._terminated, self._truncated, self._terms,
+                         self._flags[2:], self._columns)
         self._actions = np.zeros((n, self._batch.action_dim), dtype=np.float32)
-        self._ended = np.zeros(n, dtype=bool)
+        self._flag_views = tuple(self._flags)
+        self._column_views = tuple(self._columns)
+        # The keys of infos["rewards"] (each term, then its mask) and the values of the bound views.
+        self._reward_keys = tuple(k for pair in zip(self._term_names, self._term_masks, strict=True) for k in pair)
+        self._reward_views = dict(self._reward_items(self._column_views))
         self._seeded = False
         self._reset_called = False
 
@@ -142,7 +158,7 @@ class ColregsVectorEnv(VectorEnv):
                 raise _core.invalid_value("seed", f"{len(seed)} seeds", f"one per env, {self.num_envs}")
             seeds = [_check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
             for i, s in enumerate(seeds):
-                self._batch.reset_env(i, self._obs[i], None if s is None else s % 2**64, case)
+                self._batch.reset_env(i, None if s is None else s % 2**64, case)
             first = next((s for s in seeds if s is not None), None)
             self._np_random, self._np_random_seed = gym.utils.seeding.np_random(first)
         else:
@@ -153,21 +169,30 @@ class ColregsVectorEnv(VectorEnv):
             if core_seed is None and not self._seeded:
                 core_seed = int(self.np_random.integers(0, 2**63))
             if case is None:
-                self._batch.reset(self._obs, None if core_seed is None else core_seed % 2**64)
+                self._batch.reset(None if core_seed is None else core_seed % 2**64)
             else:
                 for i in range(self.num_envs):
                     s = None if core_seed is None else (core_seed + i) % 2**64
-                    self._batch.reset_env(i, self._obs[i], s, case)
+                    self._batch.reset_env(i, s, case)
         self._seeded = True
         self._reset_called = True
-        self._ended[:] = False
-        n = self.num_envs
+        self._flags[:] = False
+        self._columns[:] = 0.0
         self._terms[:] = 0.0
-        no = np.zeros(n, dtype=bool)
-        infos = self._step_infos(self._terms, no, no.copy(), no.copy())
-        return (self._obs.copy() if self.copy else self._obs), infos
+        columns, flags = self._outputs()
+        return (self._obs.copy() if self.copy else self._obs), self._step_infos(columns, flags)
 
     def step(self, actions: Any):
+        n_ended = self._step_core(actions)
+        columns, flags = self._outputs()
+        infos = self._infos(columns, flags) if n_ended else self._step_infos(columns, flags)
+        if self.copy:
+            return self._obs.copy(), self._rewards.copy(), flags[0], flags[1], infos
+        return self._obs, self._rewards, flags[0], flags[1], infos
+
+    def _step_core(self, actions: Any) -> int:
+        """Checks the actions and steps the core into the bound buffers; the number of envs whose
+        episode ended."""
         if not self._reset_called:
             raise gym.error.ResetNeeded("Cannot call step() before reset()")
         space = self.single_action_space
@@ -180,46 +205,43 @@ class ColregsVectorEnv(VectorEnv):
             if np.any((a < 0) | (a >= space.n)):
                 raise _core.invalid_value("actions", str(a.tolist()), f"integers in [0, {space.n})")
             self._actions[:, 0] = a
-        else:
-            self._actions[:] = _as_box_actions(actions, (self.num_envs, 2), "actions")
-        self._batch.step(self._actions, self._obs, self._rewards, self._terminated, self._truncated, self._terms)
-        ended = self._terminated | self._truncated
-        self._ended = ended
-        infos = self._infos(ended)
-        obs = self._obs.copy() if self.copy else self._obs
-        rewards = self._rewards.copy() if self.copy else self._rewards
-        return obs, rewards, self._terminated.copy(), self._truncated.copy(), infos
+            return self._batch.step(self._actions)
+        # A contiguous float32 array of the right shape (validated): the core reads it as it is.
+        return self._batch.step(_as_box_actions(actions, (self.num_envs, 2), "actions"))
 
-    def _step_infos(
-        self, terms: np.ndarray, collision: np.ndarray, goal: np.ndarray, grounding: np.ndarray
-    ) -> dict[str, Any]:
-        """``rewards`` (with a mask per term), ``collision``, ``goal`` and ``grounding`` for every env, laid out as
-        Gymnasium's ``SyncVectorEnv`` lays out the single envs' infos. ``terms`` is (N, terms); the
-        all-true masks are one shared read-only array."""
+    def _outputs(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """The reward terms by column and the five flag rows of the last step: views of the bound
+        buffers (copy=False) or of one copy of each (copy=True)."""
+        if self.copy:
+            return tuple(self._columns.copy()), tuple(self._flags.copy())
+        return self._column_views, self._flag_views
+
+    def _reward_items(self, columns: Sequence[np.ndarray]) -> Iterable[tuple[str, Any]]:
+        """``infos["rewards"]``'s items: each term's column, then its all-true mask."""
         every = self._every
-        cols = np.array(terms.T, dtype=np.float64, order="C")  # fresh every step
-        rewards: dict[str, Any] = {}
-        for j, name in enumerate(self._term_names):
-            rewards[name] = cols[j]
-            rewards[self._term_masks[j]] = every
+        return zip(self._reward_keys, [x for c in columns for x in (c, every)], strict=True)
+
+    def _step_infos(self, columns: Sequence[np.ndarray], flags: Sequence[np.ndarray]) -> dict[str, Any]:
+        """``rewards`` (with a mask per term), ``collision``, ``goal`` and ``grounding`` for every env, laid out as
+        Gymnasium's ``SyncVectorEnv`` lays out the single envs' infos, from the terms by column and the
+        flag rows (terminated, truncated, collision, goal, grounding). The all-true masks are one
+        shared read-only array."""
+        every = self._every
+        rewards = dict(self._reward_views) if columns is self._column_views else dict(self._reward_items(columns))
         return {
             "rewards": rewards,
             "_rewards": every,
-            "collision": collision,
+            "collision": flags[2],
             "_collision": every,
-            "goal": goal,
+            "goal": flags[3],
             "_goal": every,
-            "grounding": grounding,
+            "grounding": flags[4],
             "_grounding": every,
         }
 
-    def _infos(self, ended: np.ndarray) -> dict[str, Any]:
-        terms = self._terms
-        collision = self._batch.collisions()
-        goal = self._batch.goals()
-        grounding = self._batch.groundings()
-        if not ended.any():
-            return self._step_infos(terms, collision, goal, grounding)
+    def _infos(self, columns: Sequence[np.ndarray], flags: Sequence[np.ndarray]) -> dict[str, Any]:
+        """The infos of a step in which some episode ended (arguments as :meth:`_step_infos`'s)."""
+        ended = flags[0] | flags[1]
         n = self.num_envs
         same_step = self.autoreset_mode == AutoresetMode.SAME_STEP
         reports = None
@@ -229,16 +251,15 @@ class ColregsVectorEnv(VectorEnv):
                 # SAME_STEP has already reset the env: its finished episode is the "last" one.
                 reports[i] = self._batch.score(int(i), same_step)
         if not same_step:
-            infos = self._step_infos(terms, collision, goal, grounding)
+            infos = self._step_infos(columns, flags)
             if reports is not None:
                 infos["colregs"] = reports
                 infos["_colregs"] = ended.copy()
             return infos
         # SAME_STEP, as SyncVectorEnv: the ending step's info goes to final_info, and the top-level
         # entries of the envs that were reset are those of the reset (zero terms, false flags).
-        final_info = self._step_infos(
-            np.where(ended[:, None], terms, 0.0), collision & ended, goal & ended, grounding & ended
-        )
+        cols, flag_rows = self._columns, self._flags  # not yet overwritten; np.where makes new arrays
+        final_info = self._step_infos(tuple(np.where(ended, cols, 0.0)), tuple(flag_rows & ended))
         for key in ("rewards", "collision", "goal", "grounding"):
             final_info[f"_{key}"] = ended.copy()
         for name in self._term_names:
@@ -246,9 +267,7 @@ class ColregsVectorEnv(VectorEnv):
         if reports is not None:
             final_info["colregs"] = reports
             final_info["_colregs"] = ended.copy()
-        infos = self._step_infos(
-            np.where(ended[:, None], 0.0, terms), collision & ~ended, goal & ~ended, grounding & ~ended
-        )
+        infos = self._step_infos(tuple(np.where(ended, 0.0, cols)), tuple(flag_rows & ~ended))
         infos["final_info"] = final_info
         infos["_final_info"] = ended.copy()
         final = self._batch.final_observations()

@@ -9,45 +9,17 @@ use colregs_env::reward::{N_TERMS, TERM_NAMES};
 use colregs_env::scoring::score_episode;
 use colregs_env::sim::Episode;
 use colregs_env::{EnvError, Pilot, Vec2, VesselState};
-use numpy::{
-    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
-    PyReadwriteArray1, PyReadwriteArray2,
-};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::buffers::{self, borrow, check_array, lend, unbound, StepArrays};
 use crate::convert::{self, from_py_or_default};
 use crate::errors::{to_py, IntoPy};
 use crate::sim::{episode_dict, make_pilot, scoring_config};
 
 pub(crate) fn shared_factory() -> SharedFactory {
     Arc::new(colregs_baselines::BaselineFactory)
-}
-
-fn slice_mut<'a, T: numpy::Element>(
-    name: &str,
-    a: &'a mut PyReadwriteArray1<'_, T>,
-) -> PyResult<&'a mut [T]> {
-    a.as_slice_mut().map_err(|_| {
-        to_py(EnvError::invalid(
-            name,
-            "a non-contiguous array",
-            "a C-contiguous numpy array",
-        ))
-    })
-}
-
-fn slice2_mut<'a, T: numpy::Element>(
-    name: &str,
-    a: &'a mut PyReadwriteArray2<'_, T>,
-) -> PyResult<&'a mut [T]> {
-    a.as_slice_mut().map_err(|_| {
-        to_py(EnvError::invalid(
-            name,
-            "a non-contiguous array",
-            "a C-contiguous numpy array",
-        ))
-    })
 }
 
 /// Dict of an env's episode record: the episode's arrays (as `simulate` gives them) and the actions.
@@ -409,10 +381,20 @@ impl PyGymEnv {
     }
 }
 
-/// N environments stepped in parallel in Rust, writing into caller-owned numpy buffers.
+/// The info arrays of the vector env, bound once and written by every step: `flags`
+/// `(3, N)` bool (each env's collision, goal and grounding of the step) and `columns`
+/// `(N_REWARD_TERMS, N)` float64 (the reward terms, one row per term).
+struct InfoArrays {
+    flags: Py<PyArray2<bool>>,
+    columns: Py<PyArray2<f64>>,
+}
+
+/// N environments stepped in parallel in Rust, writing into numpy buffers bound once.
 #[pyclass(module = "colregs_gym._core", name = "BatchCore")]
 pub struct PyBatchEnv {
     inner: BatchEnv,
+    buffers: Option<StepArrays>,
+    infos: Option<InfoArrays>,
 }
 
 #[pymethods]
@@ -434,6 +416,8 @@ impl PyBatchEnv {
         };
         Ok(PyBatchEnv {
             inner: BatchEnv::new(cfg, num_envs, shared_factory(), mode).py()?,
+            buffers: None,
+            infos: None,
         })
     }
 
@@ -452,60 +436,102 @@ impl PyBatchEnv {
         self.inner.action_dim()
     }
 
-    /// Resets every env (env i with `seed + i`) into `obs` (N × obs_dim, float32).
-    #[pyo3(signature = (obs, seed = None))]
-    fn reset(
+    /// Binds the output arrays: obs `(N, obs_dim)` float32, rewards float64, terminated and
+    /// truncated bool `(N,)`, terms `(N, N_REWARD_TERMS)` float64; optionally the info arrays
+    /// `flags` `(3, N)` bool (collision, goal, grounding) and `columns` `(N_REWARD_TERMS, N)`
+    /// float64 (the terms again, one row per term), both or neither.
+    #[pyo3(signature = (obs, rewards, terminated, truncated, terms, flags = None, columns = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn bind(
         &mut self,
-        py: Python<'_>,
-        mut obs: PyReadwriteArray2<'_, f32>,
-        seed: Option<u64>,
+        obs: Bound<'_, PyArray2<f32>>,
+        rewards: Bound<'_, PyArray1<f64>>,
+        terminated: Bound<'_, PyArray1<bool>>,
+        truncated: Bound<'_, PyArray1<bool>>,
+        terms: Bound<'_, PyArray2<f64>>,
+        flags: Option<Bound<'_, PyArray2<bool>>>,
+        columns: Option<Bound<'_, PyArray2<f64>>>,
     ) -> PyResult<()> {
-        let o = slice2_mut("obs", &mut obs)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.reset(seed, o)).py()
+        let (n, d) = (self.inner.num_envs(), self.inner.obs_dim());
+        let infos = match (flags, columns) {
+            (None, None) => None,
+            (Some(flags), Some(columns)) => {
+                check_array("flags", &flags, &[3, n])?;
+                check_array("columns", &columns, &[N_TERMS, n])?;
+                Some(InfoArrays {
+                    flags: flags.unbind(),
+                    columns: columns.unbind(),
+                })
+            }
+            _ => {
+                return Err(to_py(EnvError::invalid(
+                    "flags, columns",
+                    "one of them",
+                    "both or neither",
+                )))
+            }
+        };
+        self.buffers = Some(StepArrays::new(
+            obs, rewards, terminated, truncated, terms, n, d,
+        )?);
+        self.infos = infos;
+        Ok(())
     }
 
-    /// Resets env `i` alone into its row `obs` (obs_dim float32).
-    #[pyo3(signature = (i, obs, seed = None, case = None))]
+    /// Resets every env (env i with `seed + i`) into the bound observations.
+    #[pyo3(signature = (seed = None))]
+    fn reset(&mut self, py: Python<'_>, seed: Option<u64>) -> PyResult<()> {
+        let b = self.buffers.as_ref().ok_or_else(unbound)?;
+        let inner = &mut self.inner;
+        b.with(py, move |buf| inner.reset(seed, buf.obs))
+    }
+
+    /// Resets env `i` alone into its row of the bound observations.
+    #[pyo3(signature = (i, seed = None, case = None))]
     fn reset_env(
         &mut self,
+        py: Python<'_>,
         i: usize,
-        mut obs: PyReadwriteArray1<'_, f32>,
         seed: Option<u64>,
         case: Option<usize>,
     ) -> PyResult<()> {
-        let o = slice_mut("obs", &mut obs)?;
-        self.inner.reset_env(i, seed, case, o).py()
+        let n = self.inner.num_envs();
+        if i >= n {
+            return Err(to_py(EnvError::invalid("env index", i, format!("0..{n}"))));
+        }
+        let d = self.inner.obs_dim();
+        let b = self.buffers.as_ref().ok_or_else(unbound)?;
+        let inner = &mut self.inner;
+        b.with(py, move |buf| {
+            inner.reset_env(i, seed, case, &mut buf.obs[i * d..(i + 1) * d])
+        })
     }
 
-    /// Steps every env in parallel with the GIL released, writing into the given buffers.
-    #[allow(clippy::too_many_arguments)]
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        actions: PyReadonlyArray2<'_, f32>,
-        mut obs: PyReadwriteArray2<'_, f32>,
-        mut rewards: PyReadwriteArray1<'_, f64>,
-        mut terminated: PyReadwriteArray1<'_, bool>,
-        mut truncated: PyReadwriteArray1<'_, bool>,
-        mut terms: PyReadwriteArray2<'_, f64>,
-    ) -> PyResult<()> {
-        let a = actions.as_slice().map_err(|_| {
-            to_py(EnvError::invalid(
-                "actions",
-                "a non-contiguous array",
-                "a C-contiguous array",
-            ))
-        })?;
-        let buffers = BatchBuffers {
-            obs: slice2_mut("obs", &mut obs)?,
-            rewards: slice_mut("rewards", &mut rewards)?,
-            terminated: slice_mut("terminated", &mut terminated)?,
-            truncated: slice_mut("truncated", &mut truncated)?,
-            terms: slice2_mut("terms", &mut terms)?,
+    /// Steps every env in parallel with the GIL released, writing into the bound arrays (the info
+    /// arrays too, when bound); `actions` `(N, action_dim)` float32. Returns the number of envs
+    /// whose episode ended in this step.
+    fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f32>) -> PyResult<usize> {
+        let a = buffers::actions(&actions)?;
+        let b = self.buffers.as_ref().ok_or_else(unbound)?;
+        let mut infos = match &self.infos {
+            Some(i) => Some((
+                borrow(py, "flags", &i.flags)?,
+                borrow(py, "columns", &i.columns)?,
+            )),
+            None => None,
+        };
+        let out = match &mut infos {
+            Some((f, c)) => Some((lend("flags", f)?, lend("columns", c)?)),
+            None => None,
         };
         let inner = &mut self.inner;
-        py.detach(move || inner.step(a, buffers)).py()
+        b.with(py, move |mut buf| {
+            inner.step(a, buf.reborrow())?;
+            if let Some((flags, columns)) = out {
+                write_infos(inner, &buf, flags, columns);
+            }
+            Ok(buf.ended())
+        })
     }
 
     /// SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim copy).
@@ -578,6 +604,19 @@ impl PyBatchEnv {
         Ok(PyGymEnv {
             inner: self.env(i)?.clone(),
         })
+    }
+}
+
+/// Copies a step's flags and reward terms into the info arrays (module `InfoArrays`).
+fn write_infos(inner: &BatchEnv, buf: &BatchBuffers, flags: &mut [bool], columns: &mut [f64]) {
+    let n = inner.num_envs();
+    flags[..n].copy_from_slice(inner.collisions());
+    flags[n..2 * n].copy_from_slice(inner.goals());
+    flags[2 * n..].copy_from_slice(inner.groundings());
+    for (i, row) in buf.terms.chunks_exact(N_TERMS).enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            columns[j * n + i] = v;
+        }
     }
 }
 

@@ -4,14 +4,13 @@
 //! native call with the GIL released.
 
 use colregs_env::gym::obs;
-use colregs_env::multi::{Finish, MultiBatch, MultiBuffers, MultiConfig, MultiEnv};
+use colregs_env::multi::{Finish, MultiBatch, MultiConfig, MultiEnv};
 use colregs_env::render::{render_to_vec, Scene};
 use colregs_env::{EnvError, Vec2, VesselState};
-use numpy::{
-    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
-};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::buffers::{self, unbound, StepArrays};
 use crate::convert::{self, from_py_or_default};
 use crate::errors::{to_py, IntoPy};
 use crate::gym::{render_config, shared_factory};
@@ -22,126 +21,11 @@ fn multi_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<MultiConfig> {
     Ok(c)
 }
 
-/// The five output arrays, bound once.
-struct Bound5 {
-    obs: Py<PyArray2<f32>>,
-    rewards: Py<PyArray1<f64>>,
-    terminated: Py<PyArray1<bool>>,
-    truncated: Py<PyArray1<bool>>,
-    terms: Py<PyArray2<f64>>,
-}
-
-fn contiguous(name: &str, ok: bool) -> PyResult<()> {
-    if ok {
-        Ok(())
-    } else {
-        Err(to_py(EnvError::invalid(
-            name,
-            "a non-contiguous array",
-            "a C-contiguous numpy array",
-        )))
-    }
-}
-
-impl Bound5 {
-    fn new(
-        obs: Bound<'_, PyArray2<f32>>,
-        rewards: Bound<'_, PyArray1<f64>>,
-        terminated: Bound<'_, PyArray1<bool>>,
-        truncated: Bound<'_, PyArray1<bool>>,
-        terms: Bound<'_, PyArray2<f64>>,
-        rows: usize,
-        obs_dim: usize,
-    ) -> PyResult<Bound5> {
-        let shape = |name: &str, got: &[usize], want: &[usize]| {
-            if got == want {
-                Ok(())
-            } else {
-                Err(to_py(EnvError::invalid(
-                    name,
-                    format!("an array of shape {got:?}"),
-                    format!("shape {want:?}"),
-                )))
-            }
-        };
-        shape("obs", obs.shape(), &[rows, obs_dim])?;
-        shape("rewards", rewards.shape(), &[rows])?;
-        shape("terminated", terminated.shape(), &[rows])?;
-        shape("truncated", truncated.shape(), &[rows])?;
-        shape(
-            "terms",
-            terms.shape(),
-            &[rows, colregs_env::reward::N_TERMS],
-        )?;
-        contiguous("obs", obs.is_c_contiguous())?;
-        contiguous("rewards", rewards.is_c_contiguous())?;
-        contiguous("terminated", terminated.is_c_contiguous())?;
-        contiguous("truncated", truncated.is_c_contiguous())?;
-        contiguous("terms", terms.is_c_contiguous())?;
-        Ok(Bound5 {
-            obs: obs.unbind(),
-            rewards: rewards.unbind(),
-            terminated: terminated.unbind(),
-            truncated: truncated.unbind(),
-            terms: terms.unbind(),
-        })
-    }
-
-    /// Runs `f` on the buffers with the GIL released.
-    fn with<R: Send>(
-        &self,
-        py: Python<'_>,
-        f: impl FnOnce(MultiBuffers) -> colregs_env::Result<R> + Send,
-    ) -> PyResult<R> {
-        let mut o = self.obs.bind(py).readwrite();
-        let mut r = self.rewards.bind(py).readwrite();
-        let mut te = self.terminated.bind(py).readwrite();
-        let mut tr = self.truncated.bind(py).readwrite();
-        let mut t = self.terms.bind(py).readwrite();
-        let b = MultiBuffers {
-            obs: o
-                .as_slice_mut()
-                .map_err(|e| to_py(EnvError::invalid("obs", e, "contiguous")))?,
-            rewards: r
-                .as_slice_mut()
-                .map_err(|e| to_py(EnvError::invalid("rewards", e, "contiguous")))?,
-            terminated: te
-                .as_slice_mut()
-                .map_err(|e| to_py(EnvError::invalid("terminated", e, "contiguous")))?,
-            truncated: tr
-                .as_slice_mut()
-                .map_err(|e| to_py(EnvError::invalid("truncated", e, "contiguous")))?,
-            terms: t
-                .as_slice_mut()
-                .map_err(|e| to_py(EnvError::invalid("terms", e, "contiguous")))?,
-        };
-        py.detach(move || f(b)).py()
-    }
-}
-
-fn unbound() -> PyErr {
-    to_py(EnvError::invalid(
-        "buffers",
-        "not bound",
-        "call bind(obs, rewards, terminated, truncated, terms) first",
-    ))
-}
-
-fn actions_f64<'a>(a: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [f64]> {
-    a.as_slice().map_err(|_| {
-        to_py(EnvError::invalid(
-            "actions",
-            "a non-contiguous array",
-            "a C-contiguous array",
-        ))
-    })
-}
-
 /// One multi-agent env: every agent slot a row of the bound buffers.
 #[pyclass(module = "colregs_gym._core", name = "MultiCore")]
 pub struct PyMultiEnv {
     inner: MultiEnv,
-    buffers: Option<Bound5>,
+    buffers: Option<StepArrays>,
 }
 
 #[pymethods]
@@ -217,7 +101,7 @@ impl PyMultiEnv {
         terms: Bound<'_, PyArray2<f64>>,
     ) -> PyResult<()> {
         let (n, d) = (self.inner.n_agents(), self.inner.obs_dim());
-        self.buffers = Some(Bound5::new(
+        self.buffers = Some(StepArrays::new(
             obs, rewards, terminated, truncated, terms, n, d,
         )?);
         Ok(())
@@ -234,7 +118,7 @@ impl PyMultiEnv {
     /// One decision step with `actions` `(agents, action_dim)` float64 (rows of finished agents
     /// ignored), into the bound buffers.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
-        let a = actions_f64(&actions)?;
+        let a = buffers::actions(&actions)?;
         let b = self.buffers.as_ref().ok_or_else(unbound)?;
         let inner = &mut self.inner;
         b.with(py, move |buf| inner.step(a, buf))
@@ -355,7 +239,7 @@ impl PyMultiEnv {
 #[pyclass(module = "colregs_gym._core", name = "MultiBatchCore")]
 pub struct PyMultiBatch {
     inner: MultiBatch,
-    buffers: Option<Bound5>,
+    buffers: Option<StepArrays>,
 }
 
 #[pymethods]
@@ -405,7 +289,7 @@ impl PyMultiBatch {
         terms: Bound<'_, PyArray2<f64>>,
     ) -> PyResult<()> {
         let (n, d) = (self.inner.rows(), self.inner.obs_dim());
-        self.buffers = Some(Bound5::new(
+        self.buffers = Some(StepArrays::new(
             obs, rewards, terminated, truncated, terms, n, d,
         )?);
         Ok(())
@@ -422,13 +306,7 @@ impl PyMultiBatch {
     /// Steps every world in parallel with the GIL released: `actions` `(rows, action_dim)`
     /// float32.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f32>) -> PyResult<()> {
-        let a = actions.as_slice().map_err(|_| {
-            to_py(EnvError::invalid(
-                "actions",
-                "a non-contiguous array",
-                "a C-contiguous array",
-            ))
-        })?;
+        let a = buffers::actions(&actions)?;
         let b = self.buffers.as_ref().ok_or_else(unbound)?;
         let inner = &mut self.inner;
         b.with(py, move |buf| inner.step(a, buf))

@@ -84,6 +84,30 @@ def test_colregs_vec_env_returns_what_dummy_vec_env_returns(case):
     ref.close()
 
 
+@pytest.mark.parametrize("case", ["terminated", "truncated"])
+def test_without_term_infos_only_the_ending_envs_get_an_info(case):
+    """term_infos=False: the same steps, and the ending envs' infos (their terms included) as with
+    the default; the other envs' infos are empty."""
+    env_id, config = CASES[case]
+    full = ColregsVecEnv(env_id, num_envs=3, seed=5, **config)
+    lean = ColregsVecEnv(env_id, num_envs=3, seed=5, term_infos=False, **config)
+    assert full.reset().tobytes() == lean.reset().tobytes()
+    ended = 0
+    for a in sample_actions(full, 120, seed=2):
+        o1, r1, d1, i1 = full.step(a)
+        o2, r2, d2, i2 = lean.step(a)
+        assert o1.tobytes() == o2.tobytes() and r1.tobytes() == r2.tobytes() and np.array_equal(d1, d2)
+        for i in range(3):
+            if d1[i]:
+                ended += 1
+                assert i2[i].keys() == i1[i].keys()
+                for key, value in i1[i].items():
+                    assert np.array_equal(i2[i][key], value) if key == "terminal_observation" else i2[i][key] == value
+            else:
+                assert i2[i] == {}
+    assert ended >= 3
+
+
 def test_vec_monitor_sees_the_episodes():
     env_id, config = CASES["terminated"]
     venv = VecMonitor(ColregsVecEnv(env_id, num_envs=2, seed=0, **config))

@@ -343,15 +343,43 @@ def test_out_of_box_actions_are_clipped():
 def test_copy_false_reuses_the_buffers_and_copy_true_does_not():
     fast = cg.make_vec("colregs_gym/HeadOn-v2", 2, copy=False)
     o0, _ = fast.reset(seed=0)
-    o1, r1, *_ = fast.step(np.zeros((2, 2), np.float32))
-    o2, r2, *_ = fast.step(np.zeros((2, 2), np.float32))
-    assert o0 is o1 is o2 and r1 is r2
+    o1, r1, te1, tr1, i1 = fast.step(np.zeros((2, 2), np.float32))
+    o2, r2, te2, tr2, i2 = fast.step(np.zeros((2, 2), np.float32))
+    assert o0 is o1 is o2 and r1 is r2 and te1 is te2 and tr1 is tr2
+    assert i1["collision"] is i2["collision"] and i1["rewards"]["colregs"] is i2["rewards"]["colregs"]
+    assert i1["rewards"] is not i2["rewards"] and i1 is not i2  # the dicts are new every step
     safe = cg.make_vec("colregs_gym/HeadOn-v2", 2)
     p0, _ = safe.reset(seed=0)
-    p1, q1, *_ = safe.step(np.zeros((2, 2), np.float32))
-    p2, q2, *_ = safe.step(np.zeros((2, 2), np.float32))
+    p1, q1, u1, v1, j1 = safe.step(np.zeros((2, 2), np.float32))
+    p2, q2, u2, v2, j2 = safe.step(np.zeros((2, 2), np.float32))
     assert not np.shares_memory(p1, p2) and not np.shares_memory(q1, q2)
+    assert not np.shares_memory(u1, u2) and not np.shares_memory(v1, v2)
+    assert not np.shares_memory(j1["collision"], j2["collision"])
+    assert not np.shares_memory(j1["rewards"]["colregs"], j2["rewards"]["colregs"])
     assert p1.tobytes() != p2.tobytes()
+
+
+def test_the_batch_core_refuses_unbound_and_misshapen_buffers():
+    core = cg.make_vec("colregs_gym/HeadOn-v2", 2).core
+    fresh = cg._core.BatchCore(cg.make_vec("colregs_gym/HeadOn-v2", 2).config, 2)
+    with pytest.raises(cg.ColregsError, match="buffers"):
+        fresh.step(np.zeros((2, 2), np.float32))
+    d, t = core.obs_dim, cg._core.N_REWARD_TERMS
+    good = [np.zeros((2, d), np.float32), np.zeros(2), np.zeros(2, bool), np.zeros(2, bool), np.zeros((2, t))]
+    for i, name in enumerate(["obs", "rewards", "terminated", "truncated", "terms"]):
+        bad = list(good)
+        bad[i] = np.zeros((3, *good[i].shape[1:]), good[i].dtype)
+        with pytest.raises(cg.ColregsError, match=name):
+            fresh.bind(*bad)
+    with pytest.raises(cg.ColregsError, match="obs"):
+        fresh.bind(np.zeros((d, 2), np.float32).T, *good[1:])  # the right shape, not contiguous
+    with pytest.raises(cg.ColregsError, match="flags"):
+        fresh.bind(*good, np.zeros((3, 3), bool), np.zeros((t, 2)))
+    with pytest.raises(cg.ColregsError, match="both or neither"):
+        fresh.bind(*good, np.zeros((3, 2), bool))
+    fresh.bind(*good)
+    fresh.reset(0)
+    assert fresh.step(np.zeros((2, 2), np.float32)) == 0 and good[0].any()
 
 
 def test_step_before_reset_is_refused():

@@ -25,18 +25,52 @@ pub enum Autoreset {
     SameStep,
 }
 
-/// The caller-owned output buffers of one batch step (row-major, env-major).
+/// The caller-owned output buffers of one batch step (row-major): one row per env of a
+/// [`BatchEnv`], per agent slot of a [`crate::multi::MultiEnv`], per world and slot of a
+/// [`crate::multi::MultiBatch`].
 pub struct BatchBuffers<'a> {
-    /// `N × obs_dim` observations.
+    /// `rows × obs_dim` observations.
     pub obs: &'a mut [f32],
-    /// `N` rewards.
+    /// `rows` rewards.
     pub rewards: &'a mut [f64],
-    /// `N` terminated flags.
+    /// `rows` terminated flags.
     pub terminated: &'a mut [bool],
-    /// `N` truncated flags.
+    /// `rows` truncated flags.
     pub truncated: &'a mut [bool],
-    /// `N × N_TERMS` weighted reward terms (order of `reward::TERM_NAMES`).
+    /// `rows × N_TERMS` weighted reward terms (order of `reward::TERM_NAMES`).
     pub terms: &'a mut [f64],
+}
+
+impl BatchBuffers<'_> {
+    /// Checks that every buffer holds `rows` rows (`obs_dim` observations each); the error names
+    /// the first buffer of the wrong length.
+    pub fn check(&self, rows: usize, obs_dim: usize) -> Result<()> {
+        check_len("obs", self.obs.len(), rows * obs_dim)?;
+        check_len("rewards", self.rewards.len(), rows)?;
+        check_len("terminated", self.terminated.len(), rows)?;
+        check_len("truncated", self.truncated.len(), rows)?;
+        check_len("terms", self.terms.len(), rows * N_TERMS)
+    }
+
+    /// The same buffers, borrowed again for a call that takes them by value.
+    pub fn reborrow(&mut self) -> BatchBuffers<'_> {
+        BatchBuffers {
+            obs: &mut *self.obs,
+            rewards: &mut *self.rewards,
+            terminated: &mut *self.terminated,
+            truncated: &mut *self.truncated,
+            terms: &mut *self.terms,
+        }
+    }
+
+    /// The number of rows whose episode ended (terminated or truncated) in the step written.
+    pub fn ended(&self) -> usize {
+        self.terminated
+            .iter()
+            .zip(self.truncated.iter())
+            .filter(|(&te, &tr)| te || tr)
+            .count()
+    }
 }
 
 /// Per-env flags of the last batch step.
@@ -72,7 +106,8 @@ pub struct BatchEnv {
     action_dim: usize,
 }
 
-fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
+/// `Ok` when a buffer `field` holds `want` values, else an error naming it.
+pub(crate) fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
     if got == want {
         Ok(())
     } else {
@@ -82,6 +117,23 @@ fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
             format!("{want} value(s)"),
         ))
     }
+}
+
+/// `Ok` for a batch of 1..=65536 envs or worlds, else an error naming `num_envs`.
+pub(crate) fn check_count(n: usize) -> Result<()> {
+    if n == 0 || n > 65_536 {
+        return Err(EnvError::invalid("num_envs", n, "an integer in 1..=65536"));
+    }
+    Ok(())
+}
+
+/// `n` copies of `first`, copy `i` re-seeded with `i` by `seed` (a batch's envs or worlds).
+pub(crate) fn replicate<T: Clone>(first: T, n: usize, seed: impl Fn(&mut T, u64)) -> Vec<T> {
+    let mut v = vec![first; n];
+    for (i, e) in v.iter_mut().enumerate() {
+        seed(e, i as u64);
+    }
+    v
 }
 
 /// Envs per rayon task: enough work per task to amortise scheduling at small batch sizes.
@@ -100,16 +152,11 @@ impl BatchEnv {
         factory: SharedFactory,
         autoreset: Autoreset,
     ) -> Result<BatchEnv> {
-        if n == 0 || n > 65_536 {
-            return Err(EnvError::invalid("num_envs", n, "an integer in 1..=65536"));
-        }
+        check_count(n)?;
         let first = GymEnv::with_factory(config, factory)?;
         let obs_dim = first.obs_dim();
         let action_dim = first.action_dim();
-        let mut envs = vec![first; n];
-        for (i, e) in envs.iter_mut().enumerate() {
-            e.set_rng_seed(i as u64);
-        }
+        let envs = replicate(first, n, GymEnv::set_rng_seed);
         Ok(BatchEnv {
             envs,
             autoreset,
@@ -200,11 +247,7 @@ impl BatchEnv {
         let n = self.envs.len();
         let (d, ad) = (self.obs_dim, self.action_dim);
         check_len("actions", actions.len(), n * ad)?;
-        check_len("obs", out.obs.len(), n * d)?;
-        check_len("rewards", out.rewards.len(), n)?;
-        check_len("terminated", out.terminated.len(), n)?;
-        check_len("truncated", out.truncated.len(), n)?;
-        check_len("terms", out.terms.len(), n * N_TERMS)?;
+        out.check(n, d)?;
         let next_step = self.autoreset == Autoreset::NextStep;
         for (i, (env, slot)) in self.envs.iter().zip(&self.slots).enumerate() {
             let pending = next_step && slot.pending_reset;

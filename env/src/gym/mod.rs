@@ -9,7 +9,7 @@
 //! * Reward: [`crate::reward`].
 
 pub mod action;
-mod batch;
+pub(crate) mod batch;
 pub mod config;
 pub mod obs;
 

@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use super::env::{MultiBuffers, MultiEnv};
 use super::MultiConfig;
 use crate::error::{EnvError, Result};
+use crate::gym::batch::{check_count, check_len, replicate};
 use crate::gym::SharedFactory;
 use crate::reward::N_TERMS;
 
@@ -42,32 +43,15 @@ pub struct MultiBatch {
     action_dim: usize,
 }
 
-fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
-    if got == want {
-        Ok(())
-    } else {
-        Err(EnvError::invalid(
-            field,
-            format!("a buffer of {got} value(s)"),
-            format!("{want} value(s)"),
-        ))
-    }
-}
-
 impl MultiBatch {
     /// `n` worlds (1..=65536) of `config`.
     pub fn new(config: MultiConfig, n: usize, factory: SharedFactory) -> Result<MultiBatch> {
-        if n == 0 || n > 65_536 {
-            return Err(EnvError::invalid("num_envs", n, "an integer in 1..=65536"));
-        }
+        check_count(n)?;
         let first = MultiEnv::new(config, factory)?;
         let slots = first.n_agents();
         let obs_dim = first.obs_dim();
         let action_dim = first.action_dim();
-        let mut worlds = vec![first; n];
-        for (i, w) in worlds.iter_mut().enumerate() {
-            w.set_rng_seed(i as u64);
-        }
+        let worlds = replicate(first, n, MultiEnv::set_rng_seed);
         let rows = n * slots;
         Ok(MultiBatch {
             worlds,
@@ -108,18 +92,9 @@ impl MultiBatch {
         &self.worlds
     }
 
-    fn check(&self, b: &MultiBuffers) -> Result<()> {
-        let r = self.rows();
-        check_len("obs", b.obs.len(), r * self.obs_dim)?;
-        check_len("rewards", b.rewards.len(), r)?;
-        check_len("terminated", b.terminated.len(), r)?;
-        check_len("truncated", b.truncated.len(), r)?;
-        check_len("terms", b.terms.len(), r * N_TERMS)
-    }
-
     /// Resets every world (world `w` with `seed + w` when `seed` is given) into the buffers.
     pub fn reset(&mut self, seed: Option<u64>, out: MultiBuffers) -> Result<()> {
-        self.check(&out)?;
+        out.check(self.rows(), self.obs_dim)?;
         let (m, d) = (self.slots, self.obs_dim);
         self.final_mask.fill(false);
         self.reset_mask.fill(true);
@@ -137,7 +112,7 @@ impl MultiBatch {
     /// resetting the worlds whose episode ended (module doc). Every action of an acting row is
     /// validated first: on an error nothing has been stepped.
     pub fn step(&mut self, actions: &[f32], out: MultiBuffers) -> Result<()> {
-        self.check(&out)?;
+        out.check(self.rows(), self.obs_dim)?;
         check_len("actions", actions.len(), self.rows() * self.action_dim)?;
         let mut wide = std::mem::take(&mut self.wide);
         wide.resize(actions.len(), 0.0);
@@ -247,7 +222,7 @@ fn split(out: MultiBuffers<'_>, m: usize, d: usize) -> Vec<MultiBuffers<'_>> {
 /// Steps one world into its rows (module doc).
 fn step_world(
     env: &mut MultiEnv,
-    b: MultiBuffers,
+    mut b: MultiBuffers,
     actions: &[f64],
     final_obs: &mut [f32],
     final_mask: &mut [bool],
@@ -255,16 +230,7 @@ fn step_world(
     acting: &mut [bool],
 ) -> Result<()> {
     env.write_active(acting);
-    env.step(
-        actions,
-        MultiBuffers {
-            obs: &mut *b.obs,
-            rewards: &mut *b.rewards,
-            terminated: &mut *b.terminated,
-            truncated: &mut *b.truncated,
-            terms: &mut *b.terms,
-        },
-    )?;
+    env.step(actions, b.reborrow())?;
     let d = env.obs_dim();
     for (k, fm) in final_mask.iter_mut().enumerate() {
         *fm = acting[k] && (b.terminated[k] || b.truncated[k]);

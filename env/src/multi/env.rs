@@ -12,25 +12,17 @@ use super::scenario::{Driver, FleetScenario, MAX_SHIPS};
 use crate::control::SetPoint;
 use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
+use crate::gym::batch::check_len;
 use crate::gym::obs::{self, ObsInputs};
-use crate::gym::{ActionMap, SharedFactory};
+use crate::gym::{ActionMap, BatchBuffers, SharedFactory};
 use crate::reward::{RewardState, RewardTerms, TargetAssessment, N_TERMS};
 use crate::scoring::{self, ColregsReport};
 
-/// The caller-owned output buffers of one [`MultiEnv`] step or reset, one row per agent slot
-/// (the order of [`MultiEnv::agent_ships`]).
-pub struct MultiBuffers<'a> {
-    /// `agents × obs_dim` observations (zero for an agent not in the episode).
-    pub obs: &'a mut [f32],
-    /// `agents` rewards.
-    pub rewards: &'a mut [f64],
-    /// `agents` terminated flags (collision or arrival).
-    pub terminated: &'a mut [bool],
-    /// `agents` truncated flags (the duration ran out).
-    pub truncated: &'a mut [bool],
-    /// `agents × N_TERMS` weighted reward terms (order of `reward::TERM_NAMES`).
-    pub terms: &'a mut [f64],
-}
+/// The caller-owned output buffers of one [`MultiEnv`] step or reset: the single-agent batch's
+/// [`BatchBuffers`] with one row per agent slot (the order of [`MultiEnv::agent_ships`]; a zero
+/// observation for a slot not in the episode; terminated: collision or arrival, truncated: the
+/// duration ran out).
+pub type MultiBuffers<'a> = BatchBuffers<'a>;
 
 /// How an agent's part of the episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -246,12 +238,7 @@ impl MultiEnv {
     }
 
     fn check_buffers(&self, b: &MultiBuffers) -> Result<()> {
-        let n = self.agents.len();
-        check_len("obs", b.obs.len(), n * self.obs_dim())?;
-        check_len("rewards", b.rewards.len(), n)?;
-        check_len("terminated", b.terminated.len(), n)?;
-        check_len("truncated", b.truncated.len(), n)?;
-        check_len("terms", b.terms.len(), n * N_TERMS)
+        b.check(self.agents.len(), self.obs_dim())
     }
 
     /// Starts an episode: `seed` re-seeds the RNG (`ChaCha8Rng::seed_from_u64`), otherwise its
@@ -577,18 +564,6 @@ impl MultiEnv {
             _ => None,
         };
         scoring::report(r.tracker(), contact)
-    }
-}
-
-fn check_len(field: &str, got: usize, want: usize) -> Result<()> {
-    if got == want {
-        Ok(())
-    } else {
-        Err(EnvError::invalid(
-            field,
-            format!("a buffer of {got} value(s)"),
-            format!("{want} value(s)"),
-        ))
     }
 }
 
