@@ -1,5 +1,5 @@
-"""The multi-seed statistics of training/evaluate_seeds.py: rliable's IQM and intervals, on values
-whose answers are known by hand."""
+"""The multi-seed statistics of training/evaluate_seeds.py and training/evaluate_multi.py: rliable's
+IQM and intervals, on values whose answers are known by hand."""
 
 import importlib.util
 import math
@@ -9,11 +9,18 @@ import pytest
 
 pytest.importorskip("rliable")
 
-_PATH = os.path.join(os.path.dirname(__file__), "..", "..", "training", "evaluate_seeds.py")
-_spec = importlib.util.spec_from_file_location("evaluate_seeds", _PATH)
-assert _spec is not None and _spec.loader is not None
-es = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(es)
+def _script(name: str):
+    """training/NAME.py as a module."""
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "training", f"{name}.py")
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+es = _script("evaluate_seeds")
+em = _script("evaluate_multi")
 
 
 def test_iqm_of_five_runs_is_the_mean_of_the_middle_three():
@@ -41,3 +48,18 @@ def test_episode_aggregates():
     assert agg["arrival_rate"](ms) == 0.5
     assert agg["overall_mean"](ms) == pytest.approx(0.5)  # NaN left out: (0.5 + 0 + 1) / 3
     assert agg["max_cross_track_median_m"](ms) == 25.0
+
+
+def test_multi_agent_seeds_aggregate_per_run_means_by_their_iqm():
+    # Each run's value is its mean over the episodes; the IQM over 5 runs is the mean of the middle
+    # three of those (the run at 1.0 is trimmed), and each run's value is kept.
+    def ep(x):
+        return {key: x for key, _ in em.METRICS}
+
+    per_run = {f"s{k}": {"ring-4": [ep(v), ep(v + 0.02)]} for k, v in enumerate([0.09, 0.19, 0.29, 0.39, 0.99])}
+    agg = em.aggregate(per_run, reps=300)
+    for key, _ in em.METRICS:
+        s = agg["ring-4"][key]
+        assert s["per_run"] == pytest.approx([0.1, 0.2, 0.3, 0.4, 1.0])
+        assert s["iqm"] == pytest.approx(0.3)
+        assert s["ci95"][0] <= 0.3 <= s["ci95"][1]
