@@ -84,13 +84,21 @@ def test_the_cli_ends_a_signalled_run_with_one_line_and_its_exit_code(tmp_path, 
     out = tmp_path / "s.jsonl"
     args = [sys.executable, "-m", "colregs_gym", "generate", "--n", "100000", "--policy", "los", "--threads", "1",
             "--out", str(out), "--no-progress"]
-    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # The child gets the default SIGINT disposition whatever the test runner has: a shell's background
+    # job starts with SIGINT ignored, and a Python started so never raises KeyboardInterrupt.
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     partial = tmp_path / "s.jsonl.partial"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (partial.exists() and b"\n" in partial.read_bytes()):
-        time.sleep(0.05)  # until a record has reached the file
-    proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not (partial.exists() and b"\n" in partial.read_bytes()):
+            time.sleep(0.05)  # until a record has reached the file
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:  # never leave a 100 000-episode run behind on a failure
+            proc.kill()
+            proc.communicate()
     assert proc.returncode == code, err
     assert err.strip().count("\n") == 0 and "--resume" in err, err
     assert not out.exists() and partial.exists()
