@@ -70,6 +70,30 @@ DEFAULTS: dict[str, Any] = {
     "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
     "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000},
     "checkpoint_every_steps": 500_000,
+    # A warm start from a scripted expert (PPO only; `episodes` 0: none): behaviour cloning on
+    # `episodes` expert episodes, `dagger_rounds` rounds of DAgger, then PPO with the actor frozen for
+    # `critic_warmup_steps` (the critic learns the cloned policy's values first); after it, `bc_batches`
+    # behaviour-cloning batches on the demonstrations after every PPO update, falling linearly to 0 at
+    # `bc_until_steps` (a BC term that keeps the actor near the expert while RL takes over). With
+    # `fix_obs_stats` the observation statistics stay the demonstrations' throughout.
+    "pretrain": {
+        "episodes": 0,
+        "expert": "sbmpc:improved",
+        "expert_params": {},
+        "route_gate": True,
+        "seed": 10_000_000,
+        "dagger_rounds": 0,
+        "dagger_episodes": 50,
+        "dagger_beta": 0.5,
+        "epochs": 30,
+        "dagger_epochs": 5,
+        "learning_rate": 1e-3,
+        "batch_size": 256,
+        "critic_warmup_steps": 0,
+        "fix_obs_stats": True,
+        "bc_batches": 0,
+        "bc_until_steps": 0,
+    },
 }
 
 
@@ -78,7 +102,7 @@ def deep_update(base: dict, upd: dict, path: str = "") -> dict:
         key = f"{path}{k}"
         if k not in base:
             raise SystemExit(f"train.py: unknown config key `{key}` (known: {', '.join(sorted(base))})")
-        if isinstance(base[k], dict) and k not in ("env", "multi"):
+        if isinstance(base[k], dict) and k not in ("env", "multi", "expert_params"):
             if not isinstance(v, dict):
                 raise SystemExit(f"train.py: `{key}` must be a table")
             deep_update(base[k], v, key + ".")
@@ -189,6 +213,14 @@ def main(argv: list[str] | None = None) -> int:
     common = dict(policy="MlpPolicy", env=venv, seed=int(cfg["seed"]), device="cpu", verbose=0 if args.quiet else 1,
                   tensorboard_log=tb, policy_kwargs=policy_kwargs)
     model = PPO(**common, **hp) if algo == "ppo" else SAC(**common, **hp)
+    pre = cfg["pretrain"]
+    demos = None
+    if int(pre["episodes"]) > 0:
+        if algo != "ppo" or cfg["multiagent"]:
+            raise SystemExit("train.py: `pretrain` is for single-agent PPO only (set pretrain.episodes = 0)")
+        demos = warm_start(model, venv, cfg, args.out, quiet=args.quiet)
+        model.save(os.path.join(args.out, "pretrained_model"))
+        venv.save(os.path.join(args.out, "pretrained_model_vecnormalize.pkl"))
     formats = (["stdout"] if not args.quiet else []) + ["csv"] + (["tensorboard"] if tb else [])
     model.set_logger(configure(os.path.join(args.out, "logs") if tb is None else tb, formats))
 
@@ -274,7 +306,48 @@ def main(argv: list[str] | None = None) -> int:
             if not args.quiet:
                 print(f"[eval @ {row['timesteps']}] " + ", ".join(f"{k}={v:.3f}" for k, v in row.items() if k != "timesteps"), flush=True)
 
+    class CriticWarmup(BaseCallback):
+        """The actor (policy net, action head, log-std) frozen until `pretrain.critic_warmup_steps`;
+        then `pretrain.bc_batches` BC batches after each PPO update, decaying to 0 at `bc_until_steps`."""
+
+        def __init__(self, steps: int):
+            super().__init__()
+            self.steps = steps
+            self.cloner = None
+            if demos is not None and int(pre["bc_batches"]) > 0:
+                from colregs_gym.demonstrations import Cloner
+
+                self.cloner = Cloner(model.policy, demos[0], demos[1], lr=float(pre["learning_rate"]),
+                                     batch_size=int(pre["batch_size"]), seed=int(pre["seed"]) + 1000 * int(cfg["seed"]) + 999)
+
+        def _set(self, trainable: bool) -> None:
+            for name, p in self.model.policy.named_parameters():
+                if name.startswith(("mlp_extractor.policy_net", "action_net", "log_std")):
+                    p.requires_grad_(trainable)
+
+        def _on_training_start(self) -> None:
+            if self.steps > 0:
+                self._set(False)
+
+        def _on_rollout_start(self) -> None:
+            if self.steps > 0 and self.num_timesteps >= self.steps:
+                self._set(True)
+                self.steps = 0
+                if not args.quiet:
+                    print(f"[pretrain] actor unfrozen at {self.num_timesteps} steps", flush=True)
+            if self.cloner is not None and self.steps == 0 and self.num_timesteps > 0:
+                until = max(1, int(pre["bc_until_steps"]))
+                n = round(int(pre["bc_batches"]) * max(0.0, 1.0 - self.num_timesteps / until))
+                if n > 0:
+                    self.logger.record("pretrain/bc_loss", self.cloner.steps(n))
+                    self.logger.record("pretrain/bc_batches", n)
+
+        def _on_step(self) -> bool:
+            return True
+
+    warmup = int(pre["critic_warmup_steps"]) if int(pre["episodes"]) > 0 else 0
     callbacks = CallbackList([
+        CriticWarmup(warmup),
         CheckpointCallback(save_freq=max(1, int(cfg["checkpoint_every_steps"]) // int(cfg["num_envs"])),
                            save_path=os.path.join(args.out, "checkpoints"), save_vecnormalize=True),
         EvalCallback(),
@@ -285,6 +358,71 @@ def main(argv: list[str] | None = None) -> int:
     venv.save(os.path.join(args.out, "final_model_vecnormalize.pkl"))
     print(f"trained {cfg['total_timesteps']} steps in {time.monotonic() - t0:.0f} s; outputs in {args.out}")
     return 0
+
+
+def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) -> tuple[Any, Any]:
+    """Behaviour cloning (and DAgger) of `pretrain.expert` into `model`'s actor, from episodes of the
+    training env's scenario stream (reset seed `pretrain.seed`, never the benchmark's seeds 0-199 or
+    the validation seeds); sets `venv`'s observation statistics to the demonstrations' so that the
+    cloned policy sees what it was fitted on. Writes `pretrain.csv` (per round: rows, losses, the
+    rollouts' collisions and goals) into `out`. Returns the (normalised) demonstrations and labels."""
+    import numpy as np
+
+    from colregs_gym.demonstrations import Demonstrator, clone, collect, normalise
+    from colregs_gym.sb3 import FixedRunningMeanStd
+
+    pre = cfg["pretrain"]
+    env_config = {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}
+    seed = int(pre["seed"]) + 1000 * int(cfg["seed"])
+    e = cfg["eval"]
+    held_out = [(0, 200), (int(e["seed"]), int(e["seed"]) + max(1, int(e["n_random"])))]
+    used = range(seed, seed + int(pre["dagger_rounds"]) + 1)  # the demonstrations', then each DAgger round's
+    if any(lo <= s < hi for lo, hi in held_out for s in used):
+        raise SystemExit(f"train.py: pretrain.seed {seed} (+ DAgger rounds: {used.start}..{used.stop - 1}) "
+                         f"meets a held-out seed range {held_out} (the benchmark's random seeds, the validation seeds)")
+    expert = Demonstrator(str(pre["expert"]), route_gate=bool(pre["route_gate"]), params=pre["expert_params"])
+    t0 = time.monotonic()
+    data = collect(env_config, expert, int(pre["episodes"]), seed)
+    obs, actions = data["obs"], data["actions"]
+    mean, var = obs.mean(axis=0).astype(np.float64), obs.var(axis=0).astype(np.float64)
+    clip = float(cfg["vecnormalize"]["clip_obs"])
+    rows = []
+
+    def fit(round_: int, d: dict) -> None:
+        # DAgger's rounds continue from the fitted actor: a few passes over the aggregate suffice.
+        epochs = int(pre["epochs"] if round_ == 0 else pre["dagger_epochs"])
+        losses = clone(model.policy, normalise(obs, mean, var, clip), actions, epochs=epochs,
+                       lr=float(pre["learning_rate"]), batch_size=int(pre["batch_size"]), seed=seed + round_)
+        row = {"round": round_, "rows": len(obs), "episodes": len(d["collision"]),
+               "collision_rate": float(np.mean(d["collision"])), "goal_rate": float(np.mean(d["goal"])),
+               "expert_share": d["expert_share"], "loss_first": losses[0], "loss_last": losses[-1],
+               "seconds": time.monotonic() - t0}
+        rows.append(row)
+        if not quiet:
+            print("[pretrain] " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
+                  flush=True)
+
+    fit(0, data)
+    for r in range(1, int(pre["dagger_rounds"]) + 1):
+
+        def learner(o: np.ndarray) -> np.ndarray:
+            a, _ = model.policy.predict(normalise(o[None, :], mean, var, clip), deterministic=True)
+            return a[0]
+
+        d = collect(env_config, expert, int(pre["dagger_episodes"]), seed + r, policy=learner,
+                    beta=float(pre["dagger_beta"]) ** r)
+        obs = np.concatenate([obs, d["obs"]])
+        actions = np.concatenate([actions, d["actions"]])
+        fit(r, d)
+    if pre["fix_obs_stats"]:
+        venv.obs_rms = FixedRunningMeanStd(mean, var, float(len(data["obs"])))
+    else:
+        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = mean, var, float(len(data["obs"]))
+    with open(os.path.join(out, "pretrain.csv"), "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return normalise(obs, mean, var, clip), actions
 
 
 def _registered_kwargs(env_id: str) -> dict:

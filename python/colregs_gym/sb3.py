@@ -20,13 +20,14 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from . import _core
 from .registration import ENV_IDS
 from .vector import ColregsVectorEnv
 
-__all__ = ["ColregsVecEnv"]
+__all__ = ["ColregsVecEnv", "FixedRunningMeanStd"]
 
 #: Per-env methods that ``env_method`` can call (name -> what it returns).
 _ENV_METHODS = ("scenario", "history", "colregs_report", "render")
@@ -190,3 +191,26 @@ class ColregsVecEnv(VecEnv):
         if self.render_mode != "rgb_array":
             return [None] * self.num_envs
         return list(self._venv.render())
+
+
+class FixedRunningMeanStd(RunningMeanStd):
+    """Observation statistics that do not move, for a ``VecNormalize``
+    (``venv.obs_rms = FixedRunningMeanStd(mean, var, count)``): a policy cloned on observations
+    normalised with a data set's statistics (``training/train.py``'s ``[pretrain]``) keeps seeing
+    them normalised the same way while RL fine-tunes it; a running update would shift every input
+    of the cloned actor, frozen or not."""
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, count: float):
+        super().__init__(shape=np.shape(mean))
+        self.mean = np.asarray(mean, dtype=np.float64).copy()
+        self.var = np.asarray(var, dtype=np.float64).copy()
+        self.count = float(count)
+
+    def update(self, arr: np.ndarray) -> None:
+        """Ignores the batch: the statistics are fixed."""
+
+    def combine(self, other: RunningMeanStd) -> None:
+        """Ignores the other statistics: the statistics are fixed."""
+
+    def copy(self) -> FixedRunningMeanStd:
+        return FixedRunningMeanStd(self.mean, self.var, self.count)

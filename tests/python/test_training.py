@@ -47,3 +47,55 @@ def test_bad_config_keys_are_refused(tmp_path):
         capture_output=True, text=True, check=False,
     )
     assert r.returncode != 0 and "learning_rat" in r.stderr
+
+
+def test_smoke_training_with_a_warm_start_clones_then_freezes_the_actor(tmp_path):
+    """`[pretrain]`: behaviour cloning and a DAgger round before PPO, then the actor frozen while the
+    critic warms up (PPO's KL to the old policy is exactly 0 while nothing of the actor moves)."""
+    out = tmp_path / "run"
+    r = subprocess.run(
+        [sys.executable, "-W", "error", os.path.join(ROOT, "training", "train.py"),
+         "--config", os.path.join(ROOT, "training", "configs", "smoke.toml"), "--out", str(out), "--quiet",
+         "--set", "pretrain.episodes=2", "--set", "pretrain.dagger_rounds=1", "--set", "pretrain.dagger_episodes=1",
+         "--set", "pretrain.epochs=2", "--set", "pretrain.critic_warmup_steps=1024"],
+        capture_output=True, text=True, check=False, timeout=600,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    with open(out / "pretrain.csv", encoding="utf-8") as f:
+        rounds = list(csv.DictReader(f))
+    assert [int(x["round"]) for x in rounds] == [0, 1] and [int(x["episodes"]) for x in rounds] == [2, 1]
+    assert int(rounds[1]["rows"]) > int(rounds[0]["rows"]) > 0  # DAgger aggregates
+    assert float(rounds[0]["loss_last"]) < float(rounds[0]["loss_first"])
+    prog = out / "tb" / "progress.csv" if (out / "tb").exists() else out / "logs" / "progress.csv"
+    with open(prog, encoding="utf-8") as f:
+        kl = [(int(x["time/total_timesteps"]), float(x["train/approx_kl"])) for x in csv.DictReader(f)
+              if x.get("train/approx_kl")]
+    # Rows log the previous update: the updates after rollouts 1-2 (≤ 1024 steps) are frozen.
+    frozen = [k for t, k in kl if t <= 1536]
+    assert frozen and all(k == 0.0 for k in frozen)
+    assert any(k > 0.0 for t, k in kl if t > 1536)
+
+
+def test_warm_start_refuses_held_out_seeds(tmp_path):
+    r = subprocess.run(
+        [sys.executable, os.path.join(ROOT, "training", "train.py"),
+         "--config", os.path.join(ROOT, "training", "configs", "smoke.toml"), "--out", str(tmp_path), "--quiet",
+         "--set", "pretrain.episodes=1", "--set", "pretrain.seed=150"],
+        capture_output=True, text=True, check=False, timeout=600,
+    )
+    assert r.returncode != 0 and "pretrain.seed" in r.stderr
+
+
+def test_every_single_agent_config_is_valid():
+    """The shipped configs load with no unknown key (the warm start's `[pretrain]` table included)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("train", os.path.join(ROOT, "training", "train.py"))
+    assert spec is not None and spec.loader is not None
+    train = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(train)
+    cfg = train.load_config(os.path.join(ROOT, "training", "configs", "ppo-bc.toml"), [])
+    assert cfg["pretrain"]["episodes"] > 0 and cfg["pretrain"]["expert"] == "sbmpc:improved"
+    assert cfg["pretrain"]["fix_obs_stats"] is True
+    for name in ("ppo.toml", "sac.toml", "smoke.toml"):
+        assert train.load_config(os.path.join(ROOT, "training", "configs", name), [])["pretrain"]["episodes"] == 0

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Score a demonstrator of ``train.py``'s ``[pretrain]`` (a scripted expert through the env's
+continuous action space, with or without the route gate) on train.py's validation encounters.
+
+    python training/evaluate_demonstrator.py --expert sbmpc:improved
+    python training/evaluate_demonstrator.py --expert sbmpc:improved --no-route-gate
+    python training/evaluate_demonstrator.py --expert sbmpc:improved --params '{"d_safe_m": 150}'
+
+The episodes are train.py's periodic evaluation (``eval.suite = "random"``, ``eval.n_random`` 50
+from seed 1,000,000, the env's default task), so the line compares with a run's ``eval.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--expert", default="sbmpc:improved", help="a baseline name (default sbmpc:improved)")
+    ap.add_argument("--params", default="{}", help="the expert's parameter overrides, as JSON")
+    ap.add_argument("--no-route-gate", action="store_true", help="the expert's action also while the route is due")
+    ap.add_argument("--n", type=int, default=50, help="validation encounters (default 50)")
+    ap.add_argument("--seed", type=int, default=1_000_000, help="their first seed (default 1,000,000)")
+    args = ap.parse_args(argv)
+
+    from colregs_gym import benchmark
+    from colregs_gym.demonstrations import Demonstrator
+    from colregs_gym.evaluation import run_episode
+    from colregs_gym.metrics import episode_metrics
+    from colregs_gym.registration import ENV_IDS
+
+    params = json.loads(args.params)
+    cfg = dict(ENV_IDS["colregs_gym/Encounter-v2"])
+    ms = []
+    for s in benchmark.suite_scenarios("random", n_random=args.n, seed=args.seed):
+        d = Demonstrator(args.expert, route_gate=not args.no_route_gate, params=params)
+        d.start_episode()
+        ms.append(episode_metrics(run_episode(lambda o, e, d=d: d(o, e), s, cfg)))
+    row = {
+        "collision_rate": np.mean([m["collision"] for m in ms]),
+        "pass_inside_rcol_rate": np.mean([m["min_range_m"] < 30.0 for m in ms]),
+        "arrival_rate": np.mean([m["arrived"] for m in ms]),
+        "colregs_overall": np.mean([m["overall"] for m in ms]),
+        "max_cross_track_median_m": np.median([m["max_cross_track_m"] for m in ms]),
+        "min_range_median_m": np.median([m["min_range_m"] for m in ms]),
+        "effort_mean_s": np.mean([m["effort"] for m in ms]),
+    }
+    gate = "no route gate" if args.no_route_gate else "route gate"
+    print(f"{args.expert} {params or ''} ({gate}), {args.n} validation encounters: "
+          + ", ".join(f"{k}={float(v):.3f}" for k, v in row.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
