@@ -362,8 +362,8 @@ def main(argv: list[str] | None = None) -> int:
 
 def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) -> tuple[Any, Any]:
     """Behaviour cloning (and DAgger) of `pretrain.expert` into `model`'s actor, from episodes of the
-    training env's scenario stream (reset seed `pretrain.seed`, never the benchmark's seeds 0-199 or
-    the validation seeds); sets `venv`'s observation statistics to the demonstrations' so that the
+    training env's scenario stream (reset seed `pretrain.seed` + 1000 × seed; the drawn encounters
+    are checked to be neither the benchmark's random seeds 0-199 nor the validation seeds); sets `venv`'s observation statistics to the demonstrations' so that the
     cloned policy sees what it was fitted on. Writes `pretrain.csv` (per round: rows, losses, the
     rollouts' collisions and goals) into `out`. Returns the (normalised) demonstrations and labels."""
     import numpy as np
@@ -380,9 +380,18 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     if any(lo <= s < hi for lo, hi in held_out for s in used):
         raise SystemExit(f"train.py: pretrain.seed {seed} (+ DAgger rounds: {used.start}..{used.stop - 1}) "
                          f"meets a held-out seed range {held_out} (the benchmark's random seeds, the validation seeds)")
+
+    def check_held_out(d: dict) -> None:
+        # The env's stream draws each random encounter's 64-bit generator seed: none may be a
+        # benchmark or validation encounter (a chance of ~2^-57 per episode, checked all the same).
+        for name in d["scenarios"]:
+            kind, _, tail = name.partition("/")
+            if kind == "random" and tail.isdigit() and any(lo <= int(tail) < hi for lo, hi in held_out):
+                raise SystemExit(f"train.py: a demonstration drew the held-out encounter {name}; change pretrain.seed")
     expert = Demonstrator(str(pre["expert"]), route_gate=bool(pre["route_gate"]), params=pre["expert_params"])
     t0 = time.monotonic()
     data = collect(env_config, expert, int(pre["episodes"]), seed)
+    check_held_out(data)
     obs, actions = data["obs"], data["actions"]
     mean, var = obs.mean(axis=0).astype(np.float64), obs.var(axis=0).astype(np.float64)
     clip = float(cfg["vecnormalize"]["clip_obs"])
@@ -411,6 +420,7 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
 
         d = collect(env_config, expert, int(pre["dagger_episodes"]), seed + r, policy=learner,
                     beta=float(pre["dagger_beta"]) ** r)
+        check_held_out(d)
         obs = np.concatenate([obs, d["obs"]])
         actions = np.concatenate([actions, d["actions"]])
         fit(r, d)

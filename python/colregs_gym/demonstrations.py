@@ -16,7 +16,8 @@ the env's ``route_due`` observation feature is set (no target engaged and closin
 past, the route is to be regained), and the expert's otherwise.
 
 :func:`collect` rolls episodes out from one seed of the env's scenario stream: the first episode is
-reset with ``seed``, the next ones continue that stream, as a training env does. With a ``policy``
+reset with ``seed``, the next ones continue that stream, as a training env does (each random
+encounter is drawn with a 64-bit generator seed from the stream, named ``random/<seed>``). With a ``policy``
 (DAgger, Ross et al. 2011) each step's action is the expert's with probability ``beta`` and the
 policy's otherwise (drawn from a generator seeded with ``seed``); the label is always the expert's,
 in the state the mixture visited. The same arguments give the same data, bit for bit.
@@ -130,7 +131,8 @@ def collect(
     Returns a dict: ``obs`` (N, obs_dim) float32, ``actions`` (N, 2) float32 (the expert's labels),
     ``episode`` (N,) int64 (the episode index of each row), ``expert_acted`` (N,) bool (whether the
     expert's action was applied), per episode ``collision`` and ``goal`` (bool arrays of length
-    ``n_episodes``, the env's ending flags), and ``expert_share`` (float: the share of rows the expert labelled, not the
+    ``n_episodes``, the env's ending flags), ``scenarios`` (the episodes' scenario names, e.g.
+    ``random/<generator seed>``), and ``expert_share`` (float: the share of rows the expert labelled, not the
     route gate).
     """
     n_episodes = _check_count("n_episodes", n_episodes, 1)
@@ -148,10 +150,12 @@ def collect(
     acted: list[bool] = []
     collision = np.zeros(n_episodes, dtype=bool)
     goal = np.zeros(n_episodes, dtype=bool)
+    names: list[str] = []
     e0, g0 = expert.expert_steps, expert.gate_steps
     for k in range(n_episodes):
         obs, _ = env.reset(seed=seed) if k == 0 else env.reset()
         expert.start_episode()
+        names.append(str(env.core.scenario()["name"]))
         while True:
             label = expert(obs, env)
             use_expert = policy is None or (b > 0.0 and rng.random() < b)
@@ -173,6 +177,7 @@ def collect(
         "expert_acted": np.asarray(acted, dtype=bool),
         "collision": collision,
         "goal": goal,
+        "scenarios": names,
         "expert_share": (expert.expert_steps - e0) / labelled if labelled else 0.0,
     }
 

@@ -220,3 +220,13 @@ def test_fixed_statistics_do_not_move_under_vecnormalize_and_pickle():
     back = pickle.loads(pickle.dumps(venv.obs_rms))
     assert isinstance(back, FixedRunningMeanStd) and np.array_equal(back.mean, mean)
     venv.close()
+
+
+def test_the_episodes_scenarios_are_named_and_drawn_from_the_stream():
+    data = collect(RANDOM, Demonstrator("vo:improved"), n_episodes=3, seed=10_000_000)
+    assert len(data["scenarios"]) == 3 and len(set(data["scenarios"])) == 3
+    # The names are the env's own, episode by episode, from the reset seed's stream.
+    env = ColregsEnv(**RANDOM)
+    env.reset(seed=10_000_000)
+    first = env.core.scenario()["name"]
+    assert data["scenarios"][0] == first and first.startswith("random/")
