@@ -1139,8 +1139,9 @@ mod tests {
         }
     }
 
-    /// Runs one decision for an own ship at the origin heading north at 10 m/s on a path due north.
-    fn decide_once(pilot: &mut SetBasedGuidance, others: &[Observed]) -> SetPoint {
+    /// Calls `f` with the pilot input of an own ship at the origin heading north at 10 m/s on a path
+    /// due north, among `others`.
+    fn with_north_input<R>(others: &[Observed], f: impl FnOnce(&PilotInput) -> R) -> R {
         let state = VesselState {
             u: 10.0,
             ..Default::default()
@@ -1161,7 +1162,12 @@ mod tests {
             others,
             land: &[],
         };
-        pilot.decide(&input)
+        f(&input)
+    }
+
+    /// Runs one decision for an own ship at the origin heading north at 10 m/s on a path due north.
+    fn decide_once(pilot: &mut SetBasedGuidance, others: &[Observed]) -> SetPoint {
+        with_north_input(others, |input| pilot.decide(input))
     }
 
     #[test]
@@ -1324,28 +1330,8 @@ mod tests {
 
     /// The clear-course check of `sp` for an own ship at the origin heading north at 10 m/s.
     fn checked(p: &SetBasedGuidance, others: &[Observed], psi_deg: f64) -> f64 {
-        let state = VesselState {
-            u: 10.0,
-            ..Default::default()
-        };
-        let vessel = VesselParams::default();
-        let path = Path::new("wp", &[[0.0, 0.0], [1000.0, 0.0]]).unwrap();
-        let los_params = LosParams::default();
-        let input = PilotInput {
-            t: 0.0,
-            dt: 0.1,
-            state: &state,
-            vessel: &vessel,
-            controller: &colregs_env::control::ControllerParams::default(),
-            path: &path,
-            los_params: &los_params,
-            los: LosOutput::default(),
-            cruise_speed: 10.0,
-            others,
-            land: &[],
-        };
         let sp = SetPoint::new(10.0, psi_deg.to_radians());
-        p.clear_course(&input, sp).psi_d.to_degrees()
+        with_north_input(others, |input| p.clear_course(input, sp).psi_d.to_degrees())
     }
 
     #[test]
