@@ -5,9 +5,11 @@ continuous action space, with or without the route gate) on train.py's validatio
     python training/evaluate_demonstrator.py --expert sbmpc:improved
     python training/evaluate_demonstrator.py --expert sbmpc:improved --no-route-gate
     python training/evaluate_demonstrator.py --expert sbmpc:improved --params '{"d_safe_m": 150}'
+    python training/evaluate_demonstrator.py --suite imazu      # a benchmark suite, to report (not to select on)
 
-The episodes are train.py's periodic evaluation (``eval.suite = "random"``, ``eval.n_random`` 50
-from seed 1,000,000, the env's default task), so the line compares with a run's ``eval.csv``.
+By default the episodes are train.py's periodic evaluation (``eval.suite = "random"``,
+``eval.n_random`` 50 from seed 1,000,000, the env's default task), so the line compares with a run's
+``eval.csv``; ``--suite random --seed 0 --n 200`` is the benchmark's random suite.
 """
 
 from __future__ import annotations
@@ -24,8 +26,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--expert", default="sbmpc:improved", help="a baseline name (default sbmpc:improved)")
     ap.add_argument("--params", default="{}", help="the expert's parameter overrides, as JSON")
     ap.add_argument("--no-route-gate", action="store_true", help="the expert's action also while the route is due")
-    ap.add_argument("--n", type=int, default=50, help="validation encounters (default 50)")
-    ap.add_argument("--seed", type=int, default=1_000_000, help="their first seed (default 1,000,000)")
+    ap.add_argument("--suite", default="random", help="random (default), imazu or thesis")
+    ap.add_argument("--n", type=int, default=50, help="random encounters (default 50)")
+    ap.add_argument("--seed", type=int, default=1_000_000, help="their first seed (default 1,000,000: validation)")
     args = ap.parse_args(argv)
 
     from colregs_gym import benchmark
@@ -37,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     params = json.loads(args.params)
     cfg = dict(ENV_IDS["colregs_gym/Encounter-v2"])
     ms = []
-    for s in benchmark.suite_scenarios("random", n_random=args.n, seed=args.seed):
+    for s in benchmark.suite_scenarios(args.suite, n_random=args.n, seed=args.seed):
         d = Demonstrator(args.expert, route_gate=not args.no_route_gate, params=params)
         d.start_episode()
         ms.append(episode_metrics(run_episode(lambda o, e, d=d: d(o, e), s, cfg)))
@@ -49,9 +52,11 @@ def main(argv: list[str] | None = None) -> int:
         "max_cross_track_median_m": np.median([m["max_cross_track_m"] for m in ms]),
         "min_range_median_m": np.median([m["min_range_m"] for m in ms]),
         "effort_mean_s": np.mean([m["effort"] for m in ms]),
+        "wiggles_mean": np.mean([m["wiggles"] for m in ms]),
     }
     gate = "no route gate" if args.no_route_gate else "route gate"
-    print(f"{args.expert} {params or ''} ({gate}), {args.n} validation encounters: "
+    where = (f"random encounters from seed {args.seed}" if args.suite == "random" else f"{args.suite} encounters")
+    print(f"{args.expert} {params or ''} ({gate}), {len(ms)} {where}: "
           + ", ".join(f"{k}={float(v):.3f}" for k, v in row.items()))
     return 0
 

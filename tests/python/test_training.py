@@ -86,6 +86,21 @@ def test_warm_start_refuses_held_out_seeds(tmp_path):
     assert r.returncode != 0 and "pretrain.seed" in r.stderr
 
 
+def test_demonstrator_scoring_takes_a_suite_and_checks_the_expert_parameters():
+    """training/evaluate_demonstrator.py scores a demonstrator on a named suite; a bad expert parameter
+    is refused by name."""
+    script = os.path.join(ROOT, "training", "evaluate_demonstrator.py")
+    r = subprocess.run([sys.executable, script, "--suite", "thesis", "--params", '{"d_safe_m": 150}'],
+                       capture_output=True, text=True, check=False, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "5 thesis encounters" in r.stdout and "'d_safe_m': 150" in r.stdout
+    fields = dict(kv.split("=") for kv in r.stdout.strip().split("encounters: ", 1)[1].split(", "))
+    assert 0.0 <= float(fields["collision_rate"]) <= 1.0 and float(fields["effort_mean_s"]) > 0.0
+    bad = subprocess.run([sys.executable, script, "--suite", "thesis", "--params", '{"d_safe_m": -1}'],
+                         capture_output=True, text=True, check=False, timeout=600)
+    assert bad.returncode != 0 and "d_safe_m" in bad.stderr
+
+
 def test_every_single_agent_config_is_valid():
     """The shipped configs load with no unknown key (the warm start's `[pretrain]` table included)."""
     import importlib.util
