@@ -58,7 +58,9 @@ _PLOT_FORMATS = (".png", ".svg", ".pdf")
 
 
 def _is_model(policy: str) -> bool:
-    return policy.endswith(".zip") or policy.startswith("model:")
+    from .evaluation import is_model_path
+
+    return is_model_path(policy)
 
 
 def _check_policy(policy: str) -> None:
@@ -70,7 +72,7 @@ def _check_policy(policy: str) -> None:
         return
     known = _core.policy_names()
     if policy not in known:
-        raise _core.unknown_name("policy", policy, ", ".join(known) + ", or a saved model MODEL.zip")
+        raise _core.unknown_name("policy", policy, ", ".join(known) + ", or a saved model MODEL.zip or ensemble ENSEMBLE.json")
 
 
 def _check_output(path: str, formats: Sequence[str], flag: str) -> None:
@@ -173,7 +175,7 @@ def _model_label(path: str) -> str:
     (``training/models/ppo-encounter-v2/best_model.zip`` -> ``ppo-encounter-v2/best_model``)."""
     stem = os.path.splitext(os.path.basename(path))[0]
     folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
-    return f"{folder}/{stem}" if stem in ("best_model", "final_model", "model") and folder else stem
+    return f"{folder}/{stem}" if stem in ("best_model", "final_model", "model", "ensemble") and folder else stem
 
 
 def _cmd_benchmark(args: argparse.Namespace) -> int:
@@ -304,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved,sbmpc",
                    help="comma-separated policies (default: los, both presets of vo and sbg, and sbmpc)")
     b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
-    b.add_argument("--model", help="a trained SB3 model (.zip) to evaluate beside the baselines")
+    b.add_argument("--model", help="a trained SB3 model (.zip), or an ensemble of them (ENSEMBLE.json, colregs_gym.evaluation.EnsemblePolicy), to evaluate beside the baselines")
     b.add_argument("--model-name", help="the model's label in the tables (default: from its file name)")
     b.add_argument("--shield", metavar="BASELINE",
                    help="evaluate the model behind a safety shield: this baseline (e.g. sbmpc) takes over while "

@@ -252,7 +252,9 @@ def _model(path: str) -> Any:
 
 
 def _is_model(policy: Any) -> bool:
-    return isinstance(policy, str) and (policy.endswith(".zip") or policy.startswith("model:"))
+    from .evaluation import is_model_path
+
+    return isinstance(policy, str) and is_model_path(policy)
 
 
 @dataclass(frozen=True)

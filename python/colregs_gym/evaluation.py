@@ -25,7 +25,8 @@ from .episode import Episode
 from .scenarios import Scenario, ScenarioLike, resolve
 from .sim import Policy, simulate, simulate_many
 
-__all__ = ["evaluate", "evaluate_many", "load_model", "ModelPolicy", "run_episode", "model_runner"]
+__all__ = ["evaluate", "evaluate_many", "load_model", "ModelPolicy", "EnsemblePolicy", "is_model_path", "run_episode",
+           "model_runner", "write_ensemble"]
 
 #: The engines of :func:`evaluate`.
 ENGINES = ("auto", "native", "env")
@@ -45,6 +46,10 @@ class ModelPolicy:
 
     @classmethod
     def load(cls, path: str | os.PathLike, deterministic: bool = True) -> ModelPolicy:
+        """A saved SB3 model (``.zip``), or an ensemble manifest (``.json``, see
+        :class:`EnsemblePolicy`)."""
+        if os.fspath(path).endswith(".json"):
+            return EnsemblePolicy.load(path, deterministic)
         model, obs_rms, env_config = load_model(os.fspath(path))
         name = f"model:{os.path.splitext(os.path.basename(os.fspath(path)))[0]}"
         return cls(model, obs_rms, env_config, name, deterministic)
@@ -57,10 +62,71 @@ class ModelPolicy:
         return a
 
 
-def _is_model_path(policy: Any) -> bool:
+class EnsemblePolicy(ModelPolicy):
+    """Several saved models acting as one: the mean of their actions, each model with its own
+    observation statistics. Behaviour-cloned policies trained from different seeds err in different
+    states, and their mean errs less (docs/results.md, "An ensemble of clones").
+
+    Saved as a manifest ``ENSEMBLE.json``: ``{"members": ["PATH.zip", ...]}``, each path relative to
+    the manifest's folder (:func:`write_ensemble`). Every member must have been trained with the
+    same env config; the ensemble acts with it."""
+
+    def __init__(self, members: Sequence[ModelPolicy], name: str = "ensemble", deterministic: bool = True):
+        if not members:
+            raise _core.invalid_value("members", "[]", "one saved model or more")
+        for i, m in enumerate(members[1:], start=1):
+            if m.env_config != members[0].env_config:
+                raise _core.invalid_value(
+                    f"members[{i}]", f"{m.name} (env config {json.dumps(m.env_config, sort_keys=True)})",
+                    f"the env config of members[0], {members[0].name}: {json.dumps(members[0].env_config, sort_keys=True)}")
+        super().__init__(None, None, members[0].env_config, name, deterministic)
+        self.members = list(members)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike, deterministic: bool = True) -> EnsemblePolicy:
+        path = os.fspath(path)
+        if not os.path.exists(path):
+            raise _core.io_error(path, "no such ensemble manifest")
+        with open(path, encoding="utf-8") as f:
+            try:
+                manifest = json.load(f)
+            except json.JSONDecodeError as e:
+                raise _core.ParseError(f"could not parse {path}: {e}") from None
+        members = manifest.get("members") if isinstance(manifest, dict) else None
+        if not isinstance(members, list) or not members or not all(isinstance(m, str) for m in members):
+            raise _core.invalid_value("members", f"{members!r} in {path}", "a non-empty list of model paths (.zip)")
+        folder = os.path.dirname(os.path.abspath(path))
+        loaded = [ModelPolicy.load(os.path.join(folder, m), deterministic) for m in members]
+        name = f"model:{os.path.splitext(os.path.basename(path))[0]}"
+        return cls(loaded, name, deterministic)
+
+    def __call__(self, obs: np.ndarray) -> Any:
+        return np.mean([m(obs) for m in self.members], axis=0)
+
+
+def write_ensemble(path: str | os.PathLike, members: Sequence[str | os.PathLike]) -> str:
+    """Writes the manifest of an :class:`EnsemblePolicy` at ``path`` (``.json``), the member paths
+    stored relative to its folder; loads it once to check it. Returns the path."""
+    path = os.fspath(path)
+    if not path.endswith(".json"):
+        raise _core.invalid_value("path", path, "a manifest file name ending in .json")
+    folder = os.path.dirname(os.path.abspath(path))
+    rel = [os.path.relpath(os.path.abspath(os.fspath(m)), folder) for m in members]
+    os.makedirs(folder, exist_ok=True)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump({"members": rel}, f, indent=1)
+        f.write("\n")
+    EnsemblePolicy.load(path)
+    return path
+
+
+def is_model_path(policy: Any) -> bool:
+    """Whether ``policy`` names a saved model: a path object, ``MODEL.zip``, an ensemble manifest
+    ``ENSEMBLE.json``, or ``model:PATH``."""
     if isinstance(policy, os.PathLike):
         return True
-    return isinstance(policy, str) and (policy.endswith(".zip") or policy.startswith("model:"))
+    return isinstance(policy, str) and (policy.endswith((".zip", ".json")) or policy.startswith("model:"))
+
 
 
 def _env_episode(scenario: Scenario, act: Callable[[np.ndarray, ColregsEnv], Any], env_config: Mapping[str, Any],
@@ -114,7 +180,7 @@ def evaluate(
     if engine not in ENGINES:
         raise _core.invalid_value("engine", repr(engine), ", ".join(ENGINES))
     sc = resolve(scenario, seed)
-    if isinstance(policy, str) and not _is_model_path(policy):
+    if isinstance(policy, str) and not is_model_path(policy):
         policy = Policy(policy)
     if isinstance(policy, Policy):
         if engine == "env":
@@ -146,7 +212,7 @@ def evaluate(
         episode = _env_episode(sc, sh, cfg, sh.name, seed, scoring)
         sh.end_episode()
         return episode
-    if _is_model_path(policy):
+    if is_model_path(policy):
         path = os.fspath(policy)
         policy = ModelPolicy.load(path.removeprefix("model:"), deterministic)
     elif not isinstance(policy, ModelPolicy) and hasattr(policy, "predict") and not callable(policy):
@@ -175,13 +241,13 @@ def evaluate_many(
     """:func:`evaluate` over many scenarios, in input order. Baselines run natively in parallel over
     ``threads`` cores (0: every core; results do not depend on it); models and callables run one
     after the other through the env."""
-    if isinstance(policy, str) and not _is_model_path(policy):
+    if isinstance(policy, str) and not is_model_path(policy):
         policy = Policy(policy)
     if isinstance(policy, Baseline):
         policy = Policy(policy.policy_name, **policy.params)
     if isinstance(policy, Policy):
         return simulate_many(list(scenarios), policy, threads=threads, scoring=scoring)
-    if _is_model_path(policy):
+    if is_model_path(policy):
         policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"))
     return [evaluate(s, policy, env_config=env_config, scoring=scoring) for s in scenarios]
 

@@ -67,10 +67,10 @@ def _actor(policy: Any, env_config: Mapping[str, Any] | None) -> tuple[dict[str,
     """``(env config, make_act, name)`` for a policy, as :func:`colregs_gym.evaluate` runs it on the
     env: ``make_act()`` gives a fresh ``act(obs, env) -> action`` for one episode."""
     from .baselines import Baseline, baseline
-    from .evaluation import ModelPolicy, _is_model_path
+    from .evaluation import ModelPolicy, is_model_path
     from .sim import Policy
 
-    if isinstance(policy, str) and not _is_model_path(policy):
+    if isinstance(policy, str) and not is_model_path(policy):
         policy = Policy(policy)
     if isinstance(policy, Policy):
         policy = baseline(policy.name, **policy.params)
@@ -85,7 +85,7 @@ def _actor(policy: Any, env_config: Mapping[str, Any] | None) -> tuple[dict[str,
             return lambda obs, env: bl(env)
 
         return cfg, make_bl, bl.policy_name
-    if _is_model_path(policy):
+    if is_model_path(policy):
         policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"))
     if isinstance(policy, ModelPolicy):
         mp = policy

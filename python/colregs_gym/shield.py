@@ -36,7 +36,7 @@ import numpy as np
 
 from . import _core
 from .baselines import Baseline, baseline
-from .evaluation import ModelPolicy, _is_model_path
+from .evaluation import ModelPolicy, is_model_path
 
 __all__ = ["Shielded", "imminent"]
 
@@ -92,7 +92,7 @@ class Shielded:
 
     def __init__(self, policy: Any, fallback: str = "sbmpc", dcpa_m: float = DCPA_M, tcpa_s: float = TCPA_S,
                  env_config: dict | None = None):
-        if _is_model_path(policy):
+        if is_model_path(policy):
             policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"))
         if not (isinstance(policy, ModelPolicy) or callable(policy)):
             raise _core.invalid_value("policy", repr(policy), "a saved SB3 model or a callable obs -> action")

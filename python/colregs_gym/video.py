@@ -55,10 +55,10 @@ def check_video_path(path: str) -> str:
 
 def _env_and_policy(scenario: Scenario, policy: Any, render_config: Mapping[str, Any]) -> tuple[ColregsEnv, Callable]:
     """The env on ``scenario`` and ``act(obs, env)`` for a baseline name or a saved model."""
-    from .evaluation import ModelPolicy, _is_model_path
+    from .evaluation import ModelPolicy, is_model_path
 
     cfg: dict[str, Any]
-    if isinstance(policy, str) and not _is_model_path(policy):
+    if isinstance(policy, str) and not is_model_path(policy):
         bl = baseline(policy)
         bl.reset()
         cfg = {"action": {"kind": "setpoint"}, "decision_steps": 1}
