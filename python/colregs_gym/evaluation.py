@@ -106,17 +106,18 @@ class EnsemblePolicy(ModelPolicy):
 
 def write_ensemble(path: str | os.PathLike, members: Sequence[str | os.PathLike]) -> str:
     """Writes the manifest of an :class:`EnsemblePolicy` at ``path`` (``.json``), the member paths
-    stored relative to its folder; loads it once to check it. Returns the path."""
+    stored relative to its folder, after loading them (a bad member is refused and nothing is
+    written). Returns the path."""
     path = os.fspath(path)
     if not path.endswith(".json"):
         raise _core.invalid_value("path", path, "a manifest file name ending in .json")
+    EnsemblePolicy([ModelPolicy.load(os.fspath(m)) for m in members])  # refuses bad members before writing
     folder = os.path.dirname(os.path.abspath(path))
     rel = [os.path.relpath(os.path.abspath(os.fspath(m)), folder) for m in members]
     os.makedirs(folder, exist_ok=True)
     with open(path, "w", encoding="utf-8") as f:
         json.dump({"members": rel}, f, indent=1)
         f.write("\n")
-    EnsemblePolicy.load(path)
     return path
 
 
@@ -126,7 +127,6 @@ def is_model_path(policy: Any) -> bool:
     if isinstance(policy, os.PathLike):
         return True
     return isinstance(policy, str) and (policy.endswith((".zip", ".json")) or policy.startswith("model:"))
-
 
 
 def _env_episode(scenario: Scenario, act: Callable[[np.ndarray, ColregsEnv], Any], env_config: Mapping[str, Any],

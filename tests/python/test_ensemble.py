@@ -56,6 +56,7 @@ def test_members_trained_with_different_env_configs_are_refused_by_name(tmp_path
     b = _saved(tmp_path, "b", 1, dict(v2, decision_steps=v2.get("decision_steps", 5) + 1))
     with pytest.raises(cg.InvalidValueError, match=r"members\[1\]"):
         write_ensemble(tmp_path / "bad.json", [a, b])
+    assert not (tmp_path / "bad.json").exists()  # nothing written
 
 
 def test_a_bad_manifest_is_refused_with_the_field_and_path(tmp_path):
