@@ -36,7 +36,7 @@ for ((s = 0; s < SEEDS; s++)); do
 done
 wait
 if [ "$ENSEMBLE" -gt 0 ]; then
-  for ((s = 0; s < SEEDS; s++)); do "$PY" training/make_ensemble.py "$OUT/seed-$s"/member-* --out "$OUT/seed-$s"; done
+  for ((s = 0; s < SEEDS; s++)); do "$PY" training/make_ensemble.py "$OUT/seed-$s"/member-*/ --out "$OUT/seed-$s"; done
   "$PY" training/evaluate_seeds.py "$OUT"/seed-* --model-file ensemble.json --out "$OUT/stats"
 else
   "$PY" training/evaluate_seeds.py "$OUT"/seed-* --out "$OUT/stats"
