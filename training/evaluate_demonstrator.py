@@ -34,7 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     from colregs_gym import benchmark
     from colregs_gym.demonstrations import Demonstrator
     from colregs_gym.evaluation import run_episode
-    from colregs_gym.metrics import episode_metrics
+    from colregs_gym.metrics import episode_metrics, validation_row
     from colregs_gym.registration import ENV_IDS
 
     params = json.loads(args.params)
@@ -45,14 +45,9 @@ def main(argv: list[str] | None = None) -> int:
         d.start_episode()
         ms.append(episode_metrics(run_episode(lambda o, e, d=d: d(o, e), s, cfg)))
     row = {
-        "collision_rate": np.mean([m["collision"] for m in ms]),
-        "pass_inside_rcol_rate": np.mean([m["min_range_m"] < 30.0 for m in ms]),
-        "arrival_rate": np.mean([m["arrived"] for m in ms]),
-        "colregs_overall": np.mean([m["overall"] for m in ms]),
-        "max_cross_track_median_m": np.median([m["max_cross_track_m"] for m in ms]),
-        "min_range_median_m": np.median([m["min_range_m"] for m in ms]),
-        "effort_mean_s": np.mean([m["effort"] for m in ms]),
-        "wiggles_mean": np.mean([m["wiggles"] for m in ms]),
+        **validation_row(ms),
+        "pass_inside_rcol_rate": float(np.mean([m["min_range_m"] < 30.0 for m in ms])),
+        "wiggles_mean": float(np.mean([m["wiggles"] for m in ms])),
     }
     gate = "no route gate" if args.no_route_gate else "route gate"
     where = (f"random encounters from seed {args.seed}" if args.suite == "random" else f"{args.suite} encounters")

@@ -129,11 +129,21 @@ def parse_set(items: list[str]) -> dict:
     return out
 
 
+def apply_config_file(cfg: dict, path: str) -> None:
+    """Applies a TOML config over ``cfg``; a top-level ``extends = "OTHER.toml"`` (relative to the
+    file) is applied first, so a config can be another one with a few keys changed."""
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    base = data.pop("extends", None)
+    if base is not None:
+        apply_config_file(cfg, os.path.join(os.path.dirname(os.path.abspath(path)), str(base)))
+    deep_update(cfg, data)
+
+
 def load_config(path: str | None, sets: list[str]) -> dict:
     cfg = copy.deepcopy(DEFAULTS)
     if path:
-        with open(path, "rb") as f:
-            deep_update(cfg, tomllib.load(f))
+        apply_config_file(cfg, path)
     deep_update(cfg, parse_set(sets))
     if cfg["algo"] not in ("ppo", "sac"):
         raise SystemExit(f"train.py: invalid value for `algo`: {cfg['algo']!r} (allowed: ppo, sac)")
@@ -166,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from colregs_gym.evaluation import run_episode
-    from colregs_gym.metrics import episode_metrics
+    from colregs_gym.metrics import episode_metrics, validation_row
     from colregs_gym.sb3 import ColregsVecEnv
 
     torch.set_num_threads(int(cfg["torch_threads"]))
@@ -273,17 +283,7 @@ def main(argv: list[str] | None = None) -> int:
                 self._record(row, vnorm)
                 return
             ms = [episode_metrics(run_episode(act, s, env_config)) for s in scenarios]
-            row = {
-                "timesteps": self.num_timesteps,
-                "collision_rate": float(np.mean([m["collision"] for m in ms])),
-                "goal_rate": float(np.mean([m["goal"] for m in ms])),
-                "arrival_rate": float(np.mean([m["arrived"] for m in ms])),
-                "colregs_overall": float(np.mean([m["overall"] for m in ms])),
-                "min_range_median_m": float(np.median([m["min_range_m"] for m in ms])),
-                "max_cross_track_median_m": float(np.median([m["max_cross_track_m"] for m in ms])),
-                "effort_mean_s": float(np.mean([m["effort"] for m in ms])),
-                "seconds": time.monotonic() - t0,
-            }
+            row = {"timesteps": self.num_timesteps, **validation_row(ms), "seconds": time.monotonic() - t0}
             self._record(row, vnorm)
 
         def _record(self, row: dict, vnorm: VecNormalize) -> None:

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from . import _core, scenarios
+from .evaluation import is_model_path
 
 __all__ = ["main"]
 
@@ -57,15 +58,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 _PLOT_FORMATS = (".png", ".svg", ".pdf")
 
 
-def _is_model(policy: str) -> bool:
-    from .evaluation import is_model_path
-
-    return is_model_path(policy)
-
-
 def _check_policy(policy: str) -> None:
     """A baseline name the core knows, or a saved model file that exists."""
-    if _is_model(policy):
+    if is_model_path(policy):
         path = policy.removeprefix("model:")
         if not os.path.isfile(path):
             raise _core.io_error(path, "no such model file")

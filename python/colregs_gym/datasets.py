@@ -44,7 +44,7 @@ import numpy as np
 
 from . import _core, scenarios
 from .episode import Episode
-from .evaluation import evaluate_many
+from .evaluation import evaluate_many, is_model_path
 from .scenarios import Scenario
 
 __all__ = ["SCHEMA", "FORMATS", "BACKENDS", "SHARD_SIZE", "generate", "load", "iter_records", "suite_scenario", "output_format",
@@ -252,8 +252,6 @@ def _model(path: str) -> Any:
 
 
 def _is_model(policy: Any) -> bool:
-    from .evaluation import is_model_path
-
     return isinstance(policy, str) and is_model_path(policy)
 
 

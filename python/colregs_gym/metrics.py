@@ -9,7 +9,7 @@ import numpy as np
 
 from .episode import Episode
 
-__all__ = ["episode_metrics", "RULES", "ROUTE_RETURN_S"]
+__all__ = ["episode_metrics", "validation_row", "RULES", "ROUTE_RETURN_S"]
 
 #: The COLREGs scores reported per rule, in table order.
 RULES = ("S8", "S13", "S14", "S15", "S16", "S17")
@@ -87,3 +87,19 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         for r in RULES:
             m[r] = math.nan
     return m
+
+
+def validation_row(ms: list[dict[str, Any]]) -> dict[str, float]:
+    """The figures of a set of episodes (:func:`episode_metrics` each) that ``training/train.py``
+    writes to its ``eval.csv`` and selects a checkpoint by: the collision, goal and arrival rates,
+    the mean COLREGs overall score, the median closest range and largest |cross-track|, and the
+    mean control effort."""
+    return {
+        "collision_rate": float(np.mean([m["collision"] for m in ms])),
+        "goal_rate": float(np.mean([m["goal"] for m in ms])),
+        "arrival_rate": float(np.mean([m["arrived"] for m in ms])),
+        "colregs_overall": float(np.mean([m["overall"] for m in ms])),
+        "min_range_median_m": float(np.median([m["min_range_m"] for m in ms])),
+        "max_cross_track_median_m": float(np.median([m["max_cross_track_m"] for m in ms])),
+        "effort_mean_s": float(np.mean([m["effort"] for m in ms])),
+    }

@@ -52,3 +52,19 @@ def test_env_path_integrates_the_same_effort_as_simulate(spec):
     got, want = episode_metrics(ep)["effort"], episode_metrics(ref)["effort"]
     assert want > 1.0
     assert got == pytest.approx(want, rel=1e-9)
+
+
+def test_the_validation_row_aggregates_the_episode_metrics():
+    """train.py's eval.csv row (and evaluate_demonstrator.py's line): rates and means over the episodes,
+    medians for the closest range and the largest cross-track; three hand-made episodes."""
+    from colregs_gym.metrics import validation_row
+
+    ms = [
+        {"collision": True, "goal": False, "arrived": False, "overall": 0.0, "min_range_m": 5.0, "max_cross_track_m": 10.0, "effort": 90.0},
+        {"collision": False, "goal": True, "arrived": False, "overall": 0.3, "min_range_m": 150.0, "max_cross_track_m": 200.0, "effort": 180.0},
+        {"collision": False, "goal": True, "arrived": True, "overall": 0.6, "min_range_m": 60.0, "max_cross_track_m": 40.0, "effort": 270.0},
+    ]
+    assert validation_row(ms) == pytest.approx({
+        "collision_rate": 1 / 3, "goal_rate": 2 / 3, "arrival_rate": 1 / 3, "colregs_overall": 0.3,
+        "min_range_median_m": 60.0, "max_cross_track_median_m": 40.0, "effort_mean_s": 180.0,
+    })

@@ -114,3 +114,7 @@ def test_every_single_agent_config_is_valid():
     assert cfg["pretrain"]["fix_obs_stats"] is True
     for name in ("ppo.toml", "sac.toml", "smoke.toml"):
         assert train.load_config(os.path.join(ROOT, "training", "configs", name), [])["pretrain"]["episodes"] == 0
+    # bc.toml `extends` ppo-bc.toml: the same config but for the steps (its one frozen rollout).
+    bc = train.load_config(os.path.join(ROOT, "training", "configs", "bc.toml"), [])
+    assert bc["total_timesteps"] == 4096 and bc["total_timesteps"] < bc["pretrain"]["critic_warmup_steps"]
+    assert {**bc, "total_timesteps": cfg["total_timesteps"]} == cfg
