@@ -325,6 +325,21 @@ pub enum Mode {
     ObstacleAvoidance,
 }
 
+/// Whether a target's observed position and velocity are finite (an unusable one is ignored).
+fn usable(o: &Observed) -> bool {
+    o.position.x.is_finite()
+        && o.position.y.is_finite()
+        && o.velocity.x.is_finite()
+        && o.velocity.y.is_finite()
+}
+
+/// Whether the own ship at `p` with velocity `v` brings target `o` (at its present velocity) inside
+/// `inner` of it ahead, within `horizon` seconds.
+fn enters(p: Vec2, v: Vec2, o: &Observed, inner: f64, horizon: f64) -> bool {
+    let c = cpa(p, v, o.position, o.velocity);
+    c.t_cpa > 0.0 && c.t_cpa <= horizon && c.d_cpa < inner
+}
+
 /// `σ` and `σ̇` (eqs. 4.1, 4.3): `p`, `p_o` positions, `v` the own velocity under path following,
 /// `v_o` the obstacle's velocity. `σ̇ = 0` when the positions coincide.
 #[inline]
@@ -470,12 +485,6 @@ impl SetBasedGuidance {
         let n = others.len();
         self.parent.clear();
         self.parent.extend(0..n);
-        let usable = |o: &Observed| {
-            o.position.x.is_finite()
-                && o.position.y.is_finite()
-                && o.velocity.x.is_finite()
-                && o.velocity.y.is_finite()
-        };
         // With `overtaken_stand_on`, a vessel overtaking the own ship is stood on and watched by
         // the net on its own: merged with a target ahead, the cluster's centre fell beside the
         // own ship and Algorithm 2 released it on the cluster's mean motion (random seeds 21, 75,
@@ -898,17 +907,9 @@ impl SetBasedGuidance {
         let clear = |psi: f64| {
             let v = colregs_env::frame::unit(psi) * speed;
             input.others.iter().all(|o| {
-                let usable = o.position.x.is_finite()
-                    && o.position.y.is_finite()
-                    && o.velocity.x.is_finite()
-                    && o.velocity.y.is_finite();
                 let stood_on =
                     standing.is_some_and(|a| a.anchor == o.id || a.members.contains(&o.id));
-                if !usable || stood_on {
-                    return true;
-                }
-                let c = cpa(p, v, o.position, o.velocity);
-                !(c.t_cpa > 0.0 && c.t_cpa <= horizon && c.d_cpa < inner)
+                !usable(o) || stood_on || !enters(p, v, o, inner, horizon)
             })
         };
         if !(sp.psi_d.is_finite() && speed.is_finite()) || clear(sp.psi_d) {
@@ -970,10 +971,7 @@ impl SetBasedGuidance {
                         .others
                         .iter()
                         .filter(|o| o.id == a.anchor || a.members.contains(&o.id))
-                        .any(|o| {
-                            let c = cpa(p, v, o.position, o.velocity);
-                            c.t_cpa > 0.0 && c.d_cpa < inner
-                        });
+                        .any(|o| enters(p, v, o, inner, f64::INFINITY));
                     if close {
                         psi = a.net_course;
                     }
@@ -1355,7 +1353,7 @@ mod tests {
         assert!((checked(&p, &[ahead, beside], 0.0) + 25.0).abs() < 1e-9);
         // The thesis preset has no check.
         let t = SetBasedGuidance::new(SbgParams::thesis()).unwrap();
-        assert_eq!(t.params().clear_time_s, 0.0);
+        assert_eq!(checked(&t, &[ahead], 0.0), 0.0);
     }
 
     #[test]

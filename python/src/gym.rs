@@ -495,10 +495,7 @@ impl PyBatchEnv {
         seed: Option<u64>,
         case: Option<usize>,
     ) -> PyResult<()> {
-        let n = self.inner.num_envs();
-        if i >= n {
-            return Err(to_py(EnvError::invalid("env index", i, format!("0..{n}"))));
-        }
+        self.env(i)?; // the index, checked before the buffer slice below
         let d = self.inner.obs_dim();
         let b = self.buffers.as_ref().ok_or_else(unbound)?;
         let inner = &mut self.inner;
