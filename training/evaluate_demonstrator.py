@@ -39,14 +39,15 @@ def main(argv: list[str] | None = None) -> int:
 
     params = json.loads(args.params)
     cfg = dict(ENV_IDS["colregs_gym/Encounter-v2"])
+    d = Demonstrator(args.expert, route_gate=not args.no_route_gate, params=params)
     ms = []
     for s in benchmark.suite_scenarios(args.suite, n_random=args.n, seed=args.seed):
-        d = Demonstrator(args.expert, route_gate=not args.no_route_gate, params=params)
         d.start_episode()
-        ms.append(episode_metrics(run_episode(lambda o, e, d=d: d(o, e), s, cfg)))
+        ms.append(episode_metrics(run_episode(d, s, cfg)))
     row = {
         **validation_row(ms),
-        "pass_inside_rcol_rate": float(np.mean([m["min_range_m"] < 30.0 for m in ms])),
+        # As training/evaluate_seeds.py counts it: a pass inside R_col = 30 m, or contact.
+        "pass_inside_rcol_rate": float(np.mean([bool(m["collision"]) or m["min_range_m"] < 30.0 for m in ms])),
         "wiggles_mean": float(np.mean([m["wiggles"] for m in ms])),
     }
     gate = "no route gate" if args.no_route_gate else "route gate"
