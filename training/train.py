@@ -368,7 +368,7 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     rollouts' collisions and goals) into `out`. Returns the (normalised) demonstrations and labels."""
     import numpy as np
 
-    from colregs_gym.demonstrations import Demonstrator, clone, collect, normalise
+    from colregs_gym.demonstrations import Demonstrator, clone, collect
     from colregs_gym.sb3 import FixedRunningMeanStd
 
     pre = cfg["pretrain"]
@@ -393,14 +393,21 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     data = collect(env_config, expert, int(pre["episodes"]), seed)
     check_held_out(data)
     obs, actions = data["obs"], data["actions"]
+    # The demonstrations' statistics become the env's before anything is fitted, and the actor is
+    # fitted on what VecNormalize then feeds it: normalised observations, or the raw ones with
+    # vecnormalize.norm_obs = false.
     mean, var = obs.mean(axis=0).astype(np.float64), obs.var(axis=0).astype(np.float64)
-    clip = float(cfg["vecnormalize"]["clip_obs"])
+    if pre["fix_obs_stats"]:
+        venv.obs_rms = FixedRunningMeanStd(mean, var, float(len(obs)))
+    else:
+        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = mean, var, float(len(obs))
+    prep = venv.normalize_obs
     rows = []
 
     def fit(round_: int, d: dict) -> None:
         # DAgger's rounds continue from the fitted actor: a few passes over the aggregate suffice.
         epochs = int(pre["epochs"] if round_ == 0 else pre["dagger_epochs"])
-        losses = clone(model.policy, normalise(obs, mean, var, clip), actions, epochs=epochs,
+        losses = clone(model.policy, prep(obs), actions, epochs=epochs,
                        lr=float(pre["learning_rate"]), batch_size=int(pre["batch_size"]), seed=seed + round_)
         row = {"round": round_, "rows": len(obs), "episodes": len(d["collision"]),
                "collision_rate": float(np.mean(d["collision"])), "goal_rate": float(np.mean(d["goal"])),
@@ -415,7 +422,7 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     for r in range(1, int(pre["dagger_rounds"]) + 1):
 
         def learner(o: np.ndarray) -> np.ndarray:
-            a, _ = model.policy.predict(normalise(o[None, :], mean, var, clip), deterministic=True)
+            a, _ = model.policy.predict(prep(o[None, :]), deterministic=True)
             return a[0]
 
         d = collect(env_config, expert, int(pre["dagger_episodes"]), seed + r, policy=learner,
@@ -424,15 +431,11 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
         obs = np.concatenate([obs, d["obs"]])
         actions = np.concatenate([actions, d["actions"]])
         fit(r, d)
-    if pre["fix_obs_stats"]:
-        venv.obs_rms = FixedRunningMeanStd(mean, var, float(len(data["obs"])))
-    else:
-        venv.obs_rms.mean, venv.obs_rms.var, venv.obs_rms.count = mean, var, float(len(data["obs"]))
     with open(os.path.join(out, "pretrain.csv"), "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    return normalise(obs, mean, var, clip), actions
+    return prep(obs), actions
 
 
 def _registered_kwargs(env_id: str) -> dict:

@@ -35,7 +35,7 @@ from . import _core
 from .baselines import Baseline, baseline
 from .env import ColregsEnv
 
-__all__ = ["Demonstrator", "collect", "normalise", "Cloner", "clone", "PATH_FOLLOWING"]
+__all__ = ["Demonstrator", "collect", "Cloner", "clone", "PATH_FOLLOWING"]
 
 #: The continuous action of pure LOS path following at cruise speed.
 PATH_FOLLOWING = np.zeros(2, dtype=np.float32)
@@ -180,12 +180,6 @@ def collect(
         "scenarios": names,
         "expert_share": (expert.expert_steps - e0) / labelled if labelled else 0.0,
     }
-
-
-def normalise(obs: np.ndarray, mean: np.ndarray, var: np.ndarray, clip: float, eps: float = 1e-8) -> np.ndarray:
-    """Observations normalised as SB3's ``VecNormalize.normalize_obs`` does with these statistics:
-    ``clip((obs − mean) / √(var + eps), −clip, clip)``, as float32."""
-    return np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip).astype(np.float32)
 
 
 class Cloner:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from colregs_gym import _core
-from colregs_gym.demonstrations import PATH_FOLLOWING, Demonstrator, collect, normalise
+from colregs_gym.demonstrations import PATH_FOLLOWING, Demonstrator, collect
 from colregs_gym.env import ColregsEnv
 
 # The thesis head-on situation: short episodes (the own ship meets one target and arrives).
@@ -124,22 +124,6 @@ def test_bad_arguments_are_refused_by_name():
         collect({**HEAD_ON, "action": {"kind": "discrete"}}, Demonstrator("vo"), n_episodes=1, seed=0)
     with pytest.raises(ValueError, match="nope"):
         Demonstrator("nope")
-
-
-def test_normalise_matches_vecnormalize():
-    sb3 = pytest.importorskip("stable_baselines3")
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
-
-    rng = np.random.default_rng(0)
-    obs = rng.normal(3.0, 2.0, size=(500, 4)).astype(np.float32)
-    obs[:, 3] = 1.0  # a constant feature: variance 0
-    mean, var = obs.mean(0).astype(np.float64), obs.var(0).astype(np.float64)
-    import gymnasium as gym
-
-    vn = VecNormalize(DummyVecEnv([lambda: gym.make("CartPole-v1")]), clip_obs=10.0)
-    vn.obs_rms.mean, vn.obs_rms.var = mean, var
-    assert sb3 is not None
-    np.testing.assert_allclose(normalise(obs, mean, var, 10.0), vn.normalize_obs(obs), rtol=1e-6, atol=1e-6)
 
 
 def test_clone_fits_the_mean_action_to_the_labels():

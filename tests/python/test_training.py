@@ -101,14 +101,47 @@ def test_demonstrator_scoring_takes_a_suite_and_checks_the_expert_parameters():
     assert bad.returncode != 0 and "d_safe_m" in bad.stderr
 
 
-def test_every_single_agent_config_is_valid():
-    """The shipped configs load with no unknown key (the warm start's `[pretrain]` table included)."""
+def _train_module():
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("train", os.path.join(ROOT, "training", "train.py"))
     assert spec is not None and spec.loader is not None
     train = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(train)
+    return train
+
+
+@pytest.mark.parametrize("norm_obs", [True, False])
+def test_the_warm_start_fits_the_actor_on_what_vecnormalize_feeds_it(tmp_path, norm_obs):
+    """The clone's inputs are the demonstrations as VecNormalize passes them to the policy: with
+    norm_obs, clip((obs - mean) / sqrt(var + 1e-8), -clip_obs, clip_obs) with the demonstrations'
+    own mean and variance (SB3's VecNormalize.normalize_obs, epsilon 1e-8); without, the raw ones."""
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from colregs_gym.demonstrations import Demonstrator, collect
+    from colregs_gym.sb3 import ColregsVecEnv
+
+    train = _train_module()
+    sets = ["pretrain.episodes=2", "pretrain.dagger_rounds=0", "pretrain.epochs=1", f"vecnormalize.norm_obs={str(norm_obs).lower()}"]
+    cfg = train.load_config(os.path.join(ROOT, "training", "configs", "smoke.toml"), sets)
+    venv = VecNormalize(ColregsVecEnv(cfg["env_id"], num_envs=1, seed=0), norm_obs=norm_obs, clip_obs=cfg["vecnormalize"]["clip_obs"])
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+    fitted, labels = train.warm_start(model, venv, cfg, str(tmp_path), quiet=True)
+    # The same demonstrations, collected again from the same seed.
+    env_config = {**train._registered_kwargs(cfg["env_id"]), **cfg["env"]}
+    raw = collect(env_config, Demonstrator(cfg["pretrain"]["expert"]), 2, int(cfg["pretrain"]["seed"]) + 1000 * int(cfg["seed"]))
+    np.testing.assert_array_equal(labels, raw["actions"])
+    obs = raw["obs"].astype(np.float64)
+    normalised = np.clip((obs - obs.mean(0)) / np.sqrt(obs.var(0) + 1e-8), -10.0, 10.0)
+    np.testing.assert_allclose(fitted, normalised if norm_obs else obs, rtol=1e-5, atol=1e-5)
+    assert np.abs(normalised - obs).max() > 0.5  # the two cases differ
+
+
+def test_every_single_agent_config_is_valid():
+    """The shipped configs load with no unknown key (the warm start's `[pretrain]` table included)."""
+    train = _train_module()
     cfg = train.load_config(os.path.join(ROOT, "training", "configs", "ppo-bc.toml"), [])
     assert cfg["pretrain"]["episodes"] > 0 and cfg["pretrain"]["expert"] == "sbmpc:improved"
     assert cfg["pretrain"]["fix_obs_stats"] is True
