@@ -21,7 +21,7 @@ import numpy as np
 from . import scenarios
 from .episode import Episode
 from .evaluation import evaluate_many
-from .metrics import RULES, episode_metrics
+from .metrics import RULES, episode_metrics, score_losses
 from .scenarios import Scenario
 
 __all__ = ["DEFAULT_METHODS", "SUITES", "DEFAULT_SUITES", "COASTAL_RANDOM", "COASTAL_RANDOM_CONFIG", "suite_scenarios", "run_benchmark", "summarise", "format_table", "format_markdown"]
@@ -293,18 +293,36 @@ def format_markdown(summary: list[dict[str, Any]], suite: str) -> str:
     return "\n".join(lines)
 
 
+def format_losses_markdown(losses: list[dict[str, Any]], suite: str) -> str:
+    """A Markdown table of one suite's :func:`colregs_gym.metrics.score_losses` rows: per method,
+    what set the episodes' overall COLREGs score and the points it cost."""
+    head = ["method", "set by", "episodes", "share", "points lost per episode", "of which with both roles",
+            "its r_maneuver median [m]", "its r_cpa median [m]"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in losses:
+        if r["suite"] == suite:
+            cells = [r["method"], r["bottleneck"], str(r["episodes"]), f"{r['share']:.3f}", f"{r['points_lost']:.3f}",
+                     f"{r['points_lost_both_roles']:.3f}", _fmt(r["r_maneuver_median_m"]), _fmt(r["r_cpa_median_m"])]
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def _finite_or_none(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return [{k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in r.items()} for r in rows]
 
 
 def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> list[str]:
     """Writes ``episodes.csv``, ``summary.csv``, ``summary.json`` (strict JSON: null where a figure
-    does not apply or is infinite), ``summary.md`` (a Markdown table per suite) and plots into ``out_dir``."""
+    does not apply or is infinite), ``summary.md`` (a Markdown table per suite), ``losses.csv`` and
+    ``losses.md`` (where each method's COLREGs points go: :func:`colregs_gym.metrics.score_losses`)
+    and plots into ``out_dir``."""
     os.makedirs(out_dir, exist_ok=True)
     written = []
     rows = result["rows"]
     summary = summarise(rows)
-    for name, data in (("episodes.csv", rows), ("summary.csv", summary)):
+    losses = score_losses(rows)
+    tables = [("episodes.csv", rows), ("summary.csv", summary)] + ([("losses.csv", losses)] if losses else [])
+    for name, data in tables:
         path = os.path.join(out_dir, name)
         with open(path, "w", newline="", encoding="utf-8") as f:
             w = csv.DictWriter(f, fieldnames=list(data[0].keys()))
@@ -323,6 +341,15 @@ def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> l
     with open(path, "w", encoding="utf-8") as f:
         f.write("\n\n".join(f"### {suite}\n\n{format_markdown(summary, suite)}" for suite in suites) + "\n")
     written.append(path)
+    if losses:
+        path = os.path.join(out_dir, "losses.md")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("Where the COLREGs points go: the pair and rule that set each episode's overall score (the "
+                    "minimum over pairs and rules), and the points lost to it per episode (per method they add "
+                    "up to 1 - the mean overall score), of which in episodes where the own ship was give-way to "
+                    "one target and stand-on for another.\n\n")
+            f.write("\n\n".join(f"### {suite}\n\n{format_losses_markdown(losses, suite)}" for suite in suites) + "\n")
+        written.append(path)
     if plots:
         try:
             from . import plots as _plots

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from .episode import Episode
 
-__all__ = ["episode_metrics", "validation_row", "RULES", "ROUTE_RETURN_S"]
+__all__ = ["episode_metrics", "validation_row", "bottleneck", "score_losses", "RULES", "ROUTE_RETURN_S"]
 
 #: The COLREGs scores reported per rule, in table order.
 RULES = ("S8", "S13", "S14", "S15", "S16", "S17")
@@ -39,6 +40,96 @@ def _cross_track_after_clear(ep: Episode) -> float:
     return float(abs(ep.cross_track[k]))
 
 
+#: Two rule scores this close count as a tie in :func:`bottleneck`.
+_TIE = 1e-12
+
+
+#: The reference's default R_col [m]: a pass inside it is scored as a collision (reference §2).
+R_COL_M = 30.0
+
+
+def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> dict[str, Any]:
+    """What set an episode's overall COLREGs score (the minimum of every pair's applicable rule
+    scores, 0 on hull contact; reference §7).
+
+    Returns ``{"bottleneck": label, "pair": index or None, "r_maneuver_m": ..., "r_cpa_m": ...,
+    "both_roles": bool}`` (the two ranges of that pair, NaN where there is none; ``both_roles``: the
+    own ship was give-way to one target and stand-on for another in the episode, where the
+    reference's first manoeuvre after ``t_detect`` counts against the stand-on pair whatever target
+    it was for). ``label`` is ``"contact"`` for hull
+    contact (the report zeroes every score), ``"inside R_col"`` when the lowest pair passed inside
+    ``r_col_m`` (the report zeroes its scores, reference §2), ``"<situation> <rules>"`` for the lowest pair
+    otherwise, with every one of its rules at the minimum joined by ``/`` (``"CR-SO S15/S17"``: a
+    stand-on crossing's S15 is its S17), ``"none"`` when no rule applies (overall 1), and ``""``
+    without a report. Of pairs that tie, the first in target order is named.
+    """
+    out: dict[str, Any] = {"bottleneck": "", "pair": None, "r_maneuver_m": math.nan, "r_cpa_m": math.nan,
+                           "both_roles": False}
+    if report is None:
+        return out
+    roles = {p.get("role") for p in report.get("pairs", [])}
+    out["both_roles"] = {"give-way", "stand-on"} <= roles
+    if report.get("collision"):
+        out["bottleneck"] = "contact"
+        return out
+    low, at = math.inf, None
+    for i, p in enumerate(report.get("pairs", [])):
+        for rule in RULES:
+            v = p.get("scores", {}).get(rule)
+            if v is not None and v < low - _TIE:
+                low, at = float(v), i
+    if at is None:
+        out["bottleneck"] = "none"
+        return out
+    p = report["pairs"][at]
+    r_man = p.get("r_maneuver_m")
+    out.update(pair=at, r_maneuver_m=math.nan if r_man is None else float(r_man), r_cpa_m=float(p["r_cpa_m"]))
+    if low == 0.0 and p["r_cpa_m"] < r_col_m and all(
+        p["scores"].get(r) in (None, 0.0) for r in RULES
+    ):
+        out["bottleneck"] = "inside R_col"
+        return out
+    tied = [r for r in RULES if p["scores"].get(r) is not None and p["scores"][r] <= low + _TIE]
+    out["bottleneck"] = f"{p['situation']} {'/'.join(tied)}"
+    return out
+
+
+def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "method")) -> list[dict[str, Any]]:
+    """Where the COLREGs points of a set of episodes go: for each group of ``rows``
+    (:func:`episode_metrics` each, grouped by ``keys``) and each :func:`bottleneck` label, the
+    episodes it set the score of, their share, the points lost to it per episode of the group
+    (``Σ (1 − overall) / n``: over the labels these add up to 1 − the group's mean overall score),
+    the share of those points lost in episodes where the own ship had both roles, and the
+    bottleneck pair's median manoeuvre range and closest range. Episodes without a score
+    (NaN overall) are left out. Rows sorted by group, then by points lost."""
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for r in rows:
+        if not math.isnan(r["overall"]):
+            groups.setdefault(tuple(r[k] for k in keys), []).append(r)
+    out = []
+    for g, rs in groups.items():
+        n = len(rs)
+        labels: dict[str, list[dict[str, Any]]] = {}
+        for r in rs:
+            labels.setdefault(r["bottleneck"], []).append(r)
+        part = []
+        for label, ls in labels.items():
+            man = [x["bottleneck_r_maneuver_m"] for x in ls if not math.isnan(x["bottleneck_r_maneuver_m"])]
+            cpa = [x["bottleneck_r_cpa_m"] for x in ls if not math.isnan(x["bottleneck_r_cpa_m"])]
+            part.append({
+                **dict(zip(keys, g, strict=True)),
+                "bottleneck": label,
+                "episodes": len(ls),
+                "share": len(ls) / n,
+                "points_lost": float(sum(1.0 - x["overall"] for x in ls) / n),
+                "points_lost_both_roles": float(sum(1.0 - x["overall"] for x in ls if x["both_roles"]) / n),
+                "r_maneuver_median_m": float(np.median(man)) if man else math.nan,
+                "r_cpa_median_m": float(np.median(cpa)) if cpa else math.nan,
+            })
+        out += sorted(part, key=lambda x: (-x["points_lost"], x["bottleneck"]))
+    return out
+
+
 def episode_metrics(ep: Episode) -> dict[str, Any]:
     """Outcome and quality figures of one episode.
 
@@ -54,6 +145,8 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
       (``Episode.effort_s``, from the core).
     * ``wiggles``: heading reversals (from the COLREGs report when present).
     * ``overall`` and ``S8`` ... ``S17``: the episode's COLREGs scores (min over pairs), when reported.
+    * ``bottleneck``, ``both_roles``, ``bottleneck_r_maneuver_m``, ``bottleneck_r_cpa_m``: what set
+      ``overall`` (:func:`bottleneck`).
     """
     # The core integrates the effort over every simulation step (NaN for an episode file without it).
     effort = float(ep.effort_s) if ep.effort_s is not None else math.nan
@@ -86,6 +179,11 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         m["wiggles"] = -1
         for r in RULES:
             m[r] = math.nan
+    b = bottleneck(rep)
+    m["bottleneck"] = b["bottleneck"]
+    m["both_roles"] = b["both_roles"]
+    m["bottleneck_r_maneuver_m"] = b["r_maneuver_m"]
+    m["bottleneck_r_cpa_m"] = b["r_cpa_m"]
     return m
 
 

@@ -1,6 +1,7 @@
 """The benchmark runner: suites, summaries and outputs."""
 
 import json
+import math
 
 import pytest
 
@@ -25,6 +26,8 @@ def test_thesis_suite_with_path_following_collides_every_time(tmp_path):
     md = (tmp_path / "summary.md").read_text()
     assert "### thesis" in md and "| los | 5 | 1.000 |" in md
     assert any(f.endswith("episodes.csv") for f in files)
+    # Every episode is a hull contact, which zeroes the score: contact takes all the points.
+    assert "| los | contact | 5 | 1.000 | 1.000 |" in (tmp_path / "losses.md").read_text()
 
 
 def test_suites_and_errors():
@@ -68,3 +71,85 @@ def test_the_validation_row_aggregates_the_episode_metrics():
         "collision_rate": 1 / 3, "goal_rate": 2 / 3, "arrival_rate": 1 / 3, "colregs_overall": 0.3,
         "min_range_median_m": 60.0, "max_cross_track_median_m": 40.0, "effort_mean_s": 180.0,
     })
+
+
+_ROLES = {"HO": "give-way", "OT-GW": "give-way", "CR-GW": "give-way", "OT-SO": "stand-on", "CR-SO": "stand-on", "none": "none"}
+
+
+def _pair(situation, r_cpa, r_man, **scores):
+    return {"situation": situation, "role": _ROLES[situation], "r_cpa_m": r_cpa, "r_maneuver_m": r_man,
+            "scores": {"safety": 0.9, **scores}}
+
+
+def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
+    """Hand-made reports (reference §7: overall = the minimum over pairs and rules, 0 on contact)."""
+    from colregs_gym.metrics import bottleneck
+
+    rep = {"collision": False, "overall": 0.5, "pairs": [
+        _pair("HO", 190.0, 1500.0, S8=0.9, S14=0.7),
+        _pair("CR-SO", 140.0, 900.0, S8=0.8, S15=0.5, S17=0.5),   # S15 of a stand-on crossing is its S17
+        _pair("OT-GW", 170.0, None, S8=0.6, S13=0.5, S16=0.55),   # ties pair 1: the first is named
+    ]}
+    assert bottleneck(rep) == {"bottleneck": "CR-SO S15/S17", "pair": 1, "r_maneuver_m": 900.0, "r_cpa_m": 140.0,
+                               "both_roles": True}
+    rep["pairs"][1]["scores"]["S17"] = 0.52
+    assert bottleneck(rep)["bottleneck"] == "CR-SO S15"
+    # A pass inside R_col (30 m): the report zeroes that pair's scores.
+    rep["pairs"][0] = _pair("HO", 20.0, 400.0, S8=0.0, S14=0.0)
+    assert bottleneck(rep)["bottleneck"] == "inside R_col"
+    # The same zeros at 40 m are the rules' own.
+    rep["pairs"][0]["r_cpa_m"] = 40.0
+    assert bottleneck(rep)["bottleneck"] == "HO S8/S14"
+    assert bottleneck({**rep, "collision": True})["bottleneck"] == "contact"
+    assert bottleneck({"collision": False, "overall": 1.0, "pairs": [_pair("none", 800.0, None)]})["bottleneck"] == "none"
+    assert bottleneck(None)["bottleneck"] == ""
+    # Give-way to both targets: one role only.
+    assert not bottleneck({"collision": False, "overall": 0.5, "pairs": [rep["pairs"][0], rep["pairs"][2]]})["both_roles"]
+    assert math.isnan(bottleneck(None)["r_cpa_m"])
+
+
+def test_score_losses_add_up_to_the_points_the_mean_score_misses():
+    """Three hand-made episodes of one method: overall 0.5 and 0.8 set by a stand-on crossing, 0 by
+    contact; the mean score is 0.4333, so 0.5667 is lost: 0.7/3 to the crossing, 1/3 to contact."""
+    from colregs_gym.metrics import score_losses
+
+    def row(overall, label, r_man, both=False):
+        return {"suite": "random", "method": "m", "overall": overall, "bottleneck": label, "both_roles": both,
+                "bottleneck_r_maneuver_m": r_man, "bottleneck_r_cpa_m": math.nan if label == "contact" else 150.0}
+
+    rows = [row(0.5, "CR-SO S15/S17", 900.0, both=True), row(0.8, "CR-SO S15/S17", 700.0), row(0.0, "contact", math.nan),
+            {**row(math.nan, "", math.nan), "method": "m"}]  # no score: left out
+    got = score_losses(rows)
+    assert [(r["bottleneck"], r["episodes"]) for r in got] == [("contact", 1), ("CR-SO S15/S17", 2)]
+    assert got[0]["points_lost"] == pytest.approx(1 / 3) and got[0]["share"] == pytest.approx(1 / 3)
+    assert got[1]["points_lost"] == pytest.approx(0.7 / 3) and got[1]["points_lost_both_roles"] == pytest.approx(0.5 / 3)
+    assert got[1]["r_maneuver_median_m"] == pytest.approx(800.0) and got[1]["r_cpa_median_m"] == 150.0
+    assert math.isnan(got[0]["r_maneuver_median_m"])
+    assert sum(r["points_lost"] for r in got) == pytest.approx(1 - (0.5 + 0.8 + 0.0) / 3)
+
+
+def test_each_episodes_bottleneck_names_a_rule_at_its_overall_score():
+    """On real episodes: the named pair's named rules score the report's overall score, and the
+    points lost per method add up to 1 - its mean score in the summary."""
+    from colregs_gym.metrics import score_losses
+
+    res = benchmark.run_benchmark(["random"], ["sbmpc:improved", "vo:improved"], n_random=12, progress=False)
+    labels = set()
+    for (_, _), eps in res["episodes"].items():
+        for ep in eps:
+            rep = ep.colregs
+            m = [r for r in res["rows"] if r["scenario"] == ep.scenario.name and r["method"] == ep.policy][0]
+            labels.add(m["bottleneck"])
+            if m["bottleneck"] in ("contact", "inside R_col"):
+                assert rep["overall"] == 0.0
+                continue
+            situation, rules = m["bottleneck"].split(" ")
+            pair = [p for p in rep["pairs"] if p["r_cpa_m"] == m["bottleneck_r_cpa_m"]][0]
+            assert pair["situation"] == situation
+            for r in rules.split("/"):
+                assert pair["scores"][r] == pytest.approx(rep["overall"], abs=1e-12)
+    assert len(labels) > 1
+    summary = benchmark.summarise(res["rows"])
+    for s in summary:
+        lost = sum(r["points_lost"] for r in score_losses(res["rows"]) if r["method"] == s["method"])
+        assert lost == pytest.approx(1 - s["overall_mean"])
