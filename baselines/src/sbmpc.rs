@@ -67,7 +67,7 @@
 //! * **Rule 17 stand-on.** The paper's cost has no stand-on term: it gives way to everything. Here,
 //!   for a target the own ship stands on for (crossing from port, being overtaken) the target is left
 //!   out of the hazard, and every behaviour other than the nominal one at `P = 1` costs
-//!   `weight_stand_on`, until the give-way vessel is evidently not acting (Rule 17(a)(ii)): the range
+//!   `weight_stand_on` (a change of speed alone `stand_on_speed_share` of it), until the give-way vessel is evidently not acting (Rule 17(a)(ii)): the range
 //!   is `stand_on_range_m` or less, or the CPA at the present velocities is closer than `d_safe` and
 //!   `stand_on_tcpa_s` or less ahead. From then on the target is in the hazard like any other, and a
 //!   decision is taken at once.
@@ -201,6 +201,13 @@ pub struct SbmpcParams {
     /// Cost of any behaviour other than nominal at `P = 1` while standing on `[-]`. Default 3
     /// (chosen here, equal to `κ`: departing from "keep course and speed" is a COLREGs violation).
     pub weight_stand_on: f64,
+    /// The share of `weight_stand_on` that a behaviour keeping the nominal course and changing only
+    /// the speed costs while standing on `[-]`, [0, 1]. Default 1 (every departure costs the same).
+    /// The scoring reference's Rule 17 penalty weighs a speed change 0.25 against a course
+    /// change's 1.5 (§6), a share of 1/6: with it, an own ship that gives way to one target and
+    /// stands on for another prefers slowing down to turning, which the reference charges the
+    /// stand-on pair less for (docs/results.md, "Where the COLREGs points go").
+    pub stand_on_speed_share: f64,
     /// `K_g`, the grounding cost of a behaviour whose prediction comes within `d_grounding_m` of
     /// land ([`crate::land::LandView::grounding_cost`]; not in Johansen et al., who assume open sea)
     /// `[-]`. Default 100 (chosen here: above the collision cost of a 10 m/s closing, `K_coll`·10²).
@@ -364,6 +371,7 @@ impl SbmpcParams {
             stand_on_range_m: 300.0,
             stand_on_tcpa_s: 30.0,
             weight_stand_on: 3.0,
+            stand_on_speed_share: 1.0,
             weight_grounding: 100.0,
             d_grounding_m: 20.0,
             grounding_horizon_s: 30.0,
@@ -486,6 +494,7 @@ impl SbmpcParams {
                 return Err(EnvError::invalid(name, v, "a number in (0, 180)"));
             }
         }
+        check::in_range("stand_on_speed_share", self.stand_on_speed_share, 0.0, 1.0)?;
         check::positive("stand_on_range_m", self.stand_on_range_m)?;
         check::positive("stand_on_tcpa_s", self.stand_on_tcpa_s)?;
         check::in_range(
@@ -935,7 +944,12 @@ impl Sbmpc {
                 };
                 let mut control = self.control_cost(b, psi_g);
                 if standing && !(b.nominal && b.p == 1.0) {
-                    control += self.params.weight_stand_on;
+                    control += self.params.weight_stand_on
+                        * if b.nominal {
+                            self.params.stand_on_speed_share
+                        } else {
+                            1.0
+                        };
                 }
                 if control >= best.cost {
                     continue; // the hazard is ≥ 0: this behaviour cannot win

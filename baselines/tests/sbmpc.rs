@@ -155,6 +155,56 @@ fn reduces_speed_when_it_cannot_turn() {
     println!("narrow channel: slowest {slowest:.2} m/s, d_min {d:.1} m");
 }
 
+/// Two targets: `give_way` the course, speed and TCPA of one the own ship gives way to, `stand_on`
+/// those of one it stands on for, each on an exact collision course.
+fn two_targets(give_way: (f64, f64, f64), stand_on: (f64, f64, f64)) -> Scenario {
+    let a = encounter(give_way.0, give_way.1, give_way.2);
+    let b = encounter(stand_on.0, stand_on.1, stand_on.2);
+    let mut s = a.clone();
+    s.targets.push(b.targets[0].clone());
+    s
+}
+
+#[test]
+fn with_both_roles_a_cheap_stand_on_speed_change_slows_instead_of_turning() {
+    // Give way to a target from starboard heading 300° at 6 m/s (meeting after 90 s; slowing lets
+    // it cross ahead) while standing on for one from port heading east at 6 m/s (meeting after
+    // 150 s). By default every departure from the nominal behaviour
+    // costs the same while standing on, and the own ship turns; with a speed change charged 1/6 of
+    // it (the reference's Rule 17 weights, 0.25 against 1.5) it keeps its course and slows.
+    let s = two_targets((-60.0, 6.0, 90.0), (90.0, 6.0, 150.0));
+    let turned = |ep: &Episode, until: f64| {
+        (0..ep.len())
+            .filter(|&k| ep.t[k] <= until)
+            .map(|k| dpsi(ep, k).abs())
+            .fold(0.0, f64::max)
+    };
+    let slowest = |ep: &Episode, until: f64| {
+        (0..ep.len())
+            .filter(|&k| ep.t[k] <= until)
+            .map(|k| speed(ep, k))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let t_a = 90.0; // the give-way target's closest approach without avoidance
+    let default = run_with(&s, json!({}));
+    assert!(turned(&default, t_a) >= MANOEUVRE_COURSE_DEG);
+    let cheap = run_with(&s, json!({"stand_on_speed_share": 1.0 / 6.0}));
+    assert_ne!(cheap.outcome, Outcome::Collision);
+    assert!(
+        turned(&cheap, t_a) < MANOEUVRE_COURSE_DEG,
+        "turned {:.1}°",
+        turned(&cheap, t_a)
+    );
+    assert!(slowest(&cheap, t_a) <= OWN_SPEED - MANOEUVRE_SPEED_MPS);
+    assert_eq!(crossed_astern(&cheap, 0), Some(true));
+    println!(
+        "both roles: default turned {:.1}°; share 1/6 slowest {:.2} m/s, d_min {:.1} m",
+        turned(&default, t_a),
+        slowest(&cheap, t_a),
+        closest(&cheap, 0).0
+    );
+}
+
 #[test]
 fn bad_parameters_are_refused_by_name() {
     let f = BaselineFactory;
@@ -172,6 +222,11 @@ fn bad_parameters_are_refused_by_name() {
         ),
         (json!({"d_close_m": 50.0}), "d_close_m", "190"),
         (json!({"kappa": -1.0}), "kappa", ">= 0"),
+        (
+            json!({"stand_on_speed_share": 1.5}),
+            "stand_on_speed_share",
+            "[0, 1]",
+        ),
         (
             json!({"prediction_step_s": 1.5}),
             "prediction_step_s",

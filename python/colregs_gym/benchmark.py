@@ -13,7 +13,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -23,6 +23,7 @@ from .episode import Episode
 from .evaluation import evaluate_many
 from .metrics import RULES, episode_metrics, score_losses
 from .scenarios import Scenario
+from .sim import Policy
 
 __all__ = ["DEFAULT_METHODS", "SUITES", "DEFAULT_SUITES", "COASTAL_RANDOM", "COASTAL_RANDOM_CONFIG", "suite_scenarios", "run_benchmark", "summarise", "format_table", "format_markdown"]
 
@@ -98,15 +99,15 @@ class _Progress:
 
 
 def _run_method(
-    method: str, scs: list[Scenario], threads: int, model_runner: Callable | None, progress: _Progress, label: str,
-    backend: str = "local", address: str | None = None,
+    method: str | Policy, scs: list[Scenario], threads: int, model_runner: Callable | None, progress: _Progress,
+    label: str, backend: str = "local", address: str | None = None,
 ) -> list[Episode]:
     eps: list[Episode] = []
     if backend == "ray":
         from . import distributed
 
         return distributed.benchmark_method(method, scs, model_runner, lambda k: progress.update(k, label), address)
-    if method.startswith("model:"):
+    if isinstance(method, str) and method.startswith("model:"):
         if model_runner is None:
             raise ValueError("a model method needs a model runner")
         for s in scs:
@@ -133,11 +134,22 @@ def run_benchmark(
     random_config: dict | None = None,
     backend: str = "local",
     address: str | None = None,
+    variants: Mapping[str, Policy] | None = None,
 ) -> dict[str, Any]:
     """Runs every method on every suite; returns ``{"rows": per-episode metrics, "episodes": ...,
     "seconds", "episodes_per_s"}``. ``random_config`` overrides the random generator's settings for
     the random suite. ``backend="ray"`` runs the episodes as Ray tasks (:mod:`colregs_gym.distributed`;
-    ``address`` an existing cluster, none starts a local Ray), with the same rows."""
+    ``address`` an existing cluster, none starts a local Ray), with the same rows. ``variants``:
+    baselines with parameter overrides, run after ``methods`` under their labels, e.g.
+    ``{"sbmpc:share": Policy("sbmpc:improved", stand_on_speed_share=1/6)}`` (the parameters are
+    checked before any episode runs)."""
+    variants = dict(variants or {})
+    for label, pol in variants.items():
+        if not isinstance(pol, Policy):
+            raise scenarios._core.invalid_value(f"variants[{label!r}]", repr(pol), "a colregs_gym.Policy")
+        if label in methods or label.startswith("model:"):
+            raise scenarios._core.invalid_value("variants", repr(label), "a label that is not a method's")
+        scenarios._core.PilotCore(pol.name, pol.params or None)  # refuses a bad name or parameter by name
     if backend not in ("local", "ray"):
         raise scenarios._core.unknown_name("backend", str(backend), "local, ray")
     if address is not None and backend != "ray":
@@ -147,7 +159,7 @@ def run_benchmark(
             "random_config", f"given with suites {list(suites)}", "only with the random suite"
         )
     plan = [(suite, suite_scenarios(suite, n_random, seed, random_config)) for suite in suites]
-    all_methods = list(methods) + ([f"model:{model_name}"] if model_runner is not None else [])
+    all_methods = list(methods) + list(variants) + ([f"model:{model_name}"] if model_runner is not None else [])
     total = sum(len(scs) for _, scs in plan) * len(all_methods)
     if backend == "ray":
         from . import distributed
@@ -160,7 +172,8 @@ def run_benchmark(
     try:
         for suite, scs in plan:
             for method in all_methods:
-                eps = _run_method(method, scs, threads, model_runner, bar, f"{suite} / {method}", backend, address)
+                eps = _run_method(variants.get(method, method), scs, threads, model_runner, bar, f"{suite} / {method}",
+                                  backend, address)
                 episodes[(suite, method)] = eps
                 for ep in eps:
                     m = episode_metrics(ep)

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _core, scenarios
 from .evaluation import is_model_path
+from .sim import Policy
 
 __all__ = ["main"]
 
@@ -185,6 +186,19 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     for m in methods:
         if m not in known:
             raise _core.unknown_name("policy", m, ", ".join(sorted(known)))
+    variants = {}
+    for label, policy, params in args.variant:
+        if policy not in known:
+            raise _core.unknown_name("--variant policy", policy, ", ".join(sorted(known)))
+        try:
+            kw = json.loads(params)
+        except json.JSONDecodeError as e:
+            raise _core.invalid_value(f"--variant {label} PARAMS", repr(params), f"a JSON object ({e.msg})") from None
+        if not isinstance(kw, dict):
+            raise _core.invalid_value(f"--variant {label} PARAMS", repr(params), "a JSON object")
+        if label in variants:
+            raise _core.invalid_value("--variant LABEL", repr(label), "a label given once")
+        variants[label] = Policy(policy, **kw)
     # The output folder is checked before any episode runs (a path below a file, an unwritable folder).
     _check_out_dir(args.out)
     runner, model_name = None, "model"
@@ -204,6 +218,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         suites, methods, n_random=args.n_random, seed=args.seed, threads=args.threads,
         model_runner=runner, model_name=model_name, progress=not args.no_progress,
         random_config=_random_config(args.random_config), backend=args.backend, address=args.address,
+        variants=variants,
     )
     summary = benchmark.summarise(result["rows"])
     for suite in suites:
@@ -300,6 +315,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "scenario .json files, a glob pattern (quoted) or one file")
     b.add_argument("--methods", default="los,vo:thesis,vo:improved,sbg:thesis,sbg:improved,sbmpc",
                    help="comma-separated policies (default: los, both presets of vo and sbg, and sbmpc)")
+    b.add_argument("--variant", nargs=3, action="append", default=[], metavar=("LABEL", "POLICY", "PARAMS"),
+                   help="a baseline with parameter overrides, beside --methods under its own label (repeatable), "
+                        "e.g. --variant sbmpc:share sbmpc:improved '{\"stand_on_speed_share\": 0.1667}'")
     b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
     b.add_argument("--model", help="a trained SB3 model (.zip), or an ensemble of them (ENSEMBLE.json, colregs_gym.evaluation.EnsemblePolicy), to evaluate beside the baselines")
     b.add_argument("--model-name", help="the model's label in the tables (default: from its file name)")

@@ -97,7 +97,7 @@ def _get(ray: Any, ref: Any) -> Any:
         raise cause from None
 
 
-def _benchmark_chunk(method: str, scs: list, runner: Callable | None) -> list:
+def _benchmark_chunk(method: Any, scs: list, runner: Callable | None) -> list:
     """One benchmark task: ``method`` on a few scenarios (one core), as Episodes."""
     if runner is not None:
         return [runner(s) for s in scs]
@@ -106,14 +106,14 @@ def _benchmark_chunk(method: str, scs: list, runner: Callable | None) -> list:
     return evaluate_many(scs, method, threads=1)
 
 
-def benchmark_method(method: str, scs: Sequence[Any], model_runner: Callable | None,
+def benchmark_method(method: Any, scs: Sequence[Any], model_runner: Callable | None,
                      on_progress: Callable[[int], None], address: str | None = None) -> list:
-    """``colregs-gym benchmark --backend ray``: the episodes of one method on one suite's scenarios,
-    in order, from tasks of a few scenarios each (a model method: ``model_runner``, shipped to the
-    workers once)."""
+    """``colregs-gym benchmark --backend ray``: the episodes of one method (a policy name, or a
+    :class:`colregs_gym.Policy` with parameters) on one suite's scenarios, in order, from tasks of a
+    few scenarios each (a model method: ``model_runner``, shipped to the workers once)."""
     ray = init(address)
     runner = None
-    if method.startswith("model:"):
+    if isinstance(method, str) and method.startswith("model:"):
         if model_runner is None:
             raise ValueError("a model method needs a model runner")
         runner = ray.put(model_runner)  # a task argument that is an object ref arrives as its value

@@ -118,10 +118,10 @@ class ColregsVecEnv(VecEnv):
         n_ended = venv._step_core(actions)
         terminated, truncated = venv._terminated, venv._truncated
         dones = terminated | truncated
+        names = venv._term_names
         if self._term_infos:
             # The (N, terms) buffer holds every env's terms of this step, the ending step's for an env
             # that ended and was reset (SAME_STEP); one tolist() beats indexing per env and term.
-            names = venv._term_names
             out_infos: list[dict[str, Any]] = [{"rewards": dict(zip(names, row, strict=True))} for row in venv._terms.tolist()]
         else:
             out_infos = [{} for _ in range(self.num_envs)]
@@ -130,8 +130,8 @@ class ColregsVecEnv(VecEnv):
             flags = venv._flags
             for i in np.flatnonzero(dones).tolist():
                 info = out_infos[i]
-                if not self._term_infos:
-                    info["rewards"] = dict(zip(venv._term_names, venv._terms[i].tolist(), strict=True))
+                if not self._term_infos:  # an ending step's terms are always given
+                    info["rewards"] = dict(zip(names, venv._terms[i].tolist(), strict=True))
                 info["terminal_observation"] = final_obs[i].copy()
                 info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
                 if venv.colregs_info:

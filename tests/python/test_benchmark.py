@@ -153,3 +153,25 @@ def test_each_episodes_bottleneck_names_a_rule_at_its_overall_score():
     for s in summary:
         lost = sum(r["points_lost"] for r in score_losses(res["rows"]) if r["method"] == s["method"])
         assert lost == pytest.approx(1 - s["overall_mean"])
+
+
+def test_a_variant_is_a_baseline_with_parameters_under_its_own_label():
+    """A variant with no override gives its policy's episodes; overrides are checked by name before
+    any episode runs."""
+    from colregs_gym import Policy
+
+    res = benchmark.run_benchmark(["random"], ["sbmpc:improved"], n_random=4, progress=False,
+                                  variants={"same": Policy("sbmpc:improved"),
+                                            "slow": Policy("sbmpc:improved", stand_on_speed_share=0.0)})
+    assert res["methods"] == ["sbmpc:improved", "same", "slow"]
+    by = {m: [r for r in res["rows"] if r["method"] == m] for m in res["methods"]}
+    def same(x, y):
+        return x == y or (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y))
+
+    for a, b in zip(by["sbmpc:improved"], by["same"], strict=True):
+        assert a.keys() == b.keys() and all(same(a[k], b[k]) for k in a if k != "method")
+    with pytest.raises(ValueError, match="stand_on_speed_share"):
+        benchmark.run_benchmark(["thesis"], ["los"], progress=False,
+                                variants={"bad": Policy("sbmpc:improved", stand_on_speed_share=2.0)})
+    with pytest.raises(ValueError, match="label"):
+        benchmark.run_benchmark(["thesis"], ["los"], progress=False, variants={"los": Policy("vo")})

@@ -123,3 +123,16 @@ def test_benchmark_output_below_a_file_is_refused_before_any_episode(tmp_path, c
     err = capsys.readouterr()
     assert "is not a directory" in err.err
     assert "==" not in err.out  # no table: nothing ran
+
+
+def test_benchmark_variants_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "v"
+    assert main(["benchmark", "--suites", "thesis", "--methods", "vo", "--variant", "vo:slow", "vo", '{"t_max_s": 60}',
+                 "--no-plots", "--no-progress", "--out", str(out)]) == 0
+    rows = json.loads((out / "summary.json").read_text())
+    assert [r["method"] for r in rows["summary"]] == ["vo", "vo:slow"]
+    for bad, named in ((["vo:x", "vo", "{not json"], "--variant vo:x PARAMS"), (["vo:x", "nope", "{}"], "nope"),
+                       (["vo:x", "vo", '{"t_max": 1}'], "t_max"), (["vo:x", "vo", "[1]"], "a JSON object")):
+        assert main(["benchmark", "--suites", "thesis", "--methods", "vo", "--variant", *bad, "--no-plots",
+                     "--out", str(out)]) == 2
+        assert named in capsys.readouterr().err
