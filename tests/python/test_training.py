@@ -151,3 +151,7 @@ def test_every_single_agent_config_is_valid():
     bc = train.load_config(os.path.join(ROOT, "training", "configs", "bc.toml"), [])
     assert bc["total_timesteps"] == 4096 and bc["total_timesteps"] < bc["pretrain"]["critic_warmup_steps"]
     assert {**bc, "total_timesteps": cfg["total_timesteps"]} == cfg
+    # bc-share.toml `extends` bc.toml: its teacher's one parameter differs.
+    share = train.load_config(os.path.join(ROOT, "training", "configs", "bc-share.toml"), [])
+    assert share["pretrain"]["expert_params"] == {"stand_on_speed_share": pytest.approx(1 / 6, abs=1e-4)}
+    assert {**share, "pretrain": {**share["pretrain"], "expert_params": {}}} == bc
