@@ -64,6 +64,20 @@ def _inside_rcol(ms: list[dict]) -> float:
     return float(np.mean([bool(m["collision"]) or float(m["min_range_m"]) < 30.0 for m in ms]))
 
 
+def _lost(kind: str) -> Callable[[list[dict]], float]:
+    """COLREGs points lost per episode to bottlenecks of this kind (colregs_gym.metrics.score_losses,
+    bottleneck_kind): over the kinds they add up to 1 - the mean score."""
+    from colregs_gym.metrics import bottleneck_kind
+
+    def f(ms: list[dict]) -> float:
+        scored = [m for m in ms if not math.isnan(float(m["overall"]))]
+        if not scored:
+            return math.nan
+        return float(sum(1.0 - float(m["overall"]) for m in scored if bottleneck_kind(m["bottleneck"]) == kind) / len(scored))
+
+    return f
+
+
 METRICS: tuple[tuple[str, str, Callable[[list[dict]], float]], ...] = (
     ("collision_rate", "collision rate", _rate("collision")),
     ("inside_rcol_rate", "pass inside R_col (30 m) rate", _inside_rcol),
@@ -75,6 +89,9 @@ METRICS: tuple[tuple[str, str, Callable[[list[dict]], float]], ...] = (
     ("arrival_rate", "goal reached in the acceptance radius", _rate("arrived")),
     ("effort_mean_s", "control effort (mean) [s]", _mean("effort")),
     ("wiggles_mean", "Rule 8(b) wiggles (mean)", _mean("wiggles")),
+    ("lost_stand_on", "COLREGs points lost to stand-on pairs, per episode", _lost("stand-on")),
+    ("lost_give_way", "COLREGs points lost to give-way pairs, per episode", _lost("give-way")),
+    ("lost_contact", "COLREGs points lost to contact or a pass inside R_col, per episode", _lost("contact")),
 )
 
 SUITE_NAMES = ("random", "imazu", "imazu-variants", "thesis")
@@ -90,7 +107,9 @@ def suite(name: str, n_random: int) -> list[Any]:
 
 
 _FIELDS = ("scenario", "collision", "arrived", "overall", "min_range_m", "max_cross_track_m",
-           "mean_abs_cross_track_m", "cross_track_after_clear_m", "effort", "wiggles")
+           "mean_abs_cross_track_m", "cross_track_after_clear_m", "effort", "wiggles", "bottleneck")
+#: The fields kept as text.
+_TEXT = ("scenario", "bottleneck")
 
 
 def _metrics_of(policy: Any, scs: list[Any], threads: int) -> list[dict]:
@@ -110,14 +129,14 @@ def _read_cache(path: str, n: int) -> list[dict] | None:
         return None
     with open(path, encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
-    if len(rows) != n:
+    if len(rows) != n or any(k not in rows[0] for k in _FIELDS):  # another count, or an older cache
         return None
     out = []
     for r in rows:
-        d: dict[str, Any] = {"scenario": r["scenario"]}
-        for k in _FIELDS[1:]:
+        d: dict[str, Any] = {}
+        for k in _FIELDS:
             v = r[k]
-            d[k] = v == "True" if v in ("True", "False") else float(v)
+            d[k] = v if k in _TEXT else v == "True" if v in ("True", "False") else float(v)
         out.append(d)
     return out
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from .episode import Episode
 
-__all__ = ["episode_metrics", "validation_row", "bottleneck", "score_losses", "RULES", "ROUTE_RETURN_S"]
+__all__ = ["episode_metrics", "validation_row", "bottleneck", "bottleneck_kind", "score_losses", "RULES", "ROUTE_RETURN_S"]
 
 #: The COLREGs scores reported per rule, in table order.
 RULES = ("S8", "S13", "S14", "S15", "S16", "S17")
@@ -94,6 +94,22 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
     return out
 
 
+#: The situations in which the own ship stands on (reference §1).
+_STAND_ON = ("OT-SO", "CR-SO")
+
+
+def bottleneck_kind(label: str) -> str:
+    """The kind of a :func:`bottleneck` label: ``"stand-on"`` or ``"give-way"`` (the role of the
+    pair that set the score), ``"contact"`` (hull contact or a pass inside R_col), or the label
+    itself (``"none"``, ``""``)."""
+    if label in ("contact", "inside R_col"):
+        return "contact"
+    situation = label.split(" ", 1)[0]
+    if " " not in label:
+        return label
+    return "stand-on" if situation in _STAND_ON else "give-way"
+
+
 def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "method")) -> list[dict[str, Any]]:
     """Where the COLREGs points of a set of episodes go: for each group of ``rows``
     (:func:`episode_metrics` each, grouped by ``keys``) and each :func:`bottleneck` label, the
@@ -119,6 +135,7 @@ def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "me
             part.append({
                 **dict(zip(keys, g, strict=True)),
                 "bottleneck": label,
+                "kind": bottleneck_kind(label),
                 "episodes": len(ls),
                 "share": len(ls) / n,
                 "points_lost": float(sum(1.0 - x["overall"] for x in ls) / n),

@@ -126,6 +126,15 @@ def test_score_losses_add_up_to_the_points_the_mean_score_misses():
     assert got[1]["r_maneuver_median_m"] == pytest.approx(800.0) and got[1]["r_cpa_median_m"] == 150.0
     assert math.isnan(got[0]["r_maneuver_median_m"])
     assert sum(r["points_lost"] for r in got) == pytest.approx(1 - (0.5 + 0.8 + 0.0) / 3)
+    assert [r["kind"] for r in got] == ["contact", "stand-on"]
+
+
+def test_bottleneck_kinds():
+    from colregs_gym.metrics import bottleneck_kind
+
+    assert [bottleneck_kind(x) for x in ("CR-SO S15/S17", "OT-SO S8", "HO S14", "OT-GW S13/S16", "CR-GW S15",
+                                         "contact", "inside R_col", "none", "")] == \
+        ["stand-on", "stand-on", "give-way", "give-way", "give-way", "contact", "contact", "none", ""]
 
 
 def test_each_episodes_bottleneck_names_a_rule_at_its_overall_score():

@@ -37,10 +37,14 @@ def test_iqm_of_five_runs_is_the_mean_of_the_middle_three():
 
 def test_episode_aggregates():
     ms = [
-        {"collision": False, "min_range_m": 40.0, "arrived": True, "overall": 0.5, "max_cross_track_m": 10.0},
-        {"collision": False, "min_range_m": 25.0, "arrived": False, "overall": math.nan, "max_cross_track_m": 30.0},
-        {"collision": True, "min_range_m": 0.0, "arrived": False, "overall": 0.0, "max_cross_track_m": 20.0},
-        {"collision": False, "min_range_m": 300.0, "arrived": True, "overall": 1.0, "max_cross_track_m": 40.0},
+        {"collision": False, "min_range_m": 40.0, "arrived": True, "overall": 0.5, "max_cross_track_m": 10.0,
+         "bottleneck": "CR-SO S15/S17"},
+        {"collision": False, "min_range_m": 25.0, "arrived": False, "overall": math.nan, "max_cross_track_m": 30.0,
+         "bottleneck": ""},
+        {"collision": True, "min_range_m": 0.0, "arrived": False, "overall": 0.0, "max_cross_track_m": 20.0,
+         "bottleneck": "contact"},
+        {"collision": False, "min_range_m": 300.0, "arrived": True, "overall": 1.0, "max_cross_track_m": 40.0,
+         "bottleneck": "none"},
     ]
     agg = {k: f for k, _, f in es.METRICS}
     assert agg["collision_rate"](ms) == 0.25
@@ -48,6 +52,11 @@ def test_episode_aggregates():
     assert agg["arrival_rate"](ms) == 0.5
     assert agg["overall_mean"](ms) == pytest.approx(0.5)  # NaN left out: (0.5 + 0 + 1) / 3
     assert agg["max_cross_track_median_m"](ms) == 25.0
+    # Points lost per scored episode (3): 0.5 to the stand-on crossing, 1 to contact, none to give-way;
+    # with the mean score 0.5 they add up to 1 - 0.5.
+    assert agg["lost_stand_on"](ms) == pytest.approx(0.5 / 3)
+    assert agg["lost_contact"](ms) == pytest.approx(1 / 3)
+    assert agg["lost_give_way"](ms) == 0.0
 
 
 def test_multi_agent_seeds_aggregate_per_run_means_by_their_iqm():
