@@ -315,10 +315,14 @@ def main(argv: list[str] | None = None) -> int:
             self.steps = steps
             self.cloner = None
             if demos is not None and int(pre["bc_batches"]) > 0:
+                import torch
+
                 from colregs_gym.demonstrations import Cloner
 
+                bc_seed = int(pre["seed"]) + 1000 * int(cfg["seed"]) + 999
+                torch.manual_seed(bc_seed)  # as the Cloner once did (see warm_start)
                 self.cloner = Cloner(model.policy, demos[0], demos[1], lr=float(pre["learning_rate"]),
-                                     batch_size=int(pre["batch_size"]), seed=int(pre["seed"]) + 1000 * int(cfg["seed"]) + 999)
+                                     batch_size=int(pre["batch_size"]), seed=bc_seed)
 
         def _set(self, trainable: bool) -> None:
             for name, p in self.model.policy.named_parameters():
@@ -367,6 +371,7 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     cloned policy sees what it was fitted on. Writes `pretrain.csv` (per round: rows, losses, the
     rollouts' collisions and goals) into `out`. Returns the (normalised) demonstrations and labels."""
     import numpy as np
+    import torch
 
     from colregs_gym.demonstrations import Demonstrator, clone, collect
     from colregs_gym.sb3 import FixedRunningMeanStd
@@ -407,6 +412,10 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     def fit(round_: int, d: dict) -> None:
         # DAgger's rounds continue from the fitted actor: a few passes over the aggregate suffice.
         epochs = int(pre["epochs"] if round_ == 0 else pre["dagger_epochs"])
+        # torch's global generator is seeded here as the Cloner once did itself (the cloning draws
+        # nothing from it; PPO's sampling after the warm start does), which keeps the shipped
+        # configs' runs as they were, bit for bit.
+        torch.manual_seed(seed + round_)
         losses = clone(model.policy, prep(obs), actions, epochs=epochs,
                        lr=float(pre["learning_rate"]), batch_size=int(pre["batch_size"]), seed=seed + round_)
         row = {"round": round_, "rows": len(obs), "episodes": len(d["collision"]),

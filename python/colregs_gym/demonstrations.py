@@ -186,8 +186,8 @@ class Cloner:
     """Behaviour cloning of an SB3 actor-critic ``policy`` (a Gaussian policy such as PPO's
     ``MlpPolicy``): least squares between its mean action and the labels ``actions`` for the
     (already normalised) ``obs``, with Adam over the actor's parameters only (the critic and the
-    log-std are left as they are). Batches are drawn with a generator seeded with ``seed`` (torch is
-    seeded with it too). :meth:`epoch` passes over the data once; :meth:`steps` takes a given number
+    log-std are left as they are). Batches are drawn with a numpy generator seeded with ``seed``;
+    nothing is drawn from torch's generators, and they are left as they are. :meth:`epoch` passes over the data once; :meth:`steps` takes a given number
     of batches (a BC term interleaved with RL updates)."""
 
     def __init__(self, policy: Any, obs: np.ndarray, actions: np.ndarray, *, lr: float, batch_size: int, seed: int):
@@ -198,7 +198,6 @@ class Cloner:
         if len(obs) != len(actions) or len(obs) == 0:
             raise _core.invalid_value("actions", f"{len(actions)} rows for {len(obs)} observations",
                                       "one label per observation, at least one")
-        torch.manual_seed(seed)
         self._torch = torch
         self.policy = policy
         self.rng = np.random.default_rng(seed)
