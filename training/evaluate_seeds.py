@@ -129,7 +129,7 @@ def _read_cache(path: str, n: int) -> list[dict] | None:
         return None
     with open(path, encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
-    if len(rows) != n or any(k not in rows[0] for k in _FIELDS):  # another count, or an older cache
+    if len(rows) != n or (rows and any(k not in rows[0] for k in _FIELDS)):  # another count, or an older cache
         return None
     out = []
     for r in rows:

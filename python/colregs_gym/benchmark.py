@@ -8,6 +8,7 @@ their thesis and improved presets, and optionally a trained SB3 model.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import os
@@ -144,11 +145,14 @@ def run_benchmark(
     ``{"sbmpc:share": Policy("sbmpc:improved", stand_on_speed_share=1/6)}`` (the parameters are
     checked before any episode runs)."""
     variants = dict(variants or {})
+    taken = set(methods) | set(scenarios._core.policy_names())
     for label, pol in variants.items():
         if not isinstance(pol, Policy):
             raise scenarios._core.invalid_value(f"variants[{label!r}]", repr(pol), "a colregs_gym.Policy")
-        if label in methods or label.startswith("model:"):
-            raise scenarios._core.invalid_value("variants", repr(label), "a label that is not a method's")
+        if not isinstance(label, str) or not label or label in taken or label.startswith("model:"):
+            raise scenarios._core.invalid_value(
+                "variants", repr(label), "a label that is neither a policy name, a method given nor 'model:...'"
+            )
         scenarios._core.PilotCore(pol.name, pol.params or None)  # refuses a bad name or parameter by name
     if backend not in ("local", "ray"):
         raise scenarios._core.unknown_name("backend", str(backend), "local, ray")
@@ -174,6 +178,8 @@ def run_benchmark(
             for method in all_methods:
                 eps = _run_method(variants.get(method, method), scs, threads, model_runner, bar, f"{suite} / {method}",
                                   backend, address)
+                if method in variants:  # plots and reports name an episode by its policy
+                    eps = [dataclasses.replace(ep, policy=method) for ep in eps]
                 episodes[(suite, method)] = eps
                 for ep in eps:
                     m = episode_metrics(ep)
@@ -309,13 +315,13 @@ def format_markdown(summary: list[dict[str, Any]], suite: str) -> str:
 def format_losses_markdown(losses: list[dict[str, Any]], suite: str) -> str:
     """A Markdown table of one suite's :func:`colregs_gym.metrics.score_losses` rows: per method,
     what set the episodes' overall COLREGs score and the points it cost."""
-    head = ["method", "set by", "episodes", "share", "points lost per episode", "of which with both roles",
+    head = ["method", "set by", "episodes", "share", "points lost per episode", "of which in a role conflict",
             "its r_maneuver median [m]", "its r_cpa median [m]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in losses:
         if r["suite"] == suite:
             cells = [r["method"], r["bottleneck"], str(r["episodes"]), f"{r['share']:.3f}", f"{r['points_lost']:.3f}",
-                     f"{r['points_lost_both_roles']:.3f}", _fmt(r["r_maneuver_median_m"]), _fmt(r["r_cpa_median_m"])]
+                     f"{r['points_lost_in_conflict']:.3f}", _fmt(r["r_maneuver_median_m"]), _fmt(r["r_cpa_median_m"])]
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -359,8 +365,8 @@ def write_outputs(result: dict[str, Any], out_dir: str, plots: bool = True) -> l
         with open(path, "w", encoding="utf-8") as f:
             f.write("Where the COLREGs points go: the pair and rule that set each episode's overall score (the "
                     "minimum over pairs and rules), and the points lost to it per episode (per method they add "
-                    "up to 1 - the mean overall score), of which in episodes where the own ship was give-way to "
-                    "one target and stand-on for another.\n\n")
+                    "up to 1 - the mean overall score), of which in a role conflict: a stand-on pair charged for "
+                    "a manoeuvre the own ship made while giving way to another target.\n\n")
             f.write("\n\n".join(f"### {suite}\n\n{format_losses_markdown(losses, suite)}" for suite in suites) + "\n")
         written.append(path)
     if plots:

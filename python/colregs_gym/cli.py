@@ -198,7 +198,8 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
             raise _core.invalid_value(f"--variant {label} PARAMS", repr(params), "a JSON object")
         if label in variants:
             raise _core.invalid_value("--variant LABEL", repr(label), "a label given once")
-        variants[label] = Policy(policy, **kw)
+        variants[label] = Policy(policy)
+        variants[label].params = kw  # any key, "name" too, is checked by the core with the others
     # The output folder is checked before any episode runs (a path below a file, an unwritable folder).
     _check_out_dir(args.out)
     runner, model_name = None, "model"

@@ -53,44 +53,56 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
     scores, 0 on hull contact; reference §7).
 
     Returns ``{"bottleneck": label, "pair": index or None, "r_maneuver_m": ..., "r_cpa_m": ...,
-    "both_roles": bool}`` (the two ranges of that pair, NaN where there is none; ``both_roles``: the
-    own ship was give-way to one target and stand-on for another in the episode, where the
-    reference's first manoeuvre after ``t_detect`` counts against the stand-on pair whatever target
-    it was for). ``label`` is ``"contact"`` for hull
-    contact (the report zeroes every score), ``"inside R_col"`` when the lowest pair passed inside
-    ``r_col_m`` (the report zeroes its scores, reference §2), ``"<situation> <rules>"`` for the lowest pair
-    otherwise, with every one of its rules at the minimum joined by ``/`` (``"CR-SO S15/S17"``: a
-    stand-on crossing's S15 is its S17), ``"none"`` when no rule applies (overall 1), and ``""``
-    without a report. Of pairs that tie, the first in target order is named.
+    "conflict": bool}``: the two ranges of that pair (NaN where there is none), and ``conflict``:
+    that pair is a stand-on pair whose first manoeuvre after its ``t_detect`` came while the own
+    ship was giving way to another target (inside a give-way pair's ``[t_detect, t_cpa]``). The
+    reference counts that manoeuvre against the stand-on pair whatever target it was for.
+    ``label`` is
+
+    * ``"contact"`` for hull contact (the report zeroes every score);
+    * ``"inside R_col"`` when a lowest pair passed inside ``r_col_m`` (the report zeroes its scores,
+      reference §2; give the scoring config's R_col if it is not the reference's 30 m);
+    * ``"<situation> <rules>"``: the lowest pair's situation and every one of its rules at the
+      minimum, joined by ``/`` (``"CR-SO S15/S17"``: a stand-on crossing's S15 is its S17);
+    * ``"none"`` when nothing is lost (no rule applies, or every one scores 1);
+    * ``""`` without a report.
+
+    Of pairs that tie at the minimum, one inside R_col is named first, then the first in target order.
     """
     out: dict[str, Any] = {"bottleneck": "", "pair": None, "r_maneuver_m": math.nan, "r_cpa_m": math.nan,
-                           "both_roles": False}
+                           "conflict": False}
     if report is None:
         return out
-    roles = {p.get("role") for p in report.get("pairs", [])}
-    out["both_roles"] = {"give-way", "stand-on"} <= roles
+    pairs = report.get("pairs", [])
     if report.get("collision"):
         out["bottleneck"] = "contact"
         return out
-    low, at = math.inf, None
-    for i, p in enumerate(report.get("pairs", [])):
-        for rule in RULES:
-            v = p.get("scores", {}).get(rule)
-            if v is not None and v < low - _TIE:
-                low, at = float(v), i
-    if at is None:
+
+    def lowest(p: Mapping[str, Any]) -> float:
+        return min((float(v) for r in RULES if (v := p.get("scores", {}).get(r)) is not None), default=math.inf)
+
+    def inside(p: Mapping[str, Any]) -> bool:
+        return float(p["r_cpa_m"]) < r_col_m and all(p["scores"].get(r) in (None, 0.0) for r in RULES)
+
+    low = min((lowest(p) for p in pairs), default=math.inf)
+    if low >= 1.0:
         out["bottleneck"] = "none"
         return out
-    p = report["pairs"][at]
+    at_min = [i for i, p in enumerate(pairs) if lowest(p) <= low + _TIE]
+    at = next((i for i in at_min if low == 0.0 and inside(pairs[i])), at_min[0])
+    p = pairs[at]
     r_man = p.get("r_maneuver_m")
     out.update(pair=at, r_maneuver_m=math.nan if r_man is None else float(r_man), r_cpa_m=float(p["r_cpa_m"]))
-    if low == 0.0 and p["r_cpa_m"] < r_col_m and all(
-        p["scores"].get(r) in (None, 0.0) for r in RULES
-    ):
+    t_man = p.get("t_maneuver_s")
+    out["conflict"] = p.get("role") == "stand-on" and t_man is not None and any(
+        q.get("role") == "give-way" and q.get("t_detect_s") is not None and q["t_detect_s"] <= t_man <= q["t_cpa_s"]
+        for q in pairs
+    )
+    if low == 0.0 and inside(p):
         out["bottleneck"] = "inside R_col"
-        return out
-    tied = [r for r in RULES if p["scores"].get(r) is not None and p["scores"][r] <= low + _TIE]
-    out["bottleneck"] = f"{p['situation']} {'/'.join(tied)}"
+    else:
+        tied = [r for r in RULES if p["scores"].get(r) is not None and p["scores"][r] <= low + _TIE]
+        out["bottleneck"] = f"{p['situation']} {'/'.join(tied)}"
     return out
 
 
@@ -115,9 +127,11 @@ def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "me
     (:func:`episode_metrics` each, grouped by ``keys``) and each :func:`bottleneck` label, the
     episodes it set the score of, their share, the points lost to it per episode of the group
     (``Σ (1 − overall) / n``: over the labels these add up to 1 − the group's mean overall score),
-    the share of those points lost in episodes where the own ship had both roles, and the
-    bottleneck pair's median manoeuvre range and closest range. Episodes without a score
-    (NaN overall) are left out. Rows sorted by group, then by points lost."""
+    the part of those points lost in a role ``conflict`` (a stand-on pair charged for a manoeuvre
+    made while giving way to another target), and the bottleneck pair's median manoeuvre range and
+    closest range. Episodes without a score
+    (NaN overall) are left out. Groups in the order they first appear, in each the labels by points
+    lost."""
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in rows:
         if not math.isnan(r["overall"]):
@@ -139,7 +153,7 @@ def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "me
                 "episodes": len(ls),
                 "share": len(ls) / n,
                 "points_lost": float(sum(1.0 - x["overall"] for x in ls) / n),
-                "points_lost_both_roles": float(sum(1.0 - x["overall"] for x in ls if x["both_roles"]) / n),
+                "points_lost_in_conflict": float(sum(1.0 - x["overall"] for x in ls if x["conflict"]) / n),
                 "r_maneuver_median_m": float(np.median(man)) if man else math.nan,
                 "r_cpa_median_m": float(np.median(cpa)) if cpa else math.nan,
             })
@@ -162,7 +176,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
       (``Episode.effort_s``, from the core).
     * ``wiggles``: heading reversals (from the COLREGs report when present).
     * ``overall`` and ``S8`` ... ``S17``: the episode's COLREGs scores (min over pairs), when reported.
-    * ``bottleneck``, ``both_roles``, ``bottleneck_r_maneuver_m``, ``bottleneck_r_cpa_m``: what set
+    * ``bottleneck``, ``conflict``, ``bottleneck_r_maneuver_m``, ``bottleneck_r_cpa_m``: what set
       ``overall`` (:func:`bottleneck`).
     """
     # The core integrates the effort over every simulation step (NaN for an episode file without it).
@@ -198,7 +212,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
             m[r] = math.nan
     b = bottleneck(rep)
     m["bottleneck"] = b["bottleneck"]
-    m["both_roles"] = b["both_roles"]
+    m["conflict"] = b["conflict"]
     m["bottleneck_r_maneuver_m"] = b["r_maneuver_m"]
     m["bottleneck_r_cpa_m"] = b["r_cpa_m"]
     return m

@@ -76,9 +76,9 @@ def test_the_validation_row_aggregates_the_episode_metrics():
 _ROLES = {"HO": "give-way", "OT-GW": "give-way", "CR-GW": "give-way", "OT-SO": "stand-on", "CR-SO": "stand-on", "none": "none"}
 
 
-def _pair(situation, r_cpa, r_man, **scores):
+def _pair(situation, r_cpa, r_man, t_detect=0.0, t_man=10.0, t_cpa=100.0, **scores):
     return {"situation": situation, "role": _ROLES[situation], "r_cpa_m": r_cpa, "r_maneuver_m": r_man,
-            "scores": {"safety": 0.9, **scores}}
+            "t_detect_s": t_detect, "t_maneuver_s": t_man, "t_cpa_s": t_cpa, "scores": {"safety": 0.9, **scores}}
 
 
 def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
@@ -90,8 +90,12 @@ def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
         _pair("CR-SO", 140.0, 900.0, S8=0.8, S15=0.5, S17=0.5),   # S15 of a stand-on crossing is its S17
         _pair("OT-GW", 170.0, None, S8=0.6, S13=0.5, S16=0.55),   # ties pair 1: the first is named
     ]}
+    # Its first manoeuvre (10 s) came while giving way to the head-on target ([0, 100] s): a conflict.
     assert bottleneck(rep) == {"bottleneck": "CR-SO S15/S17", "pair": 1, "r_maneuver_m": 900.0, "r_cpa_m": 140.0,
-                               "both_roles": True}
+                               "conflict": True}
+    rep["pairs"][1]["t_maneuver_s"] = 120.0  # after the give-way pairs' closest approaches (100 s)
+    assert not bottleneck(rep)["conflict"]
+    rep["pairs"][1]["t_maneuver_s"] = 10.0
     rep["pairs"][1]["scores"]["S17"] = 0.52
     assert bottleneck(rep)["bottleneck"] == "CR-SO S15"
     # A pass inside R_col (30 m): the report zeroes that pair's scores.
@@ -100,11 +104,15 @@ def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
     # The same zeros at 40 m are the rules' own.
     rep["pairs"][0]["r_cpa_m"] = 40.0
     assert bottleneck(rep)["bottleneck"] == "HO S8/S14"
+    # A later pair inside R_col ties at 0: the pass inside R_col is named.
+    rep["pairs"][2] = _pair("OT-GW", 25.0, 300.0, S8=0.0, S13=0.0, S16=0.0)
+    assert bottleneck(rep)["bottleneck"] == "inside R_col" and bottleneck(rep)["pair"] == 2
+    # Every rule at 1: nothing is lost.
+    assert bottleneck({"collision": False, "overall": 1.0, "pairs": [_pair("HO", 300.0, 2000.0, S8=1.0, S14=1.0)]}) \
+        ["bottleneck"] == "none"
     assert bottleneck({**rep, "collision": True})["bottleneck"] == "contact"
     assert bottleneck({"collision": False, "overall": 1.0, "pairs": [_pair("none", 800.0, None)]})["bottleneck"] == "none"
     assert bottleneck(None)["bottleneck"] == ""
-    # Give-way to both targets: one role only.
-    assert not bottleneck({"collision": False, "overall": 0.5, "pairs": [rep["pairs"][0], rep["pairs"][2]]})["both_roles"]
     assert math.isnan(bottleneck(None)["r_cpa_m"])
 
 
@@ -113,16 +121,16 @@ def test_score_losses_add_up_to_the_points_the_mean_score_misses():
     contact; the mean score is 0.4333, so 0.5667 is lost: 0.7/3 to the crossing, 1/3 to contact."""
     from colregs_gym.metrics import score_losses
 
-    def row(overall, label, r_man, both=False):
-        return {"suite": "random", "method": "m", "overall": overall, "bottleneck": label, "both_roles": both,
+    def row(overall, label, r_man, conflict=False):
+        return {"suite": "random", "method": "m", "overall": overall, "bottleneck": label, "conflict": conflict,
                 "bottleneck_r_maneuver_m": r_man, "bottleneck_r_cpa_m": math.nan if label == "contact" else 150.0}
 
-    rows = [row(0.5, "CR-SO S15/S17", 900.0, both=True), row(0.8, "CR-SO S15/S17", 700.0), row(0.0, "contact", math.nan),
+    rows = [row(0.5, "CR-SO S15/S17", 900.0, conflict=True), row(0.8, "CR-SO S15/S17", 700.0), row(0.0, "contact", math.nan),
             {**row(math.nan, "", math.nan), "method": "m"}]  # no score: left out
     got = score_losses(rows)
     assert [(r["bottleneck"], r["episodes"]) for r in got] == [("contact", 1), ("CR-SO S15/S17", 2)]
     assert got[0]["points_lost"] == pytest.approx(1 / 3) and got[0]["share"] == pytest.approx(1 / 3)
-    assert got[1]["points_lost"] == pytest.approx(0.7 / 3) and got[1]["points_lost_both_roles"] == pytest.approx(0.5 / 3)
+    assert got[1]["points_lost"] == pytest.approx(0.7 / 3) and got[1]["points_lost_in_conflict"] == pytest.approx(0.5 / 3)
     assert got[1]["r_maneuver_median_m"] == pytest.approx(800.0) and got[1]["r_cpa_median_m"] == 150.0
     assert math.isnan(got[0]["r_maneuver_median_m"])
     assert sum(r["points_lost"] for r in got) == pytest.approx(1 - (0.5 + 0.8 + 0.0) / 3)
@@ -171,16 +179,20 @@ def test_a_variant_is_a_baseline_with_parameters_under_its_own_label():
 
     res = benchmark.run_benchmark(["random"], ["sbmpc:improved"], n_random=4, progress=False,
                                   variants={"same": Policy("sbmpc:improved"),
-                                            "slow": Policy("sbmpc:improved", stand_on_speed_share=0.0)})
-    assert res["methods"] == ["sbmpc:improved", "same", "slow"]
+                                            "close": Policy("sbmpc:improved", d_safe_m=100.0)})
+    assert res["methods"] == ["sbmpc:improved", "same", "close"]
+    assert {ep.policy for ep in res["episodes"][("random", "close")]} == {"close"}  # plots and reports name it
     by = {m: [r for r in res["rows"] if r["method"] == m] for m in res["methods"]}
     def same(x, y):
         return x == y or (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y))
 
     for a, b in zip(by["sbmpc:improved"], by["same"], strict=True):
-        assert a.keys() == b.keys() and all(same(a[k], b[k]) for k in a if k != "method")
+        assert a.keys() == b.keys() and all(same(a[k], b[k]) for k in a if k not in ("method", "policy"))
+    # The override took: a 100 m berth instead of 190 m passes closer.
+    assert sum(r["min_range_m"] for r in by["close"]) < sum(r["min_range_m"] for r in by["sbmpc:improved"])
     with pytest.raises(ValueError, match="stand_on_speed_share"):
         benchmark.run_benchmark(["thesis"], ["los"], progress=False,
                                 variants={"bad": Policy("sbmpc:improved", stand_on_speed_share=2.0)})
-    with pytest.raises(ValueError, match="label"):
-        benchmark.run_benchmark(["thesis"], ["los"], progress=False, variants={"los": Policy("vo")})
+    for taken in ("los", "sbmpc", "model:x"):  # a method given, a policy name, a model's label
+        with pytest.raises(ValueError, match="label"):
+            benchmark.run_benchmark(["thesis"], ["los"], progress=False, variants={taken: Policy("vo")})

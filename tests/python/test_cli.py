@@ -132,7 +132,8 @@ def test_benchmark_variants_from_the_command_line(tmp_path, capsys):
     rows = json.loads((out / "summary.json").read_text())
     assert [r["method"] for r in rows["summary"]] == ["vo", "vo:slow"]
     for bad, named in ((["vo:x", "vo", "{not json"], "--variant vo:x PARAMS"), (["vo:x", "nope", "{}"], "nope"),
-                       (["vo:x", "vo", '{"t_max": 1}'], "t_max"), (["vo:x", "vo", "[1]"], "a JSON object")):
+                       (["vo:x", "vo", '{"t_max": 1}'], "t_max"), (["vo:x", "vo", "[1]"], "a JSON object"),
+                       (["vo:x", "vo", '{"name": 1}'], "name"), (["vo:thesis", "vo", "{}"], "label")):
         assert main(["benchmark", "--suites", "thesis", "--methods", "vo", "--variant", *bad, "--no-plots",
                      "--out", str(out)]) == 2
         assert named in capsys.readouterr().err
