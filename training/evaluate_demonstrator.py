@@ -34,7 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     from colregs_gym import benchmark
     from colregs_gym.demonstrations import Demonstrator
     from colregs_gym.evaluation import run_episode
-    from colregs_gym.metrics import episode_metrics, validation_row
+    from colregs_gym.metrics import episode_metrics, inside_rcol_rate, validation_row
     from colregs_gym.registration import ENV_IDS
 
     params = json.loads(args.params)
@@ -46,8 +46,7 @@ def main(argv: list[str] | None = None) -> int:
         ms.append(episode_metrics(run_episode(d, s, cfg)))
     row = {
         **validation_row(ms),
-        # As training/evaluate_seeds.py counts it: a pass inside R_col = 30 m, or contact.
-        "pass_inside_rcol_rate": float(np.mean([bool(m["collision"]) or m["min_range_m"] < 30.0 for m in ms])),
+        "pass_inside_rcol_rate": inside_rcol_rate(ms),  # as training/evaluate_seeds.py counts it
         "wiggles_mean": float(np.mean([m["wiggles"] for m in ms])),
     }
     gate = "no route gate" if args.no_route_gate else "route gate"

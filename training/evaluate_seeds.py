@@ -61,19 +61,19 @@ def _median(key: str) -> Callable[[list[dict]], float]:
 
 def _inside_rcol(ms: list[dict]) -> float:
     """Episodes with a pass inside R_col = 30 m (or contact), as a rate."""
-    return float(np.mean([bool(m["collision"]) or float(m["min_range_m"]) < 30.0 for m in ms]))
+    from colregs_gym.metrics import inside_rcol_rate
+
+    return inside_rcol_rate(ms)
 
 
 def _lost(kind: str) -> Callable[[list[dict]], float]:
-    """COLREGs points lost per episode to bottlenecks of this kind (colregs_gym.metrics.score_losses,
-    bottleneck_kind): over the kinds they add up to 1 - the mean score."""
-    from colregs_gym.metrics import bottleneck_kind
+    """COLREGs points lost per episode to bottlenecks of this kind (colregs_gym.metrics.score_losses):
+    over the kinds they add up to 1 - the mean score. NaN without a scored episode."""
+    from colregs_gym.metrics import score_losses
 
     def f(ms: list[dict]) -> float:
-        scored = [m for m in ms if not math.isnan(float(m["overall"]))]
-        if not scored:
-            return math.nan
-        return float(sum(1.0 - float(m["overall"]) for m in scored if bottleneck_kind(m["bottleneck"]) == kind) / len(scored))
+        rows = score_losses(ms, keys=())
+        return float(sum(r["points_lost"] for r in rows if r["kind"] == kind)) if rows else math.nan
 
     return f
 
@@ -107,9 +107,10 @@ def suite(name: str, n_random: int) -> list[Any]:
 
 
 _FIELDS = ("scenario", "collision", "arrived", "overall", "min_range_m", "max_cross_track_m",
-           "mean_abs_cross_track_m", "cross_track_after_clear_m", "effort", "wiggles", "bottleneck")
+           "mean_abs_cross_track_m", "cross_track_after_clear_m", "effort", "wiggles", "bottleneck",
+           "bottleneck_kind", "conflict", "bottleneck_r_maneuver_m", "bottleneck_r_cpa_m")
 #: The fields kept as text.
-_TEXT = ("scenario", "bottleneck")
+_TEXT = ("scenario", "bottleneck", "bottleneck_kind")
 
 
 def _metrics_of(policy: Any, scs: list[Any], threads: int) -> list[dict]:

@@ -67,10 +67,10 @@
 //! * **Rule 17 stand-on.** The paper's cost has no stand-on term: it gives way to everything. Here,
 //!   for a target the own ship stands on for (crossing from port, being overtaken) the target is left
 //!   out of the hazard, and every behaviour other than the nominal one at `P = 1` costs
-//!   `weight_stand_on` (a change of speed alone `stand_on_speed_share` of it), until the give-way vessel is evidently not acting (Rule 17(a)(ii)): the range
-//!   is `stand_on_range_m` or less, or the CPA at the present velocities is closer than `d_safe` and
-//!   `stand_on_tcpa_s` or less ahead. From then on the target is in the hazard like any other, and a
-//!   decision is taken at once.
+//!   `weight_stand_on` (a change of speed alone `stand_on_speed_share` of it), until the give-way
+//!   vessel is evidently not acting (Rule 17(a)(ii)): the range is `stand_on_range_m` or less, or
+//!   the CPA at the present velocities is closer than `d_safe` and `stand_on_tcpa_s` or less ahead.
+//!   From then on the target is in the hazard like any other, and a decision is taken at once.
 //! * **Scale.** The paper's examples are ships; this is an 8.5 m craft scored against the reference's
 //!   190 m preferred passing distance. `d_safe` is that distance, so a pass is free of collision risk
 //!   exactly when it scores `S_r = 1`; `d_close` and the weights are documented on [`SbmpcParams`].

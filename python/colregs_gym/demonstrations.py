@@ -187,8 +187,9 @@ class Cloner:
     ``MlpPolicy``): least squares between its mean action and the labels ``actions`` for the
     (already normalised) ``obs``, with Adam over the actor's parameters only (the critic and the
     log-std are left as they are). Batches are drawn with a numpy generator seeded with ``seed``;
-    nothing is drawn from torch's generators, and they are left as they are. :meth:`epoch` passes over the data once; :meth:`steps` takes a given number
-    of batches (a BC term interleaved with RL updates)."""
+    nothing is drawn from torch's generators, and they are left as they are. :meth:`epoch` passes
+    over the data once; :meth:`steps` takes a given number of batches (a BC term interleaved with RL
+    updates)."""
 
     def __init__(self, policy: Any, obs: np.ndarray, actions: np.ndarray, *, lr: float, batch_size: int, seed: int):
         import torch

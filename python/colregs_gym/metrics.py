@@ -10,7 +10,8 @@ import numpy as np
 
 from .episode import Episode
 
-__all__ = ["episode_metrics", "validation_row", "bottleneck", "bottleneck_kind", "score_losses", "RULES", "ROUTE_RETURN_S"]
+__all__ = ["episode_metrics", "validation_row", "inside_rcol_rate", "bottleneck", "score_losses", "RULES", "R_COL_M",
+           "ROUTE_RETURN_S"]
 
 #: The COLREGs scores reported per rule, in table order.
 RULES = ("S8", "S13", "S14", "S15", "S16", "S17")
@@ -52,8 +53,10 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
     """What set an episode's overall COLREGs score (the minimum of every pair's applicable rule
     scores, 0 on hull contact; reference §7).
 
-    Returns ``{"bottleneck": label, "pair": index or None, "r_maneuver_m": ..., "r_cpa_m": ...,
-    "conflict": bool}``: the two ranges of that pair (NaN where there is none), and ``conflict``:
+    Returns ``{"bottleneck": label, "kind": ..., "pair": index or None, "r_maneuver_m": ..., "r_cpa_m": ...,
+    "conflict": bool}``: ``kind`` is ``"stand-on"`` or ``"give-way"`` (that pair's role), ``"contact"``
+    (hull contact or a pass inside R_col) or the label itself (``"none"``, ``""``); the two ranges
+    of that pair (NaN where there is none), and ``conflict``:
     that pair is a stand-on pair whose first manoeuvre after its ``t_detect`` came while the own
     ship was giving way to another target (inside a give-way pair's ``[t_detect, t_cpa]``). The
     reference counts that manoeuvre against the stand-on pair whatever target it was for.
@@ -69,13 +72,13 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
 
     Of pairs that tie at the minimum, one inside R_col is named first, then the first in target order.
     """
-    out: dict[str, Any] = {"bottleneck": "", "pair": None, "r_maneuver_m": math.nan, "r_cpa_m": math.nan,
+    out: dict[str, Any] = {"bottleneck": "", "kind": "", "pair": None, "r_maneuver_m": math.nan, "r_cpa_m": math.nan,
                            "conflict": False}
     if report is None:
         return out
     pairs = report.get("pairs", [])
     if report.get("collision"):
-        out["bottleneck"] = "contact"
+        out.update(bottleneck="contact", kind="contact")
         return out
 
     def lowest(p: Mapping[str, Any]) -> float:
@@ -86,7 +89,7 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
 
     low = min((lowest(p) for p in pairs), default=math.inf)
     if low >= 1.0:
-        out["bottleneck"] = "none"
+        out.update(bottleneck="none", kind="none")
         return out
     at_min = [i for i, p in enumerate(pairs) if lowest(p) <= low + _TIE]
     at = next((i for i in at_min if low == 0.0 and inside(pairs[i])), at_min[0])
@@ -99,27 +102,11 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
         for q in pairs
     )
     if low == 0.0 and inside(p):
-        out["bottleneck"] = "inside R_col"
+        out.update(bottleneck="inside R_col", kind="contact")
     else:
         tied = [r for r in RULES if p["scores"].get(r) is not None and p["scores"][r] <= low + _TIE]
-        out["bottleneck"] = f"{p['situation']} {'/'.join(tied)}"
+        out.update(bottleneck=f"{p['situation']} {'/'.join(tied)}", kind=p["role"])
     return out
-
-
-#: The situations in which the own ship stands on (reference §1).
-_STAND_ON = ("OT-SO", "CR-SO")
-
-
-def bottleneck_kind(label: str) -> str:
-    """The kind of a :func:`bottleneck` label: ``"stand-on"`` or ``"give-way"`` (the role of the
-    pair that set the score), ``"contact"`` (hull contact or a pass inside R_col), or the label
-    itself (``"none"``, ``""``)."""
-    if label in ("contact", "inside R_col"):
-        return "contact"
-    situation = label.split(" ", 1)[0]
-    if " " not in label:
-        return label
-    return "stand-on" if situation in _STAND_ON else "give-way"
 
 
 def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "method")) -> list[dict[str, Any]]:
@@ -149,7 +136,7 @@ def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "me
             part.append({
                 **dict(zip(keys, g, strict=True)),
                 "bottleneck": label,
-                "kind": bottleneck_kind(label),
+                "kind": ls[0]["bottleneck_kind"],
                 "episodes": len(ls),
                 "share": len(ls) / n,
                 "points_lost": float(sum(1.0 - x["overall"] for x in ls) / n),
@@ -176,8 +163,8 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
       (``Episode.effort_s``, from the core).
     * ``wiggles``: heading reversals (from the COLREGs report when present).
     * ``overall`` and ``S8`` ... ``S17``: the episode's COLREGs scores (min over pairs), when reported.
-    * ``bottleneck``, ``conflict``, ``bottleneck_r_maneuver_m``, ``bottleneck_r_cpa_m``: what set
-      ``overall`` (:func:`bottleneck`).
+    * ``bottleneck``, ``bottleneck_kind``, ``conflict``, ``bottleneck_r_maneuver_m``,
+      ``bottleneck_r_cpa_m``: what set ``overall`` (:func:`bottleneck`).
     """
     # The core integrates the effort over every simulation step (NaN for an episode file without it).
     effort = float(ep.effort_s) if ep.effort_s is not None else math.nan
@@ -212,10 +199,16 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
             m[r] = math.nan
     b = bottleneck(rep)
     m["bottleneck"] = b["bottleneck"]
+    m["bottleneck_kind"] = b["kind"]
     m["conflict"] = b["conflict"]
     m["bottleneck_r_maneuver_m"] = b["r_maneuver_m"]
     m["bottleneck_r_cpa_m"] = b["r_cpa_m"]
     return m
+
+
+def inside_rcol_rate(ms: list[dict[str, Any]], r_col_m: float = R_COL_M) -> float:
+    """The share of episodes (:func:`episode_metrics` each) with a pass inside R_col or contact."""
+    return float(np.mean([bool(m["collision"]) or float(m["min_range_m"]) < r_col_m for m in ms]))
 
 
 def validation_row(ms: list[dict[str, Any]]) -> dict[str, float]:

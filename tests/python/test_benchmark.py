@@ -91,16 +91,19 @@ def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
         _pair("OT-GW", 170.0, None, S8=0.6, S13=0.5, S16=0.55),   # ties pair 1: the first is named
     ]}
     # Its first manoeuvre (10 s) came while giving way to the head-on target ([0, 100] s): a conflict.
-    assert bottleneck(rep) == {"bottleneck": "CR-SO S15/S17", "pair": 1, "r_maneuver_m": 900.0, "r_cpa_m": 140.0,
-                               "conflict": True}
+    assert bottleneck(rep) == {"bottleneck": "CR-SO S15/S17", "kind": "stand-on", "pair": 1, "r_maneuver_m": 900.0,
+                               "r_cpa_m": 140.0, "conflict": True}
     rep["pairs"][1]["t_maneuver_s"] = 120.0  # after the give-way pairs' closest approaches (100 s)
     assert not bottleneck(rep)["conflict"]
     rep["pairs"][1]["t_maneuver_s"] = 10.0
     rep["pairs"][1]["scores"]["S17"] = 0.52
     assert bottleneck(rep)["bottleneck"] == "CR-SO S15"
+    rep["pairs"][1]["scores"]["S15"] = 0.6  # the overtaking pair (S13 0.5) is now the lowest
+    assert (bottleneck(rep)["bottleneck"], bottleneck(rep)["kind"]) == ("OT-GW S13", "give-way")
+    rep["pairs"][1]["scores"]["S15"] = 0.5
     # A pass inside R_col (30 m): the report zeroes that pair's scores.
     rep["pairs"][0] = _pair("HO", 20.0, 400.0, S8=0.0, S14=0.0)
-    assert bottleneck(rep)["bottleneck"] == "inside R_col"
+    assert (bottleneck(rep)["bottleneck"], bottleneck(rep)["kind"]) == ("inside R_col", "contact")
     # The same zeros at 40 m are the rules' own.
     rep["pairs"][0]["r_cpa_m"] = 40.0
     assert bottleneck(rep)["bottleneck"] == "HO S8/S14"
@@ -110,7 +113,8 @@ def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
     # Every rule at 1: nothing is lost.
     assert bottleneck({"collision": False, "overall": 1.0, "pairs": [_pair("HO", 300.0, 2000.0, S8=1.0, S14=1.0)]}) \
         ["bottleneck"] == "none"
-    assert bottleneck({**rep, "collision": True})["bottleneck"] == "contact"
+    assert (bottleneck({**rep, "collision": True})["bottleneck"], bottleneck({**rep, "collision": True})["kind"]) == \
+        ("contact", "contact")
     assert bottleneck({"collision": False, "overall": 1.0, "pairs": [_pair("none", 800.0, None)]})["bottleneck"] == "none"
     assert bottleneck(None)["bottleneck"] == ""
     assert math.isnan(bottleneck(None)["r_cpa_m"])
@@ -122,7 +126,9 @@ def test_score_losses_add_up_to_the_points_the_mean_score_misses():
     from colregs_gym.metrics import score_losses
 
     def row(overall, label, r_man, conflict=False):
-        return {"suite": "random", "method": "m", "overall": overall, "bottleneck": label, "conflict": conflict,
+        kind = "contact" if label == "contact" else "stand-on"
+        return {"suite": "random", "method": "m", "overall": overall, "bottleneck": label, "bottleneck_kind": kind,
+                "conflict": conflict,
                 "bottleneck_r_maneuver_m": r_man, "bottleneck_r_cpa_m": math.nan if label == "contact" else 150.0}
 
     rows = [row(0.5, "CR-SO S15/S17", 900.0, conflict=True), row(0.8, "CR-SO S15/S17", 700.0), row(0.0, "contact", math.nan),
@@ -135,14 +141,6 @@ def test_score_losses_add_up_to_the_points_the_mean_score_misses():
     assert math.isnan(got[0]["r_maneuver_median_m"])
     assert sum(r["points_lost"] for r in got) == pytest.approx(1 - (0.5 + 0.8 + 0.0) / 3)
     assert [r["kind"] for r in got] == ["contact", "stand-on"]
-
-
-def test_bottleneck_kinds():
-    from colregs_gym.metrics import bottleneck_kind
-
-    assert [bottleneck_kind(x) for x in ("CR-SO S15/S17", "OT-SO S8", "HO S14", "OT-GW S13/S16", "CR-GW S15",
-                                         "contact", "inside R_col", "none", "")] == \
-        ["stand-on", "stand-on", "give-way", "give-way", "give-way", "contact", "contact", "none", ""]
 
 
 def test_each_episodes_bottleneck_names_a_rule_at_its_overall_score():
@@ -162,7 +160,7 @@ def test_each_episodes_bottleneck_names_a_rule_at_its_overall_score():
                 continue
             situation, rules = m["bottleneck"].split(" ")
             pair = [p for p in rep["pairs"] if p["r_cpa_m"] == m["bottleneck_r_cpa_m"]][0]
-            assert pair["situation"] == situation
+            assert pair["situation"] == situation and m["bottleneck_kind"] == pair["role"]
             for r in rules.split("/"):
                 assert pair["scores"][r] == pytest.approx(rep["overall"], abs=1e-12)
     assert len(labels) > 1

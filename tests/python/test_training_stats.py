@@ -38,13 +38,17 @@ def test_iqm_of_five_runs_is_the_mean_of_the_middle_three():
 def test_episode_aggregates():
     ms = [
         {"collision": False, "min_range_m": 40.0, "arrived": True, "overall": 0.5, "max_cross_track_m": 10.0,
-         "bottleneck": "CR-SO S15/S17"},
+         "bottleneck": "CR-SO S15/S17", "bottleneck_kind": "stand-on", "conflict": False,
+         "bottleneck_r_maneuver_m": math.nan, "bottleneck_r_cpa_m": math.nan},
         {"collision": False, "min_range_m": 25.0, "arrived": False, "overall": math.nan, "max_cross_track_m": 30.0,
-         "bottleneck": ""},
+         "bottleneck": "", "bottleneck_kind": "", "conflict": False,
+         "bottleneck_r_maneuver_m": math.nan, "bottleneck_r_cpa_m": math.nan},
         {"collision": True, "min_range_m": 0.0, "arrived": False, "overall": 0.0, "max_cross_track_m": 20.0,
-         "bottleneck": "contact"},
+         "bottleneck": "contact", "bottleneck_kind": "contact", "conflict": False,
+         "bottleneck_r_maneuver_m": math.nan, "bottleneck_r_cpa_m": math.nan},
         {"collision": False, "min_range_m": 300.0, "arrived": True, "overall": 1.0, "max_cross_track_m": 40.0,
-         "bottleneck": "none"},
+         "bottleneck": "none", "bottleneck_kind": "none", "conflict": False,
+         "bottleneck_r_maneuver_m": math.nan, "bottleneck_r_cpa_m": math.nan},
     ]
     agg = {k: f for k, _, f in es.METRICS}
     assert agg["collision_rate"](ms) == 0.25
