@@ -173,12 +173,19 @@ def model_metrics(run: str, suites: dict[str, list[Any]], model_file: str,
 
 
 @contextmanager
-def _quiet_arch():
-    """rliable 1.2 passes ``random_state`` to arch's bootstrap, which arch 7 deprecates (a
-    FutureWarning per call); the draws are the same."""
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", category=FutureWarning, module=r"arch\..*")
-        yield
+def _rliable(seed: int = 0):
+    """Around a call of rliable's bootstrap: numpy's global generator seeded with ``seed`` (and
+    restored after), since rliable 1.2's ``StratifiedBootstrap`` draws its resamples from it and
+    ignores the ``random_state`` it passes on; and quiet about that ``random_state``, which arch 7
+    deprecates (a FutureWarning per call)."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", category=FutureWarning, module=r"arch\..*")
+            yield
+    finally:
+        np.random.set_state(state)
 
 
 def iqm_ci(values: Sequence[float], reps: int, seed: int = 0) -> tuple[float, float, float]:
@@ -191,7 +198,7 @@ def iqm_ci(values: Sequence[float], reps: int, seed: int = 0) -> tuple[float, fl
         return math.nan, math.nan, math.nan
     if v.size == 1 or np.all(v == v[0]):
         return float(v[0]), float(v[0]), float(v[0])
-    with _quiet_arch():
+    with _rliable(seed):
         est, ci = rly.get_interval_estimates(
             {"m": v[:, None]}, lambda s: np.array([rm.aggregate_iqm(s)]), reps=reps,
             random_state=np.random.RandomState(seed),
@@ -257,7 +264,7 @@ def main(argv: list[str] | None = None) -> int:
         best = max(baselines, key=lambda b: stats["baselines"][n][b]["overall_mean"])
         x = np.array([[float(m["overall"]) for m in model[r][n]] for r in runs])
         pairs = {best: (x, np.array([[float(m["overall"]) for m in base[best][n]]]))}
-        with _quiet_arch():
+        with _rliable(0):
             est, ci = rly.get_interval_estimates(pairs, rm.probability_of_improvement, reps=poi_reps,
                                                  random_state=np.random.RandomState(0))
         lo, hi = np.ravel(ci[best])[:2]
@@ -310,7 +317,7 @@ def _plots(out: str, runs: list[str], model: dict, base: dict, suites: dict, rep
         scores = {"model": np.array([[float(m["overall"]) for m in model[r][n]] for r in runs])}
         for b in base:
             scores[b] = np.array([[float(m["overall"]) for m in base[b][n]]])
-        with _quiet_arch():
+        with _rliable(0):
             prof, cis = rly.create_performance_profile(scores, taus, reps=reps)
         for name in scores:
             ax.plot(taus, prof[name], label=name)

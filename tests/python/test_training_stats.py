@@ -5,6 +5,7 @@ import importlib.util
 import math
 import os
 
+import numpy as np
 import pytest
 
 pytest.importorskip("rliable")
@@ -33,6 +34,18 @@ def test_iqm_of_five_runs_is_the_mean_of_the_middle_three():
     assert es.iqm_ci([0.5] * 5, reps=100) == (0.5, 0.5, 0.5)
     # NaN runs (a metric that did not apply) are left out.
     assert es.iqm_ci([math.nan, 0.2, 0.2], reps=100) == (0.2, 0.2, 0.2)
+
+
+def test_the_intervals_are_the_same_every_time_and_leave_numpy_as_it_was():
+    # rliable's stratified bootstrap draws from numpy's global generator whatever random_state it is
+    # given: evaluate_seeds seeds it for the call and restores it after.
+    v = [0.48, 0.47, 0.49, 0.485, 0.5]
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    first = es.iqm_ci(v, reps=500)
+    assert np.array_equal(np.random.get_state()[1], before)
+    np.random.random(10)  # another state: the same interval
+    assert es.iqm_ci(v, reps=500) == first
 
 
 def test_episode_aggregates():
