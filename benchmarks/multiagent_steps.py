@@ -26,7 +26,7 @@ import time
 def measure(worlds: int, ships: int, steps: int, rounds: int) -> dict:
     import numpy as np
 
-    from colregs_gym.multiagent_sb3 import MultiAgentVecEnv
+    from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
 
     venv = MultiAgentVecEnv(num_worlds=worlds, seed=0, source={"type": "ring", "ships": ships, "radius_m": 600.0,
                                                                  "jitter_deg": 5.0, "random_rotation": True})

@@ -47,7 +47,7 @@ import gymnasium as gym
 import stable_baselines3 as sb3
 from stable_baselines3.common.env_checker import check_env
 import colregs_gym as cg
-from colregs_gym.sb3 import ColregsVecEnv
+from colregs_gym.adapters.sb3 import ColregsVecEnv
 
 assert gym.__file__.startswith(cg.__file__.rsplit("/colregs_gym/", 1)[0]), "gymnasium at its floor, from this venv"
 for env_id in cg.ENV_IDS:

@@ -31,11 +31,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=1_000_000, help="their first seed (default 1,000,000: validation)")
     args = ap.parse_args(argv)
 
-    from colregs_gym import benchmark
-    from colregs_gym.demonstrations import Demonstrator
+    from colregs_gym.agents.demonstrations import Demonstrator
     from colregs_gym.evaluation import run_episode
     from colregs_gym.metrics import episode_metrics, inside_rcol_rate, validation_row
     from colregs_gym.registration import ENV_IDS
+    from colregs_gym.tools import benchmark
 
     params = json.loads(args.params)
     cfg = dict(ENV_IDS["colregs_gym/Encounter-v2"])

@@ -26,15 +26,17 @@ from __future__ import annotations
 
 import argparse
 import csv
-import functools
-import importlib.util
 import json
-import math
 import os
 import sys
 from typing import Any
 
 import numpy as np
+
+if __package__ in (None, ""):  # run as `python training/NAME.py`: the repository root on the path
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from training.stats import interval, iqm_ci  # noqa: E402
 
 #: Per-episode metrics: key, column label.
 METRICS = (
@@ -44,28 +46,6 @@ METRICS = (
     ("colregs_overall", "COLREGs overall"),
     ("safety_mean", "pair safety"),
 )
-
-
-def interval(xs: list[float]) -> str:
-    a = np.asarray(xs, float)
-    half = 1.96 * a.std(ddof=1) / math.sqrt(len(a)) if len(a) > 1 else float("nan")
-    return f"{a.mean():.2f} ± {half:.2f}"
-
-
-@functools.cache
-def _evaluate_seeds() -> Any:
-    """training/evaluate_seeds.py (beside this file) as a module."""
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "evaluate_seeds.py")
-    spec = importlib.util.spec_from_file_location("evaluate_seeds", path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def iqm_ci(values: list[float], reps: int) -> tuple[float, float, float]:
-    """IQM over runs with rliable's 95 % stratified-bootstrap interval (``evaluate_seeds.iqm_ci``)."""
-    return _evaluate_seeds().iqm_ci(values, reps)
 
 
 def aggregate(per_run: dict[str, dict[str, list[dict]]], reps: int) -> dict[str, dict[str, dict[str, Any]]]:
@@ -84,7 +64,7 @@ def aggregate(per_run: dict[str, dict[str, list[dict]]], reps: int) -> dict[str,
 
 def load_policy(path: str) -> tuple[Any, dict]:
     """A saved model as a shared policy, with the core config it was trained with (but its source)."""
-    from colregs_gym.evaluation import ModelPolicy
+    from colregs_gym.agents.models import ModelPolicy
 
     policy = ModelPolicy.load(path, True)
     cfg_path = os.path.join(os.path.dirname(os.path.abspath(path)), "config.json")
@@ -109,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", help="folder for stats.json, stats.md and episodes.csv")
     args = ap.parse_args(argv)
 
-    from colregs_gym.multiagent import evaluate_fleet, imazu_fleet, ring
+    from colregs_gym.adapters.pettingzoo import evaluate_fleet, imazu_fleet, ring
 
     if args.out:
         os.makedirs(args.out, exist_ok=True)

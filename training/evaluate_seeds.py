@@ -31,12 +31,15 @@ import json
 import math
 import os
 import sys
-import warnings
-from collections.abc import Callable, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+
+if __package__ in (None, ""):  # run as `python training/NAME.py`: the repository root on the path
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from training.stats import iqm_ci, rliable_seeded  # noqa: E402
 
 #: Metrics reported per (method, suite): key, label, how the episodes are aggregated.
 
@@ -98,7 +101,8 @@ SUITE_NAMES = ("random", "imazu", "imazu-variants", "thesis")
 
 
 def suite(name: str, n_random: int) -> list[Any]:
-    from colregs_gym import benchmark, scenarios
+    from colregs_gym import scenarios
+    from colregs_gym.tools import benchmark
 
     if name == "imazu-variants":
         return [scenarios.imazu(c, own_speed=u, meeting_time=t)
@@ -152,9 +156,9 @@ def _write_rows(path: str, rows: list[dict]) -> None:
 def model_metrics(run: str, suites: dict[str, list[Any]], model_file: str,
                   shield: dict | None = None) -> dict[str, list[dict]]:
     """Each suite's per-episode metrics of one run's model (behind ``shield``, the keyword arguments of
-    colregs_gym.shield.Shielded, if given), cached in the run's folder."""
-    from colregs_gym.evaluation import ModelPolicy
-    from colregs_gym.shield import Shielded
+    colregs_gym.agents.shield.Shielded, if given), cached in the run's folder."""
+    from colregs_gym.agents.models import ModelPolicy
+    from colregs_gym.agents.shield import Shielded
 
     policy: Any = None
     tag = "" if shield is None else f"-shield-{shield['fallback']}-{shield['dcpa_m']:g}-{shield['tcpa_s']:g}"
@@ -170,40 +174,6 @@ def model_metrics(run: str, suites: dict[str, list[Any]], model_file: str,
             _write_rows(cache, ms)
         out[name] = ms
     return out
-
-
-@contextmanager
-def _rliable(seed: int = 0):
-    """Around a call of rliable's bootstrap: numpy's global generator seeded with ``seed`` (and
-    restored after), since rliable 1.2's ``StratifiedBootstrap`` draws its resamples from it and
-    ignores the ``random_state`` it passes on; and quiet about that ``random_state``, which arch 7
-    deprecates (a FutureWarning per call)."""
-    state = np.random.get_state()
-    np.random.seed(seed)
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", category=FutureWarning, module=r"arch\..*")
-            yield
-    finally:
-        np.random.set_state(state)
-
-
-def iqm_ci(values: Sequence[float], reps: int, seed: int = 0) -> tuple[float, float, float]:
-    """IQM over runs of one value per run, with rliable's 95 % stratified-bootstrap interval."""
-    from rliable import library as rly
-    from rliable import metrics as rm
-
-    v = np.asarray([x for x in values if not math.isnan(x)], dtype=float)
-    if v.size == 0:
-        return math.nan, math.nan, math.nan
-    if v.size == 1 or np.all(v == v[0]):
-        return float(v[0]), float(v[0]), float(v[0])
-    with _rliable(seed):
-        est, ci = rly.get_interval_estimates(
-            {"m": v[:, None]}, lambda s: np.array([rm.aggregate_iqm(s)]), reps=reps,
-            random_state=np.random.RandomState(seed),
-        )
-    return float(est["m"][0]), float(ci["m"][0, 0]), float(ci["m"][1, 0])
 
 
 def _fmt(v: float) -> str:
@@ -225,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--shield", metavar="BASELINE",
-                    help="evaluate each model behind a safety shield with this fallback (colregs_gym.shield)")
+                    help="evaluate each model behind a safety shield with this fallback (colregs_gym.agents.shield)")
     ap.add_argument("--shield-dcpa", type=float, default=45.0, help="the shield's CPA distance [m] (default 45)")
     ap.add_argument("--shield-tcpa", type=float, default=60.0, help="the shield's CPA horizon [s] (default 60)")
     args = ap.parse_args(argv)
@@ -264,7 +234,7 @@ def main(argv: list[str] | None = None) -> int:
         best = max(baselines, key=lambda b: stats["baselines"][n][b]["overall_mean"])
         x = np.array([[float(m["overall"]) for m in model[r][n]] for r in runs])
         pairs = {best: (x, np.array([[float(m["overall"]) for m in base[best][n]]]))}
-        with _rliable(0):
+        with rliable_seeded(0):
             est, ci = rly.get_interval_estimates(pairs, rm.probability_of_improvement, reps=poi_reps,
                                                  random_state=np.random.RandomState(0))
         lo, hi = np.ravel(ci[best])[:2]
@@ -317,7 +287,7 @@ def _plots(out: str, runs: list[str], model: dict, base: dict, suites: dict, rep
         scores = {"model": np.array([[float(m["overall"]) for m in model[r][n]] for r in runs])}
         for b in base:
             scores[b] = np.array([[float(m["overall"]) for m in base[b][n]]])
-        with _rliable(0):
+        with rliable_seeded(0):
             prof, cis = rly.create_performance_profile(scores, taus, reps=reps)
         for name in scores:
             ax.plot(taus, prof[name], label=name)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Make one policy of several trained models: the mean of their actions
-(:class:`colregs_gym.evaluation.EnsemblePolicy`), saved as a manifest that the benchmark, the dataset
+(:class:`colregs_gym.agents.models.EnsemblePolicy`), saved as a manifest that the benchmark, the dataset
 generator and ``training/evaluate_seeds.py`` load like a model.
 
     python training/make_ensemble.py runs/bc-s0 runs/bc-s1 runs/bc-s2 --out runs/bc-ens0
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--copy", action="store_true", help="copy the members' files into OUT/member-K/")
     args = ap.parse_args(argv)
 
-    from colregs_gym.evaluation import write_ensemble
+    from colregs_gym.agents.models import write_ensemble
 
     paths = [os.path.join(m, args.model_file) if os.path.isdir(m) else m for m in args.members]
     if args.copy:

@@ -7,8 +7,8 @@
 
 With ``multiagent = true`` one shared policy is trained for every agent of the multi-agent env (the
 ``[multi]`` table is its core config, ``num_envs`` the number of worlds: ``num_envs × agents`` rows of
-``colregs_gym.multiagent_sb3.MultiAgentVecEnv``), and evaluated on the ``[multi]`` source's fleets
-(``eval.n_random`` seeds from ``eval.seed``) with ``colregs_gym.multiagent.evaluate_fleet``.
+``colregs_gym.adapters.sb3_multi.MultiAgentVecEnv``), and evaluated on the ``[multi]`` source's fleets
+(``eval.n_random`` seeds from ``eval.seed``) with ``colregs_gym.adapters.pettingzoo.evaluate_fleet``.
 
 Writes into ``--out``: ``config.json`` (the resolved config), TensorBoard logs (``tb/``, when
 tensorboard is installed), checkpoints (``checkpoints/``), the evaluation history on the Imazu suite
@@ -20,7 +20,6 @@ saved model with ``colregs-gym benchmark --model runs/ppo/best_model.zip``.
 from __future__ import annotations
 
 import argparse
-import copy
 import csv
 import json
 import math
@@ -29,129 +28,14 @@ import sys
 import time
 from typing import Any
 
-try:
-    import tomllib
-except ImportError:  # Python < 3.11
-    import tomli as tomllib  # type: ignore[no-redef]
+if __package__ in (None, ""):  # run as `python training/NAME.py`: the repository root on the path
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-DEFAULTS: dict[str, Any] = {
-    "algo": "ppo",
-    "env_id": "colregs_gym/Encounter-v2",
-    "env": {},
-    "multiagent": False,
-    "multi": {},
-    "num_envs": 16,
-    "seed": 0,
-    "total_timesteps": 2_000_000,
-    "torch_threads": 1,
-    "ppo": {
-        "n_steps": 256,
-        "batch_size": 1024,
-        "n_epochs": 5,
-        "learning_rate": 3e-4,
-        "gamma": 0.995,
-        "gae_lambda": 0.95,
-        "clip_range": 0.2,
-        "ent_coef": 0.0,
-        "net_arch": [128, 128],
-        "log_std_init": 0.0,
-    },
-    "sac": {
-        "learning_rate": 3e-4,
-        "buffer_size": 300_000,
-        "batch_size": 256,
-        "gamma": 0.995,
-        "tau": 0.005,
-        "train_freq": 1,
-        "gradient_steps": 1,
-        "learning_starts": 10_000,
-        "net_arch": [256, 256],
-    },
-    "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
-    "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000},
-    "checkpoint_every_steps": 500_000,
-    # A warm start from a scripted expert (PPO only; `episodes` 0: none): behaviour cloning on
-    # `episodes` expert episodes, `dagger_rounds` rounds of DAgger, then PPO with the actor frozen for
-    # `critic_warmup_steps` (the critic learns the cloned policy's values first); after it, `bc_batches`
-    # behaviour-cloning batches on the demonstrations after every PPO update, falling linearly to 0 at
-    # `bc_until_steps` (a BC term that keeps the actor near the expert while RL takes over). With
-    # `fix_obs_stats` the observation statistics stay the demonstrations' throughout.
-    "pretrain": {
-        "episodes": 0,
-        "expert": "sbmpc:improved",
-        "expert_params": {},
-        "route_gate": True,
-        "seed": 10_000_000,
-        "dagger_rounds": 0,
-        "dagger_episodes": 50,
-        "dagger_beta": 0.5,
-        "epochs": 30,
-        "dagger_epochs": 5,
-        "learning_rate": 1e-3,
-        "batch_size": 256,
-        "critic_warmup_steps": 0,
-        "fix_obs_stats": True,
-        "bc_batches": 0,
-        "bc_until_steps": 0,
-    },
-}
-
-
-def deep_update(base: dict, upd: dict, path: str = "") -> dict:
-    for k, v in upd.items():
-        key = f"{path}{k}"
-        if k not in base:
-            raise SystemExit(f"train.py: unknown config key `{key}` (known: {', '.join(sorted(base))})")
-        if isinstance(base[k], dict) and k not in ("env", "multi", "expert_params"):
-            if not isinstance(v, dict):
-                raise SystemExit(f"train.py: `{key}` must be a table")
-            deep_update(base[k], v, key + ".")
-        else:
-            base[k] = v
-    return base
-
-
-def parse_set(items: list[str]) -> dict:
-    out: dict = {}
-    for item in items:
-        if "=" not in item:
-            raise SystemExit(f"train.py: --set expects key=value, got `{item}`")
-        key, raw = item.split("=", 1)
-        try:
-            value = json.loads(raw)
-        except json.JSONDecodeError:
-            value = raw
-        node = out
-        parts = key.split(".")
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
-        node[parts[-1]] = value
-    return out
-
-
-def apply_config_file(cfg: dict, path: str) -> None:
-    """Applies a TOML config over ``cfg``; a top-level ``extends = "OTHER.toml"`` (relative to the
-    file) is applied first, so a config can be another one with a few keys changed."""
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
-    base = data.pop("extends", None)
-    if base is not None:
-        apply_config_file(cfg, os.path.join(os.path.dirname(os.path.abspath(path)), str(base)))
-    deep_update(cfg, data)
-
-
-def load_config(path: str | None, sets: list[str]) -> dict:
-    cfg = copy.deepcopy(DEFAULTS)
-    if path:
-        apply_config_file(cfg, path)
-    deep_update(cfg, parse_set(sets))
-    if cfg["algo"] not in ("ppo", "sac"):
-        raise SystemExit(f"train.py: invalid value for `algo`: {cfg['algo']!r} (allowed: ppo, sac)")
-    return cfg
+from training.configs import load_config  # noqa: E402
 
 
 def eval_scenarios(cfg: dict):
-    from colregs_gym import benchmark
+    from colregs_gym.tools import benchmark
 
     e = cfg["eval"]
     if e["suite"] == "random":
@@ -175,9 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     from stable_baselines3.common.logger import configure
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
+    from colregs_gym.adapters.sb3 import ColregsVecEnv
     from colregs_gym.evaluation import run_episode
     from colregs_gym.metrics import episode_metrics, validation_row
-    from colregs_gym.sb3 import ColregsVecEnv
 
     torch.set_num_threads(int(cfg["torch_threads"]))
     os.makedirs(args.out, exist_ok=True)
@@ -196,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # The periodic evaluation scores episodes itself; training episodes need no report.
     if cfg["multiagent"]:
-        from colregs_gym.multiagent_sb3 import MultiAgentVecEnv
+        from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
 
         venv = MultiAgentVecEnv(num_worlds=int(cfg["num_envs"]), seed=int(cfg["seed"]), **cfg["multi"])
     else:
@@ -266,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
 
             t0 = time.monotonic()
             if cfg["multiagent"]:
-                from colregs_gym.multiagent import evaluate_fleet
+                from colregs_gym.adapters.pettingzoo import evaluate_fleet
 
                 def shared(obs):
                     a, _ = self.model.predict(vnorm.normalize_obs(obs).astype(np.float32), deterministic=True)
@@ -317,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
             if demos is not None and int(pre["bc_batches"]) > 0:
                 import torch
 
-                from colregs_gym.demonstrations import Cloner
+                from colregs_gym.agents.demonstrations import Cloner
 
                 bc_seed = int(pre["seed"]) + 1000 * int(cfg["seed"]) + 999
                 torch.manual_seed(bc_seed)  # as the Cloner once did (see warm_start)
@@ -373,8 +257,8 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
     import numpy as np
     import torch
 
-    from colregs_gym.demonstrations import Demonstrator, clone, collect
-    from colregs_gym.sb3 import FixedRunningMeanStd
+    from colregs_gym.adapters.sb3 import FixedRunningMeanStd
+    from colregs_gym.agents.demonstrations import Demonstrator, clone, collect
 
     pre = cfg["pretrain"]
     env_config = {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}

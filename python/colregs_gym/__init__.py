@@ -1,20 +1,28 @@
 """colregs-gym: ships meeting at sea under the COLREGs, simulated in Rust.
 
+The top of the package is the environment:
+
 * :func:`simulate` runs a scenario with a policy (``los``, ``vo``, ``sbg`` ...) on the own ship.
-* :mod:`colregs_gym.scenarios` builds the thesis situations, the Imazu cases and random encounters.
+* :mod:`colregs_gym.scenarios` builds the thesis situations, the Imazu cases, random encounters and
+  the suites.
 * :func:`evaluate` runs any policy (a baseline name or object, a saved SB3 model, a callable
-  ``obs -> action``) on a scenario through the one runner and scorer.
+  ``obs -> action``) on a scenario through the one runner and scorer; :mod:`colregs_gym.policies`
+  decides what a policy is.
 * :class:`ColregsEnv` is the Gymnasium environment (ids ``colregs_gym/Encounter-v2``,
   ``colregs_gym/Imazu-v2``, ``colregs_gym/HeadOn-v2`` ...), :func:`make_vec` the native vector env.
+* :mod:`colregs_gym.metrics` reads figures off an episode; :mod:`colregs_gym.rules` holds the rule
+  values the core defines.
 
-The submodules ``baselines``, ``benchmark``, ``datasets``, ``evaluation``, ``metrics``, ``plots``,
-``sb3`` and ``experiments`` are attributes of the package, imported on first use.
+The rest is in sub-packages, by whom they serve: ``adapters`` (SB3, PettingZoo, RLlib), ``agents``
+(saved models and ensembles, the shield, demonstrations) and ``tools`` (CLI, benchmark, datasets and
+their formats, the Ray backend, plots, the HTML report, video, GeoJSON). Each is imported on first
+use (``colregs_gym.tools.benchmark``), so a heavy dependency loads only with the part that needs it.
 """
 
 import importlib
 from typing import Any
 
-from . import baselines, scenarios
+from . import _compat, baselines, scenarios
 from ._core import (
     ColregsError,
     ColregsIOError,
@@ -34,18 +42,19 @@ from .sim import Policy, policy_names, simulate, simulate_many
 from .vector import ColregsVectorEnv, make_vec
 
 register_envs()
+_compat.install()
 
-#: Submodules imported on first attribute access (``colregs_gym.datasets.load(...)``).
-_LAZY_SUBMODULES = (
-    "benchmark", "datasets", "metrics", "plots", "sb3", "experiments", "cli",
-    "parquet", "distributed", "minari_export", "rllib", "video", "report_html", "shield", "geojson",
-)
+#: Modules imported on first attribute access (``colregs_gym.tools``, ``colregs_gym.metrics``).
+_LAZY_SUBMODULES = ("adapters", "agents", "tools", "metrics", "policies", "rules", "evaluation")
 
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY_SUBMODULES:
         return importlib.import_module(f"{__name__}.{name}")
+    if name in _compat.MOVED:
+        return _compat.moved_module(name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "__version__",

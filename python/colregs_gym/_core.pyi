@@ -166,6 +166,12 @@ def classify_encounter(
 def reversals(signal: npt.NDArray[np.float64], h: float) -> list[tuple[int, float]]:
     """Every reversal of a continuous signal confirmed with hysteresis ``h``: ``(index, swing)``."""
 
+# -- rule values (python/src/rules.rs) -------------------------------------------------------------
+
+def rule_values() -> dict[str, Any]:
+    """``{"rules", "r_col_m", "imazu_cases", "situations"}``: the rule score names, the default R_col [m],
+    the number of Imazu cases, and per situation label ``(own ship gives way, own ship stands on)``."""
+
 # -- the Gymnasium core (python/src/gym.rs) ------------------------------------------------------
 
 def reward_term_names() -> list[str]:

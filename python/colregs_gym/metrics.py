@@ -9,12 +9,11 @@ from typing import Any
 import numpy as np
 
 from .episode import Episode
+from .rules import R_COL_M, RULES
 
 __all__ = ["episode_metrics", "validation_row", "inside_rcol_rate", "bottleneck", "score_losses", "RULES", "R_COL_M",
            "ROUTE_RETURN_S"]
 
-#: The COLREGs scores reported per rule, in table order.
-RULES = ("S8", "S13", "S14", "S15", "S16", "S17")
 
 #: How long after the last target is past and clear the route-keeping figure
 #: ``cross_track_after_clear_m`` is read [s].
@@ -44,9 +43,6 @@ def _cross_track_after_clear(ep: Episode) -> float:
 #: Two rule scores this close count as a tie in :func:`bottleneck`.
 _TIE = 1e-12
 
-
-#: The reference's default R_col [m]: a pass inside it is scored as a collision (reference §2).
-R_COL_M = 30.0
 
 
 def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> dict[str, Any]:

@@ -19,6 +19,7 @@ from collections.abc import Mapping
 from typing import Any, Union
 
 from . import _core
+from .rules import IMAZU_CASES
 
 __all__ = [
     "Scenario",
@@ -34,9 +35,21 @@ __all__ = [
     "from_spec",
     "load_folder",
     "IMAZU_CASES",
+    "SUITES",
+    "COASTAL_RANDOM",
+    "COASTAL_RANDOM_CONFIG",
+    "suite",
+    "suite_member",
 ]
 
-IMAZU_CASES = 22
+#: The built-in suites: ``thesis`` (the five Chapter 6 situations), ``imazu`` (every Imazu case),
+#: ``random`` (seeded random encounters) and ``coastal`` (the coastal presets and random encounters
+#: among islands).
+SUITES = ("thesis", "imazu", "random", "coastal")
+#: The coastal suite's random encounters: how many, and the generator's settings for them.
+COASTAL_RANDOM = 20
+COASTAL_RANDOM_CONFIG: dict[str, Any] = {"islands": 3}
+
 
 
 class Scenario:
@@ -194,7 +207,7 @@ def imazu(case: int, own_speed: float = 8.0, meeting_time: float = 150.0) -> Sce
     """Imazu case 1-22, rescaled so the own ship meets every target at the origin after
     ``meeting_time`` seconds at ``own_speed`` m/s if nobody manoeuvres."""
     if isinstance(case, bool) or not isinstance(case, int):
-        raise _core.invalid_value("case", repr(case), "an integer in 1..=22")
+        raise _core.invalid_value("case", repr(case), f"an integer in 1..={IMAZU_CASES}")
     return Scenario._from_core(_core.imazu_scenario(case, float(own_speed), float(meeting_time)))
 
 
@@ -233,7 +246,7 @@ def from_spec(spec: str, seed: int = 0) -> Scenario:
         try:
             case = int(arg)
         except ValueError:
-            raise _core.invalid_value("case", repr(arg), "an integer in 1..=22") from None
+            raise _core.invalid_value("case", repr(arg), f"an integer in 1..={IMAZU_CASES}") from None
         return imazu(case)
     if kind == "random":
         if not arg:
@@ -243,7 +256,7 @@ def from_spec(spec: str, seed: int = 0) -> Scenario:
         except ValueError:
             raise _core.invalid_value("seed", repr(arg), "a non-negative integer") from None
     raise _core.unknown_name(
-        "scenario spec", spec, "thesis:NAME, imazu:1..22, coastal:NAME, random, random:SEED, or a .json path"
+        "scenario spec", spec, f"thesis:NAME, imazu:1..{IMAZU_CASES}, coastal:NAME, random, random:SEED, or a .json path"
     )
 
 
@@ -256,3 +269,42 @@ def resolve(source: ScenarioLike, seed: int = 0) -> Scenario:
     if isinstance(source, str) and _is_spec(source):
         return from_spec(source, seed)
     return Scenario(source)
+
+
+def suite(name: str, n_random: int = 100, seed: int = 0, random_config: dict | None = None) -> list[Scenario]:
+    """The scenarios of a built-in suite (:data:`SUITES`), or of the user's own (a directory of scenario
+    ``.json`` files, a glob pattern or one file: :func:`load_folder`, every file validated first).
+    The random suite is ``n_random`` encounters from ``seed`` with ``random_config`` over the
+    generator's defaults (:func:`random_defaults`); the coastal suite is the coastal presets
+    (:func:`coastal_names`) and ``COASTAL_RANDOM`` random encounters from ``seed`` with
+    ``COASTAL_RANDOM_CONFIG`` (three islands each), named ``islands/SEED``."""
+    if name == "thesis":
+        return [thesis(n) for n in thesis_names()]
+    if name == "imazu":
+        return [imazu(c) for c in range(1, IMAZU_CASES + 1)]
+    if name == "random":
+        if n_random <= 0:
+            raise _core.invalid_value("n_random", str(n_random), "an integer > 0")
+        return [random(seed + i, **(random_config or {})) for i in range(n_random)]
+    if name == "coastal":
+        presets = [coastal(n) for n in coastal_names()]
+        return presets + [
+            random(seed + i, **COASTAL_RANDOM_CONFIG).replace(name=f"islands/{seed + i}") for i in range(COASTAL_RANDOM)
+        ]
+    own = load_folder(name)
+    if own is not None:
+        return own
+    raise _core.unknown_name("suite", name, ", ".join(SUITES) + ", or a directory, glob or file of scenario .json files")
+
+
+def suite_member(name: str, index: int, seed: int = 0, random_config: dict | None = None) -> Scenario:
+    """Episode ``index`` of an endless run over a suite (a dataset's): random encounters use seed
+    ``seed + index`` (and ``random_config``); the thesis and Imazu suites cycle through their cases."""
+    if name == "random":
+        return random(seed + index, **(random_config or {}))
+    if name == "imazu":
+        return imazu(index % IMAZU_CASES + 1)
+    if name == "thesis":
+        names = thesis_names()
+        return thesis(names[index % len(names)])
+    raise _core.unknown_name("suite", name, "random, imazu, thesis")

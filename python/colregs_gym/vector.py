@@ -8,7 +8,7 @@ N :class:`~colregs_gym.env.ColregsEnv` with those seeds.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import gymnasium as gym
 import numpy as np
@@ -148,6 +148,22 @@ class ColregsVectorEnv(VectorEnv):
     def config(self) -> dict:
         """The complete core config (every default filled in; a copy)."""
         return self._single.config
+
+    @property
+    def template_env(self) -> ColregsEnv:
+        """The single env the spaces, metadata and attribute lookups come from (never stepped)."""
+        return self._single
+
+    @property
+    def buffers(self) -> StepBuffers:
+        """The buffers the native step writes into (views, overwritten by every step; copy to keep)."""
+        return StepBuffers(self._obs, self._rewards, self._terminated, self._truncated, self._terms,
+                           self._flags[2], self._flags[3], self._flags[4], self._term_names)
+
+    def step_native(self, actions: Any) -> int:
+        """The step without Gymnasium's infos, for adapters that build their own (SB3's): checks the
+        actions, steps the core into :attr:`buffers`, and returns how many envs' episodes ended."""
+        return self._step_core(actions)
 
     def reset(self, *, seed: int | Sequence[int | None] | None = None, options: dict | None = None):
         """Resets every env; ``seed`` an int (env i gets ``seed + i``) or a list of N seeds;
@@ -290,6 +306,22 @@ class ColregsVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         self._single.close()
+
+
+class StepBuffers(NamedTuple):
+    """The native step's output buffers (:attr:`ColregsVectorEnv.buffers`), one row per env."""
+
+    obs: np.ndarray
+    rewards: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+    #: ``(N, terms)``: each env's reward terms of the step (the ending step's for an env that ended).
+    terms: np.ndarray
+    collision: np.ndarray
+    goal: np.ndarray
+    grounding: np.ndarray
+    #: The names of the terms' columns.
+    term_names: tuple[str, ...]
 
 
 def _check_seed(seed: Any, name: str) -> int | None:

@@ -9,6 +9,7 @@ mod errors;
 mod geometry;
 mod gym;
 mod multi;
+mod rules;
 mod sim;
 
 #[pymodule]
@@ -19,5 +20,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     geometry::register(m)?;
     gym::register(m)?;
     multi::register(m)?;
+    rules::register(m)?;
     Ok(())
 }

@@ -6,7 +6,7 @@ import math
 import pytest
 
 import colregs_gym as cg
-from colregs_gym import benchmark
+from colregs_gym.tools import benchmark
 
 
 def test_thesis_suite_with_path_following_collides_every_time(tmp_path):

@@ -1,22 +1,14 @@
 """training/examples/ppo_cleanrl.py, the CleanRL-style single-file PPO, with a tiny step budget."""
 
-import importlib.util
-import os
-import sys
 
 import pytest
 
 pytest.importorskip("torch")
 
-EXAMPLE = os.path.join(os.path.dirname(__file__), "..", "..", "training", "examples", "ppo_cleanrl.py")
-
-
 def _example():
-    spec = importlib.util.spec_from_file_location("ppo_cleanrl", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
+    from training.examples import ppo_cleanrl
+
+    return ppo_cleanrl
 
 
 def test_cleanrl_ppo_runs_and_counts_every_episode(capsys):

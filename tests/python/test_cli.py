@@ -7,7 +7,7 @@ import sys
 import pytest
 
 import colregs_gym as cg
-from colregs_gym.cli import main
+from colregs_gym.tools.cli import main
 
 
 def test_simulate_preset_writes_an_episode(tmp_path, capsys):
@@ -83,7 +83,7 @@ def test_random_config_option(tmp_path, capsys):
 
 
 def test_model_labels():
-    from colregs_gym.cli import _model_label
+    from colregs_gym.tools.cli import _model_label
 
     assert _model_label("training/models/ppo-encounter-v2/best_model.zip") == "ppo-encounter-v2/best_model"
     assert _model_label("runs/ppo/ppo_500000_steps.zip") == "ppo_500000_steps"

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym.cli import main
+from colregs_gym.tools.cli import main
 
 pytest.importorskip("matplotlib")
 from PIL import Image  # noqa: E402  (a matplotlib dependency)
@@ -17,7 +17,7 @@ from PIL import Image  # noqa: E402  (a matplotlib dependency)
 def no_simulation(monkeypatch):
     """Fails the test if an episode is run."""
     import colregs_gym.evaluation as evaluation
-    import colregs_gym.video as video
+    import colregs_gym.tools.video as video
 
     def boom(*a, **k):
         raise AssertionError("an episode ran before the arguments were checked")
@@ -60,7 +60,7 @@ def test_simulate_gif_has_one_frame_per_tenth_of_played_second(tmp_path, capsys)
 
 
 def test_simulate_video_real_time_by_default(tmp_path):
-    from colregs_gym import video
+    from colregs_gym.tools import video
 
     it, fps = video.frames(cg.scenarios.resolve("thesis:head_on"), "los", size=64)
     n = sum(1 for _ in it)
@@ -142,7 +142,7 @@ def test_a_saved_model_in_compare_plot_and_video(tmp_path, capsys):
 
 def test_gif_frames_keep_the_renderers_colours(tmp_path):
     """The GIF's one palette holds the renderer's colours, also of a target that enters the view late."""
-    from colregs_gym import video
+    from colregs_gym.tools import video
 
     it, fps = video.frames(cg.scenarios.resolve("imazu:12"), "los", speed=30, size=160)
     frames = list(it)

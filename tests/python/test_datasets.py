@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym import datasets
+from colregs_gym.tools import datasets
 
 
 def test_same_arguments_same_bytes_for_any_thread_count(tmp_path):
@@ -162,7 +162,7 @@ def test_a_folder_or_glob_of_ones_own_scenarios_is_a_suite(tmp_path):
         assert [r["scenario"]["name"] for r in recs] == [cg.scenarios.load(files[i % 3]).name for i in range(5)]
         ep = cg.simulate(cg.scenarios.load(files[1]), "vo:thesis")
         assert recs[1]["colregs"] == ep.colregs and recs[1]["seed"] is None
-    from colregs_gym import benchmark
+    from colregs_gym.tools import benchmark
 
     scs = benchmark.suite_scenarios(str(tmp_path / "mine"))
     assert [s.name for s in scs] == [cg.scenarios.load(f).name for f in files]

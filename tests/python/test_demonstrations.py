@@ -1,4 +1,4 @@
-"""Expert demonstrations for a warm start (colregs_gym.demonstrations): shapes, that the labels are
+"""Expert demonstrations for a warm start (colregs_gym.agents.demonstrations): shapes, that the labels are
 the expert's own actions in the visited states, the route gate, DAgger's mixture, determinism, and
 behaviour cloning."""
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from colregs_gym import _core
-from colregs_gym.demonstrations import PATH_FOLLOWING, Demonstrator, collect
+from colregs_gym.agents.demonstrations import PATH_FOLLOWING, Demonstrator, collect
 from colregs_gym.env import ColregsEnv
 
 # The thesis head-on situation: short episodes (the own ship meets one target and arrives).
@@ -131,7 +131,7 @@ def test_clone_fits_the_mean_action_to_the_labels():
     import gymnasium as gym
     from stable_baselines3 import PPO
 
-    from colregs_gym.demonstrations import clone
+    from colregs_gym.agents.demonstrations import clone
 
     env = ColregsEnv(**HEAD_ON)
     rng = np.random.default_rng(1)
@@ -165,7 +165,7 @@ def test_cloner_steps_take_batches_and_lower_the_error():
     pytest.importorskip("stable_baselines3")
     from stable_baselines3 import PPO
 
-    from colregs_gym.demonstrations import Cloner
+    from colregs_gym.agents.demonstrations import Cloner
 
     env = ColregsEnv(**HEAD_ON)
     rng = np.random.default_rng(2)
@@ -188,7 +188,7 @@ def test_fixed_statistics_do_not_move_under_vecnormalize_and_pickle():
 
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from colregs_gym.sb3 import ColregsVecEnv, FixedRunningMeanStd
+    from colregs_gym.adapters.sb3 import ColregsVecEnv, FixedRunningMeanStd
 
     venv = VecNormalize(ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=2, seed=0))
     d = venv.observation_space.shape[0]

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym.experiments import disturbances
+from thesis import disturbances
 
 
 def _scenario(**extra: object) -> dict:

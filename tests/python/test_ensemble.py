@@ -1,5 +1,5 @@
 """An ensemble of saved models acts as one policy: the mean of its members' actions
-(colregs_gym.evaluation.EnsemblePolicy), loaded from a manifest wherever a model is."""
+(colregs_gym.agents.models.EnsemblePolicy), loaded from a manifest wherever a model is."""
 
 import json
 

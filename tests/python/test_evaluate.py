@@ -98,7 +98,7 @@ def test_a_model_trained_on_another_observation_layout_is_refused_by_name(tmp_pa
     import gymnasium as gym
     from stable_baselines3 import PPO
 
-    from colregs_gym.evaluation import ModelPolicy
+    from colregs_gym.agents.models import ModelPolicy
 
     env = gym.make("colregs_gym/Imazu-v2", observation={"max_targets": 3})
     PPO("MlpPolicy", env, n_steps=64, batch_size=64, seed=0, device="cpu").save(tmp_path / "m.zip")

@@ -1,4 +1,4 @@
-"""The thesis reproduction (colregs_gym.experiments.thesis, with its parts runs, measure, figures and
+"""The thesis reproduction (thesis.reproduce, with its parts runs, measure, figures and
 report): it writes its outputs, and every fact in its table agrees with the episode arrays, recomputed
 here independently of the module's own helpers."""
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym.experiments import measure, runs
-from colregs_gym.experiments import thesis as th
+from thesis import measure, runs
+from thesis import thesis as th
 
 SITUATIONS = ["head_on", "crossing_right"]
 METHODS = ["los", "vo:thesis", "sbg:thesis"]

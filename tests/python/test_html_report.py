@@ -13,8 +13,8 @@ import pytest
 from PIL import Image
 
 import colregs_gym as cg
-from colregs_gym import report_html
-from colregs_gym.cli import main
+from colregs_gym.tools import report_html
+from colregs_gym.tools.cli import main
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +68,7 @@ def test_playback_data_is_the_record_and_the_report():
 
 
 def test_bad_html_output_fails_before_the_benchmark_runs(tmp_path, capsys, monkeypatch):
-    from colregs_gym import benchmark
+    from colregs_gym.tools import benchmark
 
     def boom(*a, **k):
         raise AssertionError("the benchmark ran before its output folder was checked")

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym.geojson import EARTH_RADIUS_M, load_obstacles
+from colregs_gym.tools.geojson import EARTH_RADIUS_M, load_obstacles
 
 
 def _northbound(obstacles: list) -> cg.Scenario:
@@ -134,7 +134,7 @@ def test_random_islands_keep_the_targets_and_are_seeded():
 
 
 def test_the_coastal_benchmark_suite_reports_groundings():
-    from colregs_gym import benchmark
+    from colregs_gym.tools import benchmark
 
     scs = benchmark.suite_scenarios("coastal")
     assert len(scs) == 3 + benchmark.COASTAL_RANDOM
@@ -158,7 +158,7 @@ def test_plots_draw_the_land_and_mark_the_grounding():
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon
 
-    from colregs_gym import plots
+    from colregs_gym.tools import plots
 
     fig = plots.coastal_figure(None, ["los"])
     assert len(fig.axes) == 3

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym import datasets
+from colregs_gym.tools import datasets
 
 minari = pytest.importorskip("minari")
 
@@ -67,7 +67,7 @@ def test_the_imazu_suite_and_a_callable_policy(tmp_path):
     def hard_port(obs):
         return np.array([-0.5, 0.0], np.float32)
 
-    from colregs_gym import minari_export
+    from colregs_gym.tools import minari as minari_export
 
     minari_export.generate(3, "imazu-port-v0", policy=hard_port, suite="imazu", progress=False)
     ds = minari.load_dataset("imazu-port-v0")
@@ -77,7 +77,7 @@ def test_the_imazu_suite_and_a_callable_policy(tmp_path):
 
 
 def test_an_interrupted_run_resumes_and_nothing_appears_before(tmp_path, monkeypatch):
-    from colregs_gym import minari_export
+    from colregs_gym.tools import minari as minari_export
 
     real = minari_export._episodes
     calls = {"n": 0}

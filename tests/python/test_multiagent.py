@@ -12,7 +12,7 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test, render_test  
 from pettingzoo.utils.conversions import parallel_to_aec  # noqa: E402
 
 from colregs_gym import ColregsError, _core, multiagent  # noqa: E402
-from colregs_gym.multiagent import imazu_fleet, parallel_env, random_fleet, ring  # noqa: E402
+from colregs_gym.adapters.pettingzoo import imazu_fleet, parallel_env, random_fleet, ring  # noqa: E402
 
 SMALL_RING = ring(4, radius_m=300.0)
 
@@ -128,7 +128,7 @@ def test_imazu_case_option_and_agent_count():
 
 def test_saved_model_drives_its_ship(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
-    from colregs_gym.multiagent_sb3 import MultiAgentVecEnv
+    from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
 
     venv = MultiAgentVecEnv(num_worlds=1, seed=0, source=SMALL_RING)
     model = sb3.PPO("MlpPolicy", venv, n_steps=16, batch_size=16, n_epochs=1, device="cpu", seed=0)
@@ -142,7 +142,7 @@ def test_saved_model_drives_its_ship(tmp_path):
 
 
 def test_vec_env_equals_parallel_envs_one_by_one():
-    from colregs_gym.multiagent_sb3 import MultiAgentVecEnv
+    from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
 
     cfg = {"source": ring(4, radius_m=250.0, jitter_deg=8.0, random_rotation=True), "drivers": ["agent", "agent", "vo", "agent"]}
     n = 3

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import colregs_gym as cg
-from colregs_gym import datasets, parquet
+from colregs_gym.tools import datasets, parquet
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")

@@ -5,7 +5,7 @@ import pytest
 
 import colregs_gym as cg
 
-plots = pytest.importorskip("colregs_gym.plots")
+plots = pytest.importorskip("colregs_gym.tools.plots")
 from PIL import Image  # noqa: E402  (a matplotlib dependency)
 
 
@@ -94,7 +94,7 @@ def test_compare_figure_with_a_score_table(tmp_path):
 
 
 def test_benchmark_plots_show_encounters_rules_and_route_keeping(tmp_path):
-    from colregs_gym import benchmark
+    from colregs_gym.tools import benchmark
 
     result = benchmark.run_benchmark(["thesis"], ["los", "vo:improved"], progress=False)
     written = plots.benchmark_plots(result, str(tmp_path))

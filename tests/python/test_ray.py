@@ -8,7 +8,8 @@ import sys
 import pytest
 
 import colregs_gym as cg
-from colregs_gym import benchmark, datasets, distributed
+from colregs_gym.tools import benchmark, datasets
+from colregs_gym.tools import ray_backend as distributed
 
 ray = pytest.importorskip("ray")
 

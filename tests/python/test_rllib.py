@@ -1,4 +1,4 @@
-"""RLlib's new API stack: colregs_gym.rllib registers the env (the native vector env as the vector entry
+"""RLlib's new API stack: colregs_gym.adapters.rllib registers the env (the native vector env as the vector entry
 point) and PPO trains two tiny iterations on a local Ray instance. RLlib pins its own gymnasium, so this
 runs in a throwaway venv (scripts/test_rllib.sh); elsewhere it skips."""
 
@@ -66,7 +66,7 @@ def test_the_configs_toml_builds(local_ray):
 
 def test_the_multi_agent_adapter_is_the_parallel_env():
     pytest.importorskip("pettingzoo")
-    from colregs_gym.multiagent import parallel_env
+    from colregs_gym.adapters.pettingzoo import parallel_env
 
     cfg = {"source": {"type": "ring", "ships": 4, "radius_m": 300.0}}
     env = rllib.multi_env_creator(cfg)

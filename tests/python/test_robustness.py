@@ -112,7 +112,7 @@ def test_mutated_env_configs_are_refused_or_step_finite(seed):
 def test_mutated_configs_in_the_vector_and_sb3_envs(mode):
     # Option combinations only the vector path meets: autoreset, infos, reports at episode ends, the
     # SB3 adapter's float32 rewards (pytest turns an overflow warning into an error).
-    from colregs_gym.sb3 import ColregsVecEnv
+    from colregs_gym.adapters.sb3 import ColregsVecEnv
 
     rng = random.Random(7 if mode == "NextStep" else 8)
     base = gym.make("colregs_gym/Encounter-v2").unwrapped._core.config()

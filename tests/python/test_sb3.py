@@ -14,7 +14,7 @@ from stable_baselines3.common.monitor import Monitor  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor, VecNormalize  # noqa: E402
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym.sb3 import ColregsVecEnv  # noqa: E402
+from colregs_gym.adapters.sb3 import ColregsVecEnv  # noqa: E402
 
 
 def empty_sea(duration_s: float) -> dict:

@@ -7,7 +7,7 @@ import pytest
 
 import colregs_gym as cg
 from colregs_gym.baselines import Baseline, ScenarioBasedMpc, baseline
-from colregs_gym.benchmark import DEFAULT_METHODS
+from colregs_gym.tools.benchmark import DEFAULT_METHODS
 
 # The scoring reference's minimum acceptable passing distance R_min [m].
 R_MIN_M = 100.0

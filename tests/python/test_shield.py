@@ -1,4 +1,4 @@
-"""The safety shield (colregs_gym.shield): its CPA trigger on analytic geometry, that it changes
+"""The safety shield (colregs_gym.agents.shield): its CPA trigger on analytic geometry, that it changes
 nothing while it does not fire, that its fallback avoids what the bare policy hits, and its errors."""
 
 import math
@@ -8,8 +8,8 @@ import pytest
 
 import colregs_gym as cg
 from colregs_gym import scenarios
+from colregs_gym.agents.shield import Shielded, imminent
 from colregs_gym.evaluation import run_episode
-from colregs_gym.shield import Shielded, imminent
 
 
 def ship(x: float, y: float, heading_deg: float, u: float, v: float = 0.0) -> np.ndarray:
@@ -81,7 +81,7 @@ def test_bad_settings_are_refused_by_name():
 
 
 def test_cli_shield_needs_a_model(tmp_path, capsys):
-    from colregs_gym import cli
+    from colregs_gym.tools import cli
 
     code = cli.main(["benchmark", "--suites", "thesis", "--methods", "los", "--shield", "sbmpc",
                      "--out", str(tmp_path / "b"), "--no-plots", "--no-progress"])

@@ -130,15 +130,55 @@ def test_scoring_overrides_are_validated(head_on):
 
 
 def test_every_documented_submodule_is_an_attribute_of_the_package():
-    # The README and docs write `colregs_gym.datasets.load(...)` etc. after a bare `import colregs_gym`
+    # The README and docs write `colregs_gym.tools.datasets.load(...)` etc. after a bare `import colregs_gym`
     # (in a fresh interpreter: nothing imported the submodules before).
     import subprocess
     import sys
 
-    names = ("baselines", "benchmark", "datasets", "evaluation", "metrics", "plots", "sb3", "experiments", "scenarios")
-    code = "import colregs_gym as cg; " + "; ".join(f"cg.{n}" for n in names) + "; cg.datasets.load"
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    names = ("baselines", "evaluation", "metrics", "policies", "rules", "scenarios", "tools.datasets",
+             "tools.benchmark", "tools.plots", "adapters.sb3", "agents.models", "agents.shield")
+    code = ("import importlib, colregs_gym as cg; "
+            + "; ".join(f"importlib.import_module('colregs_gym.{n}')" for n in names) + "; cg.tools.datasets.load")
+    r = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True, text=True, check=False)
     assert r.returncode == 0, r.stderr
-    assert cg.datasets.__name__ == "colregs_gym.datasets"
     with pytest.raises(AttributeError):
         cg.no_such_module  # noqa: B018
+
+
+def test_import_colregs_gym_loads_nothing_heavy():
+    # The environment is all a bare import loads: the heavy extras wait for the folder that needs them.
+    import subprocess
+    import sys
+
+    heavy = ("matplotlib", "torch", "stable_baselines3", "ray", "pyarrow", "minari", "pettingzoo", "pandas")
+    code = ("import sys, colregs_gym; " f"print([m for m in {heavy!r} if m in sys.modules])")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize(("old", "new"), [("sb3", "adapters.sb3"), ("datasets", "tools.datasets"),
+                                          ("shield", "agents.shield"), ("multiagent", "adapters.pettingzoo"),
+                                          ("minari_export", "tools.minari"), ("distributed", "tools.ray_backend")])
+def test_an_old_import_path_still_works_and_warns_with_the_new_one(old, new):
+    import importlib
+    import subprocess
+    import sys
+    import warnings
+
+    # `import colregs_gym.OLD` and `colregs_gym.OLD` (in a fresh interpreter each) warn with the new path;
+    # both give the new module.
+    for access in (f"import colregs_gym.{old}", f"cg.{old}"):
+        code = (f"import warnings; warnings.simplefilter('error'); import colregs_gym as cg\n"
+                f"try:\n    {access}\nexcept DeprecationWarning as e:\n    print(e)\n")
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+        assert f"colregs_gym.{old} moved to colregs_gym.{new}" in r.stdout, access
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        mod = importlib.import_module(f"colregs_gym.{old}")
+        assert getattr(cg, old) is mod
+    assert mod is importlib.import_module(f"colregs_gym.{new}")
+
+
+def test_the_thesis_reproduction_left_the_package_and_says_where_it_went():
+    with pytest.raises(ModuleNotFoundError, match="thesis/"):
+        import colregs_gym.experiments  # noqa: F401

@@ -102,12 +102,8 @@ def test_demonstrator_scoring_takes_a_suite_and_checks_the_expert_parameters():
 
 
 def _train_module():
-    import importlib.util
+    from training import train
 
-    spec = importlib.util.spec_from_file_location("train", os.path.join(ROOT, "training", "train.py"))
-    assert spec is not None and spec.loader is not None
-    train = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(train)
     return train
 
 
@@ -120,8 +116,8 @@ def test_the_warm_start_fits_the_actor_on_what_vecnormalize_feeds_it(tmp_path, n
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from colregs_gym.demonstrations import Demonstrator, collect
-    from colregs_gym.sb3 import ColregsVecEnv
+    from colregs_gym.adapters.sb3 import ColregsVecEnv
+    from colregs_gym.agents.demonstrations import Demonstrator, collect
 
     train = _train_module()
     sets = ["pretrain.episodes=2", "pretrain.dagger_rounds=0", "pretrain.epochs=1", f"vecnormalize.norm_obs={str(norm_obs).lower()}"]

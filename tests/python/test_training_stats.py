@@ -1,27 +1,15 @@
 """The multi-seed statistics of training/evaluate_seeds.py and training/evaluate_multi.py: rliable's
 IQM and intervals, on values whose answers are known by hand."""
 
-import importlib.util
 import math
-import os
 
 import numpy as np
 import pytest
 
 pytest.importorskip("rliable")
 
-def _script(name: str):
-    """training/NAME.py as a module."""
-    path = os.path.join(os.path.dirname(__file__), "..", "..", "training", f"{name}.py")
-    spec = importlib.util.spec_from_file_location(name, path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-es = _script("evaluate_seeds")
-em = _script("evaluate_multi")
+from training import evaluate_multi as em  # noqa: E402
+from training import stats as es  # noqa: E402
 
 
 def test_iqm_of_five_runs_is_the_mean_of_the_middle_three():

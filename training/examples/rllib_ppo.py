@@ -67,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import ray
 
-    from colregs_gym import rllib
+    from colregs_gym.adapters import rllib
 
     ray.init(address=args.address, num_cpus=args.num_cpus, include_dashboard=False, logging_level="ERROR")
     try:

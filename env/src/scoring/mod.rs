@@ -86,7 +86,9 @@ pub use config::{
     EncounterConfig, GiveWayConfig, HeadOnConfig, RangeConfig, Rule8Config, SafetyConfig,
     ScoringConfig, StandOnConfig,
 };
-pub use report::{ColregsReport, MinMean, PairReport, Penalties, Role, RuleSummary, Scores};
+pub use report::{
+    ColregsReport, MinMean, PairReport, Penalties, Role, RuleSummary, Scores, RULE_NAMES,
+};
 
 use crate::encounter::{Classifier, Situation};
 use crate::error::{EnvError, Result};

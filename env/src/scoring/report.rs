@@ -94,17 +94,14 @@ pub struct Scores {
     pub s17: Option<f64>,
 }
 
+/// The names of the rule scores, in report order: Rules 8 and 13-17 (`colregs-scoring.md` §§4-6).
+pub const RULE_NAMES: [&str; 6] = ["S8", "S13", "S14", "S15", "S16", "S17"];
+
 impl Scores {
-    /// The rule scores (S8, S13-S17, without `safety`), with their names.
+    /// The rule scores (S8, S13-S17, without `safety`), with their names ([`RULE_NAMES`]).
     pub fn rules(&self) -> [(&'static str, Option<f64>); 6] {
-        [
-            ("S8", self.s8),
-            ("S13", self.s13),
-            ("S14", self.s14),
-            ("S15", self.s15),
-            ("S16", self.s16),
-            ("S17", self.s17),
-        ]
+        let s = [self.s8, self.s13, self.s14, self.s15, self.s16, self.s17];
+        std::array::from_fn(|i| (RULE_NAMES[i], s[i]))
     }
 
     /// Sets every present score, `safety` included, to 0 (physical collision).

@@ -1,0 +1,1 @@
+"""Examples of other RL libraries on colregs-gym (CleanRL, RLlib)."""
