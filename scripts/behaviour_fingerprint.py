@@ -21,9 +21,9 @@ import json
 import numpy as np
 
 import colregs_gym as cg
+from colregs_gym.episode import ARRAYS
 
 METHODS = ("los", "vo:thesis", "vo:improved", "sbg:thesis", "sbg:improved", "sbmpc:johansen2016", "sbmpc:improved")
-ARRAYS = ("t", "own", "targets", "tau", "setpoint", "cross_track", "progress")
 
 
 def episode_digest(h: hashlib._Hash, ep: cg.Episode) -> None:

@@ -14,7 +14,7 @@ import the module twice.
 import importlib
 from typing import Any
 
-__all__ = ["thesis", "runs", "measure", "figures", "report"]
+__all__ = ["reproduce", "runs", "measure", "figures", "report", "disturbances"]
 
 
 def __getattr__(name: str) -> Any:

@@ -118,10 +118,10 @@ _TEXT = ("scenario", "bottleneck", "bottleneck_kind")
 
 
 def _metrics_of(policy: Any, scs: list[Any], threads: int) -> list[dict]:
-    from colregs_gym.evaluation import evaluate, evaluate_many
+    from colregs_gym.evaluation import evaluate_many
     from colregs_gym.metrics import episode_metrics
 
-    eps = evaluate_many(scs, policy, threads=threads) if isinstance(policy, str) else [evaluate(s, policy) for s in scs]
+    eps = evaluate_many(scs, policy, threads=threads)
     out = []
     for e in eps:
         m = episode_metrics(e)

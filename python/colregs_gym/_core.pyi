@@ -44,6 +44,7 @@ __all__ = [
     "MultiCore",
     "MultiBatchCore",
     "multi_config_defaults",
+    "rule_values",
     "reward_term_names",
     "env_config_defaults",
     "obs_features",

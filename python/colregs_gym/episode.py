@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
 from .scenarios import Scenario
 
-__all__ = ["Episode"]
+__all__ = ["Episode", "ARRAYS"]
+
+
+#: The per-sample arrays of the record (the :class:`Episode` fields with one row per simulation step).
+ARRAYS = ("t", "own", "targets", "tau", "setpoint", "cross_track", "progress")
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,26 +66,16 @@ class Episode:
 
     @classmethod
     def _from_core(cls, scenario: Scenario, d: dict) -> Episode:
-        return cls(
-            scenario=scenario,
-            policy=d["policy"],
-            dt=d["dt"],
-            t=d["t"],
-            own=d["own"],
-            targets=d["targets"],
-            tau=d["tau"],
-            setpoint=d["setpoint"],
-            cross_track=d["cross_track"],
-            progress=d["progress"],
-            collision=bool(d["collision"]),
-            contact=d["contact"],
-            outcome=d["outcome"],
-            colregs=d.get("colregs"),
-            effort_s=d.get("effort_s"),
-            goal_distance_m=d.get("goal_distance_m"),
-            grounding=bool(d.get("grounding", False)),
-            grounding_contact=d.get("grounding_contact"),
-        )
+        """The episode of the core's record dict (``simulate``'s, the env's ``history``): every field
+        without a default must be in it."""
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            if f.name == "scenario":
+                continue
+            kw[f.name] = d[f.name] if f.default is MISSING else d.get(f.name, f.default)
+        kw["collision"] = bool(kw["collision"])
+        kw["grounding"] = bool(kw["grounding"])
+        return cls(scenario=scenario, **kw)
 
     @property
     def arrived(self) -> bool:
@@ -104,27 +98,12 @@ class Episode:
         return d.min(axis=1)
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict (arrays as nested lists)."""
-        return {
-            "scenario": self.scenario.data,
-            "policy": self.policy,
-            "dt": self.dt,
-            "t": self.t.tolist(),
-            "own": self.own.tolist(),
-            "targets": self.targets.tolist(),
-            "tau": self.tau.tolist(),
-            "setpoint": self.setpoint.tolist(),
-            "cross_track": self.cross_track.tolist(),
-            "progress": self.progress.tolist(),
-            "collision": self.collision,
-            "contact": self.contact,
-            "outcome": self.outcome,
-            "colregs": self.colregs,
-            "effort_s": self.effort_s,
-            "goal_distance_m": self.goal_distance_m,
-            "grounding": self.grounding,
-            "grounding_contact": self.grounding_contact,
-        }
+        """A JSON-ready dict (arrays as nested lists), its keys the fields in order."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            out[f.name] = self.scenario.data if f.name == "scenario" else v.tolist() if f.name in ARRAYS else v
+        return out
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict())

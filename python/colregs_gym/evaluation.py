@@ -140,3 +140,20 @@ def model_runner(path: str, deterministic: bool = True, shield: Mapping[str, Any
 
     run.policy = policy  # type: ignore[attr-defined]  # the shielded policy's per-episode shares
     return run
+
+
+#: Names that moved to :mod:`colregs_gym.agents.models`; ``colregs_gym.evaluation.ModelPolicy`` still
+#: works for one release, with a DeprecationWarning.
+_MOVED_TO_MODELS = ("ModelPolicy", "EnsemblePolicy", "write_ensemble", "is_model_path", "load_model")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MOVED_TO_MODELS:
+        import warnings
+
+        from .agents import models
+
+        warnings.warn(f"colregs_gym.evaluation.{name} moved to colregs_gym.agents.models.{name}; the old path goes "
+                      "in the next release", DeprecationWarning, stacklevel=2)
+        return getattr(models, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

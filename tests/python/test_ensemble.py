@@ -9,7 +9,8 @@ import pytest
 sb3 = pytest.importorskip("stable_baselines3")
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym.evaluation import EnsemblePolicy, ModelPolicy, is_model_path, model_runner, write_ensemble  # noqa: E402
+from colregs_gym.agents.models import EnsemblePolicy, ModelPolicy, is_model_path, write_ensemble  # noqa: E402
+from colregs_gym.evaluation import model_runner  # noqa: E402
 from colregs_gym.registration import ENV_IDS  # noqa: E402
 
 

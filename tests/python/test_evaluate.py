@@ -9,6 +9,7 @@ import pytest
 import colregs_gym as cg
 from colregs_gym import scenarios
 from colregs_gym.baselines import PathFollowing, SetBasedGuidance, VelocityObstacle
+from colregs_gym.episode import ARRAYS
 
 BASELINES = {
     "los": PathFollowing,
@@ -18,7 +19,6 @@ BASELINES = {
     "sbg:improved": lambda: SetBasedGuidance(preset="improved"),
 }
 SUITE = [f"imazu:{i}" for i in range(1, scenarios.IMAZU_CASES + 1)] + [f"random:{i}" for i in range(50)]
-ARRAYS = ("t", "own", "targets", "tau", "setpoint", "cross_track", "progress")
 
 
 def assert_reports_equal(a, b, path="colregs"):

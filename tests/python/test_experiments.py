@@ -10,7 +10,7 @@ import pytest
 
 import colregs_gym as cg
 from thesis import measure, runs
-from thesis import thesis as th
+from thesis import reproduce as th
 
 SITUATIONS = ["head_on", "crossing_right"]
 METHODS = ["los", "vo:thesis", "sbg:thesis"]

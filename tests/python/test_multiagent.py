@@ -11,7 +11,8 @@ pytest.importorskip("pettingzoo")
 from pettingzoo.test import parallel_api_test, parallel_seed_test, render_test  # noqa: E402
 from pettingzoo.utils.conversions import parallel_to_aec  # noqa: E402
 
-from colregs_gym import ColregsError, _core, multiagent  # noqa: E402
+from colregs_gym import ColregsError, _core  # noqa: E402
+from colregs_gym.adapters import pettingzoo as multiagent  # noqa: E402
 from colregs_gym.adapters.pettingzoo import imazu_fleet, parallel_env, random_fleet, ring  # noqa: E402
 
 SMALL_RING = ring(4, radius_m=300.0)

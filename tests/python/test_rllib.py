@@ -10,7 +10,7 @@ pytest.importorskip("ray.rllib.algorithms.ppo", exc_type=ImportError)
 import ray  # noqa: E402
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym import rllib  # noqa: E402
+from colregs_gym.adapters import rllib  # noqa: E402
 
 
 @pytest.fixture(scope="module")

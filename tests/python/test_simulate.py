@@ -179,6 +179,14 @@ def test_an_old_import_path_still_works_and_warns_with_the_new_one(old, new):
     assert mod is importlib.import_module(f"colregs_gym.{new}")
 
 
+def test_the_model_names_that_left_evaluation_still_import_from_it_with_a_warning():
+    from colregs_gym.agents import models
+
+    with pytest.warns(DeprecationWarning, match="colregs_gym.agents.models.ModelPolicy"):
+        from colregs_gym.evaluation import ModelPolicy
+    assert ModelPolicy is models.ModelPolicy
+
+
 def test_the_thesis_reproduction_left_the_package_and_says_where_it_went():
     with pytest.raises(ModuleNotFoundError, match="thesis/"):
         import colregs_gym.experiments  # noqa: F401

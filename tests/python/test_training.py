@@ -11,7 +11,8 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym.evaluation import ModelPolicy, model_runner  # noqa: E402
+from colregs_gym.agents.models import ModelPolicy  # noqa: E402
+from colregs_gym.evaluation import model_runner  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

@@ -9,6 +9,7 @@ import pytest
 pytest.importorskip("rliable")
 
 from training import evaluate_multi as em  # noqa: E402
+from training import evaluate_seeds  # noqa: E402
 from training import stats as es  # noqa: E402
 
 
@@ -51,7 +52,7 @@ def test_episode_aggregates():
          "bottleneck": "none", "bottleneck_kind": "none", "conflict": False,
          "bottleneck_r_maneuver_m": math.nan, "bottleneck_r_cpa_m": math.nan},
     ]
-    agg = {k: f for k, _, f in es.METRICS}
+    agg = {k: f for k, _, f in evaluate_seeds.METRICS}
     assert agg["collision_rate"](ms) == 0.25
     assert agg["inside_rcol_rate"](ms) == 0.5  # contact, and the 25 m pass
     assert agg["arrival_rate"](ms) == 0.5

@@ -18,6 +18,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from .. import _core
+from ..policies import resolve_policy
 
 __all__ = ["ColregsParallelEnv", "parallel_env", "ring", "random_fleet", "imazu_fleet", "evaluate_fleet"]
 
@@ -237,13 +238,19 @@ def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
     Returns one dict per episode: ``seed``, ``ships``, and over its ships the shares that collided,
     arrived and timed out, the mean COLREGs ``overall`` score (0 for a ship that collided), the mean
     of its pairs' ``safety`` scores, and the smallest range between any two ships ``min_range_m``."""
+    resolved = resolve_policy(policy)
+    if resolved.kind not in ("scripted", "model", "callable"):
+        raise _core.invalid_value("policy", repr(policy), "a baseline name, a saved model or a callable obs -> actions")
+    if resolved.scripted is not None and resolved.scripted.params:
+        raise _core.invalid_value("policy", repr(policy), "a baseline by name, without parameter overrides")
+    act = resolved.policy
     out = []
     for seed in seeds:
         cfg = dict(config or {})
         cfg["source"] = dict(source)
-        if isinstance(policy, str):
+        if resolved.scripted is not None:
             n = _core.MultiCore({"source": dict(source)}).max_ships
-            cfg = {"source": dict(source), "drivers": [policy] * n,
+            cfg = {"source": dict(source), "drivers": [resolved.scripted.name] * n,
                    **{k: v for k, v in cfg.items() if k in ("decision_steps", "scoring", "classifier", "risk")}}
         core = _core.MultiCore(cfg)
         m, d = len(core.agent_ships), core.obs_dim
@@ -260,7 +267,7 @@ def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
                 active = core.active()
                 actions[:] = 0.0
                 if active.any():
-                    actions[active] = np.asarray(policy(obs[active]), np.float64).reshape(int(active.sum()), -1)
+                    actions[active] = np.asarray(act(obs[active]), np.float64).reshape(int(active.sum()), -1)
             core.step(actions)
         n = core.n_ships
         reports = [core.ship_score(i) for i in range(n)]
