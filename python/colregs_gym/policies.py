@@ -65,7 +65,8 @@ class Resolved:
         env_config: the env config it acts through the env with.
         scripted: the baseline's name and parameters when it is a scripted baseline (it can then
             also run natively, in parallel, without the env); None otherwise.
-        policy: the object that acts (a Baseline, ModelPolicy, episode policy or callable).
+        policy: what was resolved: the Policy or Baseline, the ModelPolicy, the episode policy or the
+            callable.
     """
 
     kind: str
@@ -87,17 +88,19 @@ class Resolved:
             self._finish()
 
 
-def _scripted(p: Policy, env_config: Mapping[str, Any] | None) -> Resolved:
-    made: list[Baseline] = []
+def _scripted(p: Policy, env_config: Mapping[str, Any] | None, made: Baseline | None = None) -> Resolved:
+    """A scripted baseline: ``p`` natively; through the env, the Baseline ``made`` (built from ``p`` on
+    the first episode when not given), reset at the start of every episode."""
+    held: list[Baseline] = [made] if made is not None else []
 
     def start() -> Actor:
-        if not made:
-            made.append(baseline(p.name, **p.params))
-        bl = made[0]
+        if not held:
+            held.append(baseline(p.name, **p.params))
+        bl = held[0]
         bl.reset()
         return lambda obs, env: bl(env)
 
-    return Resolved("scripted", p.name, scripted_env_config(env_config), p, p, start)
+    return Resolved("scripted", p.name, scripted_env_config(env_config), p, made if made is not None else p, start)
 
 
 def check_policy_name(policy: Any) -> None:
@@ -130,13 +133,7 @@ def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, det
     if isinstance(policy, Policy):
         return _scripted(policy, env_config)
     if isinstance(policy, Baseline):
-        bl = policy
-
-        def start_bl() -> Actor:
-            bl.reset()
-            return lambda obs, env: bl(env)
-
-        return Resolved("scripted", bl.policy_name, scripted_env_config(env_config), Policy(bl.policy_name, **bl.params), bl, start_bl)
+        return _scripted(Policy(policy.policy_name, **policy.params), env_config, policy)
     if _is_episode_policy(policy):
         sh = policy
 
