@@ -2,7 +2,9 @@
 //!
 //! Hashes (FNV-1a over the IEEE-754 bits) every recorded sample of `sim::simulate` with
 //! `PathFollowing` on every Imazu case, the thesis presets and 50 random encounters (each also with
-//! the Euler integrator), and 400 `BatchEnv` steps with random actions over three episode sources.
+//! the Euler integrator), 400 `BatchEnv` steps with random actions over three episode sources, and
+//! 1000 `MultiBatch` steps with random actions over three fleet sources (agents mixed with `los`
+//! pilots), with every ship's COLREGs report at the end.
 //! Run before and after a change and compare the printed lines:
 //! `CARGO_BUILD_JOBS=1 cargo run --release -p colregs-env --example fingerprint`.
 
@@ -10,6 +12,10 @@ use std::sync::Arc;
 
 use colregs_env::gym::{
     Autoreset, BatchBuffers, BatchEnv, EnvConfig, ImazuSource, SourceConfig, ThesisSource,
+};
+use colregs_env::multi::{
+    FleetSource, ImazuFleetSource, MultiBatch, MultiBuffers, MultiConfig, RandomFleetSource,
+    RingSource,
 };
 use colregs_env::presets::{self, RandomConfig, IMAZU_CASES, THESIS_NAMES};
 use colregs_env::reward::N_TERMS;
@@ -144,6 +150,80 @@ fn run_batch(label: &str, source: SourceConfig, sectors: usize) {
     println!("{label:<10} {n:>4} envs x 400 steps          {:016x}", h.0);
 }
 
+const STEPS: usize = 1000;
+
+/// [`STEPS`] `MultiBatch` steps of `n` worlds of `source` with `drivers` (empty: every ship an agent),
+/// random actions; hashes the observations, rewards, terms, flags and final observations of every
+/// step, then every ship's COLREGs report (as JSON) and state in every world.
+fn run_multi(label: &str, source: FleetSource, drivers: &[&str], sectors: usize) {
+    let mut config = MultiConfig {
+        source,
+        drivers: drivers.iter().map(|d| d.to_string()).collect(),
+        ..Default::default()
+    };
+    config.observation.sectors = sectors;
+    let n = 6;
+    let mut b = MultiBatch::new(config, n, Arc::new(CoreFactory)).expect("multi env");
+    let (rows, d, ad) = (b.rows(), b.obs_dim(), b.action_dim());
+    let mut obs = vec![0.0f32; rows * d];
+    let mut rewards = vec![0.0f64; rows];
+    let mut terminated = vec![false; rows];
+    let mut truncated = vec![false; rows];
+    let mut terms = vec![0.0f64; rows * N_TERMS];
+    let mut actions = vec![0.0f32; rows * ad];
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    macro_rules! bufs {
+        () => {
+            MultiBuffers {
+                obs: &mut obs,
+                rewards: &mut rewards,
+                terminated: &mut terminated,
+                truncated: &mut truncated,
+                terms: &mut terms,
+            }
+        };
+    }
+    b.reset(Some(3), bufs!()).expect("reset");
+    let mut h = Fnv::new();
+    obs.iter().for_each(|&x| h.f32(x));
+    let mut resets = 0;
+    for _ in 0..STEPS {
+        actions
+            .iter_mut()
+            .for_each(|a| *a = rng.gen_range(-1.0..1.0));
+        b.step(&actions, bufs!()).expect("step");
+        resets += b.reset_mask().iter().filter(|&&r| r).count();
+        obs.iter().for_each(|&x| h.f32(x));
+        terms.iter().for_each(|&x| h.f64(x));
+        rewards.iter().for_each(|&x| h.f64(x));
+        for i in 0..rows {
+            h.u64(u64::from(terminated[i]) | u64::from(truncated[i]) << 1);
+        }
+        b.final_observations().iter().for_each(|&x| h.f32(x));
+        b.final_mask().iter().for_each(|&x| h.u64(u64::from(x)));
+        b.reset_mask().iter().for_each(|&x| h.u64(u64::from(x)));
+    }
+    for env in b.worlds() {
+        let f = env.fleet();
+        for i in 0..f.len() {
+            f.ships[i].state.as_array().iter().for_each(|&x| h.f64(x));
+            h.u64(u64::from(f.present[i]));
+            let report = env.ship_report(i).expect("report");
+            h.bytes(serde_json::to_string(&report).expect("json").as_bytes());
+        }
+        for k in 0..env.n_agents() {
+            if env.in_episode(k) {
+                let report = env.colregs_report(k).expect("report");
+                h.bytes(serde_json::to_string(&report).expect("json").as_bytes());
+            }
+        }
+    }
+    println!(
+        "{label:<10} {n:>4} worlds x {rows:>2} rows x {STEPS} steps, {resets:>2} resets  {:016x}",
+        h.0
+    );
+}
+
 fn main() {
     let imazu: Vec<Scenario> = (1..=IMAZU_CASES)
         .map(|c| presets::imazu(c, 8.0, 150.0).expect("imazu"))
@@ -168,5 +248,31 @@ fn main() {
         "b-thesis",
         SourceConfig::Thesis(ThesisSource { name: None }),
         8,
+    );
+    let ring = RingSource {
+        ships: 6,
+        radius_m: 600.0,
+        jitter_deg: 5.0,
+        random_rotation: true,
+        ..RingSource::default()
+    };
+    run_multi("m-ring", FleetSource::Ring(ring), &[], 0);
+    run_multi(
+        "m-ringlos",
+        FleetSource::Ring(ring),
+        &["agent", "los", "agent", "agent", "los", "agent"],
+        8,
+    );
+    run_multi(
+        "m-random",
+        FleetSource::Random(RandomFleetSource::default()),
+        &["agent", "agent", "los", "agent"],
+        0,
+    );
+    run_multi(
+        "m-imazu",
+        FleetSource::Imazu(ImazuFleetSource::default()),
+        &[],
+        16,
     );
 }
