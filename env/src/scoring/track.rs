@@ -6,6 +6,10 @@ use crate::encounter::PairGeometry;
 use crate::frame::{wrap_pi, Vec2};
 use crate::vessel::VesselState;
 
+/// Speeds below this `[m/s]` count as "at rest": the heading stands in for the direction of motion
+/// (here and in the encounter tracker, which reads these tracks).
+pub(crate) const EPS_SPEED: f64 = 1e-9;
+
 /// The realised closest approach of the piecewise-linear tracks from a start sample on: between two
 /// samples each ship is taken to move in a straight line, so the minimum inside a segment is the CPA
 /// of that segment's relative displacement. Exact for straight-line motion, and independent of the
@@ -197,7 +201,7 @@ impl Changes {
 
     /// `ΔU = (U₀ − min U)/U₀` in `[0, 1]` (0 when `U₀ = 0`: a still ship cannot slow down).
     pub fn du_rel(&self) -> f64 {
-        if self.u0 > super::tracker::EPS_SPEED {
+        if self.u0 > EPS_SPEED {
             ((self.u0 - self.u_min) / self.u0).clamp(0.0, 1.0)
         } else {
             0.0

@@ -29,10 +29,7 @@ use crate::frame::{unit, wrap_pi, Vec2};
 use crate::vessel::VesselState;
 
 use super::config::ScoringConfig;
-use super::track::{Changes, Closest, Sample};
-
-/// Speeds below this `[m/s]` count as "at rest": the heading stands in for the direction of motion.
-pub(crate) const EPS_SPEED: f64 = 1e-9;
+use super::track::{Changes, Closest, Sample, EPS_SPEED};
 
 /// One step of the course unwrapping: `prev` is the previous sample's `(wrapped, unwrapped)`
 /// course, `c` this sample's wrapped course `[rad]`; each sample adds the wrapped difference.
