@@ -14,7 +14,11 @@
 //! * [`scenario`], [`presets`], [`coastal`]: scenario documents and the built-in scenarios (coastal:
 //!   among land, and the random generator's islands).
 //! * [`world`], [`sim`], [`pilot`]: the multi-vessel world, episodes, and the steering interface.
+//! * [`scoring`], [`reward`]: the rules of the road, the per-step reward.
+//! * [`agent`]: one learning agent (action map, decision step, reward state, observation), shared
+//!   by [`gym`] (the single-agent env and its batch) and [`multi`] (the fleet env and its batch).
 
+pub mod agent;
 pub mod coastal;
 pub mod collision;
 pub mod control;

@@ -1,6 +1,7 @@
 //! The crate's layers (docs/architecture.md): the pure simulation imports nothing from the rules of
-//! the road, the reward, the gym env or the renderer; the rules import nothing from the reward, the gym
-//! env or the renderer; the renderer imports nothing from the rules, the reward or the gym env.
+//! the road, the reward, the agent, the envs (gym, multi) or the renderer; the rules import nothing
+//! from the reward, the agent, the envs or the renderer; the renderer imports nothing from the rules,
+//! the reward, the agent or the envs.
 
 const SIMULATION: [(&str, &str); 14] = [
     ("frame.rs", include_str!("../src/frame.rs")),
@@ -65,17 +66,20 @@ fn check(layer: &[(&str, &str)], forbidden: &[&str]) {
 
 #[test]
 fn the_simulation_uses_no_layer_above_it() {
-    check(&SIMULATION, &["scoring", "reward", "gym", "render"]);
+    check(
+        &SIMULATION,
+        &["scoring", "reward", "agent", "gym", "multi", "render"],
+    );
 }
 
 #[test]
 fn the_rules_use_only_the_simulation() {
-    check(&RULES, &["reward", "gym", "render"]);
+    check(&RULES, &["reward", "agent", "gym", "multi", "render"]);
 }
 
 #[test]
 fn the_renderer_uses_only_the_simulation() {
-    check(&RENDER, &["scoring", "reward", "gym"]);
+    check(&RENDER, &["scoring", "reward", "agent", "gym", "multi"]);
 }
 
 #[test]

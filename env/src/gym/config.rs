@@ -13,10 +13,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
 use crate::encounter::Classifier;
 use crate::error::{check, EnvError, Result};
-use crate::gym::action::ActionConfig;
-use crate::gym::obs::ObsConfig;
 use crate::presets::{
     RandomConfig, IMAZU_CASES, IMAZU_MEETING_TIME_S, IMAZU_OWN_SPEED_MPS, THESIS_NAMES,
 };
@@ -172,17 +171,13 @@ impl Default for EnvConfig {
     }
 }
 
+agent_sections!(EnvConfig);
+
 impl EnvConfig {
     /// Checks every field; the error names the first offending one.
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
-        if self.decision_steps < 1 || self.decision_steps > 10_000 {
-            return Err(EnvError::invalid(
-                "decision_steps",
-                self.decision_steps,
-                "an integer in 1..=10000",
-            ));
-        }
+        self.agent_sections().validate()?;
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(
                 "record_every",
@@ -190,11 +185,6 @@ impl EnvConfig {
                 "an integer in 1..=10000",
             ));
         }
-        self.action.validate("action")?;
-        self.observation.validate("observation")?;
-        self.risk.validate("risk")?;
-        self.reward.validate("reward")?;
-        self.scoring.validate().map_err(|e| e.within("scoring"))?;
         Ok(())
     }
 

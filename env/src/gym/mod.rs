@@ -7,11 +7,14 @@
 //!   a discrete grid; the zero action is pure path following at cruise speed.
 //! * Observations ([`obs`]): a flat `f32` vector with a name and bounds for every index.
 //! * Reward: [`crate::reward`].
+//!
+//! The own ship is an [`Agent`] ([`crate::agent`]: action map, decision step, reward state,
+//! observation), as every agent ship of the fleet env is.
 
-pub mod action;
 pub(crate) mod batch;
 pub mod config;
-pub mod obs;
+
+pub use crate::agent::{action, obs};
 
 use std::sync::Arc;
 
@@ -26,13 +29,13 @@ pub use obs::{
     Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
 };
 
+use crate::agent::{Agent, HasAgentSections, StepEvents};
 use crate::control::SetPoint;
 use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
-use crate::frame::Vec2;
 use crate::pilot::{CoreFactory, Observed, Pilot, PilotFactory};
 use crate::presets::{self, IMAZU_CASES, THESIS_NAMES};
-use crate::reward::{RewardState, RewardTerms, TargetAssessment};
+use crate::reward::{RewardTerms, TargetAssessment};
 use crate::scenario::Scenario;
 use crate::scoring::{self, ColregsReport, EncounterTracker};
 use crate::sim::{Episode, RecordConfig, Runner};
@@ -159,12 +162,9 @@ pub struct GymEnv {
     forced_case: Option<usize>,
     scenario: Scenario,
     run: Runner,
-    map: ActionMap,
-    reward: RewardState,
+    /// The own ship's agent.
+    agent: Agent,
     status: Status,
-    last_action: [f64; 2],
-    /// The applied course offset `[rad]` (the action's rate limit: `action.max_offset_rate_deg_s`).
-    offset: f64,
     /// The actions of the present episode, as given (validated, before clipping).
     actions: Vec<[f64; 2]>,
     last_episode: Episode,
@@ -172,8 +172,6 @@ pub struct GymEnv {
     /// The encounter tracker of the episode before the last reset (for its report).
     last_tracker: EncounterTracker,
     observed: Vec<Observed>,
-    order: Vec<usize>,
-    sector_edges: Vec<Vec2>,
 }
 
 impl GymEnv {
@@ -192,8 +190,7 @@ impl GymEnv {
         let rng_before_reset = RngState::of(&rng);
         let scenario = draw(&config, &presets, &mut rng, None)?;
         let run = runner(&config, &scenario, &*factory, &mut Episode::default())?;
-        let map = action_map(&config, &scenario);
-        let sector_edges = obs::sector_edges(config.observation.sectors);
+        let agent = Agent::new(&config.agent_sections(), action_map(&config, &scenario));
         let last_episode = run.episode().clone();
         let last_tracker = EncounterTracker::new(&config.scoring, config.classifier, 0);
         let mut env = GymEnv {
@@ -205,18 +202,13 @@ impl GymEnv {
             forced_case: None,
             scenario,
             run,
-            map,
-            reward: RewardState::new(),
+            agent,
             status: Status::NeedsReset,
-            last_action: [0.0; 2],
-            offset: 0.0,
             actions: Vec::new(),
             last_episode,
             last_actions: Vec::new(),
             last_tracker,
             observed: Vec::new(),
-            order: Vec::new(),
-            sector_edges,
         };
         env.begin_episode();
         env.status = Status::NeedsReset;
@@ -287,7 +279,7 @@ impl GymEnv {
             old.finish();
             self.last_episode = old.into_episode();
             std::mem::swap(&mut self.actions, &mut self.last_actions);
-            self.reward.swap_tracker(&mut self.last_tracker);
+            self.agent.reward_mut().swap_tracker(&mut self.last_tracker);
         }
         self.begin_episode();
         self.write_obs(obs);
@@ -296,21 +288,16 @@ impl GymEnv {
 
     /// Resets the episode state for the freshly built `self.run`.
     fn begin_episode(&mut self) {
-        self.map = action_map(&self.config, &self.scenario);
+        let map = action_map(&self.config, &self.scenario);
         let c = &self.config;
         let world = self.run.world();
-        self.reward
-            .reset(&world.view(), &c.scoring, c.classifier, &c.risk);
-        self.last_action = [0.0; 2];
-        self.offset = 0.0;
+        self.agent.reset(&c.agent_sections(), map, &world.view());
         let k = world.targets.len();
         self.actions.clear();
         self.actions
             .reserve(self.run.n_steps() / c.decision_steps + 2);
         self.observed.clear();
         self.observed.reserve(k);
-        self.order.clear();
-        self.order.reserve(k);
         self.status = Status::Running;
     }
 
@@ -337,35 +324,25 @@ impl GymEnv {
             }
         }
         // 1. Decode the action.
-        let a = self.map.normalise(action)?;
+        let a = self.agent.decode(action)?;
         let raw = [action[0], action.get(1).copied().unwrap_or(0.0)];
         let stop_at_goal = self.scenario.stop_at_goal;
         let had_contact = self.run.world().contact.is_some();
         let had_grounding = self.run.world().grounding.is_some();
         let had_goal = self.run.world().goal_reached();
-        // The first decision step of an episode has no previous action to change from.
-        let action_change = if self.actions.is_empty() {
-            0.0
-        } else {
-            self.map.change(self.last_action, a)
-        };
+        self.agent.begin(a);
 
         // 2-4. Simulation steps with the command held.
         let decision_steps = self.config.decision_steps;
         let mut ran = 0;
-        let mut rudder = 0.0;
         let dt = self.run.world().config.dt;
         while ran < decision_steps && self.run.outcome().is_none() {
             let psi_los = self.run.world().own_guide.los_out.psi_d;
-            let sp = self.map.setpoint_limited(a, psi_los, &mut self.offset, dt);
+            let sp = self.agent.setpoint(psi_los, dt);
             self.run.step(sp);
-            let w = self.run.world();
-            let a = &w.config.vessel.actuator;
-            rudder += crate::sim::force_share(w.own.tau[1], a.fy_min, a.fy_max);
-            self.reward.observe(&w.view());
+            self.agent.observe(&self.run.world().view());
             ran += 1;
         }
-        let rudder = if ran > 0 { rudder / ran as f64 } else { 0.0 };
         let world = self.run.world();
         let collision = world.contact.is_some();
         let grounding = world.grounding.is_some();
@@ -376,20 +353,15 @@ impl GymEnv {
         let truncated = !terminated && world.step_count >= self.run.n_steps();
 
         // 5-6. COLREGs assessment and reward terms.
-        let c = &self.config;
-        let terms = self.reward.step(
-            &world.view(),
-            &c.reward,
-            &c.risk,
-            ran,
-            decision_steps,
-            collision && !had_contact,
-            goal && !had_goal,
-            action_change,
-            rudder,
-            truncated,
-            grounding && !had_grounding,
-        );
+        let events = StepEvents {
+            collided: collision && !had_contact,
+            goal: goal && !had_goal,
+            grounded: grounding && !had_grounding,
+            timed_out: truncated,
+        };
+        let terms = self
+            .agent
+            .end(&self.config.agent_sections(), &world.view(), events);
 
         // 7. (continued) An ended episode refuses further steps until reset.
         if terminated || truncated {
@@ -398,7 +370,6 @@ impl GymEnv {
         }
 
         // 8. History and observation.
-        self.last_action = a;
         self.actions.push(raw);
         self.write_obs(obs);
         Ok(StepOutcome {
@@ -426,19 +397,11 @@ impl GymEnv {
     }
 
     fn write_obs(&mut self, out: &mut [f32]) {
-        let inp = obs::ObsInputs {
-            cfg: &self.config.observation,
-            last_action: self.last_action,
-            duration: self.scenario.duration_s,
-            route_due: self.reward.route_due(),
-            sector_edges: &self.sector_edges,
-        };
-        obs::write(
-            out,
+        self.agent.write_obs(
+            &self.config.agent_sections(),
             &self.run.world().view(),
-            self.reward.assessments(),
-            &mut self.order,
-            &inp,
+            self.scenario.duration_s,
+            out,
         );
     }
 
@@ -452,7 +415,8 @@ impl GymEnv {
     /// The env action nearest to set-point `sp` in the present state (see
     /// [`ActionMap::action_from_setpoint`]), written into `action` (length [`GymEnv::action_dim`]).
     pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f64]) -> Result<()> {
-        self.map
+        self.agent
+            .map()
             .action_from_setpoint(sp, self.run.world().own_guide.los_out.psi_d, action)
     }
 
@@ -481,18 +445,18 @@ impl GymEnv {
 
     /// The per-target COLREGs assessments after the last reset or step.
     pub fn assessments(&self) -> &[TargetAssessment] {
-        self.reward.assessments()
+        self.agent.assessments()
     }
 
     /// Whether the route is due after the last reset or step (the `route_due` observation
     /// feature: no target engaged and closing; [`crate::reward`]'s module doc).
     pub fn route_due(&self) -> bool {
-        self.reward.route_due()
+        self.agent.reward().route_due()
     }
 
     /// The action map of the present episode (speeds resolved).
     pub fn action_map(&self) -> &ActionMap {
-        &self.map
+        self.agent.map()
     }
 
     /// The present episode's record (closed once the episode has ended).
@@ -530,7 +494,7 @@ impl GymEnv {
         let (tracker, ep) = if last {
             (&self.last_tracker, &self.last_episode)
         } else {
-            (self.reward.tracker(), self.run.episode())
+            (self.agent.reward().tracker(), self.run.episode())
         };
         let contact = ep.collision.map(|c| c.target);
         if self.config.classifier == Classifier::TwoAngle {

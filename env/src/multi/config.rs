@@ -11,19 +11,18 @@
 use serde::{Deserialize, Serialize};
 
 use super::scenario::{Driver, FleetSource};
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
 use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
-use crate::gym::action::ActionConfig;
-use crate::gym::obs::ObsConfig;
 use crate::reward::{RewardConfig, RiskParams};
 use crate::scoring::ScoringConfig;
 
 /// The name that makes a ship an agent in [`MultiConfig::drivers`].
 pub const AGENT: &str = "agent";
 
-/// The complete multi-agent env configuration. The action, observation, risk, reward, scoring and
-/// classifier sections are the single-agent env's ([`crate::gym::EnvConfig`]), applied to every
-/// agent.
+/// The complete multi-agent env configuration. The decision period and the action, observation,
+/// risk, reward, scoring and classifier sections are every agent's ([`crate::agent::AgentSections`],
+/// as in the single-agent [`crate::gym::EnvConfig`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MultiConfig {
@@ -61,23 +60,14 @@ impl Default for MultiConfig {
     }
 }
 
+agent_sections!(MultiConfig);
+
 impl MultiConfig {
     /// Checks every field; the error names the first offending one. Pilot names are checked when
     /// the env builds them (its factory knows them).
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
-        if self.decision_steps < 1 || self.decision_steps > 10_000 {
-            return Err(EnvError::invalid(
-                "decision_steps",
-                self.decision_steps,
-                "an integer in 1..=10000",
-            ));
-        }
-        self.action.validate("action")?;
-        self.observation.validate("observation")?;
-        self.risk.validate("risk")?;
-        self.reward.validate("reward")?;
-        self.scoring.validate().map_err(|e| e.within("scoring"))?;
+        self.agent_sections().validate()?;
         self.drivers()?;
         Ok(())
     }

@@ -9,12 +9,12 @@ use rand_chacha::ChaCha8Rng;
 use super::config::MultiConfig;
 use super::fleet::{Departure, Fleet};
 use super::scenario::{Driver, FleetScenario, MAX_SHIPS};
+use crate::agent::{ActionMap, Agent, HasAgentSections, StepEvents};
 use crate::control::SetPoint;
 use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
 use crate::gym::batch::check_len;
-use crate::gym::obs::{self, ObsInputs};
-use crate::gym::{ActionMap, BatchBuffers, SharedFactory};
+use crate::gym::{BatchBuffers, SharedFactory};
 use crate::reward::{RewardState, RewardTerms, TargetAssessment, N_TERMS};
 use crate::scoring::{self, ColregsReport};
 
@@ -35,9 +35,9 @@ pub enum Finish {
     Timeout,
 }
 
-/// One agent slot's episode state.
+/// One agent slot: its ship, where it is in the episode, and its [`Agent`].
 #[derive(Clone)]
-struct Agent {
+struct Slot {
     /// Its fleet index (the `N` of `ship_N`).
     ship: usize,
     /// In the episode and not finished.
@@ -45,15 +45,7 @@ struct Agent {
     /// In the present episode at all (a source's episodes may have fewer ships than slots).
     in_episode: bool,
     finish: Option<Finish>,
-    reward: RewardState,
-    map: ActionMap,
-    last_action: [f64; 2],
-    offset: f64,
-    steps: usize,
-    /// Per decision step: the decoded action, the simulation steps run and the rudder share sum.
-    a: [f64; 2],
-    ran: usize,
-    rudder: f64,
+    agent: Agent,
 }
 
 /// A multi-agent env (see the module doc of [`super`]).
@@ -64,7 +56,7 @@ pub struct MultiEnv {
     rng: ChaCha8Rng,
     scenario: FleetScenario,
     fleet: Fleet,
-    agents: Vec<Agent>,
+    agents: Vec<Slot>,
     /// The drivers of ships `0..max_ships`.
     drivers: Vec<Driver>,
     /// The encounter tracker of every pilot-driven ship of the episode (fleet index, its state), for
@@ -75,8 +67,6 @@ pub struct MultiEnv {
     setpoints: Vec<SetPoint>,
     /// Scratch: the ships an agent sees ([`Fleet::present_when_left`]).
     mask: Vec<bool>,
-    order: Vec<usize>,
-    sector_edges: Vec<Vec2>,
     /// Trails of every ship (positions at each decision step) for rendering.
     trails: Vec<Vec<Vec2>>,
 }
@@ -112,24 +102,17 @@ impl MultiEnv {
             .map(|(i, _)| i)
             .collect();
         let map = ActionMap::new(&config.action, 1.0, scenario.vessel.max_surge_speed());
+        let agent = Agent::new(&config.agent_sections(), map);
         let agents = agent_ships
             .iter()
-            .map(|&ship| Agent {
+            .map(|&ship| Slot {
                 ship,
                 active: false,
                 in_episode: false,
                 finish: None,
-                reward: RewardState::new(),
-                map,
-                last_action: [0.0; 2],
-                offset: 0.0,
-                steps: 0,
-                a: [0.0; 2],
-                ran: 0,
-                rudder: 0.0,
+                agent: agent.clone(),
             })
             .collect();
-        let sector_edges = obs::sector_edges(config.observation.sectors);
         let n = drivers.len();
         Ok(MultiEnv {
             config: Arc::new(config),
@@ -144,8 +127,6 @@ impl MultiEnv {
             ever_reset: false,
             setpoints: vec![SetPoint::new(0.0, 0.0); n],
             mask: Vec::with_capacity(n),
-            order: Vec::new(),
-            sector_edges,
             trails: vec![Vec::new(); n],
         })
     }
@@ -224,7 +205,7 @@ impl MultiEnv {
 
     /// The assessments of the other ships by agent slot `slot` (fleet order without itself).
     pub fn assessments(&self, slot: usize) -> &[TargetAssessment] {
-        self.agents[slot].reward.assessments()
+        self.agents[slot].agent.assessments()
     }
 
     /// Re-seeds the RNG stream; the next reset without a seed draws from it.
@@ -234,7 +215,7 @@ impl MultiEnv {
 
     /// Checks agent slot `slot`'s action row as [`MultiEnv::step`] would decode it.
     pub fn check_action(&self, slot: usize, action: &[f64]) -> Result<()> {
-        self.agents[slot].map.normalise(action).map(|_| ())
+        self.agents[slot].agent.decode(action).map(|_| ())
     }
 
     fn check_buffers(&self, b: &MultiBuffers) -> Result<()> {
@@ -277,23 +258,20 @@ impl MultiEnv {
         self.scenario = scenario;
         self.fleet = fleet;
         let c = &self.config;
+        let sections = c.agent_sections();
         let n_ships = self.fleet.len();
         for a in &mut self.agents {
             a.in_episode = a.ship < n_ships;
             a.active = a.in_episode;
             a.finish = None;
-            a.last_action = [0.0; 2];
-            a.offset = 0.0;
-            a.steps = 0;
             if a.in_episode {
                 let sh = &self.scenario.ships[a.ship];
-                a.map = ActionMap::new(
+                let map = ActionMap::new(
                     &c.action,
                     sh.cruise_speed_mps,
                     self.scenario.vessel.max_surge_speed(),
                 );
-                a.reward
-                    .reset(&self.fleet.view(a.ship), &c.scoring, c.classifier, &c.risk);
+                a.agent.reset(&sections, map, &self.fleet.view(a.ship));
             }
         }
         self.pilots.clear();
@@ -357,24 +335,16 @@ impl MultiEnv {
             if a.active {
                 let row = &actions[k * ad..(k + 1) * ad];
                 decoded[k] = a
-                    .map
-                    .normalise(row)
+                    .agent
+                    .decode(row)
                     .map_err(|e| e.within(&format!("actions[{k}]")))?;
             }
         }
         let mut acting = [false; MAX_SHIPS];
-        let mut change = [0.0; MAX_SHIPS];
         for (k, a) in self.agents.iter_mut().enumerate() {
             acting[k] = a.active;
             if a.active {
-                change[k] = if a.steps == 0 {
-                    0.0
-                } else {
-                    a.map.change(a.last_action, decoded[k])
-                };
-                a.a = decoded[k];
-                a.ran = 0;
-                a.rudder = 0.0;
+                a.agent.begin(decoded[k]);
             }
         }
         let acting = &acting[..n_agents];
@@ -396,18 +366,13 @@ impl MultiEnv {
             for a in &mut self.agents {
                 if a.active && self.fleet.present[a.ship] {
                     let psi_los = self.fleet.guides[a.ship].los_out.psi_d;
-                    self.setpoints[a.ship] =
-                        a.map.setpoint_limited(a.a, psi_los, &mut a.offset, dt);
+                    self.setpoints[a.ship] = a.agent.setpoint(psi_los, dt);
                 }
             }
             self.fleet.step(&self.setpoints);
             for a in &mut self.agents {
                 if a.active && self.fleet.present[a.ship] {
-                    let fy = self.fleet.ships[a.ship].tau[1];
-                    let lim = &self.fleet.config.vessel.actuator;
-                    a.rudder += crate::sim::force_share(fy, lim.fy_min, lim.fy_max);
-                    a.ran += 1;
-                    a.reward.observe(&self.fleet.view(a.ship));
+                    a.agent.observe(&self.fleet.view(a.ship));
                 }
             }
             for (i, r) in &mut self.pilots {
@@ -430,6 +395,7 @@ impl MultiEnv {
         // 3-4. Per agent: ends, then the reward.
         let time_up = self.fleet.step_count >= n_steps;
         let c = Arc::clone(&self.config);
+        let sections = c.agent_sections();
         out.rewards.fill(0.0);
         out.terminated.fill(false);
         out.truncated.fill(false);
@@ -443,32 +409,21 @@ impl MultiEnv {
             let goal = matches!(dep, Some(Departure::Arrival { .. }));
             let terminated = collided || goal;
             let truncated = !terminated && time_up;
-            let rudder = if a.ran > 0 {
-                a.rudder / a.ran as f64
-            } else {
-                0.0
-            };
             // An agent that has left is assessed in the sea it left (with the ship it touched).
             self.fleet.present_when_left(a.ship, &mut self.mask);
-            let terms: RewardTerms = a.reward.step(
-                &self.fleet.view_with(a.ship, &self.mask),
-                &c.reward,
-                &c.risk,
-                a.ran,
-                c.decision_steps,
+            let events = StepEvents {
                 collided,
                 goal,
-                change[k],
-                rudder,
-                truncated,
-                false, // fleets sail in open sea: no grounding
-            );
+                grounded: false, // fleets sail in open sea: no grounding
+                timed_out: truncated,
+            };
+            let terms: RewardTerms =
+                a.agent
+                    .end(&sections, &self.fleet.view_with(a.ship, &self.mask), events);
             out.rewards[k] = terms.total();
             out.terms[k * N_TERMS..(k + 1) * N_TERMS].copy_from_slice(&terms.to_array());
             out.terminated[k] = terminated;
             out.truncated[k] = truncated;
-            a.last_action = a.a;
-            a.steps += 1;
             if terminated || truncated {
                 a.active = false;
                 a.finish = Some(match dep {
@@ -494,28 +449,17 @@ impl MultiEnv {
     /// Writes the observation of every slot in `which` (others zero) into `obs`.
     fn write_obs(&mut self, obs_out: &mut [f32], which: &[bool]) {
         let d = self.obs_dim();
-        let cfg = &self.config.observation;
-        for (k, a) in self.agents.iter().enumerate() {
+        let sections = self.config.agent_sections();
+        for (k, a) in self.agents.iter_mut().enumerate() {
             let row = &mut obs_out[k * d..(k + 1) * d];
             if !(which[k] && a.in_episode) {
                 row.fill(0.0);
                 continue;
             }
-            let inp = ObsInputs {
-                cfg,
-                last_action: a.last_action,
-                duration: self.scenario.duration_s,
-                route_due: a.reward.route_due(),
-                sector_edges: &self.sector_edges,
-            };
             self.fleet.present_when_left(a.ship, &mut self.mask);
-            obs::write(
-                row,
-                &self.fleet.view_with(a.ship, &self.mask),
-                a.reward.assessments(),
-                &mut self.order,
-                &inp,
-            );
+            let view = self.fleet.view_with(a.ship, &self.mask);
+            a.agent
+                .write_obs(&sections, &view, self.scenario.duration_s, row);
         }
     }
 
@@ -537,7 +481,7 @@ impl MultiEnv {
             Some(Finish::Collision { with }) => Some(if with < a.ship { with } else { with - 1 }),
             _ => None,
         };
-        scoring::report(a.reward.tracker(), contact)
+        scoring::report(a.agent.reward().tracker(), contact)
     }
 }
 
