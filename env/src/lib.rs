@@ -16,9 +16,11 @@
 //! * [`world`], [`sim`], [`pilot`]: the multi-vessel world, episodes, and the steering interface.
 //! * [`scoring`], [`reward`]: the rules of the road, the per-step reward.
 //! * [`agent`]: one learning agent (action map, decision step, reward state, observation), shared
-//!   by [`gym`] (the single-agent env and its batch) and [`multi`] (the fleet env and its batch).
+//!   by [`gym`] (the single-agent env and its batch) and [`multi`] (the fleet env and its batch);
+//!   [`batch`]: the one batch (N envs of either kind stepped in parallel into caller buffers).
 
 pub mod agent;
+pub mod batch;
 pub mod coastal;
 pub mod collision;
 pub mod control;

@@ -111,6 +111,9 @@ pub trait PilotFactory: Sync {
     fn known(&self) -> Vec<String>;
 }
 
+/// A pilot factory that can be shared across threads.
+pub type SharedFactory = std::sync::Arc<dyn PilotFactory + Send + Sync>;
+
 /// The core's own factory: knows only `los`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct CoreFactory;

@@ -1,5 +1,5 @@
 //! The Rust core of the Gymnasium environment: [`GymEnv`] (one episode at a time) and
-//! [`BatchEnv`] (N envs stepped in parallel into caller-owned buffers).
+//! [`BatchEnv`] (N envs stepped in parallel into caller-owned buffers: [`crate::batch`]).
 //!
 //! * [`EnvConfig`] (serde): the episode source, the decision period, and the action, observation,
 //!   risk and reward settings.
@@ -22,8 +22,10 @@ use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+pub use crate::batch::{Autoreset, BatchBuffers};
+pub use crate::pilot::SharedFactory;
 pub use action::{ActionConfig, ActionKind, ActionMap};
-pub use batch::{Autoreset, BatchBuffers, BatchEnv, PARALLEL_FROM};
+pub use batch::{BatchEnv, PARALLEL_FROM};
 pub use config::{EnvConfig, FixedSource, ImazuSource, SourceConfig, ThesisSource};
 pub use obs::{
     Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
@@ -40,9 +42,6 @@ use crate::scenario::Scenario;
 use crate::scoring::{self, ColregsReport, EncounterTracker};
 use crate::sim::{Episode, RecordConfig, Runner};
 use crate::world::{Contact, World};
-
-/// A pilot factory that can be shared across threads.
-pub type SharedFactory = Arc<dyn PilotFactory + Send + Sync>;
 
 /// The result of one [`GymEnv::step`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,11 +10,11 @@ use super::config::MultiConfig;
 use super::fleet::{Departure, Fleet};
 use super::scenario::{Driver, FleetScenario, MAX_SHIPS};
 use crate::agent::{ActionMap, Agent, HasAgentSections, StepEvents};
+use crate::batch::{check_len, BatchBuffers};
 use crate::control::SetPoint;
 use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
-use crate::gym::batch::check_len;
-use crate::gym::{BatchBuffers, SharedFactory};
+use crate::pilot::SharedFactory;
 use crate::reward::{RewardState, RewardTerms, TargetAssessment, N_TERMS};
 use crate::scoring::{self, ColregsReport};
 
@@ -230,9 +230,22 @@ impl MultiEnv {
         &mut self,
         seed: Option<u64>,
         case: Option<usize>,
-        out: MultiBuffers,
+        mut out: MultiBuffers,
     ) -> Result<()> {
         self.check_buffers(&out)?;
+        self.reset_obs(seed, case, out.obs)?;
+        out.clear_step();
+        Ok(())
+    }
+
+    /// [`MultiEnv::reset`] writing only the observations (`agents × obs_dim`).
+    pub fn reset_obs(
+        &mut self,
+        seed: Option<u64>,
+        case: Option<usize>,
+        obs: &mut [f32],
+    ) -> Result<()> {
+        check_len("obs", obs.len(), self.agents.len() * self.obs_dim())?;
         if let Some(c) = case {
             if !matches!(self.config.source, super::scenario::FleetSource::Imazu(_)) {
                 return Err(EnvError::invalid(
@@ -291,12 +304,7 @@ impl MultiEnv {
                 t.push(self.fleet.ships[i].state.position());
             }
         }
-        let all = vec![true; self.agents.len()];
-        out.rewards.fill(0.0);
-        out.terminated.fill(false);
-        out.truncated.fill(false);
-        out.terms.fill(0.0);
-        self.write_obs(out.obs, &all);
+        self.write_obs(obs, &[true; MAX_SHIPS][..self.agents.len()]);
         Ok(())
     }
 
