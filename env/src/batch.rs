@@ -114,19 +114,14 @@ pub trait BatchMember: Clone + Send {
     const PARALLEL_FROM: usize;
     /// Members per rayon task, at least.
     const MIN_PER_TASK: usize;
-    /// Rows of the member.
-    fn rows(&self) -> usize;
-    /// Length of a row's observation.
-    fn obs_dim(&self) -> usize;
-    /// Length of a row's action.
-    fn action_dim(&self) -> usize;
-    /// Re-seeds the member's RNG stream.
-    fn set_rng_seed(&mut self, seed: u64);
+    /// What a member is called in errors (`env`, `world`).
+    const NAME: &'static str;
     /// Starts an episode (`seed` as the member's own reset), writing every row's first observation
     /// into `obs` (`rows × obs_dim`).
     fn reset_obs(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<()>;
-    /// `Ok` when the member can step; else an error naming it as member `index` of its batch.
-    fn check_running(&self, index: usize) -> Result<()>;
+    /// `None` when the member can step (it is in an episode); else what it is instead, for the
+    /// error.
+    fn not_running(&self) -> Option<String>;
     /// Whether row `k` acts in the next step.
     fn acting(&self, k: usize) -> bool;
     /// Checks row `k`'s action as the step would decode it.
@@ -188,16 +183,30 @@ pub struct Batch<E> {
     action_dim: usize,
 }
 
+/// The shape of a batch member: its rows, and the length of a row's observation and action.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Shape {
+    pub rows: usize,
+    pub obs_dim: usize,
+    pub action_dim: usize,
+}
+
 impl<E: BatchMember> Batch<E> {
-    /// `n` copies (1..=65536) of `first`, copy `i` re-seeded with `i`.
-    pub(crate) fn replicate(first: E, n: usize, autoreset: Autoreset) -> Result<Batch<E>> {
+    /// `n` copies (1..=65536) of `first` (of `shape`), copy `i` re-seeded with `i` by `seed`.
+    pub(crate) fn replicate(
+        first: E,
+        shape: Shape,
+        n: usize,
+        autoreset: Autoreset,
+        seed: fn(&mut E, u64),
+    ) -> Result<Batch<E>> {
         if n == 0 || n > 65_536 {
             return Err(EnvError::invalid("num_envs", n, "an integer in 1..=65536"));
         }
-        let (rows_per, obs_dim, action_dim) = (first.rows(), first.obs_dim(), first.action_dim());
+        let (rows_per, obs_dim, action_dim) = (shape.rows, shape.obs_dim, shape.action_dim);
         let mut members = vec![first; n];
         for (i, e) in members.iter_mut().enumerate() {
-            e.set_rng_seed(i as u64);
+            seed(e, i as u64);
         }
         let rows = n * rows_per;
         Ok(Batch {
@@ -329,7 +338,13 @@ impl<E: BatchMember> Batch<E> {
             if next_step && flags.pending_reset {
                 continue;
             }
-            e.check_running(w)?;
+            if let Some(state) = e.not_running() {
+                return Err(EnvError::invalid(
+                    format!("{} {w}", E::NAME),
+                    state,
+                    "a running episode (call reset first)",
+                ));
+            }
             for k in 0..m {
                 if e.acting(k) {
                     let r = w * m + k;
@@ -338,7 +353,7 @@ impl<E: BatchMember> Batch<E> {
                 }
             }
         }
-        let mode = self.autoreset;
+        let mode = (self.autoreset, d);
         let n = self.members.len();
         let result = if n < E::PARALLEL_FROM {
             // Waking the pool costs more than stepping a few members here.
@@ -414,6 +429,11 @@ impl<E: BatchMember> Batch<E> {
         &self.reset_mask
     }
 
+    /// Per row: what has happened to its ship by the last step.
+    pub fn events(&self) -> &[RowEvents] {
+        &self.events
+    }
+
     /// Per row: hull contact with a ship by the last step ([`RowEvents`]).
     pub fn collisions(&self) -> &[bool] {
         &self.collision
@@ -448,7 +468,7 @@ type MemberRow<'a, E> = (
 );
 
 /// Steps one member of a batch (or resets it, for a pending NEXT_STEP reset) into its rows.
-fn step_member<E: BatchMember>(mode: Autoreset, row: MemberRow<'_, E>) -> Result<()> {
+fn step_member<E: BatchMember>((mode, d): (Autoreset, usize), row: MemberRow<'_, E>) -> Result<()> {
     let (
         e,
         flags,
@@ -490,7 +510,6 @@ fn step_member<E: BatchMember>(mode: Autoreset, row: MemberRow<'_, E>) -> Result
     match mode {
         Autoreset::NextStep => flags.pending_reset = ended,
         Autoreset::SameStep => {
-            let d = e.obs_dim();
             for (k, fm) in final_mask.iter_mut().enumerate() {
                 *fm = acting[k] && (b.terminated[k] || b.truncated[k]);
                 if *fm {

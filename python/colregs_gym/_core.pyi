@@ -330,9 +330,14 @@ class MultiCore:
         terminated: npt.NDArray[np.bool_],
         truncated: npt.NDArray[np.bool_],
         terms: npt.NDArray[np.float64],
+        flags: npt.NDArray[np.bool_] | None = None,
+        columns: npt.NDArray[np.float64] | None = None,
     ) -> None:
         """Binds the output arrays: obs (agents, obs_dim) float32, rewards float64, terminated and
-        truncated bool (agents,), terms (agents, N_REWARD_TERMS) float64."""
+        truncated bool (agents,), terms (agents, N_REWARD_TERMS) float64; optionally ``flags``
+        ``(3, agents)`` bool (collision, goal, grounding that ended a slot's episode in the step)
+        and ``columns`` ``(N_REWARD_TERMS, agents)`` float64 (the terms by column), both or
+        neither."""
     def reset(self, seed: int | None = None, case: int | None = None) -> None:
         """Starts an episode into the bound buffers."""
     def step(self, actions: npt.NDArray[np.float64]) -> None:
@@ -379,6 +384,8 @@ class MultiBatchCore:
         terminated: npt.NDArray[np.bool_],
         truncated: npt.NDArray[np.bool_],
         terms: npt.NDArray[np.float64],
+        flags: npt.NDArray[np.bool_] | None = None,
+        columns: npt.NDArray[np.float64] | None = None,
     ) -> None:
         """Binds the output arrays (``rows`` of them; shapes as :meth:`MultiCore.bind`)."""
     def reset(self, seed: int | None = None) -> None:
@@ -389,3 +396,9 @@ class MultiBatchCore:
         """The final observations of the rows that ended in the last step (rows × obs_dim)."""
     def final_mask(self) -> npt.NDArray[np.bool_]: ...
     def reset_mask(self) -> npt.NDArray[np.bool_]: ...
+    def collisions(self) -> npt.NDArray[np.bool_]:
+        """Per row: a collision ended its agent's episode in the last step."""
+    def goals(self) -> npt.NDArray[np.bool_]:
+        """Per row: arrival ended its agent's episode in the last step."""
+    def groundings(self) -> npt.NDArray[np.bool_]:
+        """Per row: grounding ended its agent's episode in the last step."""

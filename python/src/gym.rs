@@ -3,17 +3,18 @@
 
 use std::sync::Arc;
 
-use colregs_env::gym::{Autoreset, BatchBuffers, BatchEnv, EnvConfig, GymEnv, SharedFactory};
+use colregs_env::gym::{Autoreset, BatchEnv, EnvConfig, GymEnv, SharedFactory};
 use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
 use colregs_env::scoring::score_episode;
 use colregs_env::sim::Episode;
 use colregs_env::{EnvError, Pilot, Vec2, VesselState};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::buffers::{self, borrow, check_array, lend, unbound, StepArrays};
+use crate::batch::core_class;
+use crate::buffers::{self, bound, BoundArrays};
 use crate::convert::{self, from_py_or_default};
 use crate::errors::{to_py, IntoPy};
 use crate::sim::{episode_dict, make_pilot, scoring_config};
@@ -186,8 +187,7 @@ pub struct PyGymEnv {
     inner: GymEnv,
 }
 
-#[pymethods]
-impl PyGymEnv {
+core_class!(PyGymEnv: dims spaces;
     #[new]
     fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
         let cfg = env_config(Some(config))?;
@@ -196,48 +196,13 @@ impl PyGymEnv {
         })
     }
 
-    /// The complete config (every default filled in) as a dict.
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::to_py(py, self.inner.config())
-    }
-
-    #[getter]
-    fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
-    }
-
-    #[getter]
-    fn action_dim(&self) -> usize {
-        self.inner.action_dim()
-    }
-
-    /// The action kind: `continuous`, `discrete` or `setpoint`.
-    #[getter]
-    fn action_kind(&self) -> String {
-        self.inner.config().action.kind.name().to_owned()
-    }
-
     /// The action box `(low, high)` of the present episode (continuous and set-point kinds).
     fn action_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         self.inner.action_map().bounds()
     }
 
-    /// The number of discrete actions, or None for the continuous action space.
-    #[getter]
-    fn n_discrete(&self) -> Option<usize> {
-        self.inner.config().action.n_discrete()
-    }
-
     fn obs_names(&self) -> Vec<String> {
         self.inner.obs_names()
-    }
-
-    fn obs_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        PyArray1::from_vec(py, self.inner.obs_low())
-    }
-
-    fn obs_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        PyArray1::from_vec(py, self.inner.obs_high())
     }
 
     /// Starts an episode and returns the first observation.
@@ -379,26 +344,16 @@ impl PyGymEnv {
             inner: GymEnv::restore_json(json, shared_factory()).py()?,
         })
     }
-}
-
-/// The info arrays of the vector env, bound once and written by every step: `flags`
-/// `(3, N)` bool (each env's collision, goal and grounding of the step) and `columns`
-/// `(N_REWARD_TERMS, N)` float64 (the reward terms, one row per term).
-struct InfoArrays {
-    flags: Py<PyArray2<bool>>,
-    columns: Py<PyArray2<f64>>,
-}
+);
 
 /// N environments stepped in parallel in Rust, writing into numpy buffers bound once.
 #[pyclass(module = "colregs_gym._core", name = "BatchCore")]
 pub struct PyBatchEnv {
     inner: BatchEnv,
-    buffers: Option<StepArrays>,
-    infos: Option<InfoArrays>,
+    buffers: Option<BoundArrays>,
 }
 
-#[pymethods]
-impl PyBatchEnv {
+core_class!(PyBatchEnv: dims buffers masks;
     #[new]
     #[pyo3(signature = (config, num_envs, autoreset = "next_step"))]
     fn new(config: &Bound<'_, PyAny>, num_envs: usize, autoreset: &str) -> PyResult<Self> {
@@ -417,7 +372,6 @@ impl PyBatchEnv {
         Ok(PyBatchEnv {
             inner: BatchEnv::new(cfg, num_envs, shared_factory(), mode).py()?,
             buffers: None,
-            infos: None,
         })
     }
 
@@ -426,64 +380,10 @@ impl PyBatchEnv {
         self.inner.num_envs()
     }
 
-    #[getter]
-    fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
-    }
-
-    #[getter]
-    fn action_dim(&self) -> usize {
-        self.inner.action_dim()
-    }
-
-    /// Binds the output arrays: obs `(N, obs_dim)` float32, rewards float64, terminated and
-    /// truncated bool `(N,)`, terms `(N, N_REWARD_TERMS)` float64; optionally the info arrays
-    /// `flags` `(3, N)` bool (collision, goal, grounding) and `columns` `(N_REWARD_TERMS, N)`
-    /// float64 (the terms again, one row per term), both or neither.
-    #[pyo3(signature = (obs, rewards, terminated, truncated, terms, flags = None, columns = None))]
-    #[allow(clippy::too_many_arguments)]
-    fn bind(
-        &mut self,
-        obs: Bound<'_, PyArray2<f32>>,
-        rewards: Bound<'_, PyArray1<f64>>,
-        terminated: Bound<'_, PyArray1<bool>>,
-        truncated: Bound<'_, PyArray1<bool>>,
-        terms: Bound<'_, PyArray2<f64>>,
-        flags: Option<Bound<'_, PyArray2<bool>>>,
-        columns: Option<Bound<'_, PyArray2<f64>>>,
-    ) -> PyResult<()> {
-        let (n, d) = (self.inner.num_envs(), self.inner.obs_dim());
-        let infos = match (flags, columns) {
-            (None, None) => None,
-            (Some(flags), Some(columns)) => {
-                check_array("flags", &flags, &[3, n])?;
-                check_array("columns", &columns, &[N_TERMS, n])?;
-                Some(InfoArrays {
-                    flags: flags.unbind(),
-                    columns: columns.unbind(),
-                })
-            }
-            _ => {
-                return Err(to_py(EnvError::invalid(
-                    "flags, columns",
-                    "one of them",
-                    "both or neither",
-                )))
-            }
-        };
-        self.buffers = Some(StepArrays::new(
-            obs, rewards, terminated, truncated, terms, n, d,
-        )?);
-        self.infos = infos;
-        Ok(())
-    }
-
     /// Resets every env (env i with `seed + i`) into the bound observations.
     #[pyo3(signature = (seed = None))]
     fn reset(&mut self, py: Python<'_>, seed: Option<u64>) -> PyResult<()> {
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| inner.reset(seed, buf.obs))
+        bound(&self.buffers)?.reset(py, &mut self.inner, |inner, buf| inner.reset(seed, buf.obs))
     }
 
     /// Resets env `i` alone into its row of the bound observations.
@@ -497,9 +397,7 @@ impl PyBatchEnv {
     ) -> PyResult<()> {
         self.env(i)?; // the index, checked before the buffer slice below
         let d = self.inner.obs_dim();
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| {
+        bound(&self.buffers)?.reset(py, &mut self.inner, |inner, buf| {
             inner.reset_env(i, seed, case, &mut buf.obs[i * d..(i + 1) * d])
         })
     }
@@ -509,52 +407,7 @@ impl PyBatchEnv {
     /// whose episode ended in this step.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f32>) -> PyResult<usize> {
         let a = buffers::actions(&actions)?;
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let mut infos = match &self.infos {
-            Some(i) => Some((
-                borrow(py, "flags", &i.flags)?,
-                borrow(py, "columns", &i.columns)?,
-            )),
-            None => None,
-        };
-        let out = match &mut infos {
-            Some((f, c)) => Some((lend("flags", f)?, lend("columns", c)?)),
-            None => None,
-        };
-        let inner = &mut self.inner;
-        b.with(py, move |mut buf| {
-            inner.step(a, buf.reborrow())?;
-            if let Some((flags, columns)) = out {
-                write_infos(inner, &buf, flags, columns);
-            }
-            Ok(buf.ended())
-        })
-    }
-
-    /// SAME_STEP: the final observations of the envs that ended in the last step (N × obs_dim copy).
-    fn final_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let n = self.inner.num_envs();
-        PyArray1::from_slice(py, self.inner.final_observations()).reshape([n, self.inner.obs_dim()])
-    }
-
-    fn final_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.final_mask())
-    }
-
-    fn reset_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.reset_mask())
-    }
-
-    fn collisions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.collisions())
-    }
-
-    fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.goals())
-    }
-
-    fn groundings<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.groundings())
+        bound(&self.buffers)?.step(py, &mut self.inner, |inner, buf| inner.step(a, buf))
     }
 
     /// Env i's current (or, just after an autoreset, previous) episode record.
@@ -602,20 +455,7 @@ impl PyBatchEnv {
             inner: self.env(i)?.clone(),
         })
     }
-}
-
-/// Copies a step's flags and reward terms into the info arrays (module `InfoArrays`).
-fn write_infos(inner: &BatchEnv, buf: &BatchBuffers, flags: &mut [bool], columns: &mut [f64]) {
-    let n = inner.num_envs();
-    flags[..n].copy_from_slice(inner.collisions());
-    flags[n..2 * n].copy_from_slice(inner.goals());
-    flags[2 * n..].copy_from_slice(inner.groundings());
-    for (i, row) in buf.terms.chunks_exact(N_TERMS).enumerate() {
-        for (j, &v) in row.iter().enumerate() {
-            columns[j * n + i] = v;
-        }
-    }
-}
+);
 
 impl PyBatchEnv {
     fn env(&self, i: usize) -> PyResult<&GymEnv> {

@@ -3,14 +3,14 @@
 //! are numpy arrays bound once (`bind`); a step copies nothing but the actions in and makes one
 //! native call with the GIL released.
 
-use colregs_env::gym::obs;
 use colregs_env::multi::{Finish, MultiBatch, MultiConfig, MultiEnv};
 use colregs_env::render::{render_to_vec, Scene};
 use colregs_env::{EnvError, Vec2, VesselState};
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::buffers::{self, unbound, StepArrays};
+use crate::batch::core_class;
+use crate::buffers::{self, bound, BoundArrays};
 use crate::convert::{self, from_py_or_default};
 use crate::errors::{to_py, IntoPy};
 use crate::gym::{render_config, shared_factory};
@@ -25,11 +25,10 @@ fn multi_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<MultiConfig> {
 #[pyclass(module = "colregs_gym._core", name = "MultiCore")]
 pub struct PyMultiEnv {
     inner: MultiEnv,
-    buffers: Option<StepArrays>,
+    buffers: Option<BoundArrays>,
 }
 
-#[pymethods]
-impl PyMultiEnv {
+core_class!(PyMultiEnv: dims spaces buffers;
     #[new]
     fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
         let cfg = multi_config(Some(config))?;
@@ -37,11 +36,6 @@ impl PyMultiEnv {
             inner: MultiEnv::new(cfg, shared_factory()).py()?,
             buffers: None,
         })
-    }
-
-    /// The complete config (every default filled in) as a dict.
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::to_py(py, self.inner.config())
     }
 
     /// The fleet index of every agent slot (slot k is `ship_{agent_ships[k]}`).
@@ -56,72 +50,23 @@ impl PyMultiEnv {
     }
 
     #[getter]
-    fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
-    }
-
-    #[getter]
-    fn action_dim(&self) -> usize {
-        self.inner.action_dim()
-    }
-
-    #[getter]
     fn running(&self) -> bool {
         self.inner.running()
-    }
-
-    /// The action kind: `continuous`, `discrete` or `setpoint`.
-    #[getter]
-    fn action_kind(&self) -> String {
-        self.inner.config().action.kind.name().to_owned()
-    }
-
-    /// The number of discrete actions, or None for the continuous action space.
-    #[getter]
-    fn n_discrete(&self) -> Option<usize> {
-        self.inner.config().action.n_discrete()
-    }
-
-    fn obs_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        PyArray1::from_vec(py, obs::low(&self.inner.config().observation))
-    }
-
-    fn obs_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        PyArray1::from_vec(py, obs::high(&self.inner.config().observation))
-    }
-
-    /// Binds the output arrays: obs `(agents, obs_dim)` float32, rewards float64, terminated and
-    /// truncated bool `(agents,)`, terms `(agents, N_REWARD_TERMS)` float64.
-    fn bind(
-        &mut self,
-        obs: Bound<'_, PyArray2<f32>>,
-        rewards: Bound<'_, PyArray1<f64>>,
-        terminated: Bound<'_, PyArray1<bool>>,
-        truncated: Bound<'_, PyArray1<bool>>,
-        terms: Bound<'_, PyArray2<f64>>,
-    ) -> PyResult<()> {
-        let (n, d) = (self.inner.n_agents(), self.inner.obs_dim());
-        self.buffers = Some(StepArrays::new(
-            obs, rewards, terminated, truncated, terms, n, d,
-        )?);
-        Ok(())
     }
 
     /// Starts an episode into the bound buffers.
     #[pyo3(signature = (seed = None, case = None))]
     fn reset(&mut self, py: Python<'_>, seed: Option<u64>, case: Option<usize>) -> PyResult<()> {
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| inner.reset(seed, case, buf))
+        bound(&self.buffers)?.reset(py, &mut self.inner, |inner, buf| inner.reset(seed, case, buf))
     }
 
     /// One decision step with `actions` `(agents, action_dim)` float64 (rows of finished agents
     /// ignored), into the bound buffers.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
         let a = buffers::actions(&actions)?;
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| inner.step(a, buf))
+        let b = bound(&self.buffers)?;
+        b.step(py, &mut self.inner, |inner, buf| inner.step(a, buf))?;
+        Ok(())
     }
 
     /// Which agent slots are acting.
@@ -233,17 +178,16 @@ impl PyMultiEnv {
         let (hh, ww) = (cfg.height as usize, cfg.width as usize);
         PyArray1::from_vec(py, rgb).reshape([hh, ww, 3])
     }
-}
+);
 
 /// N multi-agent envs stepped in parallel: N·M rows (black death for finished agents).
 #[pyclass(module = "colregs_gym._core", name = "MultiBatchCore")]
 pub struct PyMultiBatch {
     inner: MultiBatch,
-    buffers: Option<StepArrays>,
+    buffers: Option<BoundArrays>,
 }
 
-#[pymethods]
-impl PyMultiBatch {
+core_class!(PyMultiBatch: dims buffers masks;
     #[new]
     fn new(config: &Bound<'_, PyAny>, num_worlds: usize) -> PyResult<Self> {
         let cfg = multi_config(Some(config))?;
@@ -269,65 +213,21 @@ impl PyMultiBatch {
         self.inner.rows()
     }
 
-    #[getter]
-    fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
-    }
-
-    #[getter]
-    fn action_dim(&self) -> usize {
-        self.inner.action_dim()
-    }
-
-    /// Binds the output arrays (`rows` of them; shapes as `MultiCore.bind`).
-    fn bind(
-        &mut self,
-        obs: Bound<'_, PyArray2<f32>>,
-        rewards: Bound<'_, PyArray1<f64>>,
-        terminated: Bound<'_, PyArray1<bool>>,
-        truncated: Bound<'_, PyArray1<bool>>,
-        terms: Bound<'_, PyArray2<f64>>,
-    ) -> PyResult<()> {
-        let (n, d) = (self.inner.rows(), self.inner.obs_dim());
-        self.buffers = Some(StepArrays::new(
-            obs, rewards, terminated, truncated, terms, n, d,
-        )?);
-        Ok(())
-    }
-
     /// Resets every world (world w with `seed + w`) into the bound buffers.
     #[pyo3(signature = (seed = None))]
     fn reset(&mut self, py: Python<'_>, seed: Option<u64>) -> PyResult<()> {
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| inner.reset(seed, buf))
+        bound(&self.buffers)?.reset(py, &mut self.inner, |inner, buf| inner.reset(seed, buf))
     }
 
     /// Steps every world in parallel with the GIL released: `actions` `(rows, action_dim)`
     /// float32.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f32>) -> PyResult<()> {
         let a = buffers::actions(&actions)?;
-        let b = self.buffers.as_ref().ok_or_else(unbound)?;
-        let inner = &mut self.inner;
-        b.with(py, move |buf| inner.step(a, buf))
+        let b = bound(&self.buffers)?;
+        b.step(py, &mut self.inner, |inner, buf| inner.step(a, buf))?;
+        Ok(())
     }
-
-    /// The final observations of the rows that ended in the last step (`rows × obs_dim` copy).
-    fn final_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        PyArray1::from_slice(py, self.inner.final_observations())
-            .reshape([self.inner.rows(), self.inner.obs_dim()])
-    }
-
-    /// Which rows ended in the last step.
-    fn final_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.final_mask())
-    }
-
-    /// Which worlds were reset by the last step.
-    fn reset_mask<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_slice(py, self.inner.reset_mask())
-    }
-}
+);
 
 /// The default multi-agent env config as a dict.
 #[pyfunction]

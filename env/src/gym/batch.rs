@@ -3,8 +3,8 @@
 //! (wrapping) at a seeded [`BatchEnv::reset`].
 
 use super::{GymEnv, SharedFactory, Status};
-use crate::batch::{Autoreset, Batch, BatchBuffers, BatchMember, RowEvents};
-use crate::error::{EnvError, Result};
+use crate::batch::{Autoreset, Batch, BatchBuffers, BatchMember, RowEvents, Shape};
+use crate::error::Result;
 use crate::gym::EnvConfig;
 
 /// N envs stepped together.
@@ -19,36 +19,14 @@ impl BatchMember for GymEnv {
     const PARALLEL_FROM: usize = PARALLEL_FROM;
     /// Enough work per task to amortise scheduling at small batch sizes.
     const MIN_PER_TASK: usize = 4;
-
-    fn rows(&self) -> usize {
-        1
-    }
-
-    fn obs_dim(&self) -> usize {
-        GymEnv::obs_dim(self)
-    }
-
-    fn action_dim(&self) -> usize {
-        GymEnv::action_dim(self)
-    }
-
-    fn set_rng_seed(&mut self, seed: u64) {
-        GymEnv::set_rng_seed(self, seed);
-    }
+    const NAME: &'static str = "env";
 
     fn reset_obs(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<()> {
         self.reset(seed, None, obs)
     }
 
-    fn check_running(&self, index: usize) -> Result<()> {
-        if self.status() == Status::Running {
-            return Ok(());
-        }
-        Err(EnvError::invalid(
-            format!("env {index}"),
-            format!("{:?}", self.status()),
-            "a running episode (call reset first)",
-        ))
+    fn not_running(&self) -> Option<String> {
+        (self.status() != Status::Running).then(|| format!("{:?}", self.status()))
     }
 
     fn acting(&self, _row: usize) -> bool {
@@ -91,7 +69,13 @@ impl Batch<GymEnv> {
         factory: SharedFactory,
         autoreset: Autoreset,
     ) -> Result<BatchEnv> {
-        Batch::replicate(GymEnv::with_factory(config, factory)?, n, autoreset)
+        let first = GymEnv::with_factory(config, factory)?;
+        let shape = Shape {
+            rows: 1,
+            obs_dim: first.obs_dim(),
+            action_dim: first.action_dim(),
+        };
+        Batch::replicate(first, shape, n, autoreset, GymEnv::set_rng_seed)
     }
 
     pub fn num_envs(&self) -> usize {

@@ -11,10 +11,10 @@
 //! that their black-death run ends with the world. World `w` is seeded `seed + w` (wrapping) at a
 //! seeded reset.
 
-use super::env::{Finish, MultiBuffers, MultiEnv};
+use super::env::{MultiBuffers, MultiEnv};
 use super::MultiConfig;
-use crate::batch::{Autoreset, Batch, BatchBuffers, BatchMember, RowEvents};
-use crate::error::{EnvError, Result};
+use crate::batch::{Autoreset, Batch, BatchBuffers, BatchMember, RowEvents, Shape};
+use crate::error::Result;
 use crate::pilot::SharedFactory;
 
 /// N multi-agent worlds stepped together.
@@ -28,36 +28,14 @@ pub const PARALLEL_FROM_WORLDS: usize = 4;
 impl BatchMember for MultiEnv {
     const PARALLEL_FROM: usize = PARALLEL_FROM_WORLDS;
     const MIN_PER_TASK: usize = 1;
-
-    fn rows(&self) -> usize {
-        self.n_agents()
-    }
-
-    fn obs_dim(&self) -> usize {
-        MultiEnv::obs_dim(self)
-    }
-
-    fn action_dim(&self) -> usize {
-        MultiEnv::action_dim(self)
-    }
-
-    fn set_rng_seed(&mut self, seed: u64) {
-        MultiEnv::set_rng_seed(self, seed);
-    }
+    const NAME: &'static str = "world";
 
     fn reset_obs(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<()> {
         MultiEnv::reset_obs(self, seed, None, obs)
     }
 
-    fn check_running(&self, index: usize) -> Result<()> {
-        if self.running() {
-            return Ok(());
-        }
-        Err(EnvError::invalid(
-            format!("world {index}"),
-            "not running",
-            "a running episode (call reset first)",
-        ))
+    fn not_running(&self) -> Option<String> {
+        (!self.running()).then(|| "not running".to_string())
     }
 
     fn acting(&self, row: usize) -> bool {
@@ -71,19 +49,11 @@ impl BatchMember for MultiEnv {
     fn step_into(
         &mut self,
         actions: &[f64],
-        mut out: BatchBuffers<'_>,
+        out: BatchBuffers<'_>,
         events: &mut [RowEvents],
     ) -> Result<()> {
-        self.step(actions, out.reborrow())?;
-        for (k, e) in events.iter_mut().enumerate() {
-            if out.terminated[k] {
-                *e = RowEvents {
-                    collision: matches!(self.finish(k), Some(Finish::Collision { .. })),
-                    goal: self.finish(k) == Some(Finish::Arrival),
-                    grounding: false,
-                };
-            }
-        }
+        self.step(actions, out)?;
+        events.copy_from_slice(self.events());
         Ok(())
     }
 
@@ -95,7 +65,13 @@ impl BatchMember for MultiEnv {
 impl Batch<MultiEnv> {
     /// `n` worlds (1..=65536) of `config`.
     pub fn new(config: MultiConfig, n: usize, factory: SharedFactory) -> Result<MultiBatch> {
-        Batch::replicate(MultiEnv::new(config, factory)?, n, Autoreset::SameStep)
+        let first = MultiEnv::new(config, factory)?;
+        let shape = Shape {
+            rows: first.n_agents(),
+            obs_dim: first.obs_dim(),
+            action_dim: first.action_dim(),
+        };
+        Batch::replicate(first, shape, n, Autoreset::SameStep, MultiEnv::set_rng_seed)
     }
 
     pub fn num_worlds(&self) -> usize {

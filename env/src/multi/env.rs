@@ -10,7 +10,7 @@ use super::config::MultiConfig;
 use super::fleet::{Departure, Fleet};
 use super::scenario::{Driver, FleetScenario, MAX_SHIPS};
 use crate::agent::{ActionMap, Agent, HasAgentSections, StepEvents};
-use crate::batch::{check_len, BatchBuffers};
+use crate::batch::{check_len, BatchBuffers, RowEvents};
 use crate::control::SetPoint;
 use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
@@ -67,6 +67,8 @@ pub struct MultiEnv {
     setpoints: Vec<SetPoint>,
     /// Scratch: the ships an agent sees ([`Fleet::present_when_left`]).
     mask: Vec<bool>,
+    /// Per agent slot: what ended its episode in the last step.
+    events: Vec<RowEvents>,
     /// Trails of every ship (positions at each decision step) for rendering.
     trails: Vec<Vec<Vec2>>,
 }
@@ -103,7 +105,7 @@ impl MultiEnv {
             .collect();
         let map = ActionMap::new(&config.action, 1.0, scenario.vessel.max_surge_speed());
         let agent = Agent::new(&config.agent_sections(), map);
-        let agents = agent_ships
+        let agents: Vec<Slot> = agent_ships
             .iter()
             .map(|&ship| Slot {
                 ship,
@@ -114,6 +116,7 @@ impl MultiEnv {
             })
             .collect();
         let n = drivers.len();
+        let n_agents = agents.len();
         Ok(MultiEnv {
             config: Arc::new(config),
             factory,
@@ -127,6 +130,7 @@ impl MultiEnv {
             ever_reset: false,
             setpoints: vec![SetPoint::new(0.0, 0.0); n],
             mask: Vec::with_capacity(n),
+            events: vec![RowEvents::default(); n_agents],
             trails: vec![Vec::new(); n],
         })
     }
@@ -178,6 +182,12 @@ impl MultiEnv {
     /// Whether an episode is under way (some agent still acting).
     pub fn running(&self) -> bool {
         self.running
+    }
+
+    /// Per agent slot: what ended its episode in the last step (collision, arrival at its goal;
+    /// all false for a slot that did not end then, or ended by time).
+    pub fn events(&self) -> &[RowEvents] {
+        &self.events
     }
 
     /// How each agent slot's episode ended, once it has.
@@ -304,6 +314,7 @@ impl MultiEnv {
                 t.push(self.fleet.ships[i].state.position());
             }
         }
+        self.events.fill(RowEvents::default());
         self.write_obs(obs, &[true; MAX_SHIPS][..self.agents.len()]);
         Ok(())
     }
@@ -408,6 +419,7 @@ impl MultiEnv {
         out.terminated.fill(false);
         out.truncated.fill(false);
         out.terms.fill(0.0);
+        self.events.fill(RowEvents::default());
         for (k, a) in self.agents.iter_mut().enumerate() {
             if !acting[k] {
                 continue;
@@ -432,6 +444,11 @@ impl MultiEnv {
             out.terms[k * N_TERMS..(k + 1) * N_TERMS].copy_from_slice(&terms.to_array());
             out.terminated[k] = terminated;
             out.truncated[k] = truncated;
+            self.events[k] = RowEvents {
+                collision: collided,
+                goal,
+                grounding: false,
+            };
             if terminated || truncated {
                 a.active = false;
                 a.finish = Some(match dep {
