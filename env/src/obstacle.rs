@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::collision::HullBox;
 use crate::error::{EnvError, Result};
 use crate::frame::{cross, Vec2};
+use crate::vessel::VesselState;
 
 /// The largest number of vertices accepted in one polygon (the self-intersection check is
 /// quadratic in it).
@@ -310,6 +311,16 @@ pub fn polygons(obstacles: &[Obstacle]) -> Result<Vec<Polygon>> {
         .enumerate()
         .map(|(i, o)| Polygon::new(&format!("obstacles[{i}].vertices_m"), o.vertices()))
         .collect()
+}
+
+/// The index of the first of `polygons` that the hull of a ship in state `s` (`length × beam`
+/// `[m]`) touches: where it grounds.
+pub fn grounded(polygons: &[Polygon], s: &VesselState, length: f64, beam: f64) -> Option<usize> {
+    if polygons.is_empty() {
+        return None;
+    }
+    let hull = HullBox::new(s.position(), s.psi, length, beam);
+    polygons.iter().position(|g| g.touches_box(&hull))
 }
 
 /// The distance from `p` to the nearest of `polygons` (0 on land; infinite without any) `[m]`.

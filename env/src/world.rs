@@ -9,7 +9,7 @@ use crate::disturbance::{Environment, Sea};
 use crate::error::Result;
 use crate::frame::{unit, Vec2};
 use crate::guidance::{Los, LosOutput, LosParams, Path};
-use crate::obstacle::{polygons, Polygon};
+use crate::obstacle::{grounded, polygons, Polygon};
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::scenario::{Behaviour, Scenario};
 use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, VesselState};
@@ -538,9 +538,7 @@ impl World {
             return;
         }
         let v = &self.config.vessel;
-        let s = &self.own.state;
-        let hull = HullBox::new(s.position(), s.psi, v.length, v.beam);
-        if let Some(i) = self.land.iter().position(|g| g.touches_box(&hull)) {
+        if let Some(i) = grounded(&self.land, &self.own.state, v.length, v.beam) {
             self.grounding = Some(Grounding {
                 step: self.step_count,
                 t: self.t,

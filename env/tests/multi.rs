@@ -246,6 +246,7 @@ fn parallel() -> FleetScenario {
         los: Default::default(),
         integrator: Default::default(),
         environment: Default::default(),
+        obstacles: Vec::new(),
     }
 }
 

@@ -346,13 +346,13 @@ class MultiCore:
         """Which agent slots are acting."""
     def finish(self, slot: int) -> tuple[str, int | None] | None:
         """How slot ``slot``'s episode ended: ``(collision, other ship)``, ``(arrival, None)``,
-        ``(timeout, None)``, or None."""
+        ``(grounding, None)``, ``(timeout, None)``, or None."""
     def score(self, slot: int) -> dict[str, Any]:
         """Agent slot ``slot``'s COLREGs report so far."""
     def ship_score(self, ship: int) -> dict[str, Any]:
         """Ship ``ship``'s COLREGs report so far (fleet index: an agent's or a pilot-driven ship's)."""
     def ship_departure(self, ship: int) -> str | None:
-        """How ship ``ship`` left the sea: ``collision``, ``arrival``, or None."""
+        """How ship ``ship`` left the sea: ``collision``, ``arrival``, ``grounding``, or None."""
     @property
     def n_ships(self) -> int:
         """Number of ships in the present episode."""

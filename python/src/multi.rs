@@ -87,6 +87,7 @@ core_class!(PyMultiEnv: dims spaces buffers;
             Finish::Collision { with } => ("collision".to_string(), Some(with)),
             Finish::Arrival => ("arrival".to_string(), None),
             Finish::Timeout => ("timeout".to_string(), None),
+            Finish::Grounding { .. } => ("grounding".to_string(), None),
         }))
     }
 
@@ -109,6 +110,7 @@ core_class!(PyMultiEnv: dims spaces buffers;
         f.departures.get(ship).copied().flatten().map(|d| match d {
             colregs_env::multi::Departure::Contact { .. } => "collision".to_string(),
             colregs_env::multi::Departure::Arrival { .. } => "arrival".to_string(),
+            colregs_env::multi::Departure::Grounding { .. } => "grounding".to_string(),
         })
     }
 
@@ -172,6 +174,7 @@ core_class!(PyMultiEnv: dims spaces buffers;
             target_tracks: &tracks,
             labels: &labels,
             own_label: &own_label,
+            land: &f.land,
             ..Scene::default()
         };
         let rgb = py.detach(|| render_to_vec(&scene, &cfg)).py()?;

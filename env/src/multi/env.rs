@@ -20,8 +20,8 @@ use crate::scoring::{self, ColregsReport};
 
 /// The caller-owned output buffers of one [`MultiEnv`] step or reset: the single-agent batch's
 /// [`BatchBuffers`] with one row per agent slot (the order of [`MultiEnv::agent_ships`]; a zero
-/// observation for a slot not in the episode; terminated: collision or arrival, truncated: the
-/// duration ran out).
+/// observation for a slot not in the episode; terminated: collision, grounding or arrival,
+/// truncated: the duration ran out).
 pub type MultiBuffers<'a> = BatchBuffers<'a>;
 
 /// How an agent's part of the episode ended.
@@ -31,6 +31,8 @@ pub enum Finish {
     Collision { with: usize },
     /// It reached its last waypoint.
     Arrival,
+    /// Its hull touched land: obstacle `obstacle` of the scenario.
+    Grounding { obstacle: usize },
     /// The duration ran out.
     Timeout,
 }
@@ -261,7 +263,7 @@ impl MultiEnv {
                 return Err(EnvError::invalid(
                     "case",
                     c,
-                    "no case for a ring, random or fixed source (only imazu 1..=22)",
+                    "no case for a ring, random, coastal or fixed source (only imazu 1..=22)",
                 ));
             }
             crate::error::check::in_range(
@@ -326,10 +328,11 @@ impl MultiEnv {
     /// 1. decode every acting agent's action into its held command;
     /// 2. for each of `decision_steps` simulation steps, while an agent is acting and time is
     ///    left: each agent's set-point from its command and its LOS heading, the pilots decide,
-    ///    every ship at sea is integrated, LOS bookkeeping, contacts and arrivals
+    ///    every ship at sea is integrated, LOS bookkeeping, contacts, groundings and arrivals
     ///    ([`Fleet::step`]); every agent that was at sea feeds its encounter tracker (so the ships
     ///    that have just left are seen once more), then the departed leave the sea;
-    /// 3. per agent: termination (it touched a ship, or arrived) and truncation (time ran out);
+    /// 3. per agent: termination (it touched a ship or land, or arrived) and truncation (time ran
+    ///    out);
     /// 4. per agent: the COLREGs assessment and the reward terms ([`RewardState::step`]);
     /// 5. every agent that acted observes; those that finished stop acting.
     pub fn step(&mut self, actions: &[f64], out: MultiBuffers) -> Result<()> {
@@ -427,14 +430,15 @@ impl MultiEnv {
             let dep = self.fleet.departures[a.ship];
             let collided = matches!(dep, Some(Departure::Contact { .. }));
             let goal = matches!(dep, Some(Departure::Arrival { .. }));
-            let terminated = collided || goal;
+            let grounded = matches!(dep, Some(Departure::Grounding { .. }));
+            let terminated = collided || goal || grounded;
             let truncated = !terminated && time_up;
             // An agent that has left is assessed in the sea it left (with the ship it touched).
             self.fleet.present_when_left(a.ship, &mut self.mask);
             let events = StepEvents {
                 collided,
                 goal,
-                grounded: false, // fleets sail in open sea: no grounding
+                grounded,
                 timed_out: truncated,
             };
             let terms: RewardTerms =
@@ -447,13 +451,14 @@ impl MultiEnv {
             self.events[k] = RowEvents {
                 collision: collided,
                 goal,
-                grounding: false,
+                grounding: grounded,
             };
             if terminated || truncated {
                 a.active = false;
                 a.finish = Some(match dep {
                     Some(Departure::Contact { with, .. }) => Finish::Collision { with },
                     Some(Departure::Arrival { .. }) => Finish::Arrival,
+                    Some(Departure::Grounding { obstacle, .. }) => Finish::Grounding { obstacle },
                     None => Finish::Timeout,
                 });
             }

@@ -1,6 +1,7 @@
 //! The fleet: a world in which every ship is equal. Each ship follows its path, steered either by an
-//! external set-point (an agent's) or by its pilot; a ship that touches another or reaches its last
-//! waypoint leaves the sea (it is no longer moved, seen or touched).
+//! external set-point (an agent's) or by its pilot; a ship that touches another, grounds on the
+//! scenario's land ([`crate::obstacle`], as in the single-agent [`crate::world::World`]) or reaches
+//! its last waypoint leaves the sea (it is no longer moved, seen or touched).
 
 use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::SetPoint;
@@ -8,6 +9,7 @@ use crate::disturbance::Sea;
 use crate::error::Result;
 use crate::frame::wrap_pi;
 use crate::guidance::Path;
+use crate::obstacle::{grounded, polygons, Polygon};
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::vessel::VesselState;
 use crate::world::{advance, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig};
@@ -21,6 +23,9 @@ pub enum Departure {
     Contact { with: usize, step: usize },
     /// It reached its last waypoint (the LOS finished) at simulation step `step`.
     Arrival { step: usize },
+    /// Its hull touched land, obstacle `obstacle` (the first in the scenario's order), at
+    /// simulation step `step` (0: aground at the start).
+    Grounding { obstacle: usize, step: usize },
 }
 
 /// The fleet world (module doc).
@@ -43,6 +48,8 @@ pub struct Fleet {
     reach_sq: f64,
     /// The current and wind of the fleet scenario's `environment`.
     sea: Sea,
+    /// The scenario's land and static obstacles (none in open sea).
+    pub land: Vec<Polygon>,
 }
 
 impl Fleet {
@@ -83,7 +90,7 @@ impl Fleet {
             });
         }
         let reach_sq = reach_squared(config.vessel.length, config.vessel.beam);
-        Ok(Fleet {
+        let mut fleet = Fleet {
             config,
             t: 0.0,
             step_count: 0,
@@ -95,7 +102,12 @@ impl Fleet {
             scratch: Vec::with_capacity(n),
             reach_sq,
             sea: Sea::new(&config.environment, config.vessel.length),
-        })
+            land: polygons(&s.obstacles)?,
+        };
+        // A ship aground at the start leaves the sea before the first step.
+        fleet.check_grounding(0);
+        fleet.remove_departed();
+        Ok(fleet)
     }
 
     /// Number of ships (present or not).
@@ -125,8 +137,7 @@ impl Fleet {
                 skip: i,
             },
             sea: &self.sea,
-            // Fleets sail in open sea (no obstacles).
-            land: &[],
+            land: &self.land,
         }
     }
 
@@ -145,7 +156,9 @@ impl Fleet {
     /// The simulation step at which ship `i` left, if it has.
     pub fn departure_step(&self, i: usize) -> Option<usize> {
         self.departures[i].map(|d| match d {
-            Departure::Contact { step, .. } | Departure::Arrival { step } => step,
+            Departure::Contact { step, .. }
+            | Departure::Arrival { step }
+            | Departure::Grounding { step, .. } => step,
         })
     }
 
@@ -209,7 +222,7 @@ impl Fleet {
                         los: g.los_out,
                         cruise_speed: g.cruise_speed,
                         others: &scratch,
-                        land: &[],
+                        land: &self.land,
                     };
                     let s = &self.ships[i].state;
                     sanitize(pilot.decide(&input), s.u, s.psi)
@@ -237,7 +250,7 @@ impl Fleet {
             }
         }
 
-        // 4. Contact (every pair at sea), then arrival.
+        // 4. Contact (every pair at sea), then grounding, then arrival.
         let step = self.step_count;
         for i in 0..n {
             if !self.present[i] {
@@ -253,6 +266,7 @@ impl Fleet {
                 }
             }
         }
+        self.check_grounding(step);
         for i in 0..n {
             if self.present[i] && self.departures[i].is_none() && self.guides[i].los.finished {
                 self.departures[i] = Some(Departure::Arrival { step });
@@ -265,6 +279,23 @@ impl Fleet {
         for (p, d) in self.present.iter_mut().zip(&self.departures) {
             if d.is_some() {
                 *p = false;
+            }
+        }
+    }
+
+    /// Records a grounding at `step` for every ship at sea, not yet departing, whose hull touches
+    /// land.
+    fn check_grounding(&mut self, step: usize) {
+        if self.land.is_empty() {
+            return;
+        }
+        let v = &self.config.vessel;
+        for i in 0..self.ships.len() {
+            if self.present[i] && self.departures[i].is_none() {
+                if let Some(obstacle) = grounded(&self.land, &self.ships[i].state, v.length, v.beam)
+                {
+                    self.departures[i] = Some(Departure::Grounding { obstacle, step });
+                }
             }
         }
     }

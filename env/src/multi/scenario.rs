@@ -1,15 +1,18 @@
 //! Fleet scenarios: every ship with its start, path and driver; and the sources that build them
-//! (a ring converging on a centre, random encounters, the Imazu cases, a fixed document).
+//! (a ring converging on a centre, random encounters, the Imazu cases, the coastal presets, a fixed
+//! document). A fleet converted from a single-agent [`Scenario`] carries its land.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::coastal::coastal;
 use crate::control::ControllerParams;
 use crate::disturbance::Environment;
 use crate::error::{check, EnvError, Result};
 use crate::frame::{unit, Vec2, TAU};
 use crate::guidance::LosParams;
+use crate::obstacle::{polygons, Obstacle};
 use crate::presets::{self, RandomConfig, IMAZU_CASES, IMAZU_MEETING_TIME_S, IMAZU_OWN_SPEED_MPS};
 use crate::scenario::{Behaviour, Scenario, MAX_STEPS};
 use crate::vessel::{Integrator, VesselParams};
@@ -79,6 +82,10 @@ pub struct FleetScenario {
     /// Current and wind ([`crate::disturbance`]), acting on every ship. Default none (calm).
     #[serde(default, skip_serializing_if = "Environment::is_calm")]
     pub environment: Environment,
+    /// Land and static obstacles ([`crate::obstacle`], as a [`Scenario`]'s): a ship whose hull
+    /// touches one grounds and leaves the sea. Default none (open sea; left out when written).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<Obstacle>,
 }
 
 fn default_dt() -> f64 {
@@ -126,6 +133,7 @@ impl FleetScenario {
         self.controller.validate("controller")?;
         self.los.validate("los")?;
         self.environment.validate("environment")?;
+        polygons(&self.obstacles)?;
         let min_sep = MIN_START_SEPARATION_LENGTHS * self.vessel.length;
         for (i, s) in self.ships.iter().enumerate() {
             let f = |x: &str| format!("ships[{i}].{x}");
@@ -168,7 +176,7 @@ impl FleetScenario {
     /// A fleet scenario from a single-agent one: the own ship is ship 0, target `i` ship `i + 1`.
     /// A target with waypoints keeps them; one without sails its initial course for twice the
     /// distance it covers in `horizon_s` (through where it would meet the own ship). Every ship is
-    /// an agent.
+    /// an agent. The scenario's land and obstacles are the fleet's.
     pub fn from_scenario(s: &Scenario, horizon_s: f64) -> FleetScenario {
         let o = &s.own_ship;
         let mut ships = vec![FleetShip {
@@ -216,6 +224,7 @@ impl FleetScenario {
             los: s.los,
             integrator: s.integrator,
             environment: s.environment,
+            obstacles: s.obstacles.clone(),
         }
     }
 }
@@ -296,6 +305,36 @@ impl Default for ImazuFleetSource {
     }
 }
 
+/// `{"type": "coastal", "name": ...}`: a coastal preset ([`crate::coastal`]: among land) with every
+/// ship an agent (targets on straight paths over the preset's duration), its land the fleet's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CoastalFleetSource {
+    /// `strait`, `harbour` or `channel`. Default `strait`.
+    pub name: String,
+}
+
+impl Default for CoastalFleetSource {
+    fn default() -> Self {
+        CoastalFleetSource {
+            name: "strait".into(),
+        }
+    }
+}
+
+/// The fleet of coastal preset `name`.
+pub fn coastal_fleet(name: &str) -> Result<FleetScenario> {
+    let s = coastal(name).map_err(|e| match e {
+        EnvError::Unknown { kind, name, known } => EnvError::Unknown {
+            kind: format!("{kind} (source.name)"),
+            name,
+            known,
+        },
+        e => e,
+    })?;
+    Ok(FleetScenario::from_scenario(&s, s.duration_s))
+}
+
 /// `{"type": "fixed", "scenario": {...}}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -311,6 +350,7 @@ pub enum FleetSource {
     Ring(RingSource),
     Random(RandomFleetSource),
     Imazu(ImazuFleetSource),
+    Coastal(CoastalFleetSource),
     Fixed(FixedFleetSource),
 }
 
@@ -377,6 +417,7 @@ impl FleetSource {
                 check::in_range("source.own_speed_mps", i.own_speed_mps, 0.5, 9.5)?;
                 check::in_range("source.meeting_time_s", i.meeting_time_s, 1.0, 3600.0)
             }
+            FleetSource::Coastal(c) => coastal_fleet(&c.name).map(|_| ()),
             FleetSource::Fixed(f) => f
                 .scenario
                 .validate()
@@ -398,6 +439,7 @@ impl FleetSource {
                     .max()
                     .unwrap_or(1),
             },
+            FleetSource::Coastal(c) => coastal_fleet(&c.name).map_or(1, |s| s.ships.len()),
             FleetSource::Fixed(f) => f.scenario.ships.len(),
         }
     }
@@ -428,6 +470,7 @@ impl FleetSource {
                 };
                 imazu_fleet(c, i)
             }
+            FleetSource::Coastal(c) => coastal_fleet(&c.name),
             FleetSource::Fixed(f) => Ok(f.scenario.clone()),
         }
     }
@@ -474,6 +517,7 @@ pub fn ring(r: &RingSource, rng: &mut ChaCha8Rng) -> FleetScenario {
         los: LosParams::default(),
         integrator: Integrator::default(),
         environment: Environment::default(),
+        obstacles: Vec::new(),
     }
 }
 
