@@ -1,7 +1,7 @@
 //! The crate's layers (docs/architecture.md): the pure simulation imports nothing from the rules of
 //! the road, the reward, the agent, the envs (gym, multi) or the renderer; the rules import nothing
 //! from the reward, the agent, the envs or the renderer; the renderer imports nothing from the rules,
-//! the reward, the agent or the envs.
+//! the reward, the agent or the envs; the agent and the batch, shared by both envs, use neither.
 
 const SIMULATION: [(&str, &str); 14] = [
     ("frame.rs", include_str!("../src/frame.rs")),
@@ -68,18 +68,48 @@ fn check(layer: &[(&str, &str)], forbidden: &[&str]) {
 fn the_simulation_uses_no_layer_above_it() {
     check(
         &SIMULATION,
-        &["scoring", "reward", "agent", "gym", "multi", "render"],
+        &[
+            "scoring", "reward", "agent", "batch", "gym", "multi", "render",
+        ],
     );
 }
 
 #[test]
 fn the_rules_use_only_the_simulation() {
-    check(&RULES, &["reward", "agent", "gym", "multi", "render"]);
+    check(
+        &RULES,
+        &["reward", "agent", "batch", "gym", "multi", "render"],
+    );
 }
 
 #[test]
 fn the_renderer_uses_only_the_simulation() {
-    check(&RENDER, &["scoring", "reward", "agent", "gym", "multi"]);
+    check(
+        &RENDER,
+        &["scoring", "reward", "agent", "batch", "gym", "multi"],
+    );
+}
+
+const SHARED: [(&str, &str); 5] = [
+    ("agent/mod.rs", include_str!("../src/agent/mod.rs")),
+    ("agent/action.rs", include_str!("../src/agent/action.rs")),
+    ("agent/obs.rs", include_str!("../src/agent/obs.rs")),
+    ("agent/config.rs", include_str!("../src/agent/config.rs")),
+    ("batch.rs", include_str!("../src/batch.rs")),
+];
+
+/// The agent and the batch serve both envs, so they use neither (code, not doc links).
+#[test]
+fn the_agent_and_the_batch_use_neither_env() {
+    for (file, src) in SHARED {
+        let code: String = src
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("//"))
+            .collect();
+        for m in ["gym", "multi", "render"] {
+            assert!(!uses(&code, m), "{file} uses `{m}`");
+        }
+    }
 }
 
 #[test]

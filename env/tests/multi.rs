@@ -10,42 +10,15 @@ use std::sync::Arc;
 use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig};
 use colregs_env::multi::{
     Departure, Driver, Finish, FixedFleetSource, FleetScenario, FleetShip, FleetSource,
-    ImazuFleetSource, MultiBatch, MultiBuffers, MultiConfig, MultiEnv, RandomFleetSource,
-    RingSource, PARALLEL_FROM_WORLDS,
+    ImazuFleetSource, MultiBatch, MultiConfig, MultiEnv, RandomFleetSource, RingSource,
+    PARALLEL_FROM_WORLDS,
 };
 use colregs_env::presets;
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
-use colregs_env::scenario::Behaviour;
 use colregs_env::{CoreFactory, Situation};
 
-struct Bufs {
-    obs: Vec<f32>,
-    rewards: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
-    terms: Vec<f64>,
-}
-
-impl Bufs {
-    fn new(rows: usize, d: usize) -> Bufs {
-        Bufs {
-            obs: vec![0.0; rows * d],
-            rewards: vec![0.0; rows],
-            terminated: vec![false; rows],
-            truncated: vec![false; rows],
-            terms: vec![0.0; rows * N_TERMS],
-        }
-    }
-    fn b(&mut self) -> MultiBuffers<'_> {
-        MultiBuffers {
-            obs: &mut self.obs,
-            rewards: &mut self.rewards,
-            terminated: &mut self.terminated,
-            truncated: &mut self.truncated,
-            terms: &mut self.terms,
-        }
-    }
-}
+mod common;
+use common::{los_twins, Bufs};
 
 fn env(c: MultiConfig) -> MultiEnv {
     MultiEnv::new(c, Arc::new(CoreFactory)).unwrap()
@@ -76,23 +49,7 @@ fn an_agent_among_los_ships_is_the_single_agent_env() {
     for case in [1, 5, 12, 22] {
         let single = presets::imazu(case, 8.0, 150.0).unwrap();
         // Paths long enough that no LOS ship arrives (and leaves the fleet's sea) in the episode.
-        let mut fleet = FleetScenario::from_scenario(&single, 1500.0);
-        for s in &mut fleet.ships[1..] {
-            s.driver = Driver::Pilot {
-                name: "los".into(),
-                params: serde_json::Value::Null,
-            };
-        }
-        // The single-agent scenario with the same LOS-driven targets.
-        let mut sc = single.clone();
-        for (t, f) in sc.targets.iter_mut().zip(&fleet.ships[1..]) {
-            t.behaviour = Behaviour::Policy {
-                name: "los".into(),
-                waypoints_m: Some(f.waypoints_m.clone()),
-                cruise_speed_mps: Some(f.cruise_speed_mps),
-                params: serde_json::Value::Null,
-            };
-        }
+        let (fleet, sc) = los_twins(&single, 1500.0);
         let mut g = GymEnv::new(EnvConfig {
             source: SourceConfig::Fixed(FixedSource { scenario: sc }),
             ..EnvConfig::default()

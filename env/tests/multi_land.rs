@@ -8,44 +8,15 @@ use colregs_env::coastal::{coastal, COASTAL_NAMES};
 use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig};
 use colregs_env::multi::{
     Departure, Driver, Finish, FixedFleetSource, Fleet, FleetScenario, FleetShip, FleetSource,
-    MultiBuffers, MultiConfig, MultiEnv,
+    MultiConfig, MultiEnv,
 };
 use colregs_env::obstacle::Obstacle;
 use colregs_env::pilot::{Pilot, PilotFactory, PilotInput};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
-use colregs_env::scenario::Behaviour;
 use colregs_env::{CoreFactory, EnvError, SetPoint};
 
-/// One agent slot's output buffers.
-struct Row {
-    obs: Vec<f32>,
-    rewards: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
-    terms: Vec<f64>,
-}
-
-impl Row {
-    fn new(slots: usize, d: usize) -> Row {
-        Row {
-            obs: vec![0.0; slots * d],
-            rewards: vec![0.0; slots],
-            terminated: vec![false; slots],
-            truncated: vec![false; slots],
-            terms: vec![0.0; slots * N_TERMS],
-        }
-    }
-
-    fn b(&mut self) -> MultiBuffers<'_> {
-        MultiBuffers {
-            obs: &mut self.obs,
-            rewards: &mut self.rewards,
-            terminated: &mut self.terminated,
-            truncated: &mut self.truncated,
-            terms: &mut self.terms,
-        }
-    }
-}
+mod common;
+use common::{los_twins, Bufs};
 
 fn fixed(scenario: FleetScenario) -> MultiConfig {
     MultiConfig {
@@ -92,7 +63,7 @@ fn grounding_term(terms: &[f64]) -> f64 {
 fn an_agent_driven_at_a_polygon_grounds() {
     let mut m = MultiEnv::new(fixed(walled(Driver::Agent)), Arc::new(CoreFactory)).unwrap();
     let d = m.obs_dim();
-    let mut b = Row::new(2, d);
+    let mut b = Bufs::new(2, d);
     m.reset(Some(0), None, b.b()).unwrap();
     let half_length = m.fleet().config.vessel.length / 2.0;
     let mut steps = 0;
@@ -130,7 +101,7 @@ fn pilot_ships_ground_and_a_start_on_land_is_aground() {
         params: serde_json::Value::Null,
     };
     let mut m = MultiEnv::new(fixed(walled(los)), Arc::new(CoreFactory)).unwrap();
-    let mut b = Row::new(1, m.obs_dim());
+    let mut b = Bufs::new(1, m.obs_dim());
     m.reset(Some(0), None, b.b()).unwrap();
     for _ in 0..100 {
         m.step(&[0.0; 2], b.b()).unwrap();
@@ -236,22 +207,7 @@ fn land_features_and_grounding_agree_with_the_single_agent_env() {
     let mut grounded = 0;
     for name in COASTAL_NAMES {
         let single = coastal(name).unwrap();
-        let mut fleet = FleetScenario::from_scenario(&single, single.duration_s);
-        for s in &mut fleet.ships[1..] {
-            s.driver = Driver::Pilot {
-                name: "los".into(),
-                params: serde_json::Value::Null,
-            };
-        }
-        let mut sc = single.clone();
-        for (t, f) in sc.targets.iter_mut().zip(&fleet.ships[1..]) {
-            t.behaviour = Behaviour::Policy {
-                name: "los".into(),
-                waypoints_m: Some(f.waypoints_m.clone()),
-                cruise_speed_mps: Some(f.cruise_speed_mps),
-                params: serde_json::Value::Null,
-            };
-        }
+        let (fleet, sc) = los_twins(&single, single.duration_s);
         let mut gc = EnvConfig {
             source: SourceConfig::Fixed(FixedSource { scenario: sc }),
             ..EnvConfig::default()
@@ -264,7 +220,7 @@ fn land_features_and_grounding_agree_with_the_single_agent_env() {
         let mut m = MultiEnv::new(mc, Arc::new(CoreFactory)).unwrap();
         let d = g.obs_dim();
         let mut go = vec![0.0f32; d];
-        let mut b = Row::new(1, d);
+        let mut b = Bufs::new(1, d);
         g.reset(Some(0), None, &mut go).unwrap();
         m.reset(Some(0), None, b.b()).unwrap();
         assert_eq!(go, b.obs, "{name}: first observation");
@@ -345,7 +301,7 @@ fn coastal_and_island_sources_carry_land() {
         ..MultiConfig::default()
     };
     let mut m = MultiEnv::new(c, Arc::new(CoreFactory)).unwrap();
-    let mut b = Row::new(m.n_agents(), m.obs_dim());
+    let mut b = Bufs::new(m.n_agents(), m.obs_dim());
     m.reset(Some(4), None, b.b()).unwrap();
     assert!(!m.fleet().land.is_empty());
     assert_eq!(m.fleet().land.len(), m.scenario().obstacles.len());
