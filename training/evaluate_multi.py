@@ -42,6 +42,7 @@ from training.stats import interval, iqm_ci  # noqa: E402
 METRICS = (
     ("collision_rate", "collided"),
     ("arrival_rate", "arrived"),
+    ("grounding_rate", "grounded"),
     ("timeout_rate", "timed out"),
     ("colregs_overall", "COLREGs overall"),
     ("safety_mean", "pair safety"),

@@ -11,6 +11,7 @@ pytest.importorskip("pettingzoo")
 from pettingzoo.test import parallel_api_test, parallel_seed_test, render_test  # noqa: E402
 from pettingzoo.utils.conversions import parallel_to_aec  # noqa: E402
 
+import colregs_gym as cg  # noqa: E402
 from colregs_gym import ColregsError, _core  # noqa: E402
 from colregs_gym.adapters import pettingzoo as multiagent  # noqa: E402
 from colregs_gym.adapters.pettingzoo import imazu_fleet, parallel_env, random_fleet, ring  # noqa: E402
@@ -185,3 +186,39 @@ def test_vec_env_equals_parallel_envs_one_by_one():
 
 def test_module_exports():
     assert set(multiagent.__all__) >= {"parallel_env", "ColregsParallelEnv"}
+
+
+@pytest.mark.parametrize("name", cg.scenarios.coastal_names())
+def test_a_fleet_among_land_grounds_the_ships_steered_onto_it(name):
+    # Every ship turning hard to starboard at full speed in a coastal preset runs onto its land (the
+    # preset's waters are narrower than the turning circle's drift off the route); each ship's part
+    # ends once, so the shares add up to 1. Path following in the same fleet grounds no ship.
+    def hard_starboard(obs):
+        return np.tile([1.0, 1.0], (len(obs), 1))
+
+    src = {"type": "coastal", "name": name}
+    turned = multiagent.evaluate_fleet(hard_starboard, src, seeds=[0])[0]
+    straight = multiagent.evaluate_fleet(lambda obs: np.zeros((len(obs), 2)), src, seeds=[0])[0]
+    for r in (turned, straight):
+        assert r["collision_rate"] + r["arrival_rate"] + r["grounding_rate"] + r["timeout_rate"] == pytest.approx(1.0)
+    assert turned["grounding_rate"] > 0.0
+    assert straight["grounding_rate"] == 0.0
+    # The batch reports the same groundings per agent row.
+    core = _core.MultiBatchCore({"source": src}, 1)
+    m, d = core.rows, core.obs_dim
+    obs, rew = np.zeros((m, d), np.float32), np.zeros(m, np.float64)
+    te, tr = np.zeros(m, bool), np.zeros(m, bool)
+    core.bind(obs, rew, te, tr, np.zeros((m, _core.N_REWARD_TERMS), np.float64))
+    core.reset(0)
+    grounded = np.zeros(m, bool)
+    for _ in range(2000):
+        core.step(np.tile(np.float32([1.0, 1.0]), (m, 1)))
+        grounded |= core.groundings()
+        if core.reset_mask().all():
+            break
+    assert grounded.mean() == pytest.approx(turned["grounding_rate"])
+
+
+def test_an_open_sea_fleet_never_grounds():
+    r = multiagent.evaluate_fleet("los", ring(4), seeds=[0])[0]
+    assert r["grounding_rate"] == 0.0

@@ -235,7 +235,7 @@ def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
     ship as an agent (a callable ``obs (n, obs_dim) -> actions (n, action_dim)``, e.g. a
     :class:`~colregs_gym.agents.models.ModelPolicy`; ``config`` the rest of its core config).
 
-    Returns one dict per episode: ``seed``, ``ships``, and over its ships the shares that collided,
+    Returns one dict per episode: ``seed``, ``ships``, and over its ships the shares that collided, grounded,
     arrived and timed out, the mean COLREGs ``overall`` score (0 for a ship that collided), the mean
     of its pairs' ``safety`` scores, and the smallest range between any two ships ``min_range_m``."""
     resolved = resolve_policy(policy)
@@ -278,6 +278,7 @@ def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
             "ships": n,
             "collision_rate": sum(x == "collision" for x in dep) / n,
             "arrival_rate": sum(x == "arrival" for x in dep) / n,
+            "grounding_rate": sum(x == "grounding" for x in dep) / n,
             "timeout_rate": sum(x is None for x in dep) / n,
             "colregs_overall": float(np.mean([r["overall"] for r in reports])),
             "safety_mean": float(np.mean([np.mean([p["scores"]["safety"] for p in r["pairs"]]) for r in reports])),
