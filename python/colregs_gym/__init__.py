@@ -22,7 +22,8 @@ use (``colregs_gym.tools.benchmark``), so a heavy dependency loads only with the
 import importlib
 from typing import Any
 
-from . import _compat, baselines, scenarios
+# _versions checks numpy's and gymnasium's versions before anything imports their newer API.
+from . import _compat, _versions, baselines, scenarios  # noqa: F401  (_versions: its import is the check)
 from ._core import (
     ColregsError,
     ColregsIOError,

@@ -207,7 +207,8 @@ class ColregsEnv(gym.Env):
             raise _core.invalid_value(
                 "render_mode",
                 repr(render_mode),
-                "None, " + ", ".join(repr(m) for m in self.metadata["render_modes"]) + "; 'human' needs pygame",
+                "None, " + ", ".join(repr(m) for m in self.metadata["render_modes"])
+                + "; 'human' needs pygame: pip install 'colregs-gym[human]'",
             )
         if scoring:
             # The rules of the road are part of the core config: the reward's encounter tracker and the

@@ -35,4 +35,30 @@ def test_human_rendering_without_pygame_names_our_extra():
     with pytest.raises(ValueError, match="pygame") as e:
         env = gym.make("colregs_gym/Encounter-v2", render_mode="human")
         env.reset(seed=0)
-    assert "classic-control" not in str(e.value)
+    assert "pip install 'colregs-gym[human]'" in str(e.value) and "classic-control" not in str(e.value)
+
+
+def test_an_old_gymnasium_is_named_with_the_version_needed_and_the_fix():
+    from colregs_gym._versions import check_versions
+
+    # d3rlpy 2.8 pins gymnasium 1.0.0, which lacks gymnasium.vector.AutoresetMode (added in 1.1).
+    with pytest.raises(ImportError) as e:
+        check_versions({"numpy": "2.2.0", "gymnasium": "1.0.0"})
+    msg = str(e.value)
+    assert "gymnasium >= 1.1" in msg and "gymnasium 1.0.0 is installed" in msg and "pip install 'gymnasium>=1.1'" in msg
+    with pytest.raises(ImportError, match="numpy >= 1.24"):
+        check_versions({"numpy": "1.23.5", "gymnasium": "1.1.1"})
+    check_versions({"numpy": "1.24.0", "gymnasium": "1.1.0"})  # the floors themselves pass
+    check_versions({"numpy": "2.0.0rc1", "gymnasium": "1.2.0"})
+
+
+def test_the_import_check_floors_are_pyprojects():
+    import pathlib
+    import re
+
+    from colregs_gym._versions import REQUIRED
+
+    text = (pathlib.Path(__file__).resolve().parents[2] / "pyproject.toml").read_text()
+    deps = re.search(r"^dependencies = \[(.*)\]$", text, re.M).group(1)
+    floors = dict(re.findall(r'"([a-z]+)>=([0-9.]+)"', deps))
+    assert floors == REQUIRED
