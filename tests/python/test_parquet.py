@@ -88,6 +88,21 @@ def test_pandas_frame_and_jsonl_as_arrow(tmp_path):
         datasets.load(tmp_path / "d.jsonl.gz", as_="polars")
 
 
+def test_the_parquet_extra_brings_what_load_as_pandas_needs(tmp_path, monkeypatch):
+    import pathlib
+    import re
+    import sys
+
+    # docs/datasets.md documents load(..., as_="pandas") after pip install ".[parquet]".
+    text = (pathlib.Path(__file__).resolve().parents[2] / "pyproject.toml").read_text()
+    extra = re.findall(r'"([A-Za-z0-9_-]+)[<>=]', re.search(r"^parquet = \[(.*)\]$", text, re.M).group(1))
+    assert {"pyarrow", "pandas"} <= set(extra)
+    datasets.generate(2, tmp_path / "d.jsonl", policy="los", progress=False)
+    monkeypatch.setitem(sys.modules, "pandas", None)  # as if not installed
+    with pytest.raises(cg.InvalidValueError, match=r"pip install 'colregs-gym\[parquet\]'"):
+        datasets.load(tmp_path / "d.jsonl", as_="pandas")
+
+
 def _interrupted_after(n):
     calls = {"n": 0}
 

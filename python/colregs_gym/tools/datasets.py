@@ -28,6 +28,7 @@ from __future__ import annotations
 import fnmatch
 import functools
 import gzip
+import importlib
 import io
 import json
 import math
@@ -555,6 +556,12 @@ def load(path: str | os.PathLike, as_: str = "records") -> Any:
     if as_ not in LOAD_AS:
         raise _core.invalid_value("as_", repr(as_), ", ".join(repr(a) for a in LOAD_AS))
     path = os.fspath(path)
+    if as_ == "pandas":
+        try:
+            importlib.import_module("pandas")  # pyarrow's to_pandas needs it
+        except ImportError:
+            raise _core.invalid_value("as_", "'pandas'", "an installed pandas: pip install 'colregs-gym[parquet]' "
+                                      "(or as_='arrow')") from None
     if as_ != "records":
         from . import parquet
 
