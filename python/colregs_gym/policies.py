@@ -10,7 +10,9 @@ passed                                runs as
 ====================================  =======================================================
 ``"vo:improved"``, :class:`Policy`    a scripted baseline: natively (``simulate``), or through
 a :class:`~colregs_gym.baselines.     the env with the ``setpoint`` action kind and one decision
-Baseline` object                      per simulation step (its set-point passed as it is)
+Baseline` object                      per simulation step (its set-point passed as it is); with
+                                      ``actions="env"``, in the env config's own action space at
+                                      its decision rate, as a learned policy acts
 ``"PATH.zip"``, ``"model:PATH"``,     a saved SB3 model with its observation statistics and its
 a path object, a :class:`~colregs_    own env config (:class:`~colregs_gym.agents.models.ModelPolicy`)
 gym.agents.models.ModelPolicy`
@@ -38,7 +40,13 @@ from .agents.models import ModelPolicy, is_model_path
 from .baselines import Baseline, baseline
 from .sim import Policy
 
-__all__ = ["Resolved", "resolve_policy", "check_policy_name", "scripted_env_config", "Actor"]
+__all__ = ["Resolved", "resolve_policy", "check_policy_name", "scripted_env_config", "Actor", "SCRIPTED_ACTIONS"]
+
+#: How a scripted baseline acts through the env: ``setpoint`` (its course and speed set-point at
+#: every simulation step: the episode it gives natively) or ``env`` (in the env config's own action
+#: space at its decision rate, by default ``Box(-1, 1, (2,))`` every 0.5 s: what a learned policy
+#: acts in, so what is learned from its episodes runs on the env's ids).
+SCRIPTED_ACTIONS = ("setpoint", "env")
 
 #: ``act(obs, env) -> action`` for one episode.
 Actor = Callable[[np.ndarray, Any], Any]
@@ -87,7 +95,14 @@ class Resolved:
             self._finish()
 
 
-def _scripted(p: Policy, env_config: Mapping[str, Any] | None) -> Resolved:
+def _baseline_env_config(env_config: Mapping[str, Any] | None, actions: str) -> dict[str, Any]:
+    """The env config a scripted baseline acts through, by ``actions`` (:data:`SCRIPTED_ACTIONS`)."""
+    if actions not in SCRIPTED_ACTIONS:
+        raise _core.invalid_value("actions", repr(actions), ", ".join(SCRIPTED_ACTIONS))
+    return scripted_env_config(env_config) if actions == "setpoint" else dict(env_config or {})
+
+
+def _scripted(p: Policy, env_config: Mapping[str, Any] | None, actions: str) -> Resolved:
     made: list[Baseline] = []
 
     def start() -> Actor:
@@ -97,7 +112,7 @@ def _scripted(p: Policy, env_config: Mapping[str, Any] | None) -> Resolved:
         bl.reset()
         return lambda obs, env: bl(env)
 
-    return Resolved("scripted", p.name, scripted_env_config(env_config), p, p, start)
+    return Resolved("scripted", p.name, _baseline_env_config(env_config, actions), p, p, start)
 
 
 def check_policy_name(policy: Any) -> None:
@@ -120,15 +135,18 @@ def _is_episode_policy(policy: Any) -> bool:
             and isinstance(getattr(policy, "env_config", None), Mapping) and isinstance(getattr(policy, "name", None), str))
 
 
-def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, deterministic: bool = True) -> Resolved:
+def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, deterministic: bool = True, *,
+                   actions: str = "setpoint") -> Resolved:
     """The :class:`Resolved` form of ``policy`` (module doc). ``env_config`` replaces the env config a
-    saved model brings; ``deterministic``: a loaded model's deterministic action."""
+    saved model brings; ``deterministic``: a loaded model's deterministic action; ``actions``: how a
+    scripted baseline acts through the env (:data:`SCRIPTED_ACTIONS`; other policies act in their
+    own env config's space)."""
     if isinstance(policy, Resolved):
         return policy
     if isinstance(policy, str) and not is_model_path(policy):
         policy = Policy(policy)
     if isinstance(policy, Policy):
-        return _scripted(policy, env_config)
+        return _scripted(policy, env_config, actions)
     if isinstance(policy, Baseline):
         bl = policy
 
@@ -136,7 +154,8 @@ def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, det
             bl.reset()
             return lambda obs, env: bl(env)
 
-        return Resolved("scripted", bl.policy_name, scripted_env_config(env_config), Policy(bl.policy_name, **bl.params), bl, start_bl)
+        return Resolved("scripted", bl.policy_name, _baseline_env_config(env_config, actions),
+                        Policy(bl.policy_name, **bl.params), bl, start_bl)
     if _is_episode_policy(policy):
         sh = policy
 

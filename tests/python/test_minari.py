@@ -12,7 +12,8 @@ from colregs_gym.tools import datasets
 
 minari = pytest.importorskip("minari")
 
-# Short random encounters: every step of a baseline is a decision (setpoint action kind, 0.1 s).
+# Short random encounters: 40 s, so 80 decisions of 0.5 s (the env's own action space) or 400 of 0.1 s
+# (a baseline's set-points).
 _SHORT = {"min_targets": 2, "max_targets": 2, "duration_s": 40.0}
 
 
@@ -49,9 +50,16 @@ def test_a_baseline_dataset_loads_and_replays(tmp_path):
     ds = minari.load_dataset("colregs/encounter-vo-v0")
     assert ds.total_episodes == 5
     assert ds.spec.env_spec.id == "colregs_gym/Encounter-v2"
-    assert ds.spec.env_spec.kwargs["action"] == {"kind": "setpoint"}
+    # By default the baseline acts in the env's own action space at its decision rate: the recovered
+    # env is the id's own (no action or decision_steps override) and what is learned from the
+    # actions runs there.
+    assert set(ds.spec.env_spec.kwargs) == {"source"}
+    assert ds.action_space == cg.ColregsEnv().action_space  # Box(-1, 1, (2,), float32)
     ep, meta, info = _replay(ds, 3)
     assert int(meta["seed"]) == 3 + 3
+    assert ep.actions.dtype == np.float32 and np.all(np.abs(ep.actions) <= 1.0)
+    # README: a decision every 0.5 s; an episode ends at the latest at the 40 s limit (80 decisions).
+    assert all(len(ds[i].actions) <= 40.0 / 0.5 for i in range(5)) and len(ep.actions) > 10
     # The infos carry every weighted reward term; they sum to the reward.
     terms = ep.infos["rewards"]
     assert set(terms) == set(cg._core.reward_term_names())
@@ -61,6 +69,23 @@ def test_a_baseline_dataset_loads_and_replays(tmp_path):
     assert json.loads(meta["colregs_report"]) == info["colregs"]
     assert meta["policy"] == "vo:thesis" and meta["outcome"] in ("goal", "collision", "time_limit")
     assert not (tmp_path / "minari" / ".colregs-gym-partial").exists()
+
+
+def test_a_baseline_can_record_its_set_points_at_every_simulation_step(tmp_path):
+    from colregs_gym.tools import minari as minari_export
+
+    minari_export.generate(1, "colregs/setpoint-vo-v0", policy="vo", suite="thesis", actions="setpoint", progress=False)
+    ds = minari.load_dataset("colregs/setpoint-vo-v0")
+    assert ds.spec.env_spec.kwargs["action"] == {"kind": "setpoint"} and ds.spec.env_spec.kwargs["decision_steps"] == 1
+    ep, meta, _ = _replay(ds, 0)
+    # The set-point form: course [rad] and speed [m/s] as float64, the native episode's length in 0.1 s steps.
+    assert ep.actions.dtype == np.float64 and np.all(ep.actions[:, 1] >= 0.0)
+    native = cg.simulate(cg.scenarios.thesis(meta["scenario_name"].removeprefix("thesis/")), "vo")
+    assert len(ep.actions) == len(native) - 1
+    with pytest.raises(cg.InvalidValueError, match="actions"):
+        minari_export.generate(1, "colregs/bad-v0", policy="vo", suite="thesis", actions="rudder", progress=False)
+    with pytest.raises(cg.InvalidValueError, match="actions"):
+        datasets.generate(1, tmp_path / "d.jsonl", policy="vo", actions="env", progress=False)
 
 
 def test_the_imazu_suite_and_a_callable_policy(tmp_path):

@@ -249,6 +249,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
             sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress,
             random_config=_random_config(args.random_config), resume=args.resume, format=fmt,
             backend=args.backend, address=args.address, shard_size=args.shard_size, dataset_id=args.dataset_id,
+            actions=args.actions,
         )
     except (KeyboardInterrupt, _Terminated) as e:
         code = 143 if isinstance(e, _Terminated) else 130
@@ -350,6 +351,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="default: from --out's name; minari records (observation, action, reward, ...) "
                         "through the Gym env into MINARI_DATASETS_PATH")
     g.add_argument("--dataset-id", help="--format minari: the dataset id, e.g. colregs/encounter-vo-v0")
+    g.add_argument("--actions", choices=("env", "setpoint"),
+                   help="--format minari: how a baseline acts, env (default: in the env's own action space, "
+                        "Box(-1, 1) every 0.5 s, what a learned policy acts in) or setpoint (its course and speed "
+                        "set-point every 0.1 s)")
     g.add_argument("--backend", choices=("local", "ray"), default="local",
                    help="local (default) or ray: shards of --shard-size episodes as Ray tasks, the same output "
                         "(pip install 'colregs-gym[ray]')")

@@ -305,6 +305,7 @@ def generate(
     address: str | None = None,
     shard_size: int = SHARD_SIZE,
     dataset_id: str | None = None,
+    actions: str | None = None,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out``: JSON Lines (``.jsonl``,
     ``.jsonl.gz``), Parquet (``.parquet``: one file; a directory: shard files), or, with
@@ -326,6 +327,9 @@ def generate(
     "duration_s": 120}``); it is checked before anything is written. ``backend="ray"`` runs shards of
     ``shard_size`` episodes as Ray tasks (:mod:`colregs_gym.tools.ray_backend`; ``address`` an existing
     cluster, ``"auto"`` or ``HOST:PORT``; none starts a local Ray), with the same output.
+    ``actions`` (Minari only): how a baseline acts through the env, ``"env"`` (default: the env's own
+    action space at its decision rate, what a learned policy acts in) or ``"setpoint"`` (its
+    set-point at every simulation step); JSON Lines and Parquet record the native episode.
     """
     fmt = output_format(out, format)
     if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
@@ -369,7 +373,11 @@ def generate(
         return minari_export.generate(
             n, dataset_id, policy=policy, suite=suite, seed=seed, random_config=random_config, own=own,
             progress=progress, resume=resume, backend=backend, address=address, shard_size=shard_size,
+            actions="env" if actions is None else actions,
         )
+    if actions is not None:
+        raise _core.invalid_value("actions", repr(actions), "none with --format jsonl or parquet (their records are "
+                                  "the native episodes: states, not actions); --format minari records actions")
     assert out is not None
     job = _Job(suite, seed, policy, float(sample_dt), threads, random_config, own, runner)
     write = _generate_parquet if fmt == "parquet" else _generate_jsonl

@@ -10,11 +10,13 @@ a per-step info).
 
 Episode ``i`` is ``env.reset(seed=SEED + i)`` for the random suite (the env's own random source,
 with ``random_config`` over its defaults), ``reset(seed=i, options={"case": i mod 22 + 1})`` for
-the Imazu suite and ``options={"case": i mod 5 + 1}`` for the thesis suite. The policy acts as on
-:func:`colregs_gym.evaluate`'s env path: a baseline by name through the ``setpoint`` action kind at
-every simulation step (the recorded actions are its course [rad] and speed [m/s] set-points); a saved
-SB3 model with the env config it was trained with (its own action space); a callable ``obs ->
-action`` with ``env_config``.
+the Imazu suite and ``options={"case": i mod 5 + 1}`` for the thesis suite. A baseline by name acts
+in the env's own action space at its decision rate (``actions="env"``, the default: ``Box(-1, 1,
+(2,), float32)`` every 0.5 s for the default config), so a policy learned offline from the dataset
+runs on ``colregs_gym/Encounter-v2`` unchanged; ``actions="setpoint"`` records instead its course
+[rad] and speed [m/s] set-point at every simulation step (0.1 s), the episode it gives natively
+(:data:`colregs_gym.policies.SCRIPTED_ACTIONS`). A saved SB3 model acts with the env config it was
+trained with (its own action space); a callable ``obs -> action`` with ``env_config``.
 
 Written shard by shard into a staging folder (``MINARI_DATASETS_PATH/.colregs-gym-partial/ID``);
 the dataset appears under its id only when every episode is in it. ``resume=True`` continues from
@@ -96,14 +98,14 @@ def _stack_infos(rows: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def _episodes(policy: Any, env_config: Mapping[str, Any] | None, suite: str, seed: int,
+def _episodes(policy: Any, env_config: Mapping[str, Any] | None, actions: str, suite: str, seed: int,
               random_config: Mapping[str, Any] | None, start: int, stop: int) -> list[dict[str, Any]]:
     """Episodes ``start..stop`` recorded through the env, as plain dicts of arrays (a Ray task's result)."""
     import gymnasium as gym
 
     import colregs_gym  # noqa: F401  (registers the ids in a fresh worker)
 
-    resolved = resolve_policy(policy, env_config)
+    resolved = resolve_policy(policy, env_config, actions=actions)
     cfg, name = resolved.env_config, resolved.name
     env = gym.make(ENV_ID, **_env_kwargs(cfg, suite, random_config))
     out = []
@@ -112,12 +114,12 @@ def _episodes(policy: Any, env_config: Mapping[str, Any] | None, suite: str, see
             s, options = _reset_args(suite, seed, i)
             obs, info = env.reset(seed=s, options=options)
             act = resolved.start_episode()
-            observations, actions, rewards, terms, truncs, infos = [obs], [], [], [], [], [_info_row(info)]
+            observations, taken, rewards, terms, truncs, infos = [obs], [], [], [], [], [_info_row(info)]
             while True:
                 a = act(obs, env)
                 obs, r, terminated, truncated, info = env.step(a)
                 observations.append(obs)
-                actions.append(np.asarray(a))
+                taken.append(np.asarray(a))
                 rewards.append(float(r))
                 terms.append(bool(terminated))
                 truncs.append(bool(truncated))
@@ -128,7 +130,7 @@ def _episodes(policy: Any, env_config: Mapping[str, Any] | None, suite: str, see
             core = cast(Any, env.unwrapped).core
             out.append({
                 "id": i, "seed": s, "options": options,
-                "observations": np.stack(observations), "actions": np.stack(actions),
+                "observations": np.stack(observations), "actions": np.stack(taken),
                 "rewards": rewards, "terminations": terms, "truncations": truncs, "infos": _stack_infos(infos),
                 "metadata": {
                     "scenario_name": str(core.scenario()["name"]), "policy": name,
@@ -167,11 +169,13 @@ def generate(
     description: str | None = None,
     author: str = "colregs-gym",
     author_email: str = "n/a",
+    actions: str = "env",
 ) -> dict[str, Any]:
     """Records ``n`` episodes of ``policy`` through the env into the Minari dataset ``dataset_id``
     (see the module's doc; :func:`colregs_gym.tools.datasets.generate` checks the common arguments and
     calls this with ``format="minari"``). Returns ``{"episodes", "seconds", "episodes_per_s",
-    "path", "resumed", "dataset_id"}``."""
+    "path", "resumed", "dataset_id"}``. ``actions``: how a baseline acts, ``"env"`` (the env's own
+    action space at its decision rate, default) or ``"setpoint"``."""
     minari = _minari()
     from minari.storage.datasets_root_dir import get_dataset_path
 
@@ -189,7 +193,7 @@ def generate(
     final = str(get_dataset_path(dataset_id))
     if os.path.exists(final):
         raise _core.io_error(final, f"a Minari dataset {dataset_id} exists already (minari.delete_dataset to remove it)")
-    resolved = resolve_policy(policy, env_config)
+    resolved = resolve_policy(policy, env_config, actions=actions)
     cfg, name = resolved.env_config, resolved.name
     kwargs = _env_kwargs(cfg, suite, random_config)
     import gymnasium as gym
@@ -199,7 +203,8 @@ def generate(
     env.close()
     assert spec is not None
     staging = partial_path(dataset_id)
-    run = {"n": n, "policy": name, "suite": suite, "seed": seed, "shard_size": shard_size, "env": spec.to_json()}
+    run = {"n": n, "policy": name, "actions": actions, "suite": suite, "seed": seed, "shard_size": shard_size,
+           "env": spec.to_json()}
     shards = os.path.join(staging, "shards")
     done = 0
     if resume and os.path.isdir(shards):
@@ -218,7 +223,7 @@ def generate(
     resumed = done
     t0 = time.monotonic()
     bar = Progress(n, progress, done)
-    task_args = [(policy, env_config, suite, seed, random_config, a, b) for a, b in spans(done, n, shard_size)]
+    task_args = [(policy, env_config, actions, suite, seed, random_config, a, b) for a, b in spans(done, n, shard_size)]
     try:
         if backend == "ray":
             from . import ray_backend
@@ -235,7 +240,8 @@ def generate(
         bar.close()
     _assemble(minari, dataset_id, staging, spec, n, shard_size, name, suite, seed,
               description or f"colregs-gym: {n} episodes of {name} on the {suite} suite (seed {seed}), recorded "
-              f"through {ENV_ID}", author, author_email)
+              f"through {ENV_ID}" + (" (a baseline's set-points every simulation step)" if actions == "setpoint" and
+                                 resolved.kind == "scripted" else ""), author, author_email)
     secs = time.monotonic() - t0
     ran = done - resumed
     return {"episodes": done, "seconds": secs, "episodes_per_s": ran / secs if secs > 0 else float("inf"),
