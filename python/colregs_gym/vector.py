@@ -17,6 +17,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _core
+from ._pickling import RebuiltFromArgs
 from .env import ColregsEnv, _as_box_actions, build_config, reset_case
 
 __all__ = ["ColregsVectorEnv", "make_vec"]
@@ -27,7 +28,7 @@ _MODES = {
 }
 
 
-class ColregsVectorEnv(VectorEnv):
+class ColregsVectorEnv(RebuiltFromArgs, VectorEnv):
     """``num_envs`` :class:`~colregs_gym.env.ColregsEnv` stepped together in Rust.
 
     Args:
@@ -58,6 +59,9 @@ class ColregsVectorEnv(VectorEnv):
     this step, ``colregs`` (an object array of report dicts). With SAME_STEP, the ending step's info
     (``rewards``, ``collision``, ``goal``, ``colregs``) is in ``infos["final_info"]`` and the top-level
     entries of those envs are the reset's (zero terms, false flags), as in ``SyncVectorEnv``.
+
+    ``pickle`` and ``copy.deepcopy`` give a vector env rebuilt from these arguments, un-reset (the
+    batch's state stays with the original): reset the copy before stepping it.
     """
 
     def __init__(
@@ -71,6 +75,8 @@ class ColregsVectorEnv(VectorEnv):
         colregs_info: bool | None = None,
         **config: Any,
     ):
+        self._remember_args(num_envs=num_envs, autoreset_mode=autoreset_mode, copy=copy, render_mode=render_mode,
+                            render_config=render_config, scoring=scoring, colregs_info=colregs_info, **config)
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise _core.invalid_value("num_envs", repr(num_envs), "an integer >= 1")
         if isinstance(autoreset_mode, str):
@@ -210,7 +216,8 @@ class ColregsVectorEnv(VectorEnv):
         """Checks the actions and steps the core into the bound buffers; the number of envs whose
         episode ended."""
         if not self._reset_called:
-            raise gym.error.ResetNeeded("Cannot call step() before reset()")
+            raise gym.error.ResetNeeded("Cannot call step() before reset() (a copied or unpickled vector env is "
+                                        "rebuilt from its config, un-reset: reset it first)")
         space = self.single_action_space
         if isinstance(space, spaces.Discrete):
             a = np.asarray(actions)

@@ -19,7 +19,7 @@ PACKAGE = ROOT / "python" / "colregs_gym"
 
 #: The layers, lowest first; a module may import from its own layer and those before it.
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("environment", ("_core", "_compat", "_versions", "rules", "scenarios", "episode", "sim", "baselines", "env", "vector",
+    ("environment", ("_core", "_compat", "_versions", "_pickling", "rules", "scenarios", "episode", "sim", "baselines", "env", "vector",
                      "registration", "metrics")),
     ("saved agents", ("agents", "agents.models", "agents.demonstrations")),
     ("resolution and evaluation", ("policies", "evaluation", "agents.shield")),

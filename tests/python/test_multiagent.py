@@ -185,3 +185,55 @@ def test_vec_env_equals_parallel_envs_one_by_one():
 
 def test_module_exports():
     assert set(multiagent.__all__) >= {"parallel_env", "ColregsParallelEnv"}
+
+
+def _play(env, steps, seed=None):
+    """``steps`` steps of a fixed action pattern (each agent its own), returning what the env gave."""
+    out = []
+    for k in range(steps):
+        if not env.agents:
+            break
+        acts = {a: np.array([0.3 * np.sin(0.1 * k + i), 0.1], np.float32) for i, a in enumerate(env.agents)}
+        obs, rew, term, trunc, _ = env.step(acts)
+        out.append((sorted(obs), [obs[a].tobytes() for a in sorted(obs)], rew, term, trunc))
+    return out
+
+
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_the_parallel_env_copies_mid_episode_and_continues_identically(how):
+    import copy
+    import pickle
+
+    env = parallel_env(source=ring(4, radius_m=300.0, jitter_deg=5.0, random_rotation=True),
+                       drivers=["agent", "vo", "agent", "agent"])
+    env.reset(seed=3)
+    env.action_space("ship_0").seed(11)
+    _play(env, 20)
+    env.reset()  # an unseeded reset draws from the stream the seeded one started
+    _play(env, 15)
+    clone = pickle.loads(pickle.dumps(env)) if how == "pickle" else copy.deepcopy(env)
+    assert clone.agents == env.agents and np.array_equal(clone.state(), env.state())
+    assert _play(clone, 400) == _play(env, 400)  # to the episode's end: the same steps bit for bit
+    a, b = env.action_space("ship_0"), clone.action_space("ship_0")
+    assert a is not b and np.array_equal(a.sample(), b.sample())  # the spaces' random state copied too
+    fresh = copy.deepcopy(parallel_env(source=SMALL_RING))  # before any reset: a new env
+    assert fresh.agents == [] and fresh.reset(seed=0)[0].keys() == parallel_env(source=SMALL_RING).reset(seed=0)[0].keys()
+
+
+def test_the_vector_envs_pickle_as_their_arguments():
+    import copy
+    import pickle
+
+    from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
+
+    venv = MultiAgentVecEnv(num_worlds=2, seed=5, source=SMALL_RING)
+    first = venv.reset()
+    clone = pickle.loads(pickle.dumps(venv))
+    assert np.array_equal(clone.reset(), first)
+    acts = np.full((venv.num_envs, 2), 0.2, np.float32)
+    for _ in range(30):
+        venv.step_async(acts)
+        clone.step_async(acts)
+        (o1, r1, d1, _), (o2, r2, d2, _) = venv.step_wait(), clone.step_wait()
+        assert np.array_equal(o1, o2) and np.array_equal(r1, r2) and np.array_equal(d1, d2)
+    assert copy.deepcopy(venv).num_envs == venv.num_envs

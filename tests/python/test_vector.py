@@ -473,3 +473,25 @@ def test_single_env_without_tracks_reports_from_the_tracker():
     assert "colregs" not in thesis
     with pytest.raises(cg.InvalidValueError, match="record_tracks"):
         env.colregs_report()
+
+
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_the_vector_envs_are_rebuilt_from_their_arguments_when_copied(how):
+    import copy
+    import pickle
+
+    from colregs_gym.adapters.sb3 import ColregsVecEnv
+
+    dup = (lambda x: pickle.loads(pickle.dumps(x))) if how == "pickle" else copy.deepcopy
+    made = gym.make_vec("colregs_gym/Imazu-v2", 2, vectorization_mode="vector_entry_point")
+    made.reset(seed=4)
+    clone = dup(made)
+    assert clone.spec == made.spec and clone.num_envs == 2
+    with pytest.raises(gym.error.ResetNeeded, match="rebuilt from its config"):
+        clone.step(np.zeros((2, 2), np.float32))  # the batch's state stays with the original
+    a, b = made.reset(seed=7)[0], clone.reset(seed=7)[0]
+    assert np.array_equal(a, b)
+    for _ in range(10):
+        assert np.array_equal(made.step(np.full((2, 2), 0.5, np.float32))[0], clone.step(np.full((2, 2), 0.5, np.float32))[0])
+    sb3_env = ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=2, seed=3)
+    assert np.array_equal(dup(sb3_env).reset(), sb3_env.reset())  # seeded as it was made

@@ -18,6 +18,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from .. import _core
+from .._pickling import RebuiltFromArgs
 from ..policies import resolve_policy
 
 __all__ = ["ColregsParallelEnv", "parallel_env", "ring", "random_fleet", "imazu_fleet", "evaluate_fleet"]
@@ -63,7 +64,7 @@ def _split_drivers(drivers: Sequence[Any]) -> tuple[list[str], dict[int, str]]:
     return core, models
 
 
-class ColregsParallelEnv(ParallelEnv):
+class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
     """Ships meeting at sea, every controlled ship an agent (PettingZoo Parallel API).
 
     ## Description
@@ -99,6 +100,11 @@ class ColregsParallelEnv(ParallelEnv):
     multi-agent core config's keys (``source``, ``drivers``, ``decision_steps``, ``action``,
     ``observation``, ``risk``, ``reward``, ``scoring``, ``classifier``; ``docs/multiagent.md``).
 
+    ``pickle`` and ``copy.deepcopy`` give an equal env, mid-episode too: rebuilt from these
+    arguments, then the resets since the last seeded one and the present episode's steps replayed
+    (episodes are deterministic, and only a reset draws from the random stream); the spaces are
+    copied with their random state. So SuperSuit's ``concat_vec_envs_v1`` can send it to workers.
+
     ## Version History
     * v0: first version.
     """
@@ -106,6 +112,10 @@ class ColregsParallelEnv(ParallelEnv):
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "name": "colregs_multi_v0", "render_fps": 2.0}
 
     def __init__(self, render_mode: str | None = None, render_config: Mapping[str, Any] | None = None, **config: Any):
+        self._remember_args(render_mode=render_mode, render_config=render_config, **config)
+        # What a copy replays: the resets since the last seeded one, the present episode's actions.
+        self._resets: list[tuple[int | None, dict | None]] = []
+        self._steps: list[dict[str, np.ndarray]] = []
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _core.invalid_value("render_mode", repr(render_mode), "None, 'rgb_array'")
         config = dict(config)
@@ -172,6 +182,9 @@ class ColregsParallelEnv(ParallelEnv):
         if options:
             case = options.get("case")
         self._core.reset(seed, case)
+        record = (seed, dict(options) if options else None)
+        self._resets = [record] if seed is not None else [*self._resets, record]
+        self._steps = []
         active = self._core.active()
         self.agents = [a for a in self.possible_agents if active[self._slots[a]]]
         obs = {a: self._obs[self._slots[a]].copy() for a in self.agents}
@@ -187,6 +200,7 @@ class ColregsParallelEnv(ParallelEnv):
         for k, policy in self._model_slots.items():
             self._actions[k] = np.asarray(policy(self._obs[k]), np.float64).reshape(-1)
         self._core.step(self._actions)
+        self._steps.append({a: np.array(act, copy=True) for a, act in actions.items()})
         obs, rew, term, trunc, infos = {}, {}, {}, {}, {}
         for a in acting:
             k = self._slots[a]
@@ -221,6 +235,16 @@ class ColregsParallelEnv(ParallelEnv):
 
     def close(self) -> None:
         pass
+
+    def _extra_state(self) -> dict[str, Any]:
+        return {"resets": self._resets, "steps": self._steps, "spaces": (self._obs_spaces, self._act_spaces)}
+
+    def _restore_extra(self, state: dict[str, Any]) -> None:
+        for seed, options in state["resets"]:
+            self.reset(seed=seed, options=options)
+        for actions in state["steps"]:
+            self.step(actions)
+        self._obs_spaces, self._act_spaces = state["spaces"]
 
 
 def parallel_env(render_mode: str | None = None, **config: Any) -> ColregsParallelEnv:

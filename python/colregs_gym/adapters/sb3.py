@@ -24,6 +24,7 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from .. import _core
+from .._pickling import RebuiltFromArgs
 from ..registration import ENV_IDS
 from ..vector import ColregsVectorEnv
 
@@ -33,7 +34,7 @@ __all__ = ["ColregsVecEnv", "FixedRunningMeanStd"]
 _ENV_METHODS = ("scenario", "history", "colregs_report", "render")
 
 
-class ColregsVecEnv(VecEnv):
+class ColregsVecEnv(RebuiltFromArgs, VecEnv):
     """``num_envs`` environments of a registered id (or a config) stepped in Rust, for SB3.
 
     Args:
@@ -51,6 +52,7 @@ class ColregsVecEnv(VecEnv):
     ``get_attr``/``set_attr`` see the attributes of the shared env (``config``, ``spec``,
     ``observation_space``, ...) and any attribute set with ``set_attr`` on one env;
     ``env_method`` calls per-env tools: ``scenario``, ``history``, ``colregs_report``, ``render``.
+    ``pickle`` and ``copy.deepcopy`` rebuild it from these arguments (un-reset, seeded as given).
     """
 
     def __init__(
@@ -63,6 +65,8 @@ class ColregsVecEnv(VecEnv):
         term_infos: bool = True,
         **config: Any,
     ):
+        self._remember_args(env_id=env_id, num_envs=num_envs, seed=seed, render_mode=render_mode,
+                            colregs_info=colregs_info, term_infos=term_infos, **config)
         if env_id not in ENV_IDS:
             raise _core.unknown_name("env id", str(env_id), ", ".join(ENV_IDS))
         kwargs = dict(ENV_IDS[env_id])

@@ -25,11 +25,12 @@ import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from .. import _core
+from .._pickling import RebuiltFromArgs
 
 __all__ = ["MultiAgentVecEnv"]
 
 
-class MultiAgentVecEnv(VecEnv):
+class MultiAgentVecEnv(RebuiltFromArgs, VecEnv):
     """``num_worlds`` multi-agent worlds of the config's M agent slots: ``num_worlds · M`` rows.
 
     Args:
@@ -39,9 +40,12 @@ class MultiAgentVecEnv(VecEnv):
             step then builds no per-row dicts but for the rows that end).
         **config: the multi-agent core config (see :func:`colregs_gym.adapters.pettingzoo.parallel_env`;
             ``drivers`` takes names only here: a saved model steers through the ParallelEnv).
+
+    ``pickle`` and ``copy.deepcopy`` rebuild it from these arguments (un-reset, seeded as given).
     """
 
     def __init__(self, num_worlds: int = 8, seed: int | None = None, term_infos: bool = False, **config: Any):
+        self._remember_args(num_worlds=num_worlds, seed=seed, term_infos=term_infos, **config)
         self.core = _core.MultiBatchCore(config, num_worlds)
         rows, d = self.core.rows, self.core.obs_dim
         self.slots = self.core.slots
