@@ -39,6 +39,19 @@ def test_records_replay_and_load_back(tmp_path):
     assert r["outcome"]["collision"] == ep.collision
 
 
+def test_the_record_keeps_the_policy_as_given_and_as_resolved_and_refuses_another_schema(tmp_path):
+    p = tmp_path / "d.jsonl"
+    datasets.generate(1, p, policy="sbmpc", suite="imazu", progress=False)
+    (r,) = datasets.load(p)
+    # README: sbmpc's default preset is johansen2016.
+    assert r["schema"] == "colregs-gym/encounters-v2" and (r["policy"], r["policy_resolved"]) == ("sbmpc", "sbmpc:johansen2016")
+    assert r["outcome"]["target_min_range_m"][0] == pytest.approx(r["colregs"]["min_range_m"], abs=1e-3)  # one target
+    old = p.read_text().replace("encounters-v2", "encounters-v1")
+    (tmp_path / "old.jsonl").write_text(old)
+    with pytest.raises(cg.ParseError, match="regenerate it with this version's colregs-gym generate"):
+        datasets.load(tmp_path / "old.jsonl")
+
+
 def _interrupted_after(n):
     """A runner that simulates `n` episodes, then raises KeyboardInterrupt (as Ctrl-C would)."""
     calls = {"n": 0}

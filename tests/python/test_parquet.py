@@ -27,7 +27,7 @@ def _assert_same_content(jsonl_recs, parquet_recs):
             elif key == "scenario":
                 assert p[key].data == j[key].data
             elif key == "outcome":
-                assert dict(p[key], min_range_m=[round(x, 3) for x in p[key]["min_range_m"]]) == j[key]
+                assert dict(p[key], target_min_range_m=[round(x, 3) for x in p[key]["target_min_range_m"]]) == j[key]
             else:
                 assert p[key] == j[key], key
 
@@ -51,7 +51,9 @@ def test_trajectories_at_full_precision_and_typed_columns(tmp_path):
     datasets.generate(3, p, policy="los", suite="thesis", sample_dt=0.1, progress=False)
     t = datasets.load(p, as_="arrow")
     assert t.schema.equals(parquet.arrow_schema())
-    assert t.schema.field("own").type == pa.list_(pa.list_(pa.float64(), 6))
+    # Named columns with their units, one list each (README: states x, y, psi, u, v, r; NED, m, rad, m/s, rad/s).
+    track = pa.struct([(k, pa.list_(pa.float64())) for k in ("x_m", "y_m", "psi_rad", "u_mps", "v_mps", "r_radps")])
+    assert t.schema.field("own").type == track and t.schema.field("targets").type == pa.list_(track)
     assert pa.types.is_struct(t.schema.field("colregs").type)
     rec = datasets.load(p)[1]
     ep = cg.simulate(cg.scenarios.thesis(cg.scenarios.thesis_names()[1]), "los")
@@ -59,6 +61,10 @@ def test_trajectories_at_full_precision_and_typed_columns(tmp_path):
     assert np.array_equal(rec["own"], ep.own) and np.array_equal(rec["targets"], ep.targets)
     assert rec["colregs"] == ep.colregs
     row = t.slice(1, 1).to_pylist()[0]
+    assert row["own"]["psi_rad"] == ep.own[:, 2].tolist() and row["targets"][0]["u_mps"] == ep.targets[0][:, 3].tolist()
+    # One form per quantity: the report's min_range_m is a number, the outcome's per-target ranges a list.
+    assert isinstance(row["colregs"]["min_range_m"], float) and len(row["outcome"]["target_min_range_m"]) == len(ep.targets)
+    assert row["policy"] == "los" and row["policy_resolved"] == "los"
     assert row["scenario_name"] == ep.scenario.name and json.loads(row["scenario"]) == ep.scenario.data
     assert row["colregs"]["pairs"][0]["situation"] == ep.colregs["pairs"][0]["situation"]
     assert row["labels"][0]["own_role"] in ("give-way", "give-way (both)", "stand-on", "none")
@@ -70,7 +76,7 @@ def test_every_report_field_has_a_column(tmp_path):
     recs = []
     for spec, pol in (("imazu:3", "los"), ("thesis:head_on", "sbg:thesis"), ("thesis:crossing_left", "vo:thesis")):
         ep = cg.simulate(spec, pol)
-        recs.append(datasets._record(ep, len(recs), "thesis", 0, 1.0))
+        recs.append(datasets._record(ep, len(recs), "thesis", 0, 1.0, pol))
     back = list(parquet.to_records(parquet.to_table(recs)))
     assert [r["colregs"] for r in back] == [r["colregs"] for r in recs]
     bad = dict(recs[0], colregs=dict(recs[0]["colregs"], new_field=1.0))
@@ -177,3 +183,17 @@ def test_the_cli_ends_a_signalled_parquet_run_keeping_whole_shards(tmp_path):
     assert not out.exists()
     rows = datasets.load(tmp_path / "s.parquet.partial", as_="arrow").column("index").to_pylist()
     assert rows == list(range(len(rows))) and len(rows) % 8 == 0 and rows
+
+
+def test_polars_and_duckdb_read_the_named_columns(tmp_path):
+    p = tmp_path / "d.parquet"
+    datasets.generate(3, p, policy="vo", suite="imazu", progress=False)
+    recs = datasets.load(p)
+    pl = pytest.importorskip("polars")
+    df = pl.read_parquet(p)
+    psi = df.select(pl.col("own").struct.field("psi_rad")).to_series().to_list()
+    assert [np.array_equal(a, r["own"][:, 2]) for a, r in zip(psi, recs, strict=True)] == [True] * 3
+    assert df["policy"].to_list() == ["vo"] * 3 and df["policy_resolved"].to_list() == ["vo:thesis"] * 3
+    duckdb = pytest.importorskip("duckdb")
+    rows = duckdb.sql(f"SELECT index, len(own.x_m), list_min(outcome.target_min_range_m) FROM '{p}' ORDER BY index").fetchall()
+    assert rows == [(i, len(r["t"]), min(r["outcome"]["target_min_range_m"])) for i, r in enumerate(recs)]

@@ -2,14 +2,20 @@
 
 Format: JSON Lines (optionally gzip-compressed, by the ``.gz`` suffix), one record per episode::
 
-    {"schema": "colregs-gym/encounters-v1", "index": 0, "suite": "random", "seed": 0, "policy": "vo:thesis",
+    {"schema": "colregs-gym/encounters-v2", "index": 0, "suite": "random", "seed": 0,
+     "policy": "vo", "policy_resolved": "vo:thesis",
      "scenario": {... the scenario document, replayable with colregs_gym.simulate ...},
      "labels": [{"target": 0, "generated_as": "CR-GW", "situation": "CR-GW", "own_role": "give-way"}, ...],
      "sample_dt_s": 1.0,
      "t": [n], "own": [n][6], "targets": [k][n][6],          # states [x, y, psi, u, v, r], NED
      "colregs": {... the episode's COLREGs report ...},
      "outcome": {"result": "goal" | "collision" | "grounding" | "time_limit", "collision": bool, "contact": {...} | null,
-                 "min_range_m": [k], "duration_s": float}}
+                 "target_min_range_m": [k], "duration_s": float}}
+
+``policy`` is the policy as it was given (``sbmpc``, ``runs/ppo/best_model.zip``), ``policy_resolved``
+the name its episodes carry (``sbmpc:johansen2016``, ``model:best_model``); ``outcome.target_min_range_m``
+is the closest centre distance to each target, ``colregs.min_range_m`` the report's one number.
+Version 2 of the schema (v1: one ``policy``, the resolved name; ``outcome.min_range_m`` for the list).
 
 ``generated_as`` is the situation the random generator placed the target for (null for the Imazu and
 thesis suites where none was requested); ``situation`` and ``own_role`` come from the COLREGs scorer at
@@ -54,7 +60,7 @@ from .shards import spans
 __all__ = ["SCHEMA", "FORMATS", "BACKENDS", "SHARD_SIZE", "generate", "load", "iter_records", "suite_scenario", "output_format",
            "partial_path"]
 
-SCHEMA = "colregs-gym/encounters-v1"
+SCHEMA = "colregs-gym/encounters-v2"
 #: The suites a dataset runs through (:func:`colregs_gym.scenarios.suite_member`), besides the user's own.
 SUITES = ("random", "imazu", "thesis")
 
@@ -71,7 +77,7 @@ def _round(a: np.ndarray, digits: int) -> Any:
     return np.round(a, digits).tolist()
 
 
-def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) -> dict[str, Any]:
+def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float, policy: str) -> dict[str, Any]:
     """The record of one episode, trajectories at full precision as numpy arrays (Parquet keeps them
     so; JSON Lines rounds them: :func:`_json_line`)."""
     stride = max(1, int(round(sample_dt / ep.dt)))
@@ -90,7 +96,8 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
         "index": index,
         "suite": suite,
         "seed": seed + index if suite == "random" else None,
-        "policy": ep.policy,
+        "policy": policy,
+        "policy_resolved": ep.policy,
         "scenario": ep.scenario.data,
         "labels": labels,
         "sample_dt_s": float(stride * ep.dt),
@@ -102,7 +109,7 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
             "result": ep.outcome,
             "collision": ep.collision,
             "contact": ep.contact,
-            "min_range_m": [float(x) for x in ep.min_range],
+            "target_min_range_m": [float(x) for x in ep.min_range],
             "duration_s": float(ep.t[-1]),
         },
     }
@@ -114,7 +121,7 @@ def _json_line(rec: dict[str, Any]) -> str:
     out["t"] = _round(rec["t"], 3)
     out["own"] = _round(rec["own"], 4)
     out["targets"] = _round(rec["targets"], 4) if len(rec["targets"]) else []
-    out["outcome"] = dict(rec["outcome"], min_range_m=[round(x, 3) for x in rec["outcome"]["min_range_m"]])
+    out["outcome"] = dict(rec["outcome"], target_min_range_m=[round(x, 3) for x in rec["outcome"]["target_min_range_m"]])
     return json.dumps(out, allow_nan=False) + "\n"
 
 
@@ -168,7 +175,7 @@ def _resume(partial: str, compress: bool, n: int, suite: str, seed: int) -> tupl
                 rec = json.loads(line)
             except json.JSONDecodeError:
                 break
-            want = {"index": done, "suite": suite, "seed": seed + done if suite == "random" else None}
+            want = {"schema": SCHEMA, "index": done, "suite": suite, "seed": seed + done if suite == "random" else None}
             for field, value in want.items():
                 if rec.get(field) != value:
                     raise _core.invalid_value(
@@ -256,7 +263,9 @@ class _Job:
             eps = [self.runner(s) for s in scs]
         else:
             eps = evaluate_many(scs, _resolved(self.policy), self.threads)
-        return [_record(ep, i, self.suite, self.seed, self.sample_dt) for i, ep in zip(range(start, stop), eps, strict=True)]
+        # A runner replaces the policy: its episodes' own name is then the policy as given too.
+        return [_record(ep, i, self.suite, self.seed, self.sample_dt, ep.policy if self.runner is not None else self.policy)
+                for i, ep in zip(range(start, stop), eps, strict=True)]
 
 
 def _jsonl_shard(job: _Job, start: int, stop: int) -> str:
@@ -437,9 +446,9 @@ def _parquet_resume(partial: str, n: int, job: _Job, size: int) -> int:
         if os.path.basename(path) != parquet.shard_name(done // size) or done >= n:
             raise _core.invalid_value(f"{path}", "an unexpected shard", f"{parquet.shard_name(done // size)}, "
                                       "as in the run being resumed")
-        t = parquet.read_table(path, columns=["index", "suite", "seed"]).to_pydict()
+        t = parquet.read_table(path, columns=["schema", "index", "suite", "seed"]).to_pydict()
         stop = min(n, done + size)
-        want = {"index": list(range(done, stop)), "suite": [job.suite] * (stop - done),
+        want = {"schema": [SCHEMA] * (stop - done), "index": list(range(done, stop)), "suite": [job.suite] * (stop - done),
                 "seed": [job.seed + i if job.suite == "random" else None for i in range(done, stop)]}
         for field, value in want.items():
             if t[field] != value:
@@ -502,6 +511,12 @@ def _is_parquet(path: str) -> bool:
     return path.endswith(".parquet") or os.path.isdir(path)
 
 
+def _schema_error(path: str, found: Any) -> Exception:
+    return _core.ParseError(f"could not parse {path}: record schema {found!r}, expected {SCHEMA!r} (a dataset of "
+                            "another version of colregs-gym: regenerate it with this version's colregs-gym generate; "
+                            "docs/datasets.md says what changed)")
+
+
 def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
     """Yields the records of a dataset one at a time: from JSON Lines as parsed (arrays still lists),
     from Parquet (a file or a directory of shards, read a row group at a time) with the trajectories
@@ -524,7 +539,7 @@ def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
             for g in range(pf.num_row_groups):
                 for rec in parquet.to_records(pf.read_row_group(g)):
                     if rec.get("schema") != SCHEMA:
-                        raise _core.ParseError(f"could not parse {file}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
+                        raise _schema_error(file, rec.get("schema"))
                     yield rec
         return
     opener = gzip.open if path.endswith(".gz") else open
@@ -534,7 +549,7 @@ def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
                 if line.strip():
                     rec = json.loads(line)
                     if rec.get("schema") != SCHEMA:
-                        raise _core.ParseError(f"could not parse {path}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
+                        raise _schema_error(path, rec.get("schema"))
                     yield rec
     except OSError as e:
         raise _core.io_error(path, str(e.strerror or e)) from None

@@ -1,7 +1,8 @@
 """Parquet encounter datasets: the records of :mod:`colregs_gym.tools.datasets` as Arrow tables.
 
 One row per episode. The labels, the COLREGs report and the outcome are typed (nested struct and
-list columns); the trajectories are list columns at full float64 precision; the scenario document is
+list columns); the trajectories are structs of named list columns, one per state component with its
+unit in its name (``own.x_m``, ``own.psi_rad``, ...), at full float64 precision; the scenario document is
 kept as its exact JSON text (its tagged target behaviours and open ``params`` have no single Arrow
 type), with its name beside it. :data:`SCHEMA` is the schema, ``docs/datasets.md`` documents it.
 
@@ -22,7 +23,12 @@ from .. import _core
 if TYPE_CHECKING:
     import pyarrow as pa
 
-__all__ = ["arrow_schema", "to_table", "to_records", "read_table", "write_table", "shard_name", "SHARD_GLOB"]
+__all__ = ["arrow_schema", "to_table", "to_records", "read_table", "write_table", "shard_name", "SHARD_GLOB",
+           "STATE_FIELDS"]
+
+#: The columns of a trajectory struct (``own``, each of ``targets``): the state ``[x, y, ψ, u, v, r]``
+#: (NED: x north, y east, ψ clockwise from north), each component named with its unit.
+STATE_FIELDS = ("x_m", "y_m", "psi_rad", "u_mps", "v_mps", "r_radps")
 
 #: A shard's file name in a dataset directory (``part-00000.parquet``, ...).
 SHARD_GLOB = "part-*.parquet"
@@ -53,10 +59,10 @@ _PAIR_FLOATS = ("t_detect_s", "r_detect_m", "t_maneuver_s", "r_maneuver_m", "r_c
 
 
 def arrow_schema() -> pa.Schema:
-    """The Arrow schema of a Parquet dataset (``colregs-gym/encounters-v1``)."""
+    """The Arrow schema of a Parquet dataset (``colregs-gym/encounters-v2``)."""
     pa = _pa()
     f64, i64, s = pa.float64(), pa.int64(), pa.string()
-    state = pa.list_(pa.float64(), 6)  # [x, y, psi, u, v, r]
+    track = pa.struct([(k, pa.list_(f64)) for k in STATE_FIELDS])  # one list per state component
     label = pa.struct([("target", i64), ("generated_as", s), ("situation", s), ("own_role", s)])
     min_mean = pa.struct([("min", f64), ("mean", f64), ("n", i64)])
     pair = pa.struct(
@@ -71,11 +77,11 @@ def arrow_schema() -> pa.Schema:
     ])
     contact = pa.struct([("step", i64), ("t", f64), ("target", i64)])
     outcome = pa.struct([("result", s), ("collision", pa.bool_()), ("contact", contact),
-                         ("min_range_m", pa.list_(f64)), ("duration_s", f64)])
+                         ("target_min_range_m", pa.list_(f64)), ("duration_s", f64)])
     return pa.schema([
-        ("schema", s), ("index", i64), ("suite", s), ("seed", i64), ("policy", s),
+        ("schema", s), ("index", i64), ("suite", s), ("seed", i64), ("policy", s), ("policy_resolved", s),
         ("scenario_name", s), ("scenario", s), ("labels", pa.list_(label)), ("sample_dt_s", f64),
-        ("t", pa.list_(f64)), ("own", pa.list_(state)), ("targets", pa.list_(pa.list_(state))),
+        ("t", pa.list_(f64)), ("own", track), ("targets", pa.list_(track)),
         ("colregs", report), ("outcome", outcome),
     ])
 
@@ -99,13 +105,24 @@ def _unknown_keys(value: Any, typ: Any, where: str) -> None:
             _unknown_keys(v, typ.value_type, f"{where}[{i}]")
 
 
-def _states(blocks: Sequence[np.ndarray], pa: Any) -> Any:
-    """A list<fixed_size_list<float64, 6>> array from (n_i, 6) blocks."""
-    flat = np.concatenate([b.reshape(-1) for b in blocks]) if blocks else np.zeros(0)
+def _tracks(blocks: Sequence[np.ndarray], pa: Any) -> Any:
+    """A struct<x_m: list<float64>, ...> array (:data:`STATE_FIELDS`) from (n_i, 6) blocks."""
     offsets = np.zeros(len(blocks) + 1, np.int32)
     offsets[1:] = np.cumsum([len(b) for b in blocks])
-    inner = pa.FixedSizeListArray.from_arrays(pa.array(flat, pa.float64()), 6)
-    return pa.ListArray.from_arrays(pa.array(offsets, pa.int32()), inner)
+    stacked = np.concatenate(blocks) if blocks else np.zeros((0, 6))
+    off = pa.array(offsets, pa.int32())
+    lists = [pa.ListArray.from_arrays(off, pa.array(np.ascontiguousarray(stacked[:, j]), pa.float64()))
+             for j in range(len(STATE_FIELDS))]
+    return pa.StructArray.from_arrays(lists, names=list(STATE_FIELDS))
+
+
+def _blocks(tracks: Any) -> list[np.ndarray]:
+    """The (n_i, 6) blocks of a struct array of tracks (the inverse of :func:`_tracks`)."""
+    cols = []
+    for lists in tracks.flatten():  # the struct's columns, its offset applied; each list's offsets index its values
+        cols.append((lists.offsets.to_numpy(), lists.values.to_numpy(zero_copy_only=False)))
+    return [np.stack([v[o[i]:o[i + 1]] for o, v in cols], axis=1).astype(np.float64, copy=False)
+            for i in range(len(tracks))]
 
 
 def to_table(records: Sequence[dict[str, Any]]) -> pa.Table:
@@ -115,7 +132,8 @@ def to_table(records: Sequence[dict[str, Any]]) -> pa.Table:
     for r in records:
         _unknown_keys(r["colregs"], schema.field("colregs").type, f"record {r['index']}.colregs")
     col: dict[str, Any] = {}
-    for name in ("schema", "index", "suite", "seed", "policy", "sample_dt_s", "labels", "colregs", "outcome"):
+    for name in ("schema", "index", "suite", "seed", "policy", "policy_resolved", "sample_dt_s", "labels", "colregs",
+                 "outcome"):
         col[name] = pa.array([r[name] for r in records], schema.field(name).type)
     col["scenario_name"] = pa.array([r["scenario"]["name"] for r in records], pa.string())
     col["scenario"] = pa.array([json.dumps(r["scenario"], allow_nan=False) for r in records], pa.string())
@@ -125,10 +143,10 @@ def to_table(records: Sequence[dict[str, Any]]) -> pa.Table:
         pa.array(t_off, pa.int32()),
         pa.array(np.concatenate([r["t"] for r in records]) if records else np.zeros(0), pa.float64()),
     )
-    col["own"] = _states([r["own"] for r in records], pa)
+    col["own"] = _tracks([r["own"] for r in records], pa)
     k_off = np.zeros(len(records) + 1, np.int32)
     k_off[1:] = np.cumsum([len(r["targets"]) for r in records])
-    per_target = _states([tr for r in records for tr in r["targets"]], pa)
+    per_target = _tracks([tr for r in records for tr in r["targets"]], pa)
     col["targets"] = pa.ListArray.from_arrays(pa.array(k_off, pa.int32()), per_target)
     return pa.table([col[f.name] for f in schema], schema=schema)
 
@@ -147,17 +165,18 @@ def to_records(table: pa.Table) -> Iterator[dict[str, Any]]:
     ``own`` (n, 6), ``targets`` (k, n, 6)."""
     for batch in table.to_batches():
         t_col = batch.column("t")
-        own_col = batch.column("own")
+        own = _blocks(batch.column("own"))
         tg_col = batch.column("targets")
+        tg_off = tg_col.offsets.to_numpy()
+        per_target = _blocks(tg_col.values)
         rest = batch.drop_columns(["t", "own", "targets", "scenario_name"]).to_pylist()
         for i, rec in enumerate(rest):
             rec["scenario"] = json.loads(rec["scenario"])
             rec["colregs"] = _drop_nulls(rec["colregs"])
             rec["t"] = t_col[i].values.to_numpy(zero_copy_only=False).astype(np.float64)
             n = len(rec["t"])
-            rec["own"] = own_col[i].values.flatten().to_numpy(zero_copy_only=False).reshape(n, 6)
-            tg = tg_col[i].values
-            rec["targets"] = tg.flatten().flatten().to_numpy(zero_copy_only=False).reshape(len(tg), n, 6)
+            rec["own"] = own[i]
+            rec["targets"] = np.stack(per_target[tg_off[i]:tg_off[i + 1]]) if tg_off[i + 1] > tg_off[i] else np.zeros((0, n, 6))
             yield rec
 
 
