@@ -123,6 +123,7 @@ def test_a_directory_is_not_a_plot_file(tmp_path, capsys, no_simulation):
     assert "is a directory" in capsys.readouterr().err
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_model_in_compare_plot_and_video(tmp_path, capsys):
     sb3 = pytest.importorskip("stable_baselines3")
     # An untrained model saved as training/train.py saves one (no config.json: the env's defaults).

@@ -26,6 +26,7 @@ def _saved(tmp_path, name, seed, env_config=None):
     return folder / "best_model.zip"
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_the_ensemble_action_is_the_mean_of_its_members_actions(tmp_path):
     a, b = _saved(tmp_path, "a", 0), _saved(tmp_path, "b", 1)
     path = write_ensemble(tmp_path / "ens" / "ensemble.json", [a, b])
@@ -40,6 +41,7 @@ def test_the_ensemble_action_is_the_mean_of_its_members_actions(tmp_path):
     np.testing.assert_allclose(ens(obs), (ma + mb) / 2, rtol=0, atol=1e-7)
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_one_member_ensemble_gives_the_members_episode(tmp_path):
     a = _saved(tmp_path, "a", 0)
     path = write_ensemble(tmp_path / "one.json", [a])

@@ -105,3 +105,23 @@ def test_a_model_trained_on_another_observation_layout_is_refused_by_name(tmp_pa
     (tmp_path / "config.json").write_text(json.dumps({"env_id": "colregs_gym/Imazu-v2", "env_config": {}}))
     with pytest.raises(ValueError, match=r"`model`.*observations of 69 features.*88 features"):
         ModelPolicy.load(tmp_path / "m.zip")
+
+
+def test_a_model_without_its_observation_statistics_is_refused_or_warned(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    import pathlib
+    import shutil
+
+    shipped = pathlib.Path(__file__).resolve().parents[2] / "training" / "models" / "ppo-encounter-v2"
+    # Its config.json (from training/train.py) says it was trained under VecNormalize(norm_obs=True).
+    only = tmp_path / "with-config"
+    only.mkdir()
+    shutil.copy(shipped / "best_model.zip", only)
+    shutil.copy(shipped / "config.json", only)
+    with pytest.raises(cg.InvalidValueError, match=r"best_model_vecnormalize\.pkl.*copy best_model_vecnormalize\.pkl"):
+        cg.evaluate(cg.scenarios.imazu(1), str(only / "best_model.zip"))
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    shutil.copy(shipped / "best_model.zip", bare)
+    with pytest.warns(UserWarning, match="no observation statistics .* acts on raw observations"):
+        cg.evaluate(cg.scenarios.imazu(1), str(bare / "best_model.zip"))

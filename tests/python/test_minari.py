@@ -141,6 +141,7 @@ def test_the_cli_writes_a_dataset(tmp_path):
     assert bad.returncode == 2 and "--dataset-id" in bad.stderr
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_model_records_in_its_own_action_space(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     model = sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0)

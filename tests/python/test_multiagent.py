@@ -127,6 +127,7 @@ def test_imazu_case_option_and_agent_count():
     assert len(env.agents) == 4
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_saved_model_drives_its_ship(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv

@@ -95,6 +95,7 @@ def test_ray_minari_episodes_are_the_local_episodes(tmp_path, local_ray, monkeyp
         assert (a[i].rewards == b[i].rewards).all()
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_model_runs_on_ray_as_locally(tmp_path, local_ray):
     sb3 = pytest.importorskip("stable_baselines3")
     from colregs_gym.evaluation import model_runner

@@ -143,17 +143,38 @@ def load_model(path: str) -> tuple[Any, Any | None, dict]:
     except Exception as e:  # a corrupt or foreign file: say what it is, not where SB3 tripped
         raise _core.ParseError(f"could not parse {path}: not a {algo.__name__} model ({type(e).__name__}: {e})") from None
     obs_rms = None
-    for cand in (f"{stem}_vecnormalize.pkl", "vecnormalize.pkl"):
+    stats = (f"{stem}_vecnormalize.pkl", "vecnormalize.pkl")
+    for cand in stats:
         p = os.path.join(folder, cand)
         if os.path.exists(p):
             with open(p, "rb") as f:
                 vn = pickle.load(f)
             obs_rms = (vn.obs_rms, vn.clip_obs, vn.epsilon) if getattr(vn, "norm_obs", False) else None
             break
+    else:
+        _missing_statistics(path, folder, stats, saved)
     env_config: dict = saved.get("env_config", {})
     env_id = saved.get("env_id")
     _check_observation(path, model, env_config, env_id)
     return model, obs_rms, env_config
+
+
+def _missing_statistics(path: str, folder: str, stats: tuple[str, ...], saved: dict) -> None:
+    """No observation statistics beside the model: refused when its ``config.json`` says it was
+    trained on normalised observations (it would act on raw ones, unseen in training), a warning
+    when there is no ``config.json`` to say (a model trained without VecNormalize is fine)."""
+    names = " or ".join(stats)
+    if (saved.get("vecnormalize") or {}).get("norm_obs"):
+        raise _core.invalid_value(
+            "model", f"{path} without its observation statistics ({names} in {folder})",
+            "the statistics file beside it: config.json says it was trained on normalised observations; copy "
+            f"{stats[0]} from its training run's folder")
+    if not saved:
+        import warnings
+
+        warnings.warn(f"{path}: no observation statistics ({names}) and no config.json beside it: the model acts on "
+                      "raw observations. If it was trained under VecNormalize, put its statistics file beside it",
+                      UserWarning, stacklevel=3)
 
 
 def _algorithm(path: str, saved: dict) -> str:
