@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
@@ -10,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _core
-from .scenarios import Scenario
+from .scenarios import Scenario, check_target_counts
 
 if TYPE_CHECKING:
     import pygame  # optional (render_mode="human"), imported when first shown
@@ -29,6 +30,8 @@ def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     src = cfg.get("source")
     if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
         cfg["source"] = dict(src, scenario=src["scenario"].data)
+    if isinstance(src, Mapping) and src.get("type") == "random":
+        check_target_counts(src, "source.")
     return cfg
 
 

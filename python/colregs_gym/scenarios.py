@@ -32,6 +32,7 @@ __all__ = [
     "coastal_names",
     "random",
     "random_defaults",
+    "check_target_counts",
     "from_spec",
     "load_folder",
     "IMAZU_CASES",
@@ -70,10 +71,12 @@ class Scenario:
             self._data = source._data
             return
         doc: Any
+        where = ""
         if isinstance(source, os.PathLike) or (
-            isinstance(source, str) and not source.lstrip().startswith("{")
+            isinstance(source, str) and not source.lstrip().startswith(("{", "["))
         ):
             path = os.fspath(source)
+            where = f" in {path}"
             try:
                 with open(path, encoding="utf-8") as f:
                     doc = _parse(f.read(), path)
@@ -87,6 +90,11 @@ class Scenario:
             raise _core.invalid_value(
                 "scenario", f"a {type(source).__name__}", "a dict, a JSON string, a path, or a Scenario"
             )
+        if not isinstance(doc, Mapping):
+            raise _core.invalid_value(
+                "scenario", f"a JSON {_JSON_KINDS.get(type(doc), type(doc).__name__)}{where}",
+                "a scenario is a JSON object {...} (docs/scenarios.md); several scenarios: one file each, in a "
+                "folder (--suite FOLDER)")
         self._data = _core.validate_scenario(doc)
 
     @classmethod
@@ -142,6 +150,10 @@ def _copy_doc(doc: Any) -> Any:
     if isinstance(doc, list):
         return [_copy_doc(v) for v in doc]
     return doc
+
+
+#: What a parsed JSON value is called in a message.
+_JSON_KINDS = {list: "array", str: "string", int: "number", float: "number", bool: "boolean", type(None): "null"}
 
 
 def _parse(text: str, what: str) -> Any:
@@ -226,11 +238,24 @@ def random_defaults() -> dict:
     return _core.random_config_defaults()
 
 
+def check_target_counts(config: Mapping[str, Any], prefix: str = "") -> None:
+    """Names the key the user set when ``min_targets`` alone exceeds the default ``max_targets``
+    (the core checks ``max_targets`` against ``min_targets`` and would blame ``max_targets: 3``, a key
+    the user never set): the value set, and to set ``max_targets`` too. ``prefix`` goes before the
+    key in the message (``source.`` for an env config's random source)."""
+    v, high = config.get("min_targets"), random_defaults()["max_targets"]
+    if "max_targets" not in config and isinstance(v, int) and not isinstance(v, bool) and v > high:
+        raise _core.invalid_value(
+            f"{prefix}min_targets", str(v), f"at most max_targets, whose default is {high}: set max_targets too, "
+            f'e.g. {{"min_targets": {v}, "max_targets": {v}}}')
+
+
 def random(seed: int, **config: Any) -> Scenario:
     """A seeded random encounter with 1..K targets; ``config`` overrides :func:`random_defaults`
     (e.g. ``max_targets=2, situations=["HO", "CR-GW"]``). Same seed, same scenario."""
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:
         raise _core.invalid_value("seed", repr(seed), "an integer in [0, 2**64)")
+    check_target_counts(config)
     return Scenario._from_core(_core.random_scenario(seed, config or None))
 
 

@@ -152,6 +152,15 @@ def test_bad_random_config_fails_before_writing(tmp_path):
         datasets.generate(2, p, policy="los", random_config={"duration_s": -5.0})
     with pytest.raises(cg.InvalidValueError, match="only with suite `random`"):
         datasets.generate(2, p, policy="los", suite="imazu", random_config={"max_targets": 2})
+    # min_targets alone above the default max_targets (3, random_defaults()): the key the user set is
+    # named, with what to do, not max_targets, which the user never set.
+    with pytest.raises(cg.InvalidValueError, match=r"`min_targets`: 9 \(allowed: at most max_targets, whose default is 3: "
+                                                   r"set max_targets too") as e:
+        datasets.generate(2, p, policy="los", random_config={"min_targets": 9})
+    assert "`max_targets`" not in str(e.value)
+    with pytest.raises(cg.InvalidValueError, match="`source.min_targets`: 9"):
+        cg.ColregsEnv(source={"type": "random", "min_targets": 9})
+    assert cg.scenarios.random(0, min_targets=3).n_targets == 3  # within the default max: as before
     assert not p.exists() and not (tmp_path / "x.jsonl.partial").exists()
 
 

@@ -124,3 +124,16 @@ def test_documents_come_back_as_json_would_give_them():
     assert all(type(w) is list for w in d["own_ship"]["waypoints_m"])
     assert list(d)[:4] == ["name", "description", "dt_s", "duration_s"]
     assert json.loads(scenarios.thesis("head_on").to_json()) == d
+
+
+def test_a_json_array_is_not_a_scenario(tmp_path):
+    # A list of scenarios in one file: say what a scenario is, not where the parser tripped.
+    path = tmp_path / "two.json"
+    path.write_text(json.dumps([cg.scenarios.imazu(1).data, cg.scenarios.imazu(2).data]))
+    for source, where in ((str(path), f" in {path}"), (path, f" in {path}"), ("[1, 2]", "")):
+        with pytest.raises(cg.InvalidValueError) as e:
+            cg.Scenario(source)
+        assert str(e.value).startswith(f"invalid value for `scenario`: a JSON array{where} (allowed: a scenario is a JSON object")
+    (tmp_path / "s.json").write_text('"head_on"')
+    with pytest.raises(cg.InvalidValueError, match="a JSON string"):
+        cg.Scenario(tmp_path / "s.json")
