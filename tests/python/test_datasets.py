@@ -1,5 +1,6 @@
 """Dataset generation: identical bytes for identical arguments, complete records only, clear errors."""
 
+import errno
 import gzip
 import json
 import signal
@@ -80,6 +81,46 @@ def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(t
     ref = tmp_path / ("ref-" + name)
     datasets.generate(40, ref, runner=cg.simulate, threads=1, progress=False)
     assert p.read_bytes() == ref.read_bytes()
+
+
+class _FillsUp:
+    """A dataset file on a disk that fills up: after ``budget`` writes, the next one gets half its
+    text out and raises ENOSPC, and so does the last flush at close (as a full disk does)."""
+
+    def __init__(self, f, budget):
+        self.f, self.left = f, budget
+
+    def write(self, text):
+        if self.left == 0:
+            self.f.write(text[: len(text) // 2])
+            raise OSError(errno.ENOSPC, "No space left on device")
+        self.left -= 1
+        return self.f.write(text)
+
+    def close(self):
+        self.f.close()
+        if self.left == 0:
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+
+@pytest.mark.parametrize("name", ["f.jsonl", "f.jsonl.gz"])
+def test_a_full_disk_ends_the_cli_with_one_line_and_resume_gives_the_same_bytes(tmp_path, name, monkeypatch, capsys):
+    from colregs_gym.tools.cli import main
+
+    out = tmp_path / name
+    args = ["generate", "--n", "24", "--policy", "los", "--threads", "1", "--out", str(out), "--no-progress"]
+    real = datasets._open_write
+    monkeypatch.setattr(datasets, "_open_write", lambda path, compress: _FillsUp(real(path, compress), 2))
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "the disk is full" in err and f"{out}.partial" in err and "run the same command with --resume" in err
+    assert not out.exists()  # nothing under the final name
+    monkeypatch.setattr(datasets, "_open_write", real)  # space freed
+    assert main([*args, "--resume"]) == 0
+    ref = tmp_path / ("ref-" + name)
+    assert main([*args[:-2], str(ref), "--no-progress"]) == 0
+    assert out.read_bytes() == ref.read_bytes()
 
 
 def test_resume_refuses_the_records_of_another_run(tmp_path):

@@ -55,7 +55,7 @@ from ..policies import Resolved, check_policy_name, resolve_policy
 from ..rules import SITUATIONS
 from ..scenarios import Scenario
 from .progress import Progress
-from .shards import spans
+from .shards import spans, write_failed
 
 __all__ = ["SCHEMA", "FORMATS", "BACKENDS", "SHARD_SIZE", "generate", "load", "iter_records", "suite_scenario", "output_format",
            "partial_path"]
@@ -420,15 +420,25 @@ def _generate_jsonl(n: int, out: str, job: _Job, progress: bool, resume: bool, b
     size = max(8, 8 * (job.threads or os.cpu_count() or 1)) if backend == "local" else shard_size
     bar = Progress(n, progress, resumed)
     done = resumed
+    failed: OSError | None = None
     try:
         for start, stop, text in _shards(_jsonl_shard, job, spans(resumed, n, size), backend, address, bar):
-            f.write(text)
+            try:
+                f.write(text)
+            except OSError as e:
+                failed = e
+                break
             done = stop
             bar.update(stop - start)
     finally:
         # Complete records stay in the .partial file whatever happened; only success renames it.
-        f.close()
+        try:
+            f.close()
+        except OSError as e:  # the buffer's last flush (a full disk): the complete records are kept
+            failed = failed or e
         bar.close()
+    if failed is not None:
+        raise write_failed(out, partial, failed) from None
     os.replace(partial, out)
     return _result(done, resumed, t0, out)
 
@@ -487,7 +497,10 @@ def _generate_parquet(n: int, out: str, job: _Job, progress: bool, resume: bool,
     done = resumed
     try:
         for start, stop, table in _shards(_parquet_shard, job, spans(resumed, n, size), backend, address, bar):
-            parquet.write_table(table, os.path.join(partial, parquet.shard_name(start // size)))
+            try:
+                parquet.write_table(table, os.path.join(partial, parquet.shard_name(start // size)))
+            except OSError as e:  # a shard written whole or not at all (.tmp, then renamed)
+                raise write_failed(out, partial, e) from None
             done = stop
             bar.update(stop - start)
     finally:
@@ -495,9 +508,12 @@ def _generate_parquet(n: int, out: str, job: _Job, progress: bool, resume: bool,
     if single:
         # The shards become the row groups of one file, written beside them and then renamed.
         tmp = os.path.join(partial, "all.parquet.tmp")
-        with pa.parquet.ParquetWriter(tmp, parquet.arrow_schema(), compression="zstd") as w:
-            for path in parquet.shard_paths(partial):
-                w.write_table(pa.parquet.read_table(path))
+        try:
+            with pa.parquet.ParquetWriter(tmp, parquet.arrow_schema(), compression="zstd") as w:
+                for path in parquet.shard_paths(partial):
+                    w.write_table(pa.parquet.read_table(path))
+        except OSError as e:
+            raise write_failed(out, partial, e) from None
         os.replace(tmp, final)
         shutil.rmtree(partial)
     else:

@@ -43,7 +43,7 @@ from ..policies import resolve_policy
 from ..rules import IMAZU_CASES
 from ..scenarios import thesis_names
 from .progress import Progress
-from .shards import spans
+from .shards import spans, write_failed
 
 __all__ = ["generate", "partial_path", "ENV_ID"]
 
@@ -233,15 +233,21 @@ def generate(
             results = (_episodes(*t) for t in task_args)
         for args, eps in zip(task_args, results, strict=False):
             a, b = args[-2], args[-1]
-            _write_atomic(os.path.join(shards, f"shard-{a // shard_size:05d}.pkl"), pickle.dumps(eps))
+            try:
+                _write_atomic(os.path.join(shards, f"shard-{a // shard_size:05d}.pkl"), pickle.dumps(eps))
+            except OSError as e:  # a shard is whole or absent (.tmp, then renamed)
+                raise write_failed(dataset_id, staging, e) from None
             done = b
             bar.update(b - a)
     finally:
         bar.close()
-    _assemble(minari, dataset_id, staging, spec, n, shard_size, name, suite, seed,
-              description or f"colregs-gym: {n} episodes of {name} on the {suite} suite (seed {seed}), recorded "
-              f"through {ENV_ID}" + (" (a baseline's set-points every simulation step)" if actions == "setpoint" and
-                                 resolved.kind == "scripted" else ""), author, author_email)
+    how = " (a baseline's set-points every simulation step)" if actions == "setpoint" and resolved.kind == "scripted" else ""
+    try:
+        _assemble(minari, dataset_id, staging, spec, n, shard_size, name, suite, seed,
+                  description or f"colregs-gym: {n} episodes of {name} on the {suite} suite (seed {seed}), recorded "
+                  f"through {ENV_ID}{how}", author, author_email)
+    except OSError as e:  # the dataset is built in the staging folder and moved only when whole
+        raise write_failed(dataset_id, staging, e) from None
     secs = time.monotonic() - t0
     ran = done - resumed
     return {"episodes": done, "seconds": secs, "episodes_per_s": ran / secs if secs > 0 else float("inf"),
