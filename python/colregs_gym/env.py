@@ -16,11 +16,26 @@ from .scenarios import Scenario, check_target_counts
 if TYPE_CHECKING:
     import pygame  # optional (render_mode="human"), imported when first shown
 
-__all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table", "reset_case"]
+__all__ = ["ColregsEnv", "UnknownArgumentError", "build_config", "observation_table", "reward_table", "reset_case"]
 
 DEFAULTS = _core.env_config_defaults()
 #: Keyword arguments that are not part of the core config.
 _PY_KWARGS = ("render_mode", "render_config")
+
+
+class UnknownArgumentError(_core.ParseError, TypeError):
+    """An unknown keyword argument of the env: a :class:`colregs_gym.ParseError` (a ``ValueError``, as
+    every config error) that is also the ``TypeError`` Python raises for an unexpected keyword
+    argument, in its words, so that a wrapper which probes the constructor works: TorchRL's
+    ``GymEnv(id)`` passes ``frameskip`` and drops it on that ``TypeError``."""
+
+
+def _check_keywords(config: dict[str, Any]) -> None:
+    unknown = sorted(set(config) - set(DEFAULTS))
+    if unknown:
+        raise UnknownArgumentError(
+            f"ColregsEnv.__init__() got an unexpected keyword argument {unknown[0]!r} (allowed: render_mode, "
+            f"render_config and the env config's keys, {', '.join(DEFAULTS)})")
 
 
 def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -217,6 +232,7 @@ class ColregsEnv(gym.Env):
             # The rules of the road are part of the core config: the reward's encounter tracker and the
             # final COLREGs report read the same constants.
             config = dict(config, scoring=scoring)
+        _check_keywords(config)
         self._core = _core.GymCore(build_config(config))
         cfg = self._core.config()
         self._tracks = bool(cfg["record_tracks"])

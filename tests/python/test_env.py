@@ -627,3 +627,14 @@ def _one_torch_thread():
     except ImportError:
         return
     torch.set_num_threads(1)
+
+
+def test_an_unknown_keyword_argument_is_a_parse_error_and_pythons_type_error():
+    # Python's own wording for an unexpected keyword argument, which wrappers that probe a constructor
+    # catch (TorchRL's GymEnv passes frameskip); still a ParseError (a ValueError) naming the key.
+    with pytest.raises(TypeError, match="unexpected keyword argument 'frameskip'") as e:
+        gym.make("colregs_gym/Encounter-v2", frameskip=None)
+    assert isinstance(e.value, cg.ParseError) and isinstance(e.value, ValueError)
+    assert "decision_steps" in str(e.value)  # what is allowed
+    with pytest.raises(cg.ParseError, match="obsrvation"):
+        cg.make_vec("colregs_gym/Encounter-v2", 2, obsrvation={})
