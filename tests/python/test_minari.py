@@ -153,3 +153,35 @@ def test_a_saved_model_records_in_its_own_action_space(tmp_path):
     assert "action" not in ds.spec.env_spec.kwargs  # the model's own (default) action space
     ep, meta, _ = _replay(ds, 1)
     assert meta["policy"] == "model:tiny" and ep.actions.shape[1] == 2 and ep.actions.dtype == np.float32
+
+
+def test_plain_torch_bc_on_a_dataset_acts_on_the_envs_id():
+    # docs/clients.md's plain-torch recipe: (observation, action) pairs from the episodes, an MLP fitted
+    # by least squares, then run on gymnasium.make("colregs_gym/Encounter-v2") as it is.
+    torch = pytest.importorskip("torch")
+    import gymnasium as gym
+
+    from colregs_gym.tools import minari as minari_export
+
+    minari_export.generate(4, "colregs/torch-bc-v0", policy="vo", random_config=_SHORT, progress=False)
+    ds = minari.load_dataset("colregs/torch-bc-v0")
+    obs = torch.as_tensor(np.concatenate([ep.observations[:-1] for ep in ds.iterate_episodes()]))
+    act = torch.as_tensor(np.concatenate([ep.actions for ep in ds.iterate_episodes()]))
+    torch.manual_seed(0)
+    net = torch.nn.Sequential(torch.nn.Linear(obs.shape[1], 64), torch.nn.Tanh(), torch.nn.Linear(64, 2), torch.nn.Tanh())
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    first = None
+    for _ in range(60):
+        loss = torch.nn.functional.mse_loss(net(obs), act)
+        first = loss.item() if first is None else first
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert loss.item() < first
+    env = gym.make("colregs_gym/Encounter-v2")
+    o, _ = env.reset(seed=0)
+    for _ in range(20):
+        with torch.no_grad():
+            a = net(torch.as_tensor(o)[None])[0].numpy()
+        assert env.action_space.contains(a)
+        o, *_ = env.step(a)
