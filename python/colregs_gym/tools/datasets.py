@@ -366,6 +366,9 @@ def generate(
         suite_scenario(suite, 0, seed, random_config)  # refuses a bad key or value now
     if address is not None and backend != "ray":
         raise _core.invalid_value("address", repr(address), "only with backend 'ray'")
+    if actions is not None and fmt != "minari":
+        raise _core.invalid_value("actions", repr(actions), "none with --format jsonl or parquet (their records are "
+                                  "the native episodes: states, not actions); --format minari records actions")
     if backend == "ray":
         from . import ray_backend
 
@@ -384,9 +387,6 @@ def generate(
             progress=progress, resume=resume, backend=backend, address=address, shard_size=shard_size,
             actions="env" if actions is None else actions,
         )
-    if actions is not None:
-        raise _core.invalid_value("actions", repr(actions), "none with --format jsonl or parquet (their records are "
-                                  "the native episodes: states, not actions); --format minari records actions")
     assert out is not None
     job = _Job(suite, seed, policy, float(sample_dt), threads, random_config, own, runner)
     write = _generate_parquet if fmt == "parquet" else _generate_jsonl
