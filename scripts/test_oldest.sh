@@ -56,7 +56,8 @@ model = sb3.PPO("MlpPolicy", ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=
                 n_epochs=1, device="cpu", seed=0)
 model.learn(64)
 model.save("tiny.zip")
-open("config.json", "w").write('{"vecnormalize": {"norm_obs": false}}')  # trained without VecNormalize, and says so
+with open("config.json", "w") as f:  # trained without VecNormalize, and says so (else: a warning, an error here)
+    f.write('{"vecnormalize": {"norm_obs": false}}')
 ep = cg.evaluate(cg.scenarios.imazu(5), "tiny.zip")
 assert ep.policy == "model:tiny" and ep.colregs is not None
 print(f"oldest-supported SB3 smoke test passed (stable-baselines3 {sb3.__version__}, gymnasium {gym.__version__})")
