@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
@@ -10,16 +11,31 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _core
-from .scenarios import Scenario
+from .scenarios import Scenario, check_target_counts
 
 if TYPE_CHECKING:
     import pygame  # optional (render_mode="human"), imported when first shown
 
-__all__ = ["ColregsEnv", "build_config", "observation_table", "reward_table", "reset_case"]
+__all__ = ["ColregsEnv", "UnknownArgumentError", "build_config", "observation_table", "reward_table", "reset_case"]
 
 DEFAULTS = _core.env_config_defaults()
 #: Keyword arguments that are not part of the core config.
 _PY_KWARGS = ("render_mode", "render_config")
+
+
+class UnknownArgumentError(_core.ParseError, TypeError):
+    """An unknown keyword argument of the env: a :class:`colregs_gym.ParseError` (a ``ValueError``, as
+    every config error) that is also the ``TypeError`` Python raises for an unexpected keyword
+    argument, in its words, so that a wrapper which probes the constructor works: TorchRL's
+    ``GymEnv(id)`` passes ``frameskip`` and drops it on that ``TypeError``."""
+
+
+def _check_keywords(config: dict[str, Any]) -> None:
+    unknown = sorted(set(config) - set(DEFAULTS))
+    if unknown:
+        raise UnknownArgumentError(
+            f"ColregsEnv.__init__() got an unexpected keyword argument {unknown[0]!r} (allowed: render_mode, "
+            f"render_config and the env config's keys, {', '.join(DEFAULTS)})")
 
 
 def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -29,6 +45,8 @@ def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     src = cfg.get("source")
     if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
         cfg["source"] = dict(src, scenario=src["scenario"].data)
+    if isinstance(src, Mapping) and src.get("type") == "random":
+        check_target_counts(src, "source.")
     return cfg
 
 
@@ -207,12 +225,14 @@ class ColregsEnv(gym.Env):
             raise _core.invalid_value(
                 "render_mode",
                 repr(render_mode),
-                "None, " + ", ".join(repr(m) for m in self.metadata["render_modes"]) + "; 'human' needs pygame",
+                "None, " + ", ".join(repr(m) for m in self.metadata["render_modes"])
+                + "; 'human' needs pygame: pip install 'colregs-gym[human]'",
             )
         if scoring:
             # The rules of the road are part of the core config: the reward's encounter tracker and the
             # final COLREGs report read the same constants.
             config = dict(config, scoring=scoring)
+        _check_keywords(config)
         self._core = _core.GymCore(build_config(config))
         cfg = self._core.config()
         self._tracks = bool(cfg["record_tracks"])

@@ -1,5 +1,6 @@
 """Dataset generation: identical bytes for identical arguments, complete records only, clear errors."""
 
+import errno
 import gzip
 import json
 import signal
@@ -39,6 +40,19 @@ def test_records_replay_and_load_back(tmp_path):
     assert r["outcome"]["collision"] == ep.collision
 
 
+def test_the_record_keeps_the_policy_as_given_and_as_resolved_and_refuses_another_schema(tmp_path):
+    p = tmp_path / "d.jsonl"
+    datasets.generate(1, p, policy="sbmpc", suite="imazu", progress=False)
+    (r,) = datasets.load(p)
+    # README: sbmpc's default preset is johansen2016.
+    assert r["schema"] == "colregs-gym/encounters-v2" and (r["policy"], r["policy_resolved"]) == ("sbmpc", "sbmpc:johansen2016")
+    assert r["outcome"]["target_min_range_m"][0] == pytest.approx(r["colregs"]["min_range_m"], abs=1e-3)  # one target
+    old = p.read_text().replace("encounters-v2", "encounters-v1")
+    (tmp_path / "old.jsonl").write_text(old)
+    with pytest.raises(cg.ParseError, match="regenerate it with this version's colregs-gym generate"):
+        datasets.load(tmp_path / "old.jsonl")
+
+
 def _interrupted_after(n):
     """A runner that simulates `n` episodes, then raises KeyboardInterrupt (as Ctrl-C would)."""
     calls = {"n": 0}
@@ -67,6 +81,46 @@ def test_an_interrupted_run_leaves_no_final_file_and_resumes_to_the_same_bytes(t
     ref = tmp_path / ("ref-" + name)
     datasets.generate(40, ref, runner=cg.simulate, threads=1, progress=False)
     assert p.read_bytes() == ref.read_bytes()
+
+
+class _FillsUp:
+    """A dataset file on a disk that fills up: after ``budget`` writes, the next one gets half its
+    text out and raises ENOSPC, and so does the last flush at close (as a full disk does)."""
+
+    def __init__(self, f, budget):
+        self.f, self.left = f, budget
+
+    def write(self, text):
+        if self.left == 0:
+            self.f.write(text[: len(text) // 2])
+            raise OSError(errno.ENOSPC, "No space left on device")
+        self.left -= 1
+        return self.f.write(text)
+
+    def close(self):
+        self.f.close()
+        if self.left == 0:
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+
+@pytest.mark.parametrize("name", ["f.jsonl", "f.jsonl.gz"])
+def test_a_full_disk_ends_the_cli_with_one_line_and_resume_gives_the_same_bytes(tmp_path, name, monkeypatch, capsys):
+    from colregs_gym.tools.cli import main
+
+    out = tmp_path / name
+    args = ["generate", "--n", "24", "--policy", "los", "--threads", "1", "--out", str(out), "--no-progress"]
+    real = datasets._open_write
+    monkeypatch.setattr(datasets, "_open_write", lambda path, compress: _FillsUp(real(path, compress), 2))
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "the disk is full" in err and f"{out}.partial" in err and "run the same command with --resume" in err
+    assert not out.exists()  # nothing under the final name
+    monkeypatch.setattr(datasets, "_open_write", real)  # space freed
+    assert main([*args, "--resume"]) == 0
+    ref = tmp_path / ("ref-" + name)
+    assert main([*args[:-2], str(ref), "--no-progress"]) == 0
+    assert out.read_bytes() == ref.read_bytes()
 
 
 def test_resume_refuses_the_records_of_another_run(tmp_path):
@@ -139,6 +193,15 @@ def test_bad_random_config_fails_before_writing(tmp_path):
         datasets.generate(2, p, policy="los", random_config={"duration_s": -5.0})
     with pytest.raises(cg.InvalidValueError, match="only with suite `random`"):
         datasets.generate(2, p, policy="los", suite="imazu", random_config={"max_targets": 2})
+    # min_targets alone above the default max_targets (3, random_defaults()): the key the user set is
+    # named, with what to do, not max_targets, which the user never set.
+    with pytest.raises(cg.InvalidValueError, match=r"`min_targets`: 9 \(allowed: at most max_targets, whose default is 3: "
+                                                   r"set max_targets too") as e:
+        datasets.generate(2, p, policy="los", random_config={"min_targets": 9})
+    assert "`max_targets`" not in str(e.value)
+    with pytest.raises(cg.InvalidValueError, match="`source.min_targets`: 9"):
+        cg.ColregsEnv(source={"type": "random", "min_targets": 9})
+    assert cg.scenarios.random(0, min_targets=3).n_targets == 3  # within the default max: as before
     assert not p.exists() and not (tmp_path / "x.jsonl.partial").exists()
 
 

@@ -12,7 +12,8 @@ from colregs_gym.tools import datasets
 
 minari = pytest.importorskip("minari")
 
-# Short random encounters: every step of a baseline is a decision (setpoint action kind, 0.1 s).
+# Short random encounters: 40 s, so 80 decisions of 0.5 s (the env's own action space) or 400 of 0.1 s
+# (a baseline's set-points).
 _SHORT = {"min_targets": 2, "max_targets": 2, "duration_s": 40.0}
 
 
@@ -49,9 +50,16 @@ def test_a_baseline_dataset_loads_and_replays(tmp_path):
     ds = minari.load_dataset("colregs/encounter-vo-v0")
     assert ds.total_episodes == 5
     assert ds.spec.env_spec.id == "colregs_gym/Encounter-v2"
-    assert ds.spec.env_spec.kwargs["action"] == {"kind": "setpoint"}
+    # By default the baseline acts in the env's own action space at its decision rate: the recovered
+    # env is the id's own (no action or decision_steps override) and what is learned from the
+    # actions runs there.
+    assert set(ds.spec.env_spec.kwargs) == {"source"}
+    assert ds.action_space == cg.ColregsEnv().action_space  # Box(-1, 1, (2,), float32)
     ep, meta, info = _replay(ds, 3)
     assert int(meta["seed"]) == 3 + 3
+    assert ep.actions.dtype == np.float32 and np.all(np.abs(ep.actions) <= 1.0)
+    # README: a decision every 0.5 s; an episode ends at the latest at the 40 s limit (80 decisions).
+    assert all(len(ds[i].actions) <= 40.0 / 0.5 for i in range(5)) and len(ep.actions) > 10
     # The infos carry every weighted reward term; they sum to the reward.
     terms = ep.infos["rewards"]
     assert set(terms) == set(cg._core.reward_term_names())
@@ -61,6 +69,23 @@ def test_a_baseline_dataset_loads_and_replays(tmp_path):
     assert json.loads(meta["colregs_report"]) == info["colregs"]
     assert meta["policy"] == "vo:thesis" and meta["outcome"] in ("goal", "collision", "time_limit")
     assert not (tmp_path / "minari" / ".colregs-gym-partial").exists()
+
+
+def test_a_baseline_can_record_its_set_points_at_every_simulation_step(tmp_path):
+    from colregs_gym.tools import minari as minari_export
+
+    minari_export.generate(1, "colregs/setpoint-vo-v0", policy="vo", suite="thesis", actions="setpoint", progress=False)
+    ds = minari.load_dataset("colregs/setpoint-vo-v0")
+    assert ds.spec.env_spec.kwargs["action"] == {"kind": "setpoint"} and ds.spec.env_spec.kwargs["decision_steps"] == 1
+    ep, meta, _ = _replay(ds, 0)
+    # The set-point form: course [rad] and speed [m/s] as float64, the native episode's length in 0.1 s steps.
+    assert ep.actions.dtype == np.float64 and np.all(ep.actions[:, 1] >= 0.0)
+    native = cg.simulate(cg.scenarios.thesis(meta["scenario_name"].removeprefix("thesis/")), "vo")
+    assert len(ep.actions) == len(native) - 1
+    with pytest.raises(cg.InvalidValueError, match="actions"):
+        minari_export.generate(1, "colregs/bad-v0", policy="vo", suite="thesis", actions="rudder", progress=False)
+    with pytest.raises(cg.InvalidValueError, match="actions"):
+        datasets.generate(1, tmp_path / "d.jsonl", policy="vo", actions="env", progress=False)
 
 
 def test_the_imazu_suite_and_a_callable_policy(tmp_path):
@@ -116,6 +141,7 @@ def test_the_cli_writes_a_dataset(tmp_path):
     assert bad.returncode == 2 and "--dataset-id" in bad.stderr
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_model_records_in_its_own_action_space(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     model = sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0)
@@ -127,3 +153,35 @@ def test_a_saved_model_records_in_its_own_action_space(tmp_path):
     assert "action" not in ds.spec.env_spec.kwargs  # the model's own (default) action space
     ep, meta, _ = _replay(ds, 1)
     assert meta["policy"] == "model:tiny" and ep.actions.shape[1] == 2 and ep.actions.dtype == np.float32
+
+
+def test_plain_torch_bc_on_a_dataset_acts_on_the_envs_id():
+    # docs/clients.md's plain-torch recipe: (observation, action) pairs from the episodes, an MLP fitted
+    # by least squares, then run on gymnasium.make("colregs_gym/Encounter-v2") as it is.
+    torch = pytest.importorskip("torch")
+    import gymnasium as gym
+
+    from colregs_gym.tools import minari as minari_export
+
+    minari_export.generate(4, "colregs/torch-bc-v0", policy="vo", random_config=_SHORT, progress=False)
+    ds = minari.load_dataset("colregs/torch-bc-v0")
+    obs = torch.as_tensor(np.concatenate([ep.observations[:-1] for ep in ds.iterate_episodes()]))
+    act = torch.as_tensor(np.concatenate([ep.actions for ep in ds.iterate_episodes()]))
+    torch.manual_seed(0)
+    net = torch.nn.Sequential(torch.nn.Linear(obs.shape[1], 64), torch.nn.Tanh(), torch.nn.Linear(64, 2), torch.nn.Tanh())
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    first = None
+    for _ in range(60):
+        loss = torch.nn.functional.mse_loss(net(obs), act)
+        first = loss.item() if first is None else first
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert loss.item() < first
+    env = gym.make("colregs_gym/Encounter-v2")
+    o, _ = env.reset(seed=0)
+    for _ in range(20):
+        with torch.no_grad():
+            a = net(torch.as_tensor(o)[None])[0].numpy()
+        assert env.action_space.contains(a)
+        o, *_ = env.step(a)

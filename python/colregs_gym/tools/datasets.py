@@ -2,14 +2,20 @@
 
 Format: JSON Lines (optionally gzip-compressed, by the ``.gz`` suffix), one record per episode::
 
-    {"schema": "colregs-gym/encounters-v1", "index": 0, "suite": "random", "seed": 0, "policy": "vo:thesis",
+    {"schema": "colregs-gym/encounters-v2", "index": 0, "suite": "random", "seed": 0,
+     "policy": "vo", "policy_resolved": "vo:thesis",
      "scenario": {... the scenario document, replayable with colregs_gym.simulate ...},
      "labels": [{"target": 0, "generated_as": "CR-GW", "situation": "CR-GW", "own_role": "give-way"}, ...],
      "sample_dt_s": 1.0,
      "t": [n], "own": [n][6], "targets": [k][n][6],          # states [x, y, psi, u, v, r], NED
      "colregs": {... the episode's COLREGs report ...},
      "outcome": {"result": "goal" | "collision" | "grounding" | "time_limit", "collision": bool, "contact": {...} | null,
-                 "min_range_m": [k], "duration_s": float}}
+                 "target_min_range_m": [k], "duration_s": float}}
+
+``policy`` is the policy as it was given (``sbmpc``, ``runs/ppo/best_model.zip``), ``policy_resolved``
+the name its episodes carry (``sbmpc:johansen2016``, ``model:best_model``); ``outcome.target_min_range_m``
+is the closest centre distance to each target, ``colregs.min_range_m`` the report's one number.
+Version 2 of the schema (v1: one ``policy``, the resolved name; ``outcome.min_range_m`` for the list).
 
 ``generated_as`` is the situation the random generator placed the target for (null for the Imazu and
 thesis suites where none was requested); ``situation`` and ``own_role`` come from the COLREGs scorer at
@@ -28,6 +34,7 @@ from __future__ import annotations
 import fnmatch
 import functools
 import gzip
+import importlib
 import io
 import json
 import math
@@ -48,12 +55,12 @@ from ..policies import Resolved, check_policy_name, resolve_policy
 from ..rules import SITUATIONS
 from ..scenarios import Scenario
 from .progress import Progress
-from .shards import spans
+from .shards import spans, write_failed
 
 __all__ = ["SCHEMA", "FORMATS", "BACKENDS", "SHARD_SIZE", "generate", "load", "iter_records", "suite_scenario", "output_format",
            "partial_path"]
 
-SCHEMA = "colregs-gym/encounters-v1"
+SCHEMA = "colregs-gym/encounters-v2"
 #: The suites a dataset runs through (:func:`colregs_gym.scenarios.suite_member`), besides the user's own.
 SUITES = ("random", "imazu", "thesis")
 
@@ -70,7 +77,7 @@ def _round(a: np.ndarray, digits: int) -> Any:
     return np.round(a, digits).tolist()
 
 
-def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) -> dict[str, Any]:
+def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float, policy: str) -> dict[str, Any]:
     """The record of one episode, trajectories at full precision as numpy arrays (Parquet keeps them
     so; JSON Lines rounds them: :func:`_json_line`)."""
     stride = max(1, int(round(sample_dt / ep.dt)))
@@ -89,7 +96,8 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
         "index": index,
         "suite": suite,
         "seed": seed + index if suite == "random" else None,
-        "policy": ep.policy,
+        "policy": policy,
+        "policy_resolved": ep.policy,
         "scenario": ep.scenario.data,
         "labels": labels,
         "sample_dt_s": float(stride * ep.dt),
@@ -101,7 +109,7 @@ def _record(ep: Episode, index: int, suite: str, seed: int, sample_dt: float) ->
             "result": ep.outcome,
             "collision": ep.collision,
             "contact": ep.contact,
-            "min_range_m": [float(x) for x in ep.min_range],
+            "target_min_range_m": [float(x) for x in ep.min_range],
             "duration_s": float(ep.t[-1]),
         },
     }
@@ -113,7 +121,7 @@ def _json_line(rec: dict[str, Any]) -> str:
     out["t"] = _round(rec["t"], 3)
     out["own"] = _round(rec["own"], 4)
     out["targets"] = _round(rec["targets"], 4) if len(rec["targets"]) else []
-    out["outcome"] = dict(rec["outcome"], min_range_m=[round(x, 3) for x in rec["outcome"]["min_range_m"]])
+    out["outcome"] = dict(rec["outcome"], target_min_range_m=[round(x, 3) for x in rec["outcome"]["target_min_range_m"]])
     return json.dumps(out, allow_nan=False) + "\n"
 
 
@@ -167,7 +175,7 @@ def _resume(partial: str, compress: bool, n: int, suite: str, seed: int) -> tupl
                 rec = json.loads(line)
             except json.JSONDecodeError:
                 break
-            want = {"index": done, "suite": suite, "seed": seed + done if suite == "random" else None}
+            want = {"schema": SCHEMA, "index": done, "suite": suite, "seed": seed + done if suite == "random" else None}
             for field, value in want.items():
                 if rec.get(field) != value:
                     raise _core.invalid_value(
@@ -255,7 +263,9 @@ class _Job:
             eps = [self.runner(s) for s in scs]
         else:
             eps = evaluate_many(scs, _resolved(self.policy), self.threads)
-        return [_record(ep, i, self.suite, self.seed, self.sample_dt) for i, ep in zip(range(start, stop), eps, strict=True)]
+        # A runner replaces the policy: its episodes' own name is then the policy as given too.
+        return [_record(ep, i, self.suite, self.seed, self.sample_dt, ep.policy if self.runner is not None else self.policy)
+                for i, ep in zip(range(start, stop), eps, strict=True)]
 
 
 def _jsonl_shard(job: _Job, start: int, stop: int) -> str:
@@ -304,6 +314,7 @@ def generate(
     address: str | None = None,
     shard_size: int = SHARD_SIZE,
     dataset_id: str | None = None,
+    actions: str | None = None,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out``: JSON Lines (``.jsonl``,
     ``.jsonl.gz``), Parquet (``.parquet``: one file; a directory: shard files), or, with
@@ -325,6 +336,9 @@ def generate(
     "duration_s": 120}``); it is checked before anything is written. ``backend="ray"`` runs shards of
     ``shard_size`` episodes as Ray tasks (:mod:`colregs_gym.tools.ray_backend`; ``address`` an existing
     cluster, ``"auto"`` or ``HOST:PORT``; none starts a local Ray), with the same output.
+    ``actions`` (Minari only): how a baseline acts through the env, ``"env"`` (default: the env's own
+    action space at its decision rate, what a learned policy acts in) or ``"setpoint"`` (its
+    set-point at every simulation step); JSON Lines and Parquet record the native episode.
     """
     fmt = output_format(out, format)
     if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
@@ -352,6 +366,9 @@ def generate(
         suite_scenario(suite, 0, seed, random_config)  # refuses a bad key or value now
     if address is not None and backend != "ray":
         raise _core.invalid_value("address", repr(address), "only with backend 'ray'")
+    if actions is not None and fmt != "minari":
+        raise _core.invalid_value("actions", repr(actions), "none with --format jsonl or parquet (their records are "
+                                  "the native episodes: states, not actions); --format minari records actions")
     if backend == "ray":
         from . import ray_backend
 
@@ -368,6 +385,7 @@ def generate(
         return minari_export.generate(
             n, dataset_id, policy=policy, suite=suite, seed=seed, random_config=random_config, own=own,
             progress=progress, resume=resume, backend=backend, address=address, shard_size=shard_size,
+            actions="env" if actions is None else actions,
         )
     assert out is not None
     job = _Job(suite, seed, policy, float(sample_dt), threads, random_config, own, runner)
@@ -402,15 +420,25 @@ def _generate_jsonl(n: int, out: str, job: _Job, progress: bool, resume: bool, b
     size = max(8, 8 * (job.threads or os.cpu_count() or 1)) if backend == "local" else shard_size
     bar = Progress(n, progress, resumed)
     done = resumed
+    failed: OSError | None = None
     try:
         for start, stop, text in _shards(_jsonl_shard, job, spans(resumed, n, size), backend, address, bar):
-            f.write(text)
+            try:
+                f.write(text)
+            except OSError as e:
+                failed = e
+                break
             done = stop
             bar.update(stop - start)
     finally:
         # Complete records stay in the .partial file whatever happened; only success renames it.
-        f.close()
+        try:
+            f.close()
+        except OSError as e:  # the buffer's last flush (a full disk): the complete records are kept
+            failed = failed or e
         bar.close()
+    if failed is not None:
+        raise write_failed(out, partial, failed) from None
     os.replace(partial, out)
     return _result(done, resumed, t0, out)
 
@@ -428,9 +456,9 @@ def _parquet_resume(partial: str, n: int, job: _Job, size: int) -> int:
         if os.path.basename(path) != parquet.shard_name(done // size) or done >= n:
             raise _core.invalid_value(f"{path}", "an unexpected shard", f"{parquet.shard_name(done // size)}, "
                                       "as in the run being resumed")
-        t = parquet.read_table(path, columns=["index", "suite", "seed"]).to_pydict()
+        t = parquet.read_table(path, columns=["schema", "index", "suite", "seed"]).to_pydict()
         stop = min(n, done + size)
-        want = {"index": list(range(done, stop)), "suite": [job.suite] * (stop - done),
+        want = {"schema": [SCHEMA] * (stop - done), "index": list(range(done, stop)), "suite": [job.suite] * (stop - done),
                 "seed": [job.seed + i if job.suite == "random" else None for i in range(done, stop)]}
         for field, value in want.items():
             if t[field] != value:
@@ -469,7 +497,10 @@ def _generate_parquet(n: int, out: str, job: _Job, progress: bool, resume: bool,
     done = resumed
     try:
         for start, stop, table in _shards(_parquet_shard, job, spans(resumed, n, size), backend, address, bar):
-            parquet.write_table(table, os.path.join(partial, parquet.shard_name(start // size)))
+            try:
+                parquet.write_table(table, os.path.join(partial, parquet.shard_name(start // size)))
+            except OSError as e:  # a shard written whole or not at all (.tmp, then renamed)
+                raise write_failed(out, partial, e) from None
             done = stop
             bar.update(stop - start)
     finally:
@@ -477,9 +508,12 @@ def _generate_parquet(n: int, out: str, job: _Job, progress: bool, resume: bool,
     if single:
         # The shards become the row groups of one file, written beside them and then renamed.
         tmp = os.path.join(partial, "all.parquet.tmp")
-        with pa.parquet.ParquetWriter(tmp, parquet.arrow_schema(), compression="zstd") as w:
-            for path in parquet.shard_paths(partial):
-                w.write_table(pa.parquet.read_table(path))
+        try:
+            with pa.parquet.ParquetWriter(tmp, parquet.arrow_schema(), compression="zstd") as w:
+                for path in parquet.shard_paths(partial):
+                    w.write_table(pa.parquet.read_table(path))
+        except OSError as e:
+            raise write_failed(out, partial, e) from None
         os.replace(tmp, final)
         shutil.rmtree(partial)
     else:
@@ -491,6 +525,12 @@ def _generate_parquet(n: int, out: str, job: _Job, progress: bool, resume: bool,
 
 def _is_parquet(path: str) -> bool:
     return path.endswith(".parquet") or os.path.isdir(path)
+
+
+def _schema_error(path: str, found: Any) -> Exception:
+    return _core.ParseError(f"could not parse {path}: record schema {found!r}, expected {SCHEMA!r} (a dataset of "
+                            "another version of colregs-gym: regenerate it with this version's colregs-gym generate; "
+                            "docs/datasets.md says what changed)")
 
 
 def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
@@ -515,7 +555,7 @@ def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
             for g in range(pf.num_row_groups):
                 for rec in parquet.to_records(pf.read_row_group(g)):
                     if rec.get("schema") != SCHEMA:
-                        raise _core.ParseError(f"could not parse {file}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
+                        raise _schema_error(file, rec.get("schema"))
                     yield rec
         return
     opener = gzip.open if path.endswith(".gz") else open
@@ -525,7 +565,7 @@ def iter_records(path: str | os.PathLike) -> Iterator[dict[str, Any]]:
                 if line.strip():
                     rec = json.loads(line)
                     if rec.get("schema") != SCHEMA:
-                        raise _core.ParseError(f"could not parse {path}: record schema {rec.get('schema')!r}, expected {SCHEMA!r}")
+                        raise _schema_error(path, rec.get("schema"))
                     yield rec
     except OSError as e:
         raise _core.io_error(path, str(e.strerror or e)) from None
@@ -555,6 +595,12 @@ def load(path: str | os.PathLike, as_: str = "records") -> Any:
     if as_ not in LOAD_AS:
         raise _core.invalid_value("as_", repr(as_), ", ".join(repr(a) for a in LOAD_AS))
     path = os.fspath(path)
+    if as_ == "pandas":
+        try:
+            importlib.import_module("pandas")  # pyarrow's to_pandas needs it
+        except ImportError:
+            raise _core.invalid_value("as_", "'pandas'", "an installed pandas: pip install 'colregs-gym[parquet]' "
+                                      "(or as_='arrow')") from None
     if as_ != "records":
         from . import parquet
 
