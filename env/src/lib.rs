@@ -14,6 +14,8 @@
 //! * [`scenario`], [`presets`], [`coastal`]: scenario documents and the built-in scenarios (coastal:
 //!   among land, and the random generator's islands).
 //! * [`world`], [`sim`], [`pilot`]: the multi-vessel world, episodes, and the steering interface.
+//! * [`sensing`]: AIS, radar and a multi-target tracker: what a ship observes of the others (not yet
+//!   wired into the world).
 
 pub mod coastal;
 pub mod collision;
@@ -33,6 +35,7 @@ pub mod render;
 pub mod reward;
 pub mod scenario;
 pub mod scoring;
+pub mod sensing;
 pub mod sim;
 pub mod vessel;
 pub mod world;

@@ -2,7 +2,7 @@
 //! the road, the reward, the gym env or the renderer; the rules import nothing from the reward, the gym
 //! env or the renderer; the renderer imports nothing from the rules, the reward or the gym env.
 
-const SIMULATION: [(&str, &str); 14] = [
+const SIMULATION: [(&str, &str); 16] = [
     ("frame.rs", include_str!("../src/frame.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
@@ -17,6 +17,11 @@ const SIMULATION: [(&str, &str); 14] = [
     ("world.rs", include_str!("../src/world.rs")),
     ("sim.rs", include_str!("../src/sim.rs")),
     ("error.rs", include_str!("../src/error.rs")),
+    ("sensing/mod.rs", include_str!("../src/sensing/mod.rs")),
+    (
+        "sensing/config.rs",
+        include_str!("../src/sensing/config.rs"),
+    ),
 ];
 
 const RULES: [(&str, &str); 7] = [
