@@ -2,7 +2,7 @@
 //! the road, the reward, the gym env or the renderer; the rules import nothing from the reward, the gym
 //! env or the renderer; the renderer imports nothing from the rules, the reward or the gym env.
 
-const SIMULATION: [(&str, &str); 16] = [
+const SIMULATION: [(&str, &str); 18] = [
     ("frame.rs", include_str!("../src/frame.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
@@ -22,6 +22,8 @@ const SIMULATION: [(&str, &str); 16] = [
         "sensing/config.rs",
         include_str!("../src/sensing/config.rs"),
     ),
+    ("sensing/ais.rs", include_str!("../src/sensing/ais.rs")),
+    ("sensing/radar.rs", include_str!("../src/sensing/radar.rs")),
 ];
 
 const RULES: [(&str, &str); 7] = [

@@ -147,7 +147,7 @@ impl<'de> Deserialize<'de> for SensorsConfig {
 /// The AIS of a target (its transmitter and the own ship's receiver), after ITU-R M.1371-5
 /// (*Technical characteristics for an automatic identification system using time division multiple
 /// access in the VHF maritime mobile band*, 2014). The reporting intervals of the position reports
-/// are the standard's (ITU-R M.1371-5 Annex 1 Tables 1 and 2); the errors are models of the
+/// are the standard's (see [`crate::sensing::ais::reporting_interval`]); the errors are models of the
 /// reported fields.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -3,9 +3,17 @@
 //!
 //! * [`config`]: [`SensorsConfig`], `"perfect"` (the default), `"ais"`, `"radar"`, `"ais+radar"` or
 //!   an object of [`AisConfig`], [`RadarConfig`], [`TrackerConfig`], each field with its source.
+//! * [`ais`]: each target's AIS transmitter: ITU-R M.1371 reporting intervals, reported fields with
+//!   their errors and rounding, dropout, latency.
+//! * [`radar`]: one scan: detection probability, range and bearing errors (IMO MSC.192(79)), land
+//!   hiding what lies behind it, Poisson false alarms; detections converted to NED with covariance.
 //!
 //! Not yet wired into the world, the pilots or the episode record.
 
+pub mod ais;
 pub mod config;
+pub mod radar;
 
+pub use ais::{reporting_interval, AisClass, AisReport, AisTransmitter};
 pub use config::{AisConfig, RadarConfig, SensorsConfig, TrackerConfig};
+pub use radar::{Detection, Radar};
