@@ -2,7 +2,7 @@
 //! the road, the reward, the gym env or the renderer; the rules import nothing from the reward, the gym
 //! env or the renderer; the renderer imports nothing from the rules, the reward or the gym env.
 
-const SIMULATION: [(&str, &str); 18] = [
+const SIMULATION: [(&str, &str); 20] = [
     ("frame.rs", include_str!("../src/frame.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
@@ -24,6 +24,14 @@ const SIMULATION: [(&str, &str); 18] = [
     ),
     ("sensing/ais.rs", include_str!("../src/sensing/ais.rs")),
     ("sensing/radar.rs", include_str!("../src/sensing/radar.rs")),
+    (
+        "sensing/assign.rs",
+        include_str!("../src/sensing/assign.rs"),
+    ),
+    (
+        "sensing/tracker.rs",
+        include_str!("../src/sensing/tracker.rs"),
+    ),
 ];
 
 const RULES: [(&str, &str); 7] = [

@@ -293,7 +293,7 @@ impl RadarConfig {
 
 /// The multi-target tracker: a Kalman filter per track on the constant-velocity model with white-noise
 /// acceleration, global-nearest-neighbour association of radar detections, AIS by identity, and
-/// M-of-N confirmation.
+/// M-of-N confirmation (see [`crate::sensing::tracker`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrackerConfig {

@@ -7,13 +7,18 @@
 //!   their errors and rounding, dropout, latency.
 //! * [`radar`]: one scan: detection probability, range and bearing errors (IMO MSC.192(79)), land
 //!   hiding what lies behind it, Poisson false alarms; detections converted to NED with covariance.
+//! * [`tracker`]: a Kalman filter per track on the constant-velocity model, AIS by identity, radar by
+//!   global nearest neighbour ([`assign`]), M-of-N confirmation, deletion.
 //!
 //! Not yet wired into the world, the pilots or the episode record.
 
 pub mod ais;
+pub mod assign;
 pub mod config;
 pub mod radar;
+pub mod tracker;
 
 pub use ais::{reporting_interval, AisClass, AisReport, AisTransmitter};
 pub use config::{AisConfig, RadarConfig, SensorsConfig, TrackerConfig};
 pub use radar::{Detection, Radar};
+pub use tracker::{Track, Tracker, RADAR_TRACK_ID_BASE};

@@ -1,0 +1,450 @@
+//! The multi-target tracker: a Kalman filter per track, AIS by identity, radar by global nearest
+//! neighbour, M-of-N confirmation and deletion.
+//!
+//! * **Model** (Bar-Shalom, Li & Kirubarajan 2001, *Estimation with Applications to Tracking and
+//!   Navigation*, ch. 6: the continuous white-noise acceleration model, discretised exactly): the state
+//!   `x = [north, east, v_north, v_east]` evolves over an interval `T` as `x' = F x + w`,
+//!   `F = [[I, T I], [0, I]]`, `w ~ N(0, Q)`, `Q = q̃ [[T³/3 I, T²/2 I], [T²/2 I, T I]]`, with `q̃`
+//!   the acceleration's power spectral density ([`TrackerConfig::process_noise`]). Because the
+//!   discretisation is exact, predicting in several short steps is the same as in one long one.
+//! * **Update**: the Kalman filter, `S = H P Hᵀ + R`, `K = P Hᵀ S⁻¹`, `x ← x + K ν`,
+//!   `P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ` (Joseph's form, which keeps `P` symmetric and positive).
+//!   A radar detection measures the position (`H = [I 0]`, `R` of the converted polar measurement,
+//!   [`super::radar::polar_to_ned`]); an AIS report the position and the velocity (`H = I₄`, the
+//!   velocity from SOG and COG by the same conversion), dead-reckoned from its measurement to its
+//!   reception over the latency `L`: `z ← F(L) z`, `R ← F(L) R F(L)ᵀ + Q(L)`.
+//! * **Association**: an AIS report updates the track of its identity (MMSI); a report of an identity
+//!   no track holds gives it to the nearest unidentified track whose gate holds the reported position
+//!   (so a radar track becomes that ship's), else starts a confirmed track. Radar detections go to the
+//!   tracks, identified or not, by the optimal global-nearest-neighbour assignment ([`super::assign`]):
+//!   a pair may be made when the squared Mahalanobis distance `d² = νᵀ S⁻¹ ν` lies inside the gate
+//!   `d² ≤ γ`, as many pairs are made as the gates allow, and among those the assignment of least
+//!   total `d² + ln |S|`, the negative log-likelihood of the pairs up to a constant (Blackman & Popoli
+//!   1999, ch. 6; the `ln |S|` term keeps a new, uncertain track from winning a detection merely
+//!   because its gate is wide). So AIS and radar update one track of the same ship.
+//! * **Initiation and confirmation**: a detection that no track takes starts a tentative track at the
+//!   detected position with zero velocity and velocity standard deviation
+//!   [`TrackerConfig::initial_velocity_std_mps`] (one-point initiation, Bar-Shalom et al. 2001 ch. 5).
+//!   It is confirmed once `M` of its first `N` scans updated it, and deleted when it cannot be any more.
+//! * **Deletion**: a track without an identity after `max_missed_scans` consecutive scans without a
+//!   detection; any track when nothing updated it for `max_coast_s`.
+//!
+//! Tracks that are confirmed are the tracker's output. A track's id is its identity when it has one,
+//! and [`RADAR_TRACK_ID_BASE`] plus a serial number otherwise.
+
+use nalgebra::{Matrix2, Matrix4, SMatrix, SVector, Vector4};
+
+use super::ais::{reported_variance, AisReport};
+use super::assign::Assignment;
+use super::config::{AisConfig, TrackerConfig, KNOT};
+use super::radar::{polar_to_ned, Detection};
+use crate::frame::Vec2;
+use crate::pilot::Observed;
+
+/// The id of the first track started without an AIS identity (far above any world's vessel index).
+pub const RADAR_TRACK_ID_BASE: usize = 1_000_000;
+
+/// The cost of a track or a detection left out of the assignment: more than any pair inside a gate
+/// costs (`d² ≤ γ ≤ 23` and `ln |S|` of any covariance met here), so the assignment makes as many
+/// pairs as the gates allow, and among those the cheapest: the gate alone decides whether a detection
+/// may belong to a track.
+const MISS_COST: f64 = 1e6;
+
+/// A 4-vector state `[north, east, v_north, v_east]` `[m, m, m/s, m/s]`.
+pub type State = Vector4<f64>;
+/// Its 4×4 covariance.
+pub type Cov4 = Matrix4<f64>;
+
+/// The transition `F(T)` of the constant-velocity model over `T` `[s]`.
+pub fn transition(dt: f64) -> Cov4 {
+    let mut f = Cov4::identity();
+    f[(0, 2)] = dt;
+    f[(1, 3)] = dt;
+    f
+}
+
+/// The process noise `Q(T) = q̃ [[T³/3 I, T²/2 I], [T²/2 I, T I]]` of the continuous white-noise
+/// acceleration model over `T` `[s]`, `q̃` `[m²/s³]` (Bar-Shalom et al. 2001, ch. 6).
+pub fn process_noise(dt: f64, q: f64) -> Cov4 {
+    let (a, b, c) = (dt * dt * dt / 3.0 * q, dt * dt / 2.0 * q, dt * q);
+    Cov4::new(
+        a, 0.0, b, 0.0, //
+        0.0, a, 0.0, b, //
+        b, 0.0, c, 0.0, //
+        0.0, b, 0.0, c,
+    )
+}
+
+/// One track.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Its id: the AIS identity when known, else [`RADAR_TRACK_ID_BASE`] plus a serial number.
+    pub id: usize,
+    /// The AIS identity (MMSI, the world id of the ship) once a report gave it.
+    pub identity: Option<usize>,
+    /// The estimate `[north, east, v_north, v_east]` `[m, m, m/s, m/s]` at `t`.
+    pub state: State,
+    /// Its covariance `[m², m²/s, m²/s²]`.
+    pub covariance: Cov4,
+    /// Time of the estimate `[s]`.
+    pub t: f64,
+    /// Time the track started `[s]`.
+    pub born: f64,
+    /// Time of its last update `[s]`.
+    pub updated: f64,
+    /// Confirmed (part of the output).
+    pub confirmed: bool,
+    /// The last reported AIS heading `[rad]`, if any.
+    pub heading: Option<f64>,
+    /// The normalised innovation squared `νᵀ S⁻¹ ν` of the last update and its dimension (2 for a
+    /// radar detection, 4 for an AIS report): for consistency checks.
+    pub nis: Option<(f64, usize)>,
+    /// Radar scans since the track started, and how many of them updated it.
+    scans: u32,
+    hits: u32,
+    /// Consecutive scans without a detection.
+    missed: u32,
+}
+
+impl Track {
+    /// Estimated NED position `[m]`.
+    pub fn position(&self) -> Vec2 {
+        Vec2::new(self.state[0], self.state[1])
+    }
+
+    /// Estimated NED velocity `[m/s]`.
+    pub fn velocity(&self) -> Vec2 {
+        Vec2::new(self.state[2], self.state[3])
+    }
+
+    /// Time since the track started `[s]`.
+    pub fn age(&self) -> f64 {
+        self.t - self.born
+    }
+
+    /// Time since its last update `[s]`.
+    pub fn since_update(&self) -> f64 {
+        self.t - self.updated
+    }
+
+    /// The track as a pilot sees a target: its id, estimated position and velocity, course and speed
+    /// from the velocity, the AIS heading when one was reported (else the course), and the hull
+    /// `length` and `beam` `[m]` given (AIS static data carries them; a radar does not measure them).
+    pub fn observed(&self, length: f64, beam: f64) -> Observed {
+        let velocity = self.velocity();
+        let speed = velocity.norm();
+        let course = velocity.y.atan2(velocity.x);
+        Observed {
+            id: self.id,
+            position: self.position(),
+            velocity,
+            heading: self.heading.unwrap_or(course),
+            course,
+            speed,
+            length,
+            beam,
+        }
+    }
+
+    /// Predicts the estimate to `t` `[s]` (nothing when `t` is not later).
+    fn predict(&mut self, t: f64, q: f64) {
+        let dt = t - self.t;
+        if dt > 0.0 {
+            let f = transition(dt);
+            self.state = f * self.state;
+            self.covariance = f * self.covariance * f.transpose() + process_noise(dt, q);
+            self.t = t;
+        }
+    }
+
+    /// The position innovation of a measurement `z` `[m]` with covariance `r`, and its `S⁻¹`.
+    fn position_innovation(&self, z: Vec2, r: &Matrix2<f64>) -> Option<(Vec2, Matrix2<f64>)> {
+        let s = self.covariance.fixed_view::<2, 2>(0, 0) + r;
+        s.try_inverse().map(|si| (z - self.position(), si))
+    }
+
+    /// The squared Mahalanobis distance of a position measurement from the track.
+    fn distance2(&self, z: Vec2, r: &Matrix2<f64>) -> Option<f64> {
+        self.position_innovation(z, r)
+            .map(|(nu, si)| (nu.transpose() * si * nu)[(0, 0)])
+            .filter(|d| d.is_finite())
+    }
+
+    /// The association cost of a position measurement inside the gate `γ`: `d² + ln |S|`.
+    fn pair_cost(&self, z: Vec2, r: &Matrix2<f64>, gate: f64) -> Option<f64> {
+        let (nu, si) = self.position_innovation(z, r)?;
+        let d2 = (nu.transpose() * si * nu)[(0, 0)];
+        // ln |S| = −ln |S⁻¹|.
+        let c = d2 - si.determinant().ln();
+        (d2 <= gate && c.is_finite()).then_some(c)
+    }
+
+    /// The Kalman update with the measurement `z = H x + v`, `v ~ N(0, r)`; returns whether it was
+    /// made (not when `S` is singular).
+    fn update<const M: usize>(
+        &mut self,
+        h: &SMatrix<f64, M, 4>,
+        z: &SVector<f64, M>,
+        r: &SMatrix<f64, M, M>,
+    ) -> bool {
+        let p = &self.covariance;
+        let s = h * p * h.transpose() + r;
+        let Some(si) = s.try_inverse() else {
+            return false;
+        };
+        let nu = z - h * self.state;
+        let k = p * h.transpose() * si;
+        let ikh = Cov4::identity() - k * h;
+        let nis = (nu.transpose() * si * nu)[(0, 0)];
+        let state = self.state + k * nu;
+        let cov = ikh * p * ikh.transpose() + k * r * k.transpose();
+        if !(nis.is_finite() && state.iter().all(|x| x.is_finite())) {
+            return false;
+        }
+        self.state = state;
+        self.covariance = 0.5 * (cov + cov.transpose());
+        self.nis = Some((nis, M));
+        self.updated = self.t;
+        true
+    }
+}
+
+/// The AIS measurement `z = [north, east, v_north, v_east]` of `report` dead-reckoned to its reception,
+/// and its covariance (see the module doc).
+pub fn ais_measurement(report: &AisReport, config: &AisConfig, q: f64) -> (State, Cov4) {
+    let var_sog = reported_variance(config.sog_std_kn * KNOT, config.sog_resolution_kn * KNOT);
+    let var_cog = reported_variance(
+        config.cog_std_deg.to_radians(),
+        config.cog_resolution_deg.to_radians(),
+    );
+    let (v, cov_v) = polar_to_ned(report.sog, report.cog, var_sog, var_cog);
+    let var_p = config.position_std_m * config.position_std_m;
+    let z = State::new(report.position.x, report.position.y, v.x, v.y);
+    let mut r = Cov4::zeros();
+    r[(0, 0)] = var_p;
+    r[(1, 1)] = var_p;
+    r.fixed_view_mut::<2, 2>(2, 2).copy_from(&cov_v);
+    let latency = report.received_t - report.measured_t;
+    if latency > 0.0 {
+        let f = transition(latency);
+        (f * z, f * r * f.transpose() + process_noise(latency, q))
+    } else {
+        (z, r)
+    }
+}
+
+/// The tracker of one observing ship.
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    config: TrackerConfig,
+    /// The gate `γ`.
+    gate: f64,
+    tracks: Vec<Track>,
+    /// Serial number of the next track started without an identity.
+    serial: usize,
+    assignment: Assignment,
+    /// Per detection: whether a track took it.
+    taken: Vec<bool>,
+}
+
+impl Tracker {
+    /// A tracker with `config` (validated by [`TrackerConfig::validate`]).
+    pub fn new(config: TrackerConfig) -> Tracker {
+        Tracker {
+            config,
+            gate: config.gate(),
+            tracks: Vec::new(),
+            serial: 0,
+            assignment: Assignment::default(),
+            taken: Vec::new(),
+        }
+    }
+
+    pub fn config(&self) -> &TrackerConfig {
+        &self.config
+    }
+
+    /// Every track, tentative ones too.
+    pub fn tracks(&self) -> &[Track] {
+        &self.tracks
+    }
+
+    /// The confirmed tracks: the output.
+    pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
+        self.tracks.iter().filter(|t| t.confirmed)
+    }
+
+    /// Forgets every track.
+    pub fn clear(&mut self) {
+        self.tracks.clear();
+        self.serial = 0;
+    }
+
+    /// Predicts every track to `t` `[s]`.
+    pub fn predict(&mut self, t: f64) {
+        let q = self.config.process_noise;
+        self.tracks.iter_mut().for_each(|k| k.predict(t, q));
+    }
+
+    /// A new track at `t` with estimate `state`, `covariance`.
+    fn start(&mut self, t: f64, state: State, covariance: Cov4, identity: Option<usize>) -> usize {
+        let id = identity.unwrap_or_else(|| {
+            self.serial += 1;
+            RADAR_TRACK_ID_BASE + self.serial - 1
+        });
+        self.tracks.push(Track {
+            id,
+            identity,
+            state,
+            covariance,
+            t,
+            born: t,
+            updated: t,
+            confirmed: identity.is_some(),
+            heading: None,
+            nis: None,
+            scans: 1,
+            hits: 1,
+            missed: 0,
+        });
+        self.tracks.len() - 1
+    }
+
+    /// Updates with one AIS report received at `report.received_t` (the tracks predicted to it).
+    pub fn update_ais(&mut self, report: &AisReport, config: &AisConfig) {
+        let t = report.received_t;
+        let (z, r) = ais_measurement(report, config, self.config.process_noise);
+        let r_pos: Matrix2<f64> = r.fixed_view::<2, 2>(0, 0).into_owned();
+        let zp = Vec2::new(z[0], z[1]);
+        let own = self
+            .tracks
+            .iter()
+            .position(|k| k.identity == Some(report.id));
+        let index = own.or_else(|| {
+            // The nearest unidentified track whose gate holds the reported position.
+            self.tracks
+                .iter()
+                .enumerate()
+                .filter(|(_, k)| k.identity.is_none())
+                .filter_map(|(i, k)| k.distance2(zp, &r_pos).map(|d| (i, d)))
+                .filter(|(_, d)| *d <= self.gate)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i)
+        });
+        let i = match index {
+            Some(i) => {
+                let k = &mut self.tracks[i];
+                k.predict(t, self.config.process_noise);
+                k.update(&SMatrix::<f64, 4, 4>::identity(), &z, &r);
+                k.identity = Some(report.id);
+                k.id = report.id;
+                k.confirmed = true;
+                i
+            }
+            None => self.start(t, z, r, Some(report.id)),
+        };
+        self.tracks[i].heading = Some(report.heading);
+    }
+
+    /// Updates with the detections of one radar scan at `t` (the tracks predicted to it): association,
+    /// updates, initiation, confirmation and deletion by missed scans.
+    pub fn update_radar(&mut self, t: f64, detections: &[Detection]) {
+        let q = self.config.process_noise;
+        self.tracks.iter_mut().for_each(|k| k.predict(t, q));
+        let tracks = &self.tracks;
+        let pairs = self
+            .assignment
+            .solve(tracks.len(), detections.len(), MISS_COST, |i, j| {
+                tracks[i].pair_cost(detections[j].position, &detections[j].covariance, self.gate)
+            });
+        self.taken.clear();
+        self.taken.resize(detections.len(), false);
+        let h = SMatrix::<f64, 2, 4>::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+        for (k, pair) in self.tracks.iter_mut().zip(pairs) {
+            k.scans = k.scans.saturating_add(1);
+            let hit = pair.is_some_and(|j| {
+                let d = &detections[j];
+                self.taken[j] = true;
+                k.update(
+                    &h,
+                    &SVector::<f64, 2>::new(d.position.x, d.position.y),
+                    &d.covariance,
+                )
+            });
+            if hit {
+                k.hits = k.hits.saturating_add(1);
+                k.missed = 0;
+            } else {
+                k.missed = k.missed.saturating_add(1);
+            }
+            if !k.confirmed && k.hits >= self.config.confirm_m {
+                k.confirmed = true;
+            }
+        }
+        let (m, n, max_missed) = (
+            self.config.confirm_m,
+            self.config.confirm_n,
+            self.config.max_missed_scans,
+        );
+        self.tracks.retain(|k| {
+            // A tentative track that can no longer reach M hits within its first N scans goes.
+            let hopeless = !k.confirmed && k.hits + n.saturating_sub(k.scans) < m;
+            let lost = k.identity.is_none() && k.missed >= max_missed;
+            !(hopeless || lost)
+        });
+        let v = self.config.initial_velocity_std_mps.powi(2);
+        for (j, d) in detections.iter().enumerate() {
+            if !self.taken[j] {
+                let mut p = Cov4::zeros();
+                p.fixed_view_mut::<2, 2>(0, 0).copy_from(&d.covariance);
+                p[(2, 2)] = v;
+                p[(3, 3)] = v;
+                let x = State::new(d.position.x, d.position.y, 0.0, 0.0);
+                let i = self.start(t, x, p, None);
+                self.tracks[i].confirmed = m <= 1;
+            }
+        }
+    }
+
+    /// Deletes every track that nothing updated for longer than `max_coast_s` before `t` `[s]`.
+    pub fn prune(&mut self, t: f64) {
+        let max = self.config.max_coast_s;
+        self.tracks.retain(|k| t - k.updated <= max);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn predicting_in_two_steps_is_predicting_in_one() {
+        // The exact discretisation composes: F(a+b) = F(b)F(a), Q(a+b) = F(b)Q(a)F(b)ᵀ + Q(b).
+        let (a, b, q) = (0.7, 1.9, 0.3);
+        let fab = transition(b) * transition(a);
+        assert!((fab - transition(a + b)).norm() < 1e-12);
+        let qab =
+            transition(b) * process_noise(a, q) * transition(b).transpose() + process_noise(b, q);
+        assert!((qab - process_noise(a + b, q)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_zero_latency_report_measures_position_and_velocity() {
+        let c = AisConfig::default();
+        let r = AisReport {
+            id: 1,
+            measured_t: 5.0,
+            received_t: 5.0,
+            position: Vec2::new(10.0, 20.0),
+            sog: 4.0,
+            cog: std::f64::consts::FRAC_PI_2,
+            heading: 0.0,
+        };
+        let (z, cov) = ais_measurement(&r, &c, 0.05);
+        assert!((z - State::new(10.0, 20.0, 0.0, 4.0)).norm() < 1e-12);
+        assert_eq!(cov[(0, 0)], 25.0);
+        // Across the course (north): (s σ_χ)², σ_χ² = 1°² + 0.1°²/12.
+        let sc = 4.0 * 4.0 * (1f64.to_radians().powi(2) + 0.1f64.to_radians().powi(2) / 12.0);
+        assert!((cov[(2, 2)] - sc).abs() < 1e-12);
+    }
+}
