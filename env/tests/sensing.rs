@@ -1,13 +1,13 @@
-//! The sensing core (issue 24, phase 1): the AIS reporting table and the radar's detection
-//! statistics. Every expected number comes from the standards cited in `env/src/sensing/` or from an
-//! analytic answer computed here.
+//! The sensing core (issue 24, phase 1): the AIS reporting table, the radar's detection statistics, the
+//! tracker's consistency and association, determinism and validation. Every expected number comes from
+//! the standards cited in `env/src/sensing/` or from an analytic answer computed here.
 
 use colregs_env::obstacle::Polygon;
 use colregs_env::sensing::ais::{reporting_interval, AisClass, AisTransmitter};
 use colregs_env::sensing::config::KNOT;
 use colregs_env::sensing::radar::Radar;
-use colregs_env::sensing::{AisConfig, RadarConfig};
-use colregs_env::{Vec2, VesselState};
+use colregs_env::sensing::{AisConfig, RadarConfig, Sensing, SensorsConfig, TrackerConfig, Truth};
+use colregs_env::{Vec2, VesselParams, VesselState};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -84,6 +84,15 @@ fn chi2_quantile(p: f64, k: f64) -> f64 {
         }
     }
     0.5 * (lo + hi)
+}
+
+/// The two-sided 95 % interval of the mean of `runs` independent chi-square(`dim`) variables
+/// (Bar-Shalom, Li & Kirubarajan 2001 §5.4.2: `runs · mean ~ χ²(runs · dim)`).
+fn mean_bounds(dim: f64, runs: f64) -> (f64, f64) {
+    (
+        chi2_quantile(0.025, dim * runs) / runs,
+        chi2_quantile(0.975, dim * runs) / runs,
+    )
 }
 
 /// The standard normal quantile 0.9995 (two-sided 99.9 %) for the binomial and Poisson bounds.
@@ -357,4 +366,338 @@ fn land_hides_a_target_behind_it_and_not_one_beside_it() {
     let n = scans as f64;
     let sd = (n * 0.8 * 0.2f64).sqrt();
     assert!((seen as f64 - 0.8 * n).abs() < Z999 * sd, "{seen}");
+}
+
+// ── the tracker through Sensing ──────────────────────────────────────────────────────────────────
+
+fn hull() -> VesselParams {
+    VesselParams::default()
+}
+
+/// A vessel state at `p` moving with NED velocity `v` (heading along it).
+fn state_at(p: Vec2, v: Vec2) -> VesselState {
+    VesselState {
+        x: p.x,
+        y: p.y,
+        psi: v.y.atan2(v.x),
+        u: v.norm(),
+        ..Default::default()
+    }
+}
+
+/// A draw of `N(0, Q(dt))` of the continuous white-noise acceleration model on one axis: the
+/// Cholesky factor of `q̃ [[T³/3, T²/2], [T²/2, T]]` times two standard normals.
+fn cwna_noise(dt: f64, q: f64, rng: &mut ChaCha8Rng) -> (f64, f64) {
+    use rand_distr::{Distribution, StandardNormal};
+    let (a, b, c) = (q * dt.powi(3) / 3.0, q * dt * dt / 2.0, q * dt);
+    let l11 = a.sqrt();
+    let l21 = b / l11;
+    let l22 = (c - l21 * l21).sqrt();
+    let (n1, n2): (f64, f64) = (StandardNormal.sample(rng), StandardNormal.sample(rng));
+    (l11 * n1, l21 * n1 + l22 * n2)
+}
+
+#[test]
+fn the_tracker_is_consistent_on_constant_velocity_targets() {
+    // Monte Carlo of targets moving by the filter's own model (white-noise acceleration of the
+    // filter's q̃), radar only with Pd = 1, no false alarms and the widest gate (so that the filter
+    // is the Kalman filter, whose gate never cuts a detection off): at every scan after the first 20,
+    // the average NEES (dim 4) and NIS (dim 2) over the runs should lie in their two-sided 95 %
+    // chi-square bounds (Bar-Shalom, Li & Kirubarajan 2001 §5.4.2) about 95 % of the time, and at
+    // the last scan.
+    let config = SensorsConfig {
+        radar: Some(RadarConfig {
+            detection_probability: 1.0,
+            false_alarms_per_scan: 0.0,
+            ..RadarConfig::default()
+        }),
+        tracker: TrackerConfig {
+            gate_probability: 0.99999,
+            ..TrackerConfig::default()
+        },
+        ..SensorsConfig::default()
+    };
+    let q = config.tracker.process_noise;
+    let (runs, dt, steps) = (100usize, 0.1, 2000usize);
+    let scans = steps / 25 + 1;
+    let mut nees = vec![0.0; scans];
+    let mut nis = vec![0.0; scans];
+    let mut counted = vec![0usize; scans];
+    for run in 0..runs {
+        let mut truth_rng = ChaCha8Rng::seed_from_u64(1000 + run as u64);
+        let mut s = Sensing::new(&config, run as u64, 0).unwrap();
+        let mut p = Vec2::new(1500.0, 300.0 * run as f64 / runs as f64);
+        let mut v = Vec2::new(-3.0, 2.0);
+        let own = VesselState::default();
+        for k in 0..=steps {
+            if k > 0 {
+                let (ex, evx) = cwna_noise(dt, q, &mut truth_rng);
+                let (ey, evy) = cwna_noise(dt, q, &mut truth_rng);
+                p += v * dt + Vec2::new(ex, ey);
+                v += Vec2::new(evx, evy);
+            }
+            let t = k as f64 * dt;
+            let targets = [Truth {
+                id: 1,
+                state: state_at(p, v),
+                ais: AisClass::None,
+            }];
+            s.step(t, &own, &targets, &[], &hull());
+            if s.detections().is_empty() {
+                continue;
+            }
+            let scan = k / 25;
+            // The target's track: the first one started.
+            let track = &s.tracks()[0];
+            assert_eq!(
+                track.id,
+                colregs_env::sensing::RADAR_TRACK_ID_BASE,
+                "run {run} step {k}"
+            );
+            let e = nalgebra::Vector4::new(
+                p.x - track.state[0],
+                p.y - track.state[1],
+                v.x - track.state[2],
+                v.y - track.state[3],
+            );
+            let pinv = track.covariance.try_inverse().unwrap();
+            nees[scan] += (e.transpose() * pinv * e)[(0, 0)];
+            if let (Some((x, 2)), true) = (track.nis, track.updated == t) {
+                nis[scan] += x;
+                counted[scan] += 1;
+            }
+        }
+    }
+    let n = runs as f64;
+    let (nees_lo, nees_hi) = mean_bounds(4.0, n);
+    let (nis_lo, nis_hi) = mean_bounds(2.0, n);
+    let mut inside = (0, 0, 0);
+    for k in 20..scans {
+        let (a, b) = (nees[k] / n, nis[k] / counted[k] as f64);
+        inside.0 += usize::from((nees_lo..=nees_hi).contains(&a));
+        inside.1 += usize::from((nis_lo..=nis_hi).contains(&b));
+        inside.2 += 1;
+    }
+    let last = scans - 1;
+    let (a, b) = (nees[last] / n, nis[last] / counted[last] as f64);
+    let (nis_lo, nis_hi) = mean_bounds(2.0, counted[last] as f64);
+    let share = (
+        inside.0 as f64 / inside.2 as f64,
+        inside.1 as f64 / inside.2 as f64,
+    );
+    let mean_nees = nees[20..].iter().sum::<f64>() / n / (scans - 20) as f64;
+    let mean_nis = nis[20..].iter().sum::<f64>() / counted[20..].iter().sum::<usize>() as f64;
+    println!(
+        "NEES: last {a:.3}, mean {mean_nees:.3}, bounds [{nees_lo:.3}, {nees_hi:.3}], inside {:.3}; \
+         NIS: last {b:.3}, mean {mean_nis:.3}, bounds [{nis_lo:.3}, {nis_hi:.3}], inside {:.3}",
+        share.0, share.1
+    );
+    assert!((nees_lo..=nees_hi).contains(&a), "NEES {a}");
+    assert!((nis_lo..=nis_hi).contains(&b), "NIS {b}");
+    // About 95 % of the scans inside their bounds; 85 % leaves room for the scans' correlation.
+    assert!(share.0 >= 0.85 && share.1 >= 0.85, "{share:?}");
+}
+
+/// Two targets crossing at right angles 1 km north of the own ship at `t = 100 s`: the track
+/// nearest each at 60 s is nearest the same one at 160 s.
+fn crossing_keeps_identities(config: &SensorsConfig, seed: u64) -> bool {
+    let mut s = Sensing::new(config, seed, 0).unwrap();
+    let meet = Vec2::new(1000.0, 0.0);
+    let (v1, v2) = (Vec2::new(0.0, 5.0), Vec2::new(5.0, 0.0));
+    let own = VesselState::default();
+    let mut before = [0usize; 2];
+    for k in 0..=1600 {
+        let t = k as f64 * 0.1;
+        let p = [meet + v1 * (t - 100.0), meet + v2 * (t - 100.0)];
+        let targets = [
+            Truth {
+                id: 1,
+                state: state_at(p[0], v1),
+                ais: AisClass::None,
+            },
+            Truth {
+                id: 2,
+                state: state_at(p[1], v2),
+                ais: AisClass::None,
+            },
+        ];
+        let seen = s.step(t, &own, &targets, &[], &hull());
+        let nearest = |q: Vec2| {
+            seen.iter()
+                .min_by(|a, b| (a.position - q).norm().total_cmp(&(b.position - q).norm()))
+                .map(|o| (o.id, (o.position - q).norm()))
+        };
+        if k == 600 || k == 1600 {
+            for i in 0..2 {
+                let Some((id, d)) = nearest(p[i]) else {
+                    return false;
+                };
+                if d > 150.0 {
+                    return false;
+                }
+                if k == 600 {
+                    before[i] = id;
+                } else if before[i] != id {
+                    return false;
+                }
+            }
+            if before[0] == before[1] {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[test]
+fn tracks_keep_their_identities_through_a_crossing_with_radar_alone() {
+    let radar = SensorsConfig::preset("radar").unwrap();
+    let kept = (0..100)
+        .filter(|&seed| crossing_keeps_identities(&radar, seed))
+        .count();
+    println!("identities kept through the crossing: {kept} of 100");
+    assert_eq!(kept, 100);
+}
+
+#[test]
+fn ais_and_radar_make_one_track_of_a_ship_under_its_identity() {
+    let both = SensorsConfig::preset("ais+radar").unwrap();
+    let mut s = Sensing::new(&both, 11, 0).unwrap();
+    let own = VesselState::default();
+    let v = Vec2::new(-4.0, 1.0);
+    let (mut radar_updates, mut ais_updates) = (0, 0);
+    for k in 0..=1200 {
+        let t = k as f64 * 0.1;
+        let p = Vec2::new(2000.0, -200.0) + v * t;
+        let targets = [Truth {
+            id: 3,
+            state: state_at(p, v),
+            ais: AisClass::A,
+        }];
+        s.step(t, &own, &targets, &[], &hull());
+        let ours = s.tracks().iter().find(|k| k.id == 3);
+        if let Some(track) = ours {
+            if (track.t - track.updated).abs() < 1e-12 {
+                match track.nis {
+                    Some((_, 2)) => radar_updates += 1,
+                    Some((_, 4)) => ais_updates += 1,
+                    _ => {}
+                }
+            }
+        }
+    }
+    let seen = s.observed();
+    assert_eq!(seen.len(), 1, "{seen:?}");
+    assert_eq!(seen[0].id, 3);
+    assert!(
+        radar_updates > 10 && ais_updates > 5,
+        "{radar_updates} {ais_updates}"
+    );
+    let p = Vec2::new(2000.0, -200.0) + v * 120.0;
+    assert!((seen[0].position - p).norm() < 30.0);
+    assert!((seen[0].velocity - v).norm() < 1.0);
+}
+
+#[test]
+fn perfect_sensing_is_the_truth() {
+    let mut s = Sensing::new(&SensorsConfig::default(), 0, 0).unwrap();
+    let st = state_at(Vec2::new(100.0, 50.0), Vec2::new(1.0, 2.0));
+    let t = [Truth {
+        id: 4,
+        state: st,
+        ais: AisClass::None,
+    }];
+    let seen = s.step(0.0, &VesselState::default(), &t, &[], &hull());
+    assert_eq!(seen, &[colregs_env::world::observed(4, &st, &hull())]);
+}
+
+#[test]
+fn a_target_or_own_ship_of_nan_gives_no_track_and_no_panic() {
+    let both = SensorsConfig::preset("ais+radar").unwrap();
+    let mut s = Sensing::new(&both, 1, 0).unwrap();
+    let nan = VesselState {
+        x: f64::NAN,
+        u: f64::NAN,
+        ..Default::default()
+    };
+    for k in 0..600 {
+        let t = k as f64 * 0.1;
+        let targets = [Truth {
+            id: 1,
+            state: nan,
+            ais: AisClass::A,
+        }];
+        let own = if k < 300 { VesselState::default() } else { nan };
+        let seen = s.step(t, &own, &targets, &[], &hull());
+        assert!(seen
+            .iter()
+            .all(|o| o.position.iter().all(|x| x.is_finite())));
+    }
+    assert!(s.tracks().iter().all(|k| k.identity.is_none()));
+}
+
+// ── determinism and validation ───────────────────────────────────────────────────────────────────
+
+/// Every track's estimate, bit for bit, over 120 s of three targets with AIS and radar.
+fn run(seed: u64) -> Vec<(usize, [u64; 4])> {
+    let both = SensorsConfig::preset("ais+radar").unwrap();
+    let mut s = Sensing::new(&both, seed, 0).unwrap();
+    let own = VesselState::default();
+    let classes = [AisClass::A, AisClass::B, AisClass::None];
+    let mut log = Vec::new();
+    for k in 0..=1200 {
+        let t = k as f64 * 0.1;
+        let targets: Vec<Truth> = (0..3)
+            .map(|i| {
+                let v = Vec2::new(-3.0, 1.0 + i as f64);
+                Truth {
+                    id: i + 1,
+                    state: state_at(Vec2::new(1500.0, 400.0 * i as f64 - 400.0) + v * t, v),
+                    ais: classes[i],
+                }
+            })
+            .collect();
+        for o in s.step(t, &own, &targets, &[], &hull()) {
+            let bits = [o.position.x, o.position.y, o.velocity.x, o.velocity.y].map(f64::to_bits);
+            log.push((o.id, bits));
+        }
+    }
+    log
+}
+
+#[test]
+fn the_same_seed_gives_the_same_tracks_bit_for_bit() {
+    let a = run(42);
+    assert!(!a.is_empty());
+    assert_eq!(a, run(42));
+    assert_ne!(a, run(43));
+}
+
+#[test]
+fn bad_fields_are_refused_by_name() {
+    let parse = |text: &str| colregs_env::error::parse_json::<SensorsConfig>("sensors", text);
+    let validate = |text: &str| {
+        let c = parse(text).unwrap();
+        Sensing::new(&c, 0, 0).unwrap_err().to_string()
+    };
+    let e = validate(r#"{"radar": {"detection_probability": 1.5}}"#);
+    assert!(
+        e.contains("sensors.radar.detection_probability") && e.contains("1.5"),
+        "{e}"
+    );
+    let e = validate(r#"{"ais": {"dropout_probability": -0.1}}"#);
+    assert!(e.contains("sensors.ais.dropout_probability"), "{e}");
+    let e = validate(r#"{"radar": {}, "tracker": {"confirm_m": 4, "confirm_n": 3}}"#);
+    assert!(
+        e.contains("sensors.tracker.confirm_m") && e.contains("1..=3"),
+        "{e}"
+    );
+    let e = validate(r#"{"radar": {"scan_period_s": 0}}"#);
+    assert!(e.contains("sensors.radar.scan_period_s"), "{e}");
+    let e = parse(r#"{"radar": {"pd": 0.9}}"#).unwrap_err().to_string();
+    assert!(e.contains("radar") && e.contains("pd"), "{e}");
+    let e = parse(r#""sonar""#).unwrap_err().to_string();
+    assert!(e.contains("sonar") && e.contains("ais+radar"), "{e}");
+    let e = parse(r#"{"tracker": {}}"#).unwrap_err().to_string();
+    assert!(e.contains("`ais` or `radar`"), "{e}");
 }

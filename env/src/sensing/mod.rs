@@ -10,7 +10,15 @@
 //! * [`tracker`]: a Kalman filter per track on the constant-velocity model, AIS by identity, radar by
 //!   global nearest neighbour ([`assign`]), M-of-N confirmation, deletion.
 //!
-//! Not yet wired into the world, the pilots or the episode record.
+//! [`Sensing`] owns all of it for one observing ship. Not yet wired into the world, the pilots or the
+//! episode record: a caller gives it the time, the own ship's state, the targets' true states with
+//! their AIS classes, and the land, at every simulation step, and reads [`Observed`]s back.
+//!
+//! **Determinism.** Every draw comes from two `ChaCha8Rng` streams of the episode seed that nothing
+//! else draws from, [`stream`]: `ChaCha8Rng::seed_from_u64(seed)` set to the stream
+//! `SENSING_STREAM + 2 · observer + k`, with `k = 0` for the AIS and `k = 1` for the radar (the
+//! world's generators use streams 0 and 1). So sensing changes no other random draw, each observer's
+//! noise is its own, and turning the radar on does not change the AIS reports.
 
 pub mod ais;
 pub mod assign;
@@ -18,7 +26,181 @@ pub mod config;
 pub mod radar;
 pub mod tracker;
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
 pub use ais::{reporting_interval, AisClass, AisReport, AisTransmitter};
 pub use config::{AisConfig, RadarConfig, SensorsConfig, TrackerConfig};
 pub use radar::{Detection, Radar};
 pub use tracker::{Track, Tracker, RADAR_TRACK_ID_BASE};
+
+use crate::error::Result;
+use crate::obstacle::Polygon;
+use crate::pilot::Observed;
+use crate::vessel::{VesselParams, VesselState};
+use crate::world::observed;
+
+/// The first random stream of sensing ("SENS" in ASCII, shifted clear of the small streams).
+pub const SENSING_STREAM: u64 = 0x5345_4E53_0000_0000;
+
+/// The generator of `seed`'s stream `SENSING_STREAM + 2 · observer + k` (`k = 0`: AIS, `1`: radar).
+pub fn stream(seed: u64, observer: u64, k: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(
+        SENSING_STREAM
+            .wrapping_add(observer.wrapping_mul(2))
+            .wrapping_add(k),
+    );
+    rng
+}
+
+/// A target as it truly is, for the sensors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Its world id (also its AIS identity, the MMSI).
+    pub id: usize,
+    /// Its true state.
+    pub state: VesselState,
+    /// The AIS it carries.
+    pub ais: AisClass,
+}
+
+/// The sensors and the tracker of one observing ship.
+#[derive(Debug, Clone)]
+pub struct Sensing {
+    config: SensorsConfig,
+    ais_rng: ChaCha8Rng,
+    radar_rng: ChaCha8Rng,
+    transmitters: Vec<AisTransmitter>,
+    radar: Option<Radar>,
+    tracker: Tracker,
+    reports: Vec<AisReport>,
+    detections: Vec<Detection>,
+    observed: Vec<Observed>,
+}
+
+impl Sensing {
+    /// The sensing of `config` (validated; errors name the field under `sensors`) for the observing
+    /// ship `observer` (its world index) in the episode of `seed`.
+    pub fn new(config: &SensorsConfig, seed: u64, observer: u64) -> Result<Sensing> {
+        config.validate("sensors")?;
+        Ok(Sensing {
+            config: *config,
+            ais_rng: stream(seed, observer, 0),
+            radar_rng: stream(seed, observer, 1),
+            transmitters: Vec::new(),
+            radar: config.radar.map(Radar::new),
+            tracker: Tracker::new(config.tracker),
+            reports: Vec::new(),
+            detections: Vec::new(),
+            observed: Vec::new(),
+        })
+    }
+
+    /// Starts again for a new episode of `seed`: no transmitter, no track, the first scan at the next
+    /// step.
+    pub fn reset(&mut self, seed: u64, observer: u64) {
+        self.ais_rng = stream(seed, observer, 0);
+        self.radar_rng = stream(seed, observer, 1);
+        self.transmitters.clear();
+        self.radar = self.config.radar.map(Radar::new);
+        self.tracker.clear();
+        self.reports.clear();
+        self.detections.clear();
+        self.observed.clear();
+    }
+
+    pub fn config(&self) -> &SensorsConfig {
+        &self.config
+    }
+
+    /// One sensing step at time `t` `[s]` (called at every simulation step, `t` increasing):
+    ///
+    /// 1. perfect sensing: every target as it is ([`crate::world::observed`]), and nothing else;
+    /// 2. the tracks are predicted to `t`;
+    /// 3. each target's AIS transmitter sends what is due; each report received by `t` updates the
+    ///    tracker;
+    /// 4. when a radar scan is due, the radar scans from the own ship over the targets and the land,
+    ///    and its detections update the tracker;
+    /// 5. tracks that nothing updated for too long are deleted;
+    /// 6. the confirmed tracks, as targets seen by a pilot, with the hull dimensions of `hull`.
+    ///
+    /// `own` is the observing ship's true state (its own position is taken as known exactly).
+    pub fn step(
+        &mut self,
+        t: f64,
+        own: &VesselState,
+        targets: &[Truth],
+        land: &[Polygon],
+        hull: &VesselParams,
+    ) -> &[Observed] {
+        self.observed.clear();
+        self.reports.clear();
+        self.detections.clear();
+        if self.config.is_perfect() {
+            let seen = targets.iter().map(|k| observed(k.id, &k.state, hull));
+            self.observed.extend(seen);
+            return &self.observed;
+        }
+        self.tracker.predict(t);
+        if let Some(ais) = &self.config.ais {
+            self.transmitters
+                .retain(|x| targets.iter().any(|k| k.id == x.id() && k.ais == x.class()));
+            for k in targets {
+                let i = match self.transmitters.iter().position(|x| x.id() == k.id) {
+                    Some(i) => i,
+                    None => {
+                        let tx = AisTransmitter::new(k.id, k.ais, &mut self.ais_rng);
+                        self.transmitters.push(tx);
+                        self.transmitters.len() - 1
+                    }
+                };
+                self.transmitters[i].poll(t, &k.state, ais, &mut self.ais_rng, &mut self.reports);
+            }
+            for r in &self.reports {
+                self.tracker.update_ais(r, ais);
+            }
+        }
+        if let Some(radar) = &mut self.radar {
+            if radar.due(t) {
+                let positions = targets.iter().map(|k| (k.id, k.state.position()));
+                let own = own.position();
+                radar.scan(
+                    own,
+                    positions,
+                    land,
+                    &mut self.radar_rng,
+                    &mut self.detections,
+                );
+                self.tracker.update_radar(t, &self.detections);
+            }
+        }
+        self.tracker.prune(t);
+        let seen = self
+            .tracker
+            .confirmed()
+            .map(|k| k.observed(hull.length, hull.beam));
+        self.observed.extend(seen);
+        &self.observed
+    }
+
+    /// The targets as last seen (what [`Sensing::step`] returned).
+    pub fn observed(&self) -> &[Observed] {
+        &self.observed
+    }
+
+    /// Every track, tentative ones too (empty under perfect sensing).
+    pub fn tracks(&self) -> &[Track] {
+        self.tracker.tracks()
+    }
+
+    /// The AIS reports received at the last step.
+    pub fn reports(&self) -> &[AisReport] {
+        &self.reports
+    }
+
+    /// The radar detections of the last step (empty when no scan fell on it).
+    pub fn detections(&self) -> &[Detection] {
+        &self.detections
+    }
+}

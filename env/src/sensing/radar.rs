@@ -120,7 +120,8 @@ impl Radar {
             // Every target in range draws the same numbers, seen or not.
             let detected = rng.gen::<f64>() < c.detection_probability;
             let (n1, n2) = (normal(rng), normal(rng));
-            if r > c.max_range_m || !detected || occluded(land, own, p) {
+            let in_range = r.is_finite() && r <= c.max_range_m;
+            if !in_range || !detected || occluded(land, own, p) {
                 continue;
             }
             let sigma_r = c.range_std_m.max(c.range_std_fraction * r);

@@ -310,10 +310,14 @@ impl Tracker {
         self.tracks.len() - 1
     }
 
-    /// Updates with one AIS report received at `report.received_t` (the tracks predicted to it).
+    /// Updates with one AIS report received at `report.received_t` (the tracks predicted to it); a
+    /// report with a non-finite field is ignored.
     pub fn update_ais(&mut self, report: &AisReport, config: &AisConfig) {
         let t = report.received_t;
         let (z, r) = ais_measurement(report, config, self.config.process_noise);
+        if !(z.iter().chain(r.iter()).all(|x| x.is_finite()) && report.heading.is_finite()) {
+            return;
+        }
         let r_pos: Matrix2<f64> = r.fixed_view::<2, 2>(0, 0).into_owned();
         let zp = Vec2::new(z[0], z[1]);
         let own = self
@@ -394,7 +398,12 @@ impl Tracker {
         });
         let v = self.config.initial_velocity_std_mps.powi(2);
         for (j, d) in detections.iter().enumerate() {
-            if !self.taken[j] {
+            let finite = d
+                .position
+                .iter()
+                .chain(d.covariance.iter())
+                .all(|x| x.is_finite());
+            if !self.taken[j] && finite {
                 let mut p = Cov4::zeros();
                 p.fixed_view_mut::<2, 2>(0, 0).copy_from(&d.covariance);
                 p[(2, 2)] = v;
