@@ -596,6 +596,21 @@ fn ais_and_radar_make_one_track_of_a_ship_under_its_identity() {
     let p = Vec2::new(2000.0, -200.0) + v * 120.0;
     assert!((seen[0].position - p).norm() < 30.0);
     assert!((seen[0].velocity - v).norm() < 1.0);
+    // The estimate behind it: started by the first AIS report or scan (within the first 10 s of a
+    // Class A at 4 kn), updated within the last scan period, its covariance positive definite.
+    let track = s.confirmed_tracks().next().unwrap();
+    assert_eq!(track.id, seen[0].id);
+    assert!(
+        track.age() > 110.0 && track.age() <= 120.0,
+        "{}",
+        track.age()
+    );
+    assert!(
+        track.since_update() < 2.5 + 1e-9,
+        "{}",
+        track.since_update()
+    );
+    assert!(track.covariance.cholesky().is_some());
 }
 
 #[test]

@@ -194,6 +194,12 @@ impl Sensing {
         self.tracker.tracks()
     }
 
+    /// The confirmed tracks, in the order of [`Sensing::observed`]: the estimates behind it (state,
+    /// 4×4 covariance, age, time since the last update).
+    pub fn confirmed_tracks(&self) -> impl Iterator<Item = &Track> {
+        self.tracker.confirmed()
+    }
+
     /// The AIS reports received at the last step.
     pub fn reports(&self) -> &[AisReport] {
         &self.reports
