@@ -275,6 +275,12 @@ fn the_radar_detects_with_its_probability_and_false_alarms_are_poisson() {
         }
     }
     let n = scans as f64;
+    println!(
+        "Pd {:.4} over {scans} scans, false alarms per scan {:.4}, inside half the radius {:.4}",
+        hits as f64 / n,
+        false_alarms as f64 / n,
+        inner as f64 / false_alarms as f64
+    );
     // Pd = 0.8 (MSC.192(79)): binomial(n, 0.8).
     let (mean, sd) = (0.8 * n, (n * 0.8 * 0.2f64).sqrt());
     assert!(
