@@ -18,6 +18,8 @@
 //! * [`agent`]: one learning agent (action map, decision step, reward state, observation), shared
 //!   by [`gym`] (the single-agent env and its batch) and [`multi`] (the fleet env and its batch);
 //!   [`batch`]: the one batch (N envs of either kind stepped in parallel into caller buffers).
+//! * [`sensing`]: AIS, radar and a multi-target tracker: what a ship observes of the others (not yet
+//!   wired into the world).
 
 pub mod agent;
 pub mod batch;
@@ -39,6 +41,7 @@ pub mod render;
 pub mod reward;
 pub mod scenario;
 pub mod scoring;
+pub mod sensing;
 pub mod sim;
 pub mod vessel;
 pub mod world;

@@ -3,7 +3,7 @@
 //! from the reward, the agent, the envs or the renderer; the renderer imports nothing from the rules,
 //! the reward, the agent or the envs; the agent and the batch, shared by both envs, use neither.
 
-const SIMULATION: [(&str, &str); 14] = [
+const SIMULATION: [(&str, &str); 20] = [
     ("frame.rs", include_str!("../src/frame.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
@@ -18,6 +18,21 @@ const SIMULATION: [(&str, &str); 14] = [
     ("world.rs", include_str!("../src/world.rs")),
     ("sim.rs", include_str!("../src/sim.rs")),
     ("error.rs", include_str!("../src/error.rs")),
+    ("sensing/mod.rs", include_str!("../src/sensing/mod.rs")),
+    (
+        "sensing/config.rs",
+        include_str!("../src/sensing/config.rs"),
+    ),
+    ("sensing/ais.rs", include_str!("../src/sensing/ais.rs")),
+    ("sensing/radar.rs", include_str!("../src/sensing/radar.rs")),
+    (
+        "sensing/assign.rs",
+        include_str!("../src/sensing/assign.rs"),
+    ),
+    (
+        "sensing/tracker.rs",
+        include_str!("../src/sensing/tracker.rs"),
+    ),
 ];
 
 const RULES: [(&str, &str); 7] = [
