@@ -40,6 +40,7 @@ HEAVY = {
     "moviepy": ("tools.video",),
     "imageio_ffmpeg": ("tools.video",),
     "pandas": ("tools.datasets", "tools.parquet"),
+    "cma": ("tools.stress",),
 }
 
 

@@ -136,14 +136,19 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
 
 def _random_config(text: str | None) -> dict | None:
     """``--random-config``: a JSON object of random generator settings, or None."""
+    return _json_object("--random-config", text)
+
+
+def _json_object(flag: str, text: str | None) -> dict | None:
+    """A flag's JSON object, or None."""
     if text is None:
         return None
     try:
         cfg = json.loads(text)
     except json.JSONDecodeError as e:
-        raise _core.invalid_value("--random-config", repr(text), f"a JSON object; {e}") from None
+        raise _core.invalid_value(flag, repr(text), f"a JSON object; {e}") from None
     if not isinstance(cfg, dict):
-        raise _core.invalid_value("--random-config", repr(text), "a JSON object")
+        raise _core.invalid_value(flag, repr(text), "a JSON object")
     return cfg
 
 
@@ -262,6 +267,27 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_stress(args: argparse.Namespace) -> int:
+    from . import stress
+
+    # Every argument is checked before any episode runs.
+    if (args.policy is None) == (args.model is None):
+        raise _core.invalid_value("--policy/--model", f"{args.policy!r}/{args.model!r}",
+                                  "one of them: a baseline name (--policy vo:thesis) or a saved model (--model M.zip)")
+    policy = args.policy if args.model is None else args.model
+    check_policy_name(policy)
+    params = _json_object("--suite-params", args.suite_params)
+    _check_out_dir(args.out)
+    result = stress.stress(policy, args.budget, args.seed, args.objective, suite_params=params,
+                           threshold=args.threshold, compare=not args.no_compare, backend=args.backend,
+                           address=args.address, threads=args.threads, progress=not args.no_progress)
+    print(stress.format_summary(result))
+    written = stress.write_outputs(result, args.out)
+    print(f"\nwrote {', '.join(written)}")
+    print(f"ran {sum(r['episodes'] for r in result['runs'].values())} episodes in {result['seconds']:.2f} s")
+    return 0
+
+
 class _Terminated(Exception):
     """SIGTERM, raised in the main thread so that a run ends as on Ctrl-C (exit code 143)."""
 
@@ -362,6 +388,29 @@ def build_parser() -> argparse.ArgumentParser:
                         "identical to an uninterrupted run)")
     g.add_argument("--no-progress", action="store_true")
     g.set_defaults(func=_cmd_generate)
+
+    t = sub.add_parser("stress", help="search the encounter space for where a policy fails (CMA-ES), and keep "
+                                      "the failures as a suite (pip install 'colregs-gym[stress]')")
+    t.add_argument("--policy", help="a baseline: los, vo, sbg (with :thesis/:improved), sbmpc, ...")
+    t.add_argument("--model", help="or a saved model: MODEL.zip, or an ensemble ENSEMBLE.json")
+    t.add_argument("--budget", type=int, required=True, help="episodes the search may run (> 0)")
+    t.add_argument("--seed", type=int, default=0, help="the search's seed (default 0)")
+    t.add_argument("--objective", default="collision",
+                   help="collision (default; failure: hull contact), closest-approach (a pass inside R_col) "
+                        "or colregs (an overall COLREGs score below --threshold)")
+    t.add_argument("--threshold", type=float, default=0.5, help="--objective colregs: a failure scores below it (default 0.5)")
+    t.add_argument("--suite-params", help="JSON object: the search space's settings, the random generator's "
+                                          '(e.g. \'{"min_targets": 2, "situations": ["HO", "CR-GW"]}\') and '
+                                          "speed_ratio (default [0.3, 1.6])")
+    t.add_argument("--out", required=True, help="output directory: failures/, distinct/, index.csv, summary.md, ...")
+    t.add_argument("--no-compare", action="store_true",
+                   help="leave out the comparison with random sampling (the generator and uniform draws) at the same budget")
+    t.add_argument("--threads", type=int, default=0, help="worker threads (default: every core)")
+    t.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="local (default) or ray: each generation's episodes as Ray tasks, the same result")
+    t.add_argument("--address", help="--backend ray: an existing cluster, auto or HOST:PORT")
+    t.add_argument("--no-progress", action="store_true")
+    t.set_defaults(func=_cmd_stress)
 
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")

@@ -1,0 +1,613 @@
+"""``colregs-gym stress``: search the encounter space for the encounters where a policy fails, and keep
+them as a suite (adaptive stress testing by falsification: CMA-ES, Hansen 2016, over the encounter
+generator's continuous parameters).
+
+The search space (:class:`SearchSpace`) is the random generator's (``docs/scenarios.md``): the own
+ship of the generator's scenario for the settings in force (start, route, speed, duration, vessel,
+controller, sea state), and 1..K targets, each set by four numbers: its course relative to the own
+heading (the whole circle), its speed as a share of the own speed (``speed_ratio``, default
+[0.3, 1.6], which covers the generator's ranges for all five situations), the desired TCPA
+(``tcpa_s``) and the signed DCPA (``dcpa_m``, the side as the generator's: positive to the right of
+the relative velocity). Each target is placed as the generator places it (both ships holding their
+velocities meet after TCPA at DCPA); its situation is what the core's two-angle classifier
+(``colregs_gym._core.classify_encounter``) says at the start, and a target whose situation is not in
+``situations``, or that starts closer than ``min_start_range_m``, makes the point infeasible (no
+episode runs). Targets hold course and speed. Every scenario is validated by the core
+(:class:`~colregs_gym.scenarios.Scenario`).
+
+The optimiser (:class:`Optimiser`) is CMA-ES (``pip install "colregs-gym[stress]"``) over the unit
+cube of those numbers, restarted when it stalls (in turn from a random mean and from the last run's
+nearest miss), with its own random stream
+(numpy's global generator, which ``cma`` draws from, is swapped in and out around every call), so the
+same seed gives the same search bit for bit. What it minimises is the episode's objective
+(:data:`OBJECTIVES`): ``collision`` and ``closest-approach`` the smallest centre distance to any
+target [m], ``colregs`` the overall COLREGs score; a failure is hull contact, a pass inside R_col
+(the scorer's :data:`colregs_gym.rules.R_COL_M`, or contact) or an overall score below
+``threshold``. A point near a failure already found (the same failing pair, every number within
+:data:`DISTINCT` of its range) is told the objective plus a penalty, so the search moves on to new
+failures instead of finding one again.
+
+``stress`` compares the search with random sampling at the same budget: the generator's own random
+suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
+failures, situation kinds and clusters are counted the same way for all three (:func:`diversity`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import json
+import math
+import os
+import time
+import warnings
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .. import _core, scenarios
+from ..episode import Episode
+from ..evaluation import evaluate, evaluate_many
+from ..metrics import bottleneck
+from ..policies import Resolved, resolve_policy
+from ..rules import R_COL_M
+from ..scenarios import Scenario
+from .progress import Progress
+
+__all__ = ["OBJECTIVES", "BACKENDS", "DISTINCT", "CLUSTER", "SearchSpace", "Optimiser", "minimise", "judge",
+           "target_params", "diversity", "stress", "write_outputs", "format_summary"]
+
+#: What a search drives toward (``--objective``).
+OBJECTIVES = ("collision", "closest-approach", "colregs")
+#: Where the episodes run.
+BACKENDS = ("local", "ray")
+#: Two failures are the same encounter when their failing pairs have the same situation and number of
+#: targets and each of the pair's four numbers (course, speed ratio, TCPA, DCPA) is within this share
+#: of its range of the other's.
+DISTINCT = 0.1
+#: Failures within this share of every range of each other (chained) form one cluster.
+CLUSTER = 0.25
+#: The search space's own setting (beside the generator's) and its default: the target speed as a
+#: share of the own speed.
+SPEED_RATIO = (0.3, 1.6)
+#: Generator settings that do not apply to the search (its targets hold course and speed; islands are
+#: placed clear of the generator's own targets, not of the search's).
+NOT_APPLICABLE = ("waypoint_share", "islands", "island_radius_m", "island_clearance_m")
+#: What a point near a failure already found is told beyond its objective (in the objective's unit),
+#: and what an infeasible point is told.
+_TABU = {"collision": 1000.0, "closest-approach": 1000.0, "colregs": 1.0}
+_INFEASIBLE = 1e6
+
+
+def _require_cma() -> Any:
+    try:
+        import cma
+    except ImportError:
+        raise _core.invalid_value("optimiser", "'cma'", "an installed cma: pip install 'colregs-gym[stress]'") from None
+    return cma
+
+
+# -- the search space ----------------------------------------------------------------------------
+
+
+def _wrap_deg(a: float) -> float:
+    """``a`` wrapped to [-180, 180) [deg]."""
+    return (a + 180.0) % 360.0 - 180.0
+
+
+def target_params(own: Mapping[str, Any], target: Mapping[str, Any]) -> dict[str, float]:
+    """A target's four numbers of the search space (module doc), read off a scenario's own ship and
+    target: ``course_deg`` relative to the own heading, ``speed_ratio``, ``tcpa_s`` and the signed
+    ``dcpa_m`` (the core's CPA of both ships at constant velocity; positive to the right of the
+    relative velocity)."""
+    po, pt = np.asarray(own["position_m"], float), np.asarray(target["position_m"], float)
+    vo, vt = _velocity(own["heading_deg"], own["speed_mps"]), _velocity(target["heading_deg"], target["speed_mps"])
+    t_cpa, d_cpa = _core.cpa(po.tolist(), vo.tolist(), pt.tolist(), vt.tolist())
+    rel = vt - vo
+    normal = np.array([-rel[1], rel[0]])
+    side = float(np.dot((pt + vt * t_cpa) - (po + vo * t_cpa), normal))
+    return {"course_deg": _wrap_deg(float(target["heading_deg"]) - float(own["heading_deg"])),
+            "speed_ratio": float(target["speed_mps"]) / float(own["speed_mps"]),
+            "tcpa_s": float(t_cpa), "dcpa_m": math.copysign(float(d_cpa), side)}
+
+
+def _velocity(heading_deg: float, speed: float) -> np.ndarray:
+    """NED velocity [m/s] of a course [deg, clockwise from north] and speed."""
+    a = math.radians(float(heading_deg))
+    return float(speed) * np.array([math.cos(a), math.sin(a)])
+
+
+@dataclass(frozen=True)
+class SearchSpace:
+    """The encounters a search draws from (module doc): ``generator`` the random generator's settings
+    in force (its defaults with the user's), ``speed_ratio`` the target speed's range as a share of the
+    own speed, ``base`` the generator's scenario whose own ship, duration and sea state every
+    encounter keeps."""
+
+    generator: dict[str, Any]
+    speed_ratio: tuple[float, float]
+    base: dict[str, Any]
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any] | None = None, seed: int = 0) -> SearchSpace:
+        """The space of ``params`` (``--suite-params``): the generator's settings (checked by the core)
+        and ``speed_ratio``; ``seed`` draws the sea state when the settings ask for a current or wind."""
+        if params is not None and not isinstance(params, Mapping):
+            raise _core.invalid_value("suite_params", repr(params), "a mapping of generator settings")
+        params = dict(params or {})
+        for key in NOT_APPLICABLE:
+            if key in params:
+                raise _core.invalid_value(f"suite_params.{key}", repr(params[key]),
+                                          "not a search setting (the search's targets hold course and speed in open "
+                                          f"sea); its settings: speed_ratio and the generator's except {', '.join(NOT_APPLICABLE)}")
+        ratio = params.pop("speed_ratio", SPEED_RATIO)
+        if (not isinstance(ratio, Sequence) or len(ratio) != 2
+                or not all(isinstance(r, int | float) and not isinstance(r, bool) for r in ratio)
+                or not 0 < ratio[0] <= ratio[1] <= 5):
+            raise _core.invalid_value("suite_params.speed_ratio", repr(ratio), "[low, high] with 0 < low <= high <= 5")
+        gen = dict(_core.random_config_defaults(), **params)
+        base = scenarios.random(seed, **params).data  # the core checks every generator setting by name
+        return cls(gen, (float(ratio[0]), float(ratio[1])), base)
+
+    @property
+    def max_targets(self) -> int:
+        return int(self.generator["max_targets"])
+
+    @property
+    def dim(self) -> int:
+        """The unit cube's dimension: the number of targets, then four numbers per target slot."""
+        return 1 + 4 * self.max_targets
+
+    def ranges(self) -> dict[str, tuple[float, float]]:
+        """Each target number's range (the signed DCPA's is ``[-max, max]``)."""
+        d = float(self.generator["dcpa_m"][1])
+        return {"course_deg": (-180.0, 180.0), "speed_ratio": self.speed_ratio,
+                "tcpa_s": (float(self.generator["tcpa_s"][0]), float(self.generator["tcpa_s"][1])), "dcpa_m": (-d, d)}
+
+    def genes(self, x: np.ndarray) -> list[dict[str, float]]:
+        """The targets a point of the unit cube sets (before placing them)."""
+        lo, hi = int(self.generator["min_targets"]), self.max_targets
+        n = lo + min(int(x[0] * (hi - lo + 1)), hi - lo)
+        own_speed = float(self.base["own_ship"]["speed_mps"])
+        (r0, r1), (t0, t1) = self.speed_ratio, self.generator["tcpa_s"]
+        d0, d1 = self.generator["dcpa_m"]
+        out = []
+        for k in range(n):
+            u = x[1 + 4 * k : 5 + 4 * k]
+            out.append({"course_deg": -180.0 + 360.0 * float(u[0]), "speed_mps": own_speed * (r0 + (r1 - r0) * float(u[1])),
+                        "tcpa_s": t0 + (t1 - t0) * float(u[2]),
+                        "dcpa_m": math.copysign(d0 + (d1 - d0) * abs(2.0 * float(u[3]) - 1.0), float(u[3]) - 0.5)})
+        return out
+
+    def decode(self, x: np.ndarray, name: str = "stress") -> tuple[Scenario | None, float]:
+        """The scenario of a point of the unit cube, or ``(None, shortfall)`` when it is infeasible (a
+        target's situation is not allowed, or it starts closer than ``min_start_range_m``: shortfall
+        the metres it lacks, 0 for a situation)."""
+        own = self.base["own_ship"]
+        po, vo = np.asarray(own["position_m"], float), _velocity(own["heading_deg"], own["speed_mps"])
+        targets = []
+        for g in self.genes(np.clip(np.asarray(x, float), 0.0, 1.0)):
+            course = float(own["heading_deg"]) + g["course_deg"]
+            vt = _velocity(course, g["speed_mps"])
+            rel = vt - vo
+            n = float(np.linalg.norm(rel))
+            if n < 1e-6:
+                return None, 0.0
+            # The generator's placement (presets::place_target): at CPA the target is dcpa to the
+            # right of the relative velocity of the own ship's position then.
+            pos = po + vo * g["tcpa_s"] + np.array([-rel[1], rel[0]]) / n * g["dcpa_m"] - vt * g["tcpa_s"]
+            short = float(self.generator["min_start_range_m"]) - float(np.linalg.norm(pos - po))
+            if short > 0:
+                return None, short
+            label = _core.classify_encounter(po.tolist(), float(own["heading_deg"]), float(own["speed_mps"]),
+                                             pos.tolist(), course, g["speed_mps"])
+            if label not in self.generator["situations"]:
+                return None, 0.0
+            targets.append({"position_m": pos.tolist(), "heading_deg": course, "speed_mps": g["speed_mps"],
+                            "behaviour": {"type": "constant"}, "label": label})
+        doc = dict(self.base, name=name, description=f"An encounter found by colregs-gym stress ({len(targets)} target(s)).",
+                   targets=targets)
+        return Scenario(doc), 0.0
+
+    def signature(self, scenario: Scenario, target: int) -> tuple[tuple[str, int], np.ndarray]:
+        """A failure's pair as the distinct count compares it: ``((situation, number of targets),
+        its four numbers as shares of their ranges)``."""
+        d = scenario.data
+        tg = d["targets"][target]
+        p = target_params(d["own_ship"], tg)
+        r = self.ranges()
+        return (str(tg.get("label") or ""), len(d["targets"])), np.array(
+            [(p[k] - lo) / (hi - lo) if hi > lo else 0.0 for k, (lo, hi) in r.items()])
+
+
+def _distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Chebyshev distance of two signatures; the course (the first number) wraps round the circle."""
+    d = np.abs(a - b)
+    d[0] = min(d[0], 1.0 - d[0])
+    return float(d.max())
+
+
+def diversity(signatures: Sequence[tuple[tuple[str, int], np.ndarray]]) -> dict[str, Any]:
+    """How diverse a run's failures are: ``distinct`` (each one farther than :data:`DISTINCT` from every
+    distinct one before it, or of another situation or number of targets: a list of flags in order),
+    ``kinds`` (the failing pairs' situations and their counts among the distinct ones) and
+    ``clusters`` (single linkage of the distinct ones at :data:`CLUSTER`)."""
+    kept: list[int] = []
+    flags = []
+    for i, (key, v) in enumerate(signatures):
+        new = all(signatures[j][0] != key or _distance(signatures[j][1], v) >= DISTINCT for j in kept)
+        flags.append(new)
+        if new:
+            kept.append(i)
+    parent = list(range(len(kept)))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for a in range(len(kept)):
+        for b in range(a):
+            sa, sb = signatures[kept[a]], signatures[kept[b]]
+            if sa[0] == sb[0] and _distance(sa[1], sb[1]) < CLUSTER:
+                parent[root(a)] = root(b)
+    kinds: dict[str, int] = {}
+    for i in kept:
+        kinds[signatures[i][0][0]] = kinds.get(signatures[i][0][0], 0) + 1
+    return {"distinct": flags, "kinds": dict(sorted(kinds.items())), "clusters": len({root(a) for a in range(len(kept))})}
+
+
+# -- the optimiser -------------------------------------------------------------------------------
+
+
+class Optimiser:
+    """CMA-ES over the unit cube ``[0, 1]^dim`` (``cma``'s bounded CMAEvolutionStrategy with its default
+    population size), restarted when ``cma`` stops or the best value has not improved for
+    ``patience`` generations: every other restart from a uniform random mean with step size
+    ``sigma0`` (exploration), the others from the best point of the last run with step size
+    ``local`` (the neighbourhood of a near miss). ``ask`` and ``tell`` as ``cma``'s; the random stream
+    is its own (seeded by ``seed``), and numpy's global generator is left as it was."""
+
+    def __init__(self, dim: int, seed: int, sigma0: float = 0.3, local: float = 0.1, patience: int = 8):
+        self._cma = _require_cma()
+        self.dim, self.sigma0, self.local, self.patience = int(dim), float(sigma0), float(local), int(patience)
+        self._rng = np.random.RandomState(seed)
+        self._seen: list[tuple[float, np.ndarray]] = []
+        self.restarts = -1
+        self._restart()
+
+    @contextlib.contextmanager
+    def _stream(self) -> Iterator[None]:
+        saved = np.random.get_state()
+        np.random.set_state(self._rng.get_state())
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # cma's notes (e.g. on flat fitness) are not errors here
+                yield
+        finally:
+            self._rng.set_state(np.random.get_state())
+            np.random.set_state(saved)
+
+    def _restart(self) -> None:
+        self.restarts += 1
+        x0, sigma = self._rng.random_sample(self.dim), self.sigma0
+        if self.restarts % 2 == 1 and self._seen:
+            x0, sigma = min(self._seen, key=lambda t: t[0])[1], self.local
+        self._seen.clear()
+        seed = int(self._rng.randint(1, 2**31 - 1))
+        with self._stream():
+            self._es = self._cma.CMAEvolutionStrategy(
+                x0, sigma, {"bounds": [0.0, 1.0], "seed": seed, "verbose": -9, "verb_log": 0, "verb_disp": 0})
+        self._best, self._stall = math.inf, 0
+
+    @property
+    def popsize(self) -> int:
+        return int(self._es.popsize)
+
+    def ask(self) -> list[np.ndarray]:
+        """The next generation's points."""
+        with self._stream():
+            return [np.asarray(x, float) for x in self._es.ask()]
+
+    def tell(self, xs: Sequence[np.ndarray], values: Sequence[float]) -> None:
+        """The values of the points :meth:`ask` gave (lower is better)."""
+        with self._stream():
+            self._es.tell(list(xs), [float(v) for v in values])
+            stop = self._es.stop()
+        self._seen.extend((float(v), np.asarray(x)) for x, v in zip(xs, values, strict=True))
+        best = min(values)
+        if best < self._best - 1e-12:
+            self._best, self._stall = best, 0
+        else:
+            self._stall += 1
+        if stop or self._stall >= self.patience:
+            self._restart()
+
+
+def minimise(f: Callable[[np.ndarray], float], dim: int, evaluations: int, seed: int = 0) -> tuple[np.ndarray, float]:
+    """The best point and value of ``f`` over the unit cube that :class:`Optimiser` finds in
+    ``evaluations`` evaluations."""
+    opt = Optimiser(dim, seed)
+    best_x, best = np.zeros(dim), math.inf
+    used = 0
+    while used < evaluations:
+        xs = opt.ask()[: evaluations - used]
+        vals = [float(f(x)) for x in xs]
+        used += len(xs)
+        for x, v in zip(xs, vals, strict=True):
+            if v < best:
+                best_x, best = x, v
+        if len(xs) == opt.popsize:
+            opt.tell(xs, vals)
+    return best_x, best
+
+
+# -- objectives ----------------------------------------------------------------------------------
+
+
+def judge(ep: Episode, objective: str, threshold: float = 0.5) -> tuple[float, bool, int]:
+    """``(value, failure, target)`` of an episode for ``objective`` (module doc): the value the search
+    minimises, whether the episode is a failure, and the failing (or closest) target's index."""
+    ranges = ep.min_range
+    closest = int(np.argmin(ranges)) if ranges.size else 0
+    d_min = float(ranges.min()) if ranges.size else math.inf
+    if objective == "colregs":
+        overall = float(ep.colregs["overall"]) if ep.colregs and ep.colregs.get("overall") is not None else 1.0
+        pair = bottleneck(ep.colregs).get("pair")
+        return overall, overall < threshold, closest if pair is None else int(pair)
+    target = int(ep.contact["target"]) if ep.collision and ep.contact else closest
+    failure = ep.collision if objective == "collision" else (ep.collision or d_min < R_COL_M)
+    return d_min, bool(failure), target
+
+
+# -- the search ----------------------------------------------------------------------------------
+
+
+def _check(policy: Any, budget: Any, seed: Any, objective: Any, threshold: Any, backend: Any, address: Any,
+           threads: Any) -> Resolved:
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget <= 0:
+        raise _core.invalid_value("budget", repr(budget), "an integer > 0 (episodes)")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31:
+        raise _core.invalid_value("seed", repr(seed), "an integer in [0, 2**31)")
+    if objective not in OBJECTIVES:
+        raise _core.unknown_name("objective", str(objective), ", ".join(OBJECTIVES))
+    if isinstance(threshold, bool) or not isinstance(threshold, int | float) or not 0 < threshold <= 1:
+        raise _core.invalid_value("threshold", repr(threshold), "a COLREGs score in (0, 1]")
+    if backend not in BACKENDS:
+        raise _core.unknown_name("backend", str(backend), ", ".join(BACKENDS))
+    if address is not None and backend != "ray":
+        raise _core.invalid_value("address", repr(address), "only with backend 'ray'")
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+        raise _core.invalid_value("threads", repr(threads), "an integer >= 0")
+    _require_cma()
+    return resolve_policy(policy)
+
+
+def _runner(r: Resolved, backend: str, address: str | None, threads: int) -> Callable[[list[Scenario]], list[Episode]]:
+    """Runs a batch of scenarios with the policy, in order (on Ray: tasks of a few scenarios each, with
+    the same episodes)."""
+    if backend == "local":
+        return lambda scs: evaluate_many(scs, r, threads=threads)
+    from . import ray_backend
+
+    ray_backend.init(address)
+    method: Any = r.scripted if r.scripted is not None else f"model:{r.name}"
+    run_one = None if r.scripted is not None else _EvaluateWith(r)
+    return lambda scs: ray_backend.benchmark_method(method, scs, run_one, lambda k: None, address)
+
+
+class _EvaluateWith:
+    """``Scenario -> Episode`` with a resolved policy (sent to Ray workers)."""
+
+    def __init__(self, r: Resolved):
+        self.r = r
+
+    def __call__(self, scenario: Scenario) -> Episode:
+        return evaluate(scenario, self.r)
+
+
+@dataclass
+class _Run:
+    """One way of drawing encounters (the search, uniform draws, the generator) and what it found."""
+
+    label: str
+    episodes: int = 0
+    values: list[float] | None = None
+    failures: list[dict[str, Any]] | None = None
+
+    def __post_init__(self) -> None:
+        self.values, self.failures = [], []
+
+
+def _record(run: _Run, ep: Episode, objective: str, threshold: float, space: SearchSpace, x: np.ndarray | None) -> tuple[float, bool, Any]:
+    value, failure, target = judge(ep, objective, threshold)
+    assert run.values is not None and run.failures is not None
+    run.episodes += 1
+    run.values.append(value)
+    sig = space.signature(ep.scenario, target) if ep.scenario.n_targets else (("", 0), np.zeros(4))
+    if failure:
+        d = ep.scenario.data
+        run.failures.append({
+            "episode": run.episodes, "scenario": ep.scenario, "value": value, "outcome": ep.outcome,
+            "collision": ep.collision, "min_range_m": float(ep.min_range.min()) if ep.min_range.size else math.inf,
+            "overall": ep.colregs.get("overall") if ep.colregs else None, "target": target, "label": sig[0][0],
+            "targets": [dict(target_params(d["own_ship"], t), label=t.get("label")) for t in d["targets"]],
+            "x": None if x is None else [float(v) for v in x], "signature": sig,
+        })
+    return value, failure, sig
+
+
+def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision", *,
+           suite_params: Mapping[str, Any] | None = None, threshold: float = 0.5, compare: bool = True,
+           backend: str = "local", address: str | None = None, threads: int = 0, progress: bool = False) -> dict[str, Any]:
+    """Searches ``budget`` episodes of the encounter space for where ``policy`` fails (module doc).
+
+    Args:
+        policy: anything :func:`colregs_gym.policies.resolve_policy` takes (a baseline name, a saved
+            model path, ...).
+        budget: episodes the search may run (infeasible points run none and do not count).
+        seed: the optimiser's seed; the generator's comparison uses seeds ``seed * budget`` onwards.
+        objective: one of :data:`OBJECTIVES`.
+        suite_params: the search space's settings (:meth:`SearchSpace.from_params`).
+        threshold: ``colregs``: a failure is an overall score below it.
+        compare: also run ``budget`` encounters of the generator and ``budget`` uniform draws.
+        backend: ``local`` or ``ray`` (the same result; ``address`` an existing cluster).
+
+    Returns ``{"policy", "objective", "seed", "budget", "space", "runs": {label: {...}}, "seconds"}``
+    where the runs are ``search`` and, with ``compare``, ``uniform`` and ``generator``, each with its
+    episodes, failures (scenario, value, outcome, targets' numbers, ...), distinct flags, kinds,
+    clusters and its best (lowest) value. Every argument is checked before any episode runs.
+    """
+    r = _check(policy, budget, seed, objective, threshold, backend, address, threads)
+    space = SearchSpace.from_params(suite_params, seed)
+    run_batch = _runner(r, backend, address, threads)
+    total = budget * (3 if compare else 1)
+    bar = Progress(total, progress)
+    t0 = time.monotonic()
+    search = _Run("search")
+    opt = Optimiser(space.dim, seed)
+    known: list[tuple[tuple[str, int], np.ndarray]] = []
+    proposals = 0
+    try:
+        while search.episodes < budget:
+            xs = opt.ask()
+            proposals += len(xs)
+            if proposals > 1000 * budget:
+                raise _core.invalid_value("suite_params", json.dumps(dict(suite_params or {})),
+                                          "settings with feasible encounters (the search found almost none)")
+            decoded = [space.decode(x, f"stress/{search.episodes}") for x in xs]
+            runs = [i for i, (sc, _) in enumerate(decoded) if sc is not None][: budget - search.episodes]
+            eps = run_batch([decoded[i][0] for i in runs]) if runs else []  # type: ignore[misc]
+            told = [_INFEASIBLE + short for _, short in decoded]
+            for i, ep in zip(runs, eps, strict=True):
+                value, failure, sig = _record(search, ep, objective, threshold, space, xs[i])
+                near = any(k[0] == sig[0] and _distance(k[1], sig[1]) < DISTINCT for k in known)
+                told[i] = value + (_TABU[objective] if near else 0.0)
+                if failure and not near:
+                    known.append(sig)
+            bar.update(len(eps), "search")
+            if search.episodes < budget:
+                opt.tell(xs, told)
+        runs_out = {"search": search}
+        if compare:
+            uniform = _Run("uniform")
+            rng = np.random.default_rng(seed)
+            while uniform.episodes < budget:
+                batch: list[tuple[np.ndarray, Scenario]] = []
+                while len(batch) < min(64, budget - uniform.episodes):
+                    x = rng.random(space.dim)
+                    drawn, _ = space.decode(x, f"uniform/{uniform.episodes + len(batch)}")
+                    if drawn is not None:
+                        batch.append((x, drawn))
+                for (x, _), ep in zip(batch, run_batch([sc for _, sc in batch]), strict=True):
+                    _record(uniform, ep, objective, threshold, space, x)
+                bar.update(len(batch), "uniform")
+            generator = _Run("generator")
+            gen_params = {k: v for k, v in dict(suite_params or {}).items() if k != "speed_ratio"}
+            for start in range(0, budget, 64):
+                scs = scenarios.suite("random", min(64, budget - start), seed * budget + start, gen_params or None)
+                for ep in run_batch(scs):
+                    _record(generator, ep, objective, threshold, space, None)
+                bar.update(len(scs), "generator")
+            runs_out |= {"uniform": uniform, "generator": generator}
+    finally:
+        bar.close()
+    out: dict[str, Any] = {"policy": r.name, "objective": objective, "seed": seed, "budget": budget,
+                           "threshold": threshold if objective == "colregs" else None,
+                           "space": {"generator": space.generator, "speed_ratio": list(space.speed_ratio)},
+                           "restarts": opt.restarts, "runs": {}}
+    for label, run in runs_out.items():
+        assert run.values is not None and run.failures is not None
+        div = diversity([f["signature"] for f in run.failures])
+        for f, flag in zip(run.failures, div["distinct"], strict=True):
+            f["distinct"] = flag
+        out["runs"][label] = {"episodes": run.episodes, "failures": run.failures,
+                              "n_failures": len(run.failures), "n_distinct": sum(div["distinct"]),
+                              "kinds": div["kinds"], "clusters": div["clusters"],
+                              "best": min(run.values) if run.values else math.nan}
+    out["seconds"] = time.monotonic() - t0
+    return out
+
+
+# -- outputs -------------------------------------------------------------------------------------
+
+
+_OBJECTIVE_UNIT = {"collision": "closest approach [m]", "closest-approach": "closest approach [m]",
+                   "colregs": "COLREGs overall"}
+
+
+def format_summary(result: Mapping[str, Any]) -> str:
+    """A Markdown table of a :func:`stress` result: per way of drawing encounters, its episodes,
+    failures, distinct failures, their situation kinds and clusters, and its best value."""
+    unit = _OBJECTIVE_UNIT[result["objective"]]
+    lines = [f"{result['policy']}, objective {result['objective']}, seed {result['seed']}, budget {result['budget']}",
+             "", f"| drawn by | episodes | failures | distinct | kinds | clusters | best {unit} |",
+             "|---|---|---|---|---|---|---|"]
+    for label, run in result["runs"].items():
+        kinds = ", ".join(f"{k} {n}" for k, n in run["kinds"].items()) or "—"
+        lines.append(f"| {label} | {run['episodes']} | {run['n_failures']} | {run['n_distinct']} | {kinds} | "
+                     f"{run['clusters']} | {run['best']:.3g} |")
+    return "\n".join(lines)
+
+
+def _json_ready(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _json_ready(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_json_ready(x) for x in v]
+    return v
+
+
+def write_outputs(result: Mapping[str, Any], out_dir: str | os.PathLike) -> list[str]:
+    """Writes the search's failures into ``out_dir``: ``failures/NNNN.json`` (every failure, a scenario
+    file: ``colregs-gym benchmark --suites OUT/failures``), ``distinct/NNNN.json`` (the distinct ones
+    alone), ``index.csv`` and ``index.json`` (each failure's file, episode, targets' numbers, failing
+    target, objective value, outcome, distinct flag), and ``summary.md`` and ``summary.json`` (the
+    comparison of every run). Returns the paths written (the folders for the scenario files)."""
+    out = os.fspath(out_dir)
+    folders = {"failures": os.path.join(out, "failures"), "distinct": os.path.join(out, "distinct")}
+    for folder in folders.values():
+        os.makedirs(folder, exist_ok=True)
+        for old in os.listdir(folder):  # a folder of an earlier run: this run's files alone
+            if old.endswith(".json"):
+                os.remove(os.path.join(folder, old))
+    rows = []
+    for i, f in enumerate(result["runs"]["search"]["failures"]):
+        name = f"{i:04d}.json"
+        sc = f["scenario"].replace(name=f"stress/{result['policy']}/{result['seed']}/{i:04d}")
+        sc.save(os.path.join(folders["failures"], name))
+        if f["distinct"]:
+            sc.save(os.path.join(folders["distinct"], name))
+        rows.append({"file": f"failures/{name}", "episode": f["episode"], "n_targets": len(f["targets"]),
+                     "target": f["target"], "label": f["label"], "value": f["value"], "outcome": f["outcome"],
+                     "collision": f["collision"], "min_range_m": f["min_range_m"], "overall": f["overall"],
+                     "distinct": f["distinct"], "targets": f["targets"], "x": f["x"]})
+    written = list(folders.values())
+    path = os.path.join(out, "index.json")
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(_json_ready({"policy": result["policy"], "objective": result["objective"], "seed": result["seed"],
+                               "failures": rows}), fh, indent=1, allow_nan=False)
+    written.append(path)
+    path = os.path.join(out, "index.csv")
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=["file", "episode", "n_targets", "target", "label", "value", "outcome",
+                                           "collision", "min_range_m", "overall", "distinct", "targets"])
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: json.dumps(v) if k == "targets" else v for k, v in row.items() if k != "x"})
+    written.append(path)
+    summary = {k: result[k] for k in ("policy", "objective", "seed", "budget", "threshold", "space", "restarts")}
+    summary["runs"] = {label: {k: v for k, v in run.items() if k != "failures"} for label, run in result["runs"].items()}
+    path = os.path.join(out, "summary.json")
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(_json_ready(summary), fh, indent=1, allow_nan=False)
+    written.append(path)
+    path = os.path.join(out, "summary.md")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(format_summary(result) + "\n")
+    written.append(path)
+    return written

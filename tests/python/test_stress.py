@@ -1,0 +1,155 @@
+"""colregs-gym stress: the optimiser finds a known optimum, the search space places targets where
+their CPA says, the failures it exports reproduce, the same seed gives the same result, and bad
+arguments are refused before any episode runs."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import colregs_gym as cg
+from colregs_gym.rules import R_COL_M
+from colregs_gym.tools import benchmark, cli
+from colregs_gym.tools import stress as st
+
+pytest.importorskip("cma")
+
+
+def test_the_optimiser_finds_a_known_optimum_and_leaves_numpy_alone():
+    target = np.array([0.2, 0.7, 0.5, 0.9, 0.1])
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    x, value = st.minimise(lambda x: float(np.sum((x - target) ** 2)), 5, 1500, seed=1)
+    assert value < 1e-6 and np.abs(x - target).max() < 1e-3
+    # A bound optimum: the corner (1, 0, 1) of the unit cube.
+    x, _ = st.minimise(lambda x: float(-x[0] + x[1] - x[2]), 3, 300, seed=2)
+    assert np.abs(x - [1, 0, 1]).max() < 1e-3
+    assert (np.random.get_state()[1] == before).all()  # the global generator as it was
+    assert (st.minimise(lambda x: float(x.sum()), 4, 50, seed=3)[0] == st.minimise(lambda x: float(x.sum()), 4, 50, seed=3)[0]).all()
+
+
+def test_targets_are_placed_where_their_cpa_says_and_labelled_by_the_core():
+    space = st.SearchSpace.from_params()
+    rng = np.random.default_rng(0)
+    placed = 0
+    for _ in range(200):
+        x = rng.random(space.dim)
+        sc, short = space.decode(x)
+        if sc is None:
+            continue
+        placed += 1
+        own = sc.data["own_ship"]
+        for g, t in zip(space.genes(x), sc.data["targets"], strict=True):
+            p = st.target_params(own, t)
+            assert p["tcpa_s"] == pytest.approx(g["tcpa_s"], abs=1e-6)
+            assert p["dcpa_m"] == pytest.approx(g["dcpa_m"], abs=1e-6)
+            assert p["speed_ratio"] == pytest.approx(g["speed_mps"] / own["speed_mps"])
+            assert math.dist(t["position_m"], own["position_m"]) >= 300  # the generator's min_start_range_m
+            assert t["label"] == cg._core.classify_encounter(own["position_m"], own["heading_deg"], own["speed_mps"],
+                                                             t["position_m"], t["heading_deg"], t["speed_mps"])
+    assert placed > 50
+
+
+def test_the_generators_own_encounters_lie_in_the_search_space():
+    # docs/scenarios.md: a TCPA in [60, 150] s and a |DCPA| in [0, 50] m, target speeds 0.3-1.6 x own.
+    for seed in range(30):
+        sc = cg.scenarios.random(seed)
+        for t in sc.data["targets"]:
+            p = st.target_params(sc.data["own_ship"], t)
+            assert 60 - 1e-6 <= p["tcpa_s"] <= 150 + 1e-6 and abs(p["dcpa_m"]) <= 50 + 1e-6
+            assert 0.3 - 1e-9 <= p["speed_ratio"] <= 1.6 + 1e-9
+
+
+@pytest.fixture(scope="module")
+def found(tmp_path_factory):
+    out = tmp_path_factory.mktemp("stress")
+    r = st.stress("vo:thesis", 150, seed=25, compare=True)
+    st.write_outputs(r, out)
+    return r, out
+
+
+def test_every_exported_failure_reproduces_with_simulate(found):
+    r, out = found
+    index = json.loads((out / "index.json").read_text())["failures"]
+    assert index and len(index) == r["runs"]["search"]["n_failures"]
+    for row in index:
+        ep = cg.simulate(cg.scenarios.load(out / row["file"]), "vo:thesis")
+        assert ep.collision and ep.outcome == row["outcome"] == "collision"
+        assert float(ep.min_range.min()) == row["min_range_m"]
+    distinct = sorted(p.name for p in (out / "distinct").iterdir())
+    assert distinct == sorted(row["file"].split("/")[1] for row in index if row["distinct"])
+    assert len(distinct) == r["runs"]["search"]["n_distinct"]
+    # A benchmark suite as it is.
+    bench = benchmark.run_benchmark([str(out / "distinct")], ["vo:thesis"], progress=False)
+    assert all(row["collision"] for row in bench["rows"]) and len(bench["rows"]) == len(distinct)
+    assert {"search", "uniform", "generator"} == set(r["runs"]) and all(v["episodes"] == 150 for v in r["runs"].values())
+
+
+def test_the_same_seed_gives_the_same_search(found, tmp_path):
+    r, out = found
+    again = st.stress("vo:thesis", 150, seed=25, compare=True)
+    st.write_outputs(again, tmp_path)
+    for name in ("index.json", "summary.md"):
+        assert (tmp_path / name).read_bytes() == (out / name).read_bytes()
+    other = st.stress("vo:thesis", 40, seed=8, compare=False)
+    assert [f["x"] for f in other["runs"]["search"]["failures"]] != [f["x"] for f in r["runs"]["search"]["failures"][:3]]
+
+
+def test_the_objectives_set_what_a_failure_is():
+    close = st.stress("los", 30, seed=1, objective="closest-approach", compare=False)["runs"]["search"]
+    assert close["n_failures"] > 0
+    for f in close["failures"]:
+        assert f["min_range_m"] < R_COL_M and f["value"] == f["min_range_m"]
+    rules = st.stress("los", 30, seed=1, objective="colregs", threshold=0.8, compare=False)["runs"]["search"]
+    assert rules["n_failures"] > 0 and all(f["overall"] < 0.8 and f["value"] == f["overall"] for f in rules["failures"])
+    hit = st.stress("los", 30, seed=1, objective="collision", compare=False)["runs"]["search"]
+    assert hit["n_failures"] > 0 and all(f["collision"] and f["outcome"] == "collision" for f in hit["failures"])
+
+
+def test_diversity_counts_distinct_failures_and_clusters():
+    a = (("HO", 1), np.array([0.5, 0.5, 0.5, 0.5]))
+    near = (("HO", 1), np.array([0.55, 0.5, 0.5, 0.5]))  # within DISTINCT of a
+    apart = (("HO", 1), np.array([0.5, 0.5, 0.5, 0.7]))  # DISTINCT away, same cluster
+    wrapped = (("HO", 1), np.array([0.98, 0.1, 0.1, 0.1]))
+    wrapped2 = (("HO", 1), np.array([0.02, 0.1, 0.1, 0.1]))  # 0.04 of the circle from the last
+    other = (("CR-GW", 1), np.array([0.5, 0.5, 0.5, 0.5]))
+    d = st.diversity([a, near, apart, wrapped, wrapped2, other])
+    assert d["distinct"] == [True, False, True, True, False, True]
+    assert d["kinds"] == {"CR-GW": 1, "HO": 3} and d["clusters"] == 3
+
+
+@pytest.mark.parametrize("kwargs, field, allowed", [
+    (dict(budget=0), "budget", "an integer > 0"),
+    (dict(budget=10, objective="nearest"), "objective", "collision, closest-approach, colregs"),
+    (dict(budget=10, seed=-1), "seed", "an integer in [0, 2**31)"),
+    (dict(budget=10, threshold=1.5), "threshold", "(0, 1]"),
+    (dict(budget=10, backend="dask"), "backend", "local, ray"),
+    (dict(budget=10, suite_params={"speed_ratio": [1.2, 0.4]}), "suite_params.speed_ratio", "low <= high"),
+    (dict(budget=10, suite_params={"islands": 2}), "suite_params.islands", "speed_ratio"),
+    (dict(budget=10, suite_params={"tcpa": [60, 90]}), "tcpa", "tcpa_s"),
+    (dict(budget=10, suite_params={"max_targets": 40}), "max_targets", "..=32"),
+])
+def test_bad_arguments_are_refused_before_any_episode(monkeypatch, kwargs, field, allowed):
+    monkeypatch.setattr(st, "evaluate_many", lambda *a, **k: pytest.fail("an episode ran"))
+    with pytest.raises(cg.ColregsError) as e:
+        st.stress("vo:thesis", **kwargs)
+    assert field in str(e.value) and allowed in str(e.value)
+
+
+def test_the_cli_writes_a_suite_and_refuses_bad_arguments(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert cli.main(["stress", "--policy", "los", "--budget", "20", "--seed", "2", "--out", str(out), "--no-compare",
+                     "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "| search | 20 |" in text and (out / "summary.md").exists() and (out / "index.csv").exists()
+    for argv, words in [
+        (["--budget", "5", "--out", str(out)], ["--policy/--model", "one of them"]),
+        (["--policy", "vo:nope", "--budget", "5", "--out", str(out)], ["policy", "vo:nope", "vo:thesis"]),
+        (["--model", str(tmp_path / "none.zip"), "--budget", "5", "--out", str(out)], ["none.zip", "no such model file"]),
+        (["--policy", "los", "--budget", "5", "--suite-params", "[1]", "--out", str(out)], ["--suite-params", "a JSON object"]),
+        (["--policy", "los", "--budget", "5", "--out", str(out / "summary.md" / "x")], ["summary.md", "not a directory"]),
+    ]:
+        assert cli.main(["stress", *argv, "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert all(w in err for w in words), err
