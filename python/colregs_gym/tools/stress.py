@@ -17,7 +17,7 @@ episode runs). Targets hold course and speed. Every scenario is validated by the
 
 The optimiser (:class:`Optimiser`) is CMA-ES (``pip install "colregs-gym[stress]"``) over the unit
 cube of those numbers, restarted when it stalls (in turn from a random mean and from the last run's
-nearest miss), with its own random stream
+nearest miss) and from every new failure (its neighbourhood holds more), with its own random stream
 (numpy's global generator, which ``cma`` draws from, is swapped in and out around every call), so the
 same seed gives the same search bit for bit. What it minimises is the episode's objective
 (:data:`OBJECTIVES`): ``collision`` and ``closest-approach`` the smallest centre distance to any
@@ -267,8 +267,9 @@ class Optimiser:
     population size), restarted when ``cma`` stops or the best value has not improved for
     ``patience`` generations: every other restart from a uniform random mean with step size
     ``sigma0`` (exploration), the others from the best point of the last run with step size
-    ``local`` (the neighbourhood of a near miss). ``ask`` and ``tell`` as ``cma``'s; the random stream
-    is its own (seeded by ``seed``), and numpy's global generator is left as it was."""
+    ``local`` (the neighbourhood of a near miss); ``tell(..., near=x)`` restarts at once from ``x``
+    with step size ``local`` (the neighbourhood of a new failure). ``ask`` and ``tell`` as ``cma``'s;
+    the random stream is its own (seeded by ``seed``), and numpy's global generator is left as it was."""
 
     def __init__(self, dim: int, seed: int, sigma0: float = 0.3, local: float = 0.1, patience: int = 8):
         self._cma = _require_cma()
@@ -290,10 +291,12 @@ class Optimiser:
             self._rng.set_state(np.random.get_state())
             np.random.set_state(saved)
 
-    def _restart(self) -> None:
+    def _restart(self, near: np.ndarray | None = None) -> None:
         self.restarts += 1
         x0, sigma = self._rng.random_sample(self.dim), self.sigma0
-        if self.restarts % 2 == 1 and self._seen:
+        if near is not None:
+            x0, sigma = np.asarray(near, float), self.local
+        elif self.restarts % 2 == 1 and self._seen:
             x0, sigma = min(self._seen, key=lambda t: t[0])[1], self.local
         self._seen.clear()
         seed = int(self._rng.randint(1, 2**31 - 1))
@@ -311,8 +314,8 @@ class Optimiser:
         with self._stream():
             return [np.asarray(x, float) for x in self._es.ask()]
 
-    def tell(self, xs: Sequence[np.ndarray], values: Sequence[float]) -> None:
-        """The values of the points :meth:`ask` gave (lower is better)."""
+    def tell(self, xs: Sequence[np.ndarray], values: Sequence[float], near: np.ndarray | None = None) -> None:
+        """The values of the points :meth:`ask` gave (lower is better); ``near``: restart from there."""
         with self._stream():
             self._es.tell(list(xs), [float(v) for v in values])
             stop = self._es.stop()
@@ -322,8 +325,8 @@ class Optimiser:
             self._best, self._stall = best, 0
         else:
             self._stall += 1
-        if stop or self._stall >= self.patience:
-            self._restart()
+        if near is not None or stop or self._stall >= self.patience:
+            self._restart(near)
 
 
 def minimise(f: Callable[[np.ndarray], float], dim: int, evaluations: int, seed: int = 0) -> tuple[np.ndarray, float]:
@@ -481,15 +484,17 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
             runs = [i for i, (sc, _) in enumerate(decoded) if sc is not None][: budget - search.episodes]
             eps = run_batch([decoded[i][0] for i in runs]) if runs else []  # type: ignore[misc]
             told = [_INFEASIBLE + short for _, short in decoded]
+            new = None
             for i, ep in zip(runs, eps, strict=True):
                 value, failure, sig = _record(search, ep, objective, threshold, space, xs[i])
                 near = any(k[0] == sig[0] and _distance(k[1], sig[1]) < DISTINCT for k in known)
                 told[i] = value + (_TABU[objective] if near else 0.0)
                 if failure and not near:
                     known.append(sig)
+                    new = xs[i]
             bar.update(len(eps), "search")
             if search.episodes < budget:
-                opt.tell(xs, told)
+                opt.tell(xs, told, near=new)  # a new failure: search its neighbourhood next
         runs_out = {"search": search}
         if compare:
             uniform = _Run("uniform")
