@@ -153,3 +153,25 @@ def test_the_cli_writes_a_suite_and_refuses_bad_arguments(tmp_path, capsys):
         assert cli.main(["stress", *argv, "--no-progress"]) == 2
         err = capsys.readouterr().err
         assert all(w in err for w in words), err
+
+
+def test_training_envs_replay_every_failure_beside_random_encounters(found):
+    import gymnasium as gym
+
+    _, out = found
+    files = sorted((out / "distinct").iterdir())
+    fns = st.training_envs(out / "distinct", random_envs=2)
+    assert len(fns) == len(files) + 2
+    for fn, path in zip(fns, files, strict=False):
+        env = fn()
+        env.reset(seed=0)
+        assert env.scenario == cg.scenarios.load(path)
+    vec = gym.vector.SyncVectorEnv(fns)
+    obs, _ = vec.reset(seed=0)
+    assert obs.shape[0] == len(files) + 2
+    vec.step(vec.action_space.sample())
+    vec.close()
+    with pytest.raises(cg.ColregsError, match="random_envs"):
+        st.training_envs(out / "distinct", random_envs=-1)
+    with pytest.raises(cg.ColregsError, match="source"):
+        st.training_envs(out / "distinct", source={"type": "random"})

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core, scenarios
+from ..env import ColregsEnv
 from ..episode import Episode
 from ..evaluation import evaluate, evaluate_many
 from ..metrics import bottleneck
@@ -57,7 +58,7 @@ from ..scenarios import Scenario
 from .progress import Progress
 
 __all__ = ["OBJECTIVES", "BACKENDS", "DISTINCT", "CLUSTER", "SearchSpace", "Optimiser", "minimise", "judge",
-           "target_params", "diversity", "stress", "write_outputs", "format_summary"]
+           "target_params", "diversity", "stress", "write_outputs", "format_summary", "training_envs"]
 
 #: What a search drives toward (``--objective``).
 OBJECTIVES = ("collision", "closest-approach", "colregs")
@@ -616,3 +617,36 @@ def write_outputs(result: Mapping[str, Any], out_dir: str | os.PathLike) -> list
         fh.write(format_summary(result) + "\n")
     written.append(path)
     return written
+
+
+# -- training on the failures --------------------------------------------------------------------
+
+
+def training_envs(folder: str | os.PathLike, random_envs: int = 0, **env_config: Any) -> list[Callable[[], ColregsEnv]]:
+    """Env factories to train on a stress run's failures: one env per scenario file of ``folder``
+    (``OUT/distinct`` or ``OUT/failures``; each env's source ``{"type": "fixed", ...}`` replays its
+    failure every episode), then ``random_envs`` envs on the random generator, all with ``env_config``
+    (the ``ColregsEnv`` keyword arguments, e.g. a model's ``observation`` settings). For
+    ``gymnasium.vector.SyncVectorEnv(fns)`` or stable-baselines3's ``DummyVecEnv(fns)``: a vector
+    env of them trains on every failure in every rollout, beside ``random_envs`` random encounters
+    (docs/benchmark.md, *Training on the failures*). Every file is validated first."""
+    if isinstance(random_envs, bool) or not isinstance(random_envs, int) or random_envs < 0:
+        raise _core.invalid_value("random_envs", repr(random_envs), "an integer >= 0")
+    found = scenarios.load_folder(folder)
+    if found is None:
+        raise _core.invalid_value("folder", repr(os.fspath(folder)), "a directory of scenario .json files (a stress run's distinct/ or failures/)")
+    if "source" in env_config:
+        raise _core.invalid_value("env_config.source", repr(env_config["source"]), "none: the failures are the sources")
+    fns: list[Callable[[], ColregsEnv]] = [
+        _Make(dict(env_config, source={"type": "fixed", "scenario": sc})) for sc in found]
+    return fns + [_Make(dict(env_config))] * random_envs
+
+
+class _Make:
+    """A picklable ``() -> ColregsEnv`` (SubprocVecEnv sends it to its workers)."""
+
+    def __init__(self, config: dict[str, Any]):
+        self.config = config
+
+    def __call__(self) -> ColregsEnv:
+        return ColregsEnv(**self.config)
