@@ -84,6 +84,9 @@ def test_every_exported_failure_reproduces_with_simulate(found):
     bench = benchmark.run_benchmark([str(out / "distinct")], ["vo:thesis"], progress=False)
     assert all(row["collision"] for row in bench["rows"]) and len(bench["rows"]) == len(distinct)
     assert {"search", "uniform", "generator"} == set(r["runs"]) and all(v["episodes"] == 150 for v in r["runs"].values())
+    for label, run in r["runs"].items():  # each run's closest encounter, as a scenario file
+        ep = cg.simulate(cg.scenarios.load(out / "best" / f"{label}.json"), "vo:thesis")
+        assert float(ep.min_range.min()) == run["best"]
 
 
 def test_the_same_seed_gives_the_same_search(found, tmp_path):

@@ -420,6 +420,7 @@ class _Run:
     episodes: int = 0
     values: list[float] | None = None
     failures: list[dict[str, Any]] | None = None
+    best: Scenario | None = None
 
     def __post_init__(self) -> None:
         self.values, self.failures = [], []
@@ -429,6 +430,8 @@ def _record(run: _Run, ep: Episode, objective: str, threshold: float, space: Sea
     value, failure, target = judge(ep, objective, threshold)
     assert run.values is not None and run.failures is not None
     run.episodes += 1
+    if not run.values or value < min(run.values):
+        run.best = ep.scenario
     run.values.append(value)
     sig = space.signature(ep.scenario, target) if ep.scenario.n_targets else (("", 0), np.zeros(4))
     if failure:
@@ -532,7 +535,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
         out["runs"][label] = {"episodes": run.episodes, "failures": run.failures,
                               "n_failures": len(run.failures), "n_distinct": sum(div["distinct"]),
                               "kinds": div["kinds"], "clusters": div["clusters"],
-                              "best": min(run.values) if run.values else math.nan}
+                              "best": min(run.values) if run.values else math.nan, "best_scenario": run.best}
     out["seconds"] = time.monotonic() - t0
     return out
 
@@ -573,9 +576,10 @@ def write_outputs(result: Mapping[str, Any], out_dir: str | os.PathLike) -> list
     file: ``colregs-gym benchmark --suites OUT/failures``), ``distinct/NNNN.json`` (the distinct ones
     alone), ``index.csv`` and ``index.json`` (each failure's file, episode, targets' numbers, failing
     target, objective value, outcome, distinct flag), and ``summary.md`` and ``summary.json`` (the
-    comparison of every run). Returns the paths written (the folders for the scenario files)."""
+    comparison of every run), and ``best/LABEL.json``: each run's encounter of the lowest objective
+    value (a scenario file). Returns the paths written (the folders for the scenario files)."""
     out = os.fspath(out_dir)
-    folders = {"failures": os.path.join(out, "failures"), "distinct": os.path.join(out, "distinct")}
+    folders = {k: os.path.join(out, k) for k in ("failures", "distinct", "best")}
     for folder in folders.values():
         os.makedirs(folder, exist_ok=True)
         for old in os.listdir(folder):  # a folder of an earlier run: this run's files alone
@@ -592,6 +596,9 @@ def write_outputs(result: Mapping[str, Any], out_dir: str | os.PathLike) -> list
                      "target": f["target"], "label": f["label"], "value": f["value"], "outcome": f["outcome"],
                      "collision": f["collision"], "min_range_m": f["min_range_m"], "overall": f["overall"],
                      "distinct": f["distinct"], "targets": f["targets"], "x": f["x"]})
+    for label, run in result["runs"].items():
+        if run["best_scenario"] is not None:
+            run["best_scenario"].save(os.path.join(folders["best"], f"{label}.json"))
     written = list(folders.values())
     path = os.path.join(out, "index.json")
     with open(path, "w", encoding="utf-8") as fh:
@@ -607,7 +614,8 @@ def write_outputs(result: Mapping[str, Any], out_dir: str | os.PathLike) -> list
             w.writerow({k: json.dumps(v) if k == "targets" else v for k, v in row.items() if k != "x"})
     written.append(path)
     summary = {k: result[k] for k in ("policy", "objective", "seed", "budget", "threshold", "space", "restarts")}
-    summary["runs"] = {label: {k: v for k, v in run.items() if k != "failures"} for label, run in result["runs"].items()}
+    summary["runs"] = {label: {k: v for k, v in run.items() if k not in ("failures", "best_scenario")}
+                       for label, run in result["runs"].items()}
     path = os.path.join(out, "summary.json")
     with open(path, "w", encoding="utf-8") as fh:
         json.dump(_json_ready(summary), fh, indent=1, allow_nan=False)
