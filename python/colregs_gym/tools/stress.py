@@ -42,7 +42,7 @@ import os
 import time
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -418,21 +418,16 @@ class _Run:
 
     label: str
     episodes: int = 0
-    values: list[float] | None = None
-    failures: list[dict[str, Any]] | None = None
+    failures: list[dict[str, Any]] = field(default_factory=list)
     best: Scenario | None = None
-
-    def __post_init__(self) -> None:
-        self.values, self.failures = [], []
+    best_value: float = math.nan
 
 
 def _record(run: _Run, ep: Episode, objective: str, threshold: float, space: SearchSpace, x: np.ndarray | None) -> tuple[float, bool, Any]:
     value, failure, target = judge(ep, objective, threshold)
-    assert run.values is not None and run.failures is not None
     run.episodes += 1
-    if not run.values or value < min(run.values):
-        run.best = ep.scenario
-    run.values.append(value)
+    if run.best is None or value < run.best_value:
+        run.best, run.best_value = ep.scenario, value
     sig = space.signature(ep.scenario, target) if ep.scenario.n_targets else (("", 0), np.zeros(4))
     if failure:
         d = ep.scenario.data
@@ -528,14 +523,13 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
                            "space": {"generator": space.generator, "speed_ratio": list(space.speed_ratio)},
                            "restarts": opt.restarts, "runs": {}}
     for label, run in runs_out.items():
-        assert run.values is not None and run.failures is not None
         div = diversity([f["signature"] for f in run.failures])
         for f, flag in zip(run.failures, div["distinct"], strict=True):
             f["distinct"] = flag
         out["runs"][label] = {"episodes": run.episodes, "failures": run.failures,
                               "n_failures": len(run.failures), "n_distinct": sum(div["distinct"]),
                               "kinds": div["kinds"], "clusters": div["clusters"],
-                              "best": min(run.values) if run.values else math.nan, "best_scenario": run.best}
+                              "best": run.best_value, "best_scenario": run.best}
     out["seconds"] = time.monotonic() - t0
     return out
 
