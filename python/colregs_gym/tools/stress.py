@@ -17,15 +17,17 @@ episode runs). Targets hold course and speed. Every scenario is validated by the
 
 The optimiser (:class:`Optimiser`) is CMA-ES (``pip install "colregs-gym[stress]"``) over the unit
 cube of those numbers, restarted when it stalls (in turn from a random mean and from the last run's
-nearest miss) and from every new failure (its neighbourhood holds more), with its own random stream
+nearest miss) and, for ``collision`` and ``colregs``, from every new failure (its neighbourhood
+holds more), with its own random stream
 (numpy's global generator, which ``cma`` draws from, is swapped in and out around every call), so the
 same seed gives the same search bit for bit. What it minimises is the episode's objective
 (:data:`OBJECTIVES`): ``collision`` and ``closest-approach`` the smallest centre distance to any
 target [m], ``colregs`` the overall COLREGs score; a failure is hull contact, a pass inside R_col
 (the scorer's :data:`colregs_gym.rules.R_COL_M`, or contact) or an overall score below
-``threshold``. A point near a failure already found (the same failing pair, every number within
-:data:`DISTINCT` of its range) is told the objective plus a penalty, so the search moves on to new
-failures instead of finding one again.
+``threshold``. For ``collision`` and ``colregs`` a point near a failure already found (the same
+failing pair, every number within :data:`DISTINCT` of its range) is told the objective plus a
+penalty, so the search moves on to new failures instead of finding one again; ``closest-approach``
+drives the closest approach as low as it goes, without that penalty.
 
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
@@ -77,8 +79,9 @@ SPEED_RATIO = (0.3, 1.6)
 #: placed clear of the generator's own targets, not of the search's).
 NOT_APPLICABLE = ("waypoint_share", "islands", "island_radius_m", "island_clearance_m")
 #: What a point near a failure already found is told beyond its objective (in the objective's unit),
-#: and what an infeasible point is told.
-_TABU = {"collision": 1000.0, "closest-approach": 1000.0, "colregs": 1.0}
+#: and what an infeasible point is told. ``closest-approach`` has none: it drives the closest approach
+#: as low as it goes (refining a failure is welcome there), where the others look for new failures.
+_TABU = {"collision": 1000.0, "closest-approach": 0.0, "colregs": 1.0}
 _INFEASIBLE = 1e6
 
 
@@ -490,7 +493,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
                 told[i] = value + (_TABU[objective] if near else 0.0)
                 if failure and not near:
                     known.append(sig)
-                    new = xs[i]
+                    new = xs[i] if _TABU[objective] else None
             bar.update(len(eps), "search")
             if search.episodes < budget:
                 opt.tell(xs, told, near=new)  # a new failure: search its neighbourhood next
