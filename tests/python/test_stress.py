@@ -178,3 +178,18 @@ def test_training_envs_replay_every_failure_beside_random_encounters(found):
         st.training_envs(out / "distinct", random_envs=-1)
     with pytest.raises(cg.ColregsError, match="source"):
         st.training_envs(out / "distinct", source={"type": "random"})
+
+
+def test_a_saved_models_failures_reproduce_with_evaluate(tmp_path):
+    sb3 = pytest.importorskip("stable_baselines3")
+    path = tmp_path / "tiny.zip"
+    sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0).save(path)
+    short = {"duration_s": 45, "tcpa_s": [25, 35], "min_start_range_m": 100}  # short episodes
+    r = st.stress(str(path), 6, seed=0, objective="closest-approach", compare=False, suite_params=short)
+    assert r["policy"] == "model:tiny" and r["runs"]["search"]["episodes"] == 6
+    st.write_outputs(r, tmp_path / "out")
+    failures = r["runs"]["search"]["failures"]
+    assert failures  # an untrained policy passes close
+    for i, f in enumerate(failures):
+        ep = cg.evaluate(cg.scenarios.load(tmp_path / "out" / "failures" / f"{i:04d}.json"), str(path))
+        assert ep.outcome == f["outcome"] and float(ep.min_range.min()) == f["min_range_m"]
