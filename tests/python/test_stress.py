@@ -180,6 +180,7 @@ def test_training_envs_replay_every_failure_beside_random_encounters(found):
         st.training_envs(out / "distinct", source={"type": "random"})
 
 
+@pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_models_failures_reproduce_with_evaluate(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     path = tmp_path / "tiny.zip"
