@@ -42,6 +42,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n-random", type=int, default=50)
     ap.add_argument("--no-env", action="store_true", help="skip the runs through the Gymnasium env")
+    ap.add_argument("--only-models", action="store_true", help="with --models: skip the scripted methods")
     ap.add_argument("--models", action="store_true",
                     help="also the shipped PPO model, bare and behind the SB-MPC shield, and the shipped ensemble "
                          "(needs the train extra)")
@@ -50,7 +51,7 @@ def main() -> int:
         "imazu": [cg.scenarios.imazu(c) for c in range(1, 23)],
         "random": [cg.scenarios.random(s) for s in range(args.n_random)],
     }
-    for method in METHODS:
+    for method in () if args.only_models else METHODS:
         for suite, scs in suites.items():
             engines = ("native",) if args.no_env else ("native", "env")
             for engine in engines:
@@ -64,7 +65,9 @@ def main() -> int:
         with warnings.catch_warnings():  # the old path works before and after the package's redesign
             warnings.simplefilter("ignore", DeprecationWarning)
             from colregs_gym.shield import Shielded
-        ppo = "training/models/ppo-encounter-v2/best_model.zip"
+        # The shipped models in the safe format (best_model.json); before issue 28 they were SB3 zips
+        # (best_model.zip), whose lines these reproduce.
+        ppo = "training/models/ppo-encounter-v2/best_model.json"
         models = {"ppo": lambda: ppo, "ppo+shield": lambda: Shielded(ppo, fallback="sbmpc"),
                   "bc-ensemble": lambda: "training/models/bc-ensemble/ensemble.json"}
         for label, make in models.items():

@@ -55,9 +55,14 @@ for env_id in cg.ENV_IDS:
 model = sb3.PPO("MlpPolicy", ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=2, seed=0), n_steps=32, batch_size=32,
                 n_epochs=1, device="cpu", seed=0)
 model.learn(64)
-model.save("tiny.zip")
-ep = cg.evaluate(cg.scenarios.imazu(5), "tiny.zip")
-assert ep.policy == "model:tiny" and ep.colregs is not None
+import json, pathlib
+from colregs_gym.agents.models import save_model
+model.save("tiny.zip")  # SB3's format (trusted only), trained on raw observations as its config.json says
+pathlib.Path("config.json").write_text(json.dumps({"vecnormalize": {"norm_obs": False}}))
+save_model("tiny.json", model, None, {})  # the safe format
+eps = [cg.evaluate(cg.scenarios.imazu(5), "tiny.json"), cg.evaluate(cg.scenarios.imazu(5), "tiny.zip", trusted=True)]
+assert all(ep.policy == "model:tiny" and ep.colregs is not None for ep in eps)
+assert (eps[0].own == eps[1].own).all()
 print(f"oldest-supported SB3 smoke test passed (stable-baselines3 {sb3.__version__}, gymnasium {gym.__version__})")
 PYEOF
 )

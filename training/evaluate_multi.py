@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Evaluate shared multi-agent policies against all-baseline traffic on the same fleets.
 
-    python training/evaluate_multi.py --model runs/multi/best_model.zip --ships 4 8 16 --seeds 0 20
-    python training/evaluate_multi.py --model runs/multi/best_model.zip --imazu
-    python training/evaluate_multi.py --models runs/multi-s*/best_model.zip --ships 4 8 16 --imazu --out results/multi
+    python training/evaluate_multi.py --model runs/multi/best_model.json --ships 4 8 16 --seeds 0 20
+    python training/evaluate_multi.py --model runs/multi/best_model.json --imazu
+    python training/evaluate_multi.py --models runs/multi-s*/best_model.json --ships 4 8 16 --imazu --out results/multi
 
 Every ship of each episode is steered by the method: the trained policy (every ship an agent, one
 shared policy), or a baseline (every ship that pilot: ``vo``, ``sbg``, ``sbmpc``). The fleets are the

@@ -186,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+", help="training output folders (one per seed)")
     ap.add_argument("--out", required=True)
-    ap.add_argument("--model-file", default="best_model.zip")
+    ap.add_argument("--model-file", default="best_model.json")
     ap.add_argument("--baselines", default="vo:thesis,vo:improved,sbg:thesis,sbg:improved")
     ap.add_argument("--suites", default=",".join(SUITE_NAMES))
     ap.add_argument("--n-random", type=int, default=200)

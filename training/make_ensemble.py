@@ -7,9 +7,10 @@ generator and ``training/evaluate_seeds.py`` load like a model.
     colregs-gym benchmark --model runs/bc-ens0/ensemble.json
     python training/evaluate_seeds.py runs/bc-ens0 runs/bc-ens1 ... --model-file ensemble.json --out ...
 
-Each member is a training output folder (its ``best_model.zip`` by default) or a model file. With
-``--copy`` the members' files (the model, its VecNormalize statistics, its config.json) are copied
-under ``OUT/member-K/`` so the folder stands alone (how ``training/models/`` ships one).
+Each member is a training output folder (its ``best_model.json`` by default) or a model file, in the
+safe format (an SB3 zip is refused: ``colregs-gym convert-model`` converts one you trust). With
+``--copy`` the members' files (``NAME.json``, ``NAME.safetensors``, ``config.json``) are copied under
+``OUT/member-K/`` so the folder stands alone (how ``training/models/`` ships one).
 """
 
 from __future__ import annotations
@@ -22,9 +23,9 @@ import sys
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("members", nargs="+", help="training output folders or model .zip files")
+    ap.add_argument("members", nargs="+", help="training output folders or model files NAME.json")
     ap.add_argument("--out", required=True, help="the ensemble's folder (its manifest: OUT/ensemble.json)")
-    ap.add_argument("--model-file", default="best_model.zip", help="the model in each member folder")
+    ap.add_argument("--model-file", default="best_model.json", help="the model in each member folder")
     ap.add_argument("--copy", action="store_true", help="copy the members' files into OUT/member-K/")
     args = ap.parse_args(argv)
 
@@ -38,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
             os.makedirs(dst, exist_ok=True)
             stem = os.path.splitext(os.path.basename(p))[0]
             src = os.path.dirname(os.path.abspath(p))
-            for name in (os.path.basename(p), f"{stem}_vecnormalize.pkl", "config.json"):
+            for name in (f"{stem}.json", f"{stem}.safetensors", "config.json"):
                 if os.path.exists(os.path.join(src, name)):
                     shutil.copy2(os.path.join(src, name), os.path.join(dst, name))
             copied.append(os.path.join(dst, os.path.basename(p)))

@@ -12,9 +12,12 @@ With ``multiagent = true`` one shared policy is trained for every agent of the m
 
 Writes into ``--out``: ``config.json`` (the resolved config), TensorBoard logs (``tb/``, when
 tensorboard is installed), checkpoints (``checkpoints/``), the evaluation history on the Imazu suite
-(``eval.csv``), the training progress (``progress.csv`` under the log folder), the best model by that evaluation (``best_model.zip`` + ``best_model_vecnormalize.pkl``)
-and the final one (``final_model.zip`` + ``final_model_vecnormalize.pkl``). Evaluate or benchmark a
-saved model with ``colregs-gym benchmark --model runs/ppo/best_model.zip``.
+(``eval.csv``), the training progress (``progress.csv`` under the log folder), the best model by that
+evaluation and the final one, each twice: in the safe format (``best_model.json`` +
+``best_model.safetensors``: it cannot run code, share and evaluate this one) and as SB3 saves it
+(``best_model.zip`` + ``best_model_vecnormalize.pkl``: pickles, to continue training; they load only
+with ``trusted=True``, docs/security.md). Evaluate or benchmark a saved model with
+``colregs-gym benchmark --model runs/ppo/best_model.json``.
 """
 
 from __future__ import annotations
@@ -60,6 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from colregs_gym.adapters.sb3 import ColregsVecEnv
+    from colregs_gym.agents.models import ObsStats, save_model
     from colregs_gym.evaluation import run_episode
     from colregs_gym.metrics import episode_metrics, validation_row
 
@@ -98,6 +102,13 @@ def main(argv: list[str] | None = None) -> int:
         tb = None
         print("train.py: tensorboard not installed, no TensorBoard logs", file=sys.stderr)
 
+    def save(m: Any, vnorm: VecNormalize, name: str) -> None:
+        """``name.json`` + ``name.safetensors`` (the safe format, to share and evaluate), and
+        ``name.zip`` + ``name_vecnormalize.pkl`` (SB3's, to continue training: pickles, trusted only)."""
+        save_model(os.path.join(args.out, f"{name}.json"), m, ObsStats.of(vnorm), {**cfg, "env_config": full})
+        m.save(os.path.join(args.out, name))
+        vnorm.save(os.path.join(args.out, f"{name}_vecnormalize.pkl"))
+
     algo = cfg["algo"]
     hp = dict(cfg[algo])
     net_arch = hp.pop("net_arch")
@@ -113,8 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         if algo != "ppo" or cfg["multiagent"]:
             raise SystemExit("train.py: `pretrain` is for single-agent PPO only (set pretrain.episodes = 0)")
         demos = warm_start(model, venv, cfg, args.out, quiet=args.quiet)
-        model.save(os.path.join(args.out, "pretrained_model"))
-        venv.save(os.path.join(args.out, "pretrained_model_vecnormalize.pkl"))
+        save(model, venv, "pretrained_model")
     formats = (["stdout"] if not args.quiet else []) + ["csv"] + (["tensorboard"] if tb else [])
     model.set_logger(configure(os.path.join(args.out, "logs") if tb is None else tb, formats))
 
@@ -185,8 +195,7 @@ def main(argv: list[str] | None = None) -> int:
             key = (-row["collision_rate"], row["colregs_overall"] + row["arrival_rate"])
             if key > self.best:
                 self.best = key
-                self.model.save(os.path.join(args.out, "best_model"))
-                vnorm.save(os.path.join(args.out, "best_model_vecnormalize.pkl"))
+                save(self.model, vnorm, "best_model")
             if not args.quiet:
                 print(f"[eval @ {row['timesteps']}] " + ", ".join(f"{k}={v:.3f}" for k, v in row.items() if k != "timesteps"), flush=True)
 
@@ -242,8 +251,7 @@ def main(argv: list[str] | None = None) -> int:
     ])
     t0 = time.monotonic()
     model.learn(total_timesteps=int(cfg["total_timesteps"]), callback=callbacks, progress_bar=False)
-    model.save(os.path.join(args.out, "final_model"))
-    venv.save(os.path.join(args.out, "final_model_vecnormalize.pkl"))
+    save(model, venv, "final_model")
     print(f"trained {cfg['total_timesteps']} steps in {time.monotonic() - t0:.0f} s; outputs in {args.out}")
     return 0
 

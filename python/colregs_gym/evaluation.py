@@ -69,6 +69,7 @@ def evaluate(
     env_config: Mapping[str, Any] | None = None,
     scoring: Mapping[str, Any] | None = None,
     deterministic: bool = True,
+    trusted: bool = False,
 ) -> Episode:
     """Runs ``policy`` on ``scenario`` and returns its :class:`~colregs_gym.episode.Episode` with the
     COLREGs report.
@@ -90,11 +91,13 @@ def evaluate(
             record is always kept at every simulation step.
         scoring: overrides of the COLREGs scoring constants.
         deterministic: a model's deterministic action (``model.predict(..., deterministic=...)``).
+        trusted: a saved model given by path may be an SB3 zip with pickled statistics, which run
+            any code in them when loaded; without it only the safe format loads (docs/security.md).
     """
     if engine not in ENGINES:
         raise _core.invalid_value("engine", repr(engine), ", ".join(ENGINES))
     sc = resolve(scenario, seed)
-    return _run(sc, resolve_policy(policy, env_config, deterministic), seed, engine, scoring)
+    return _run(sc, resolve_policy(policy, env_config, deterministic, trusted), seed, engine, scoring)
 
 
 def evaluate_many(
@@ -104,11 +107,12 @@ def evaluate_many(
     *,
     env_config: Mapping[str, Any] | None = None,
     scoring: Mapping[str, Any] | None = None,
+    trusted: bool = False,
 ) -> list[Episode]:
     """:func:`evaluate` over many scenarios, in input order. Baselines run natively in parallel over
     ``threads`` cores (0: every core; results do not depend on it); models and callables run one
-    after the other through the env."""
-    r = resolve_policy(policy, env_config)
+    after the other through the env; ``trusted`` as for :func:`evaluate`."""
+    r = resolve_policy(policy, env_config, trusted=trusted)
     if r.scripted is not None:
         return simulate_many(list(scenarios), r.scripted, threads=threads, scoring=scoring)
     return [_run(resolve(s), r, 0, "auto", scoring) for s in scenarios]
@@ -121,14 +125,14 @@ def run_episode(act: Actor, scenario: Scenario,
     return _env_episode(resolve(scenario), act, dict(env_config or {}), policy_name, 0, None)
 
 
-def model_runner(path: str, deterministic: bool = True, shield: Mapping[str, Any] | None = None
-                 ) -> Callable[[Scenario], Episode]:
-    """A callable ``Scenario -> Episode`` that evaluates a saved SB3 model (see :func:`evaluate`);
+def model_runner(path: str, deterministic: bool = True, shield: Mapping[str, Any] | None = None,
+                 trusted: bool = False) -> Callable[[Scenario], Episode]:
+    """A callable ``Scenario -> Episode`` that evaluates a saved model (see :func:`evaluate`);
     ``shield``: the keyword arguments of :class:`colregs_gym.agents.shield.Shielded` (``fallback``,
-    ``dcpa_m``, ``tcpa_s``) to evaluate it behind a shield."""
+    ``dcpa_m``, ``tcpa_s``) to evaluate it behind a shield; ``trusted``: as for :func:`evaluate`."""
     from .agents.models import ModelPolicy
 
-    policy: Any = ModelPolicy.load(path, deterministic)
+    policy: Any = ModelPolicy.load(path, deterministic, trusted)
     if shield is not None:
         from .agents.shield import Shielded
 

@@ -11,9 +11,9 @@ passed                                runs as
 ``"vo:improved"``, :class:`Policy`    a scripted baseline: natively (``simulate``), or through
 a :class:`~colregs_gym.baselines.     the env with the ``setpoint`` action kind and one decision
 Baseline` object                      per simulation step (its set-point passed as it is)
-``"PATH.zip"``, ``"model:PATH"``,     a saved SB3 model with its observation statistics and its
-a path object, a :class:`~colregs_    own env config (:class:`~colregs_gym.agents.models.ModelPolicy`)
-gym.agents.models.ModelPolicy`
+``"NAME.json"``, ``"model:PATH"``,    a saved model with its observation statistics and its own
+a path object, a :class:`~colregs_    env config (:class:`~colregs_gym.agents.models.ModelPolicy`):
+gym.agents.models.ModelPolicy`        the safe format; an SB3 ``"PATH.zip"`` with trusted=True only
 ``"ENSEMBLE.json"``                   an ensemble of saved models (``EnsemblePolicy``)
 a loaded SB3 model (``predict``)      a model without statistics, with the given env config
 an episode policy: ``start_episode``,  itself, with its ``env_config`` and ``name`` (a
@@ -120,9 +120,12 @@ def _is_episode_policy(policy: Any) -> bool:
             and isinstance(getattr(policy, "env_config", None), Mapping) and isinstance(getattr(policy, "name", None), str))
 
 
-def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, deterministic: bool = True) -> Resolved:
+def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, deterministic: bool = True,
+                   trusted: bool = False) -> Resolved:
     """The :class:`Resolved` form of ``policy`` (module doc). ``env_config`` replaces the env config a
-    saved model brings; ``deterministic``: a loaded model's deterministic action."""
+    saved model brings; ``deterministic``: a loaded model's deterministic action; ``trusted``: a
+    saved model given by path may be an SB3 zip with pickled statistics, which run code when loaded
+    (otherwise only the safe format loads, docs/security.md)."""
     if isinstance(policy, Resolved):
         return policy
     if isinstance(policy, str) and not is_model_path(policy):
@@ -147,7 +150,7 @@ def resolve_policy(policy: Any, env_config: Mapping[str, Any] | None = None, det
         cfg = dict(sh.env_config if env_config is None else env_config)
         return Resolved("episode", sh.name, cfg, None, sh, start_sh, sh.end_episode)
     if is_model_path(policy):
-        policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"), deterministic)
+        policy = ModelPolicy.load(os.fspath(policy).removeprefix("model:"), deterministic, trusted)
     elif not isinstance(policy, ModelPolicy) and hasattr(policy, "predict") and not callable(policy):
         policy = ModelPolicy(policy, None, env_config, "model", deterministic)
     if isinstance(policy, ModelPolicy):

@@ -125,10 +125,12 @@ def test_a_directory_is_not_a_plot_file(tmp_path, capsys, no_simulation):
 
 def test_a_saved_model_in_compare_plot_and_video(tmp_path, capsys):
     sb3 = pytest.importorskip("stable_baselines3")
-    # An untrained model saved as training/train.py saves one (no config.json: the env's defaults).
+    from colregs_gym.agents.models import save_model
+
+    # An untrained model in the safe format (raw observations, the env's defaults).
     model = sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0)
-    path = tmp_path / "tiny.zip"
-    model.save(path)
+    path = tmp_path / "tiny.json"
+    save_model(path, model, None, {})
     png, gif = tmp_path / "cmp.png", tmp_path / "model.gif"
     assert main(["compare", "thesis:head_on", "--policies", f"los,{path}", "--plot", str(png)]) == 0
     assert "model:tiny" in capsys.readouterr().out

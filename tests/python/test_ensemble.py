@@ -9,33 +9,39 @@ import pytest
 sb3 = pytest.importorskip("stable_baselines3")
 
 import colregs_gym as cg  # noqa: E402
-from colregs_gym.agents.models import EnsemblePolicy, ModelPolicy, is_model_path, write_ensemble  # noqa: E402
+from colregs_gym.agents.models import EnsemblePolicy, ModelPolicy, is_model_path, save_model, write_ensemble  # noqa: E402
 from colregs_gym.evaluation import model_runner  # noqa: E402
 from colregs_gym.registration import ENV_IDS  # noqa: E402
 
+_MODELS: dict = {}
+
 
 def _saved(tmp_path, name, seed, env_config=None):
-    """An untrained PPO model saved as training/train.py saves one (config.json only if given)."""
+    """An untrained PPO model saved as training/train.py saves one, in the safe format (raw
+    observations; its env config only if given)."""
     folder = tmp_path / name
     folder.mkdir()
     model = sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=seed,
                     policy_kwargs={"net_arch": [16, 16]})
-    model.save(folder / "best_model.zip")
+    config = {"env_config": env_config} if env_config is not None else {}
     if env_config is not None:
-        (folder / "config.json").write_text(json.dumps({"env_config": env_config}))
-    return folder / "best_model.zip"
+        (folder / "config.json").write_text(json.dumps(config))
+    path = folder / "best_model.json"
+    save_model(path, model, None, config)
+    _MODELS[path] = model
+    return path
 
 
 def test_the_ensemble_action_is_the_mean_of_its_members_actions(tmp_path):
     a, b = _saved(tmp_path, "a", 0), _saved(tmp_path, "b", 1)
     path = write_ensemble(tmp_path / "ens" / "ensemble.json", [a, b])
     # The manifest stores the members relative to its folder, so the folder can move.
-    assert json.loads((tmp_path / "ens" / "ensemble.json").read_text()) == {"members": ["../a/best_model.zip", "../b/best_model.zip"]}
+    assert json.loads((tmp_path / "ens" / "ensemble.json").read_text()) == {"members": ["../a/best_model.json", "../b/best_model.json"]}
     ens = ModelPolicy.load(path)
     assert isinstance(ens, EnsemblePolicy) and ens.name == "model:ensemble" and len(ens.members) == 2
     obs, _ = cg.ColregsEnv().reset(seed=3)
-    ma, _ = sb3.PPO.load(a, device="cpu").predict(obs, deterministic=True)
-    mb, _ = sb3.PPO.load(b, device="cpu").predict(obs, deterministic=True)
+    ma, _ = _MODELS[a].predict(obs, deterministic=True)
+    mb, _ = _MODELS[b].predict(obs, deterministic=True)
     assert not np.allclose(ma, mb)  # two different members, so the mean is a test
     np.testing.assert_allclose(ens(obs), (ma + mb) / 2, rtol=0, atol=1e-7)
 
@@ -61,13 +67,13 @@ def test_members_trained_with_different_env_configs_are_refused_by_name(tmp_path
 
 
 def test_a_bad_manifest_is_refused_with_the_field_and_path(tmp_path):
-    with pytest.raises(OSError, match="no such ensemble manifest"):
+    with pytest.raises(OSError, match="no such model file or ensemble manifest"):
         ModelPolicy.load(tmp_path / "none.json")
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"members": []}))
     with pytest.raises(cg.InvalidValueError, match="members"):
         ModelPolicy.load(bad)
-    bad.write_text(json.dumps({"members": ["missing/best_model.zip"]}))
+    bad.write_text(json.dumps({"members": ["missing/best_model.json"]}))
     with pytest.raises(OSError, match="missing"):
         ModelPolicy.load(bad)
     with pytest.raises(cg.InvalidValueError, match="path"):

@@ -98,10 +98,16 @@ def test_a_model_trained_on_another_observation_layout_is_refused_by_name(tmp_pa
     import gymnasium as gym
     from stable_baselines3 import PPO
 
-    from colregs_gym.agents.models import ModelPolicy
+    from colregs_gym.agents.models import ModelPolicy, save_model
 
     env = gym.make("colregs_gym/Imazu-v2", observation={"max_targets": 3})
-    PPO("MlpPolicy", env, n_steps=64, batch_size=64, seed=0, device="cpu").save(tmp_path / "m.zip")
-    (tmp_path / "config.json").write_text(json.dumps({"env_id": "colregs_gym/Imazu-v2", "env_config": {}}))
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, seed=0, device="cpu")
+    config = {"env_id": "colregs_gym/Imazu-v2", "env_config": {}, "vecnormalize": {"norm_obs": False}}
+    save_model(tmp_path / "m.json", model, None, config)
     with pytest.raises(ValueError, match=r"`model`.*observations of 69 features.*88 features"):
-        ModelPolicy.load(tmp_path / "m.zip")
+        ModelPolicy.load(tmp_path / "m.json")
+    # ... and so is the SB3 zip it came from, trusted.
+    model.save(tmp_path / "m.zip")
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    with pytest.raises(ValueError, match=r"`model`.*observations of 69 features.*88 features"):
+        ModelPolicy.load(tmp_path / "m.zip", trusted=True)

@@ -21,7 +21,7 @@ PACKAGE = ROOT / "python" / "colregs_gym"
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("environment", ("_core", "_compat", "rules", "scenarios", "episode", "sim", "baselines", "env", "vector",
                      "registration", "metrics")),
-    ("saved agents", ("agents", "agents.models", "agents.demonstrations")),
+    ("saved agents", ("agents", "agents.model_format", "agents.models", "agents.demonstrations")),
     ("resolution and evaluation", ("policies", "evaluation", "agents.shield")),
     ("adapters", ("adapters", "adapters.sb3", "adapters.sb3_multi", "adapters.pettingzoo", "adapters.rllib")),
     ("tools", ("tools",)),  # and every module under tools/
@@ -34,7 +34,8 @@ HEAVY = {
     "ray": ("tools.ray_backend", "adapters.rllib"),
     "pyarrow": ("tools.parquet",),
     "minari": ("tools.minari",),
-    "torch": ("agents.models", "agents.demonstrations"),
+    "torch": ("agents.model_format", "agents.models", "agents.demonstrations"),
+    "safetensors": ("agents.model_format",),
     "stable_baselines3": ("agents.models", "agents.demonstrations", "adapters.sb3", "adapters.sb3_multi"),
     "pettingzoo": ("adapters.pettingzoo", "adapters.rllib"),
     "moviepy": ("tools.video",),

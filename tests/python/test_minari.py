@@ -118,9 +118,11 @@ def test_the_cli_writes_a_dataset(tmp_path):
 
 def test_a_saved_model_records_in_its_own_action_space(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
+    from colregs_gym.agents.models import save_model
+
     model = sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0)
-    path = tmp_path / "tiny.zip"
-    model.save(path)
+    path = tmp_path / "tiny.json"
+    save_model(path, model, None, {})
     datasets.generate(2, policy=str(path), suite="thesis", format="minari", dataset_id="colregs/tiny-v0",
                       progress=False)
     ds = minari.load_dataset("colregs/tiny-v0")

@@ -130,11 +130,12 @@ def test_imazu_case_option_and_agent_count():
 def test_saved_model_drives_its_ship(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     from colregs_gym.adapters.sb3_multi import MultiAgentVecEnv
+    from colregs_gym.agents.models import save_model
 
     venv = MultiAgentVecEnv(num_worlds=1, seed=0, source=SMALL_RING)
     model = sb3.PPO("MlpPolicy", venv, n_steps=16, batch_size=16, n_epochs=1, device="cpu", seed=0)
-    path = tmp_path / "tiny.zip"
-    model.save(path)
+    path = tmp_path / "tiny.json"
+    save_model(path, model, None, {})
     env = parallel_env(source=SMALL_RING, drivers=["agent", f"model:{path}", "vo", "agent"])
     assert env.possible_agents == ["ship_0", "ship_3"]
     env.reset(seed=0)

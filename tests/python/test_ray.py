@@ -97,10 +97,11 @@ def test_ray_minari_episodes_are_the_local_episodes(tmp_path, local_ray, monkeyp
 
 def test_a_saved_model_runs_on_ray_as_locally(tmp_path, local_ray):
     sb3 = pytest.importorskip("stable_baselines3")
+    from colregs_gym.agents.models import save_model
     from colregs_gym.evaluation import model_runner
 
-    path = tmp_path / "tiny.zip"
-    sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0).save(path)
+    path = tmp_path / "tiny.json"
+    save_model(path, sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0), None, {})
     kw = dict(suites=["thesis"], methods=["los"], model_runner=model_runner(str(path)), model_name="tiny", progress=False)
     assert benchmark.run_benchmark(**kw, backend="ray")["rows"] == benchmark.run_benchmark(**kw)["rows"]
     gen = dict(policy=str(path), suite="imazu", progress=False)

@@ -25,19 +25,23 @@ def test_smoke_training_run_writes_models_and_evaluations(tmp_path):
         capture_output=True, text=True, check=False, timeout=600,
     )
     assert r.returncode == 0, r.stderr[-2000:]
-    for name in ("config.json", "best_model.zip", "best_model_vecnormalize.pkl", "final_model.zip", "eval.csv"):
+    for name in ("config.json", "best_model.json", "best_model.safetensors", "best_model.zip", "best_model_vecnormalize.pkl",
+                 "final_model.json", "final_model.zip", "eval.csv"):
         assert (out / name).exists(), name
     with open(out / "eval.csv", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
     assert rows and all(0.0 <= float(r["collision_rate"]) <= 1.0 for r in rows)
     # The saved model runs through the benchmark's runner on a thesis scenario.
-    ep = model_runner(str(out / "best_model.zip"))(cg.scenarios.thesis("head_on"))
+    ep = model_runner(str(out / "best_model.json"))(cg.scenarios.thesis("head_on"))
     assert ep.colregs is not None and ep.own.shape[1] == 6
     # ... and through evaluate, by path or loaded: one record at the simulation step, the same episode.
     sc = cg.scenarios.thesis("head_on")
-    by_path = cg.evaluate(sc, str(out / "best_model.zip"))
-    loaded = cg.evaluate(sc, ModelPolicy.load(out / "best_model.zip"))
+    by_path = cg.evaluate(sc, str(out / "best_model.json"))
+    loaded = cg.evaluate(sc, ModelPolicy.load(out / "best_model.json"))
     assert np.array_equal(by_path.own, loaded.own) and by_path.colregs == loaded.colregs
+    # The SB3 zip it saved beside (trusted: our own file) gives the same episode.
+    sb3_zip = cg.evaluate(sc, str(out / "best_model.zip"), trusted=True)
+    assert np.array_equal(by_path.own, sb3_zip.own) and by_path.colregs == sb3_zip.colregs
     assert np.allclose(np.diff(by_path.t), sc.data["dt_s"])
     assert by_path.effort_s is not None and by_path.effort_s > 0
 

@@ -4,7 +4,7 @@ collision is imminent.
     from colregs_gym import evaluate
     from colregs_gym.agents.shield import Shielded
 
-    policy = Shielded("training/models/ppo-encounter-v2/best_model.zip", fallback="sbmpc")
+    policy = Shielded("training/models/ppo-encounter-v2/best_model.json", fallback="sbmpc")
     episode = evaluate("imazu:12", policy)
     policy.shares[-1]        # the share of decisions the fallback took in that episode
 
@@ -81,17 +81,19 @@ class Shielded:
     imminent (see the module doc).
 
     Args:
-        policy: a saved SB3 model (path to its ``.zip``, or a :class:`ModelPolicy`), or a callable
-            ``obs -> action`` in the env's action space (then give ``env_config``).
+        policy: a saved model (a path, see :func:`~colregs_gym.policies.resolve_policy`, or a
+            :class:`ModelPolicy`), or a callable ``obs -> action`` in the env's action space (then give
+            ``env_config``).
         fallback: a baseline name (:func:`colregs_gym.policy_names`), default ``sbmpc``.
         dcpa_m: the shield fires when a predicted CPA is closer than this [m]. Default 45.
         tcpa_s: ... and lies at most this far ahead [s]. Default 60.
         env_config: the env config for a callable (a model brings its own).
+        trusted: a model path may be an SB3 zip, whose pickles run code when loaded (docs/security.md).
     """
 
     def __init__(self, policy: Any, fallback: str = "sbmpc", dcpa_m: float = DCPA_M, tcpa_s: float = TCPA_S,
-                 env_config: dict | None = None):
-        inner = resolve_policy(policy, env_config)
+                 env_config: dict | None = None, trusted: bool = False):
+        inner = resolve_policy(policy, env_config, trusted=trusted)
         if inner.kind == "scripted":
             raise _core.invalid_value("policy", repr(policy), "a model or callable (a baseline needs no shield)")
         if inner.kind != "model" and inner.kind != "callable":

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core, scenarios
-from ..policies import check_policy_name
+from ..policies import check_policy_name, resolve_policy
 from ..sim import Policy
 
 __all__ = ["main"]
@@ -37,7 +37,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise _core.invalid_value("--speed", str(args.speed), "a number > 0 (1: real time)")
     from ..evaluation import evaluate
 
-    ep = evaluate(sc, args.policy)
+    policy = resolve_policy(args.policy, trusted=args.trust_model)  # a saved model loaded once, for the video too
+    ep = evaluate(sc, policy)
     print(ep.summary())
     if ep.colregs is not None:
         print(json.dumps(ep.colregs, indent=1) if args.verbose else f"COLREGs overall score: {ep.colregs['overall']:.3f}")
@@ -50,7 +51,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         plots.episode_figure(ep, args.plot, circles=not args.no_circles)
         print(f"wrote {args.plot}")
     if args.video:
-        v = video.record_video(sc, args.policy, args.video, speed=args.speed)
+        v = video.record_video(sc, policy, args.video, speed=args.speed)
         print(f"wrote {args.video} ({v['frames']} frames, {v['seconds']:.1f} s at {v['fps']:g} fps)")
     return 0
 
@@ -104,7 +105,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from ..evaluation import evaluate
     from ..metrics import RULES, episode_metrics
 
-    eps = [evaluate(sc, p) for p in policies]
+    eps = [evaluate(sc, p, trusted=args.trust_model) for p in policies]
     head = ["policy", "outcome", "d_min [m]", "overall", *RULES]
     rows = []
     for ep in eps:
@@ -156,7 +157,7 @@ RANDOM_CONFIG_HELP = (
 
 def _model_label(path: str) -> str:
     """A short name for a model file: its stem, with its folder when the stem is generic
-    (``training/models/ppo-encounter-v2/best_model.zip`` -> ``ppo-encounter-v2/best_model``)."""
+    (``training/models/ppo-encounter-v2/best_model.json`` -> ``ppo-encounter-v2/best_model``)."""
     stem = os.path.splitext(os.path.basename(path))[0]
     folder = os.path.basename(os.path.dirname(os.path.abspath(path)))
     return f"{folder}/{stem}" if stem in ("best_model", "final_model", "model", "ensemble") and folder else stem
@@ -197,7 +198,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         shield = None
         if args.shield:
             shield = {"fallback": args.shield, "dcpa_m": args.shield_dcpa, "tcpa_s": args.shield_tcpa}
-        runner = model_runner(args.model, deterministic=True, shield=shield)
+        runner = model_runner(args.model, deterministic=True, shield=shield, trusted=args.trust_model)
         model_name = args.model_name or _model_label(args.model)
         if args.shield:
             model_name += f"+shield:{args.shield}"
@@ -249,6 +250,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
             sample_dt=args.sample_dt, threads=args.threads, progress=not args.no_progress,
             random_config=_random_config(args.random_config), resume=args.resume, format=fmt,
             backend=args.backend, address=args.address, shard_size=args.shard_size, dataset_id=args.dataset_id,
+            trusted=args.trust_model,
         )
     except (KeyboardInterrupt, _Terminated) as e:
         code = 143 if isinstance(e, _Terminated) else 130
@@ -260,6 +262,20 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     print(f"wrote {r['episodes']} episodes to {r['path']}{kept} in {r['seconds']:.2f} s{on} "
           f"({r['episodes_per_s']:.1f} episodes/s)")
     return 0
+
+
+def _cmd_convert_model(args: argparse.Namespace) -> int:
+    from ..agents.models import convert_model
+
+    out = convert_model(args.model, args.out, trusted=args.trust_model)
+    print(f"wrote {out} and its .safetensors (loads without --trust-model: it cannot run code)")
+    return 0
+
+
+def _trust_flag(p: argparse.ArgumentParser, required: bool = False) -> None:
+    help = ("load an SB3 model zip and its pickled statistics: unpickling runs any code in them, so give this only "
+            "for files you trust (docs/security.md)")
+    p.add_argument("--trust-model", action="store_true", help=help + (" (required: the zip is loaded)" if required else ""))
 
 
 class _Terminated(Exception):
@@ -287,14 +303,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--video", metavar="FILE", help="write the renderer's frames, following the own ship, to "
                                                    "FILE.gif or FILE.mp4 (mp4: pip install 'colregs-gym[video]')")
     s.add_argument("--speed", type=float, default=1.0, help="--video: times real time (default 1)")
+    _trust_flag(s)
     s.set_defaults(func=_cmd_simulate)
 
     m = sub.add_parser("compare", help="run several policies on one scenario, with a figure and their scores")
     m.add_argument("scenario", help="a scenario JSON file, or a preset: thesis:NAME, imazu:N, random:SEED")
     m.add_argument("--policies", required=True,
-                   help="comma-separated: baseline names (los, vo, sbg:improved, ...) and saved models MODEL.zip")
+                   help="comma-separated: baseline names (los, vo, sbg:improved, ...) and saved models NAME.json")
     m.add_argument("--seed", type=int, default=0, help="seed for a bare `random` scenario")
     m.add_argument("--plot", metavar="FILE", help="draw them in one figure, FILE.png, .svg or .pdf")
+    _trust_flag(m)
     m.set_defaults(func=_cmd_compare)
 
     b = sub.add_parser("benchmark", help="evaluate the baselines (and a model) on the built-in suites")
@@ -308,7 +326,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a baseline with parameter overrides, beside --methods under its own label (repeatable), "
                         "e.g. --variant sbmpc:share sbmpc:improved '{\"stand_on_speed_share\": 0.1667}'")
     b.add_argument("--random-config", help=RANDOM_CONFIG_HELP)
-    b.add_argument("--model", help="a trained SB3 model (.zip), or an ensemble of them (ENSEMBLE.json, colregs_gym.agents.models.EnsemblePolicy), to evaluate beside the baselines")
+    b.add_argument("--model", help="a saved model (NAME.json; an SB3 MODEL.zip with --trust-model), or an ensemble "
+                                   "(ENSEMBLE.json, colregs_gym.agents.models.EnsemblePolicy), to evaluate beside the baselines")
     b.add_argument("--model-name", help="the model's label in the tables (default: from its file name)")
     b.add_argument("--shield", metavar="BASELINE",
                    help="evaluate the model behind a safety shield: this baseline (e.g. sbmpc) takes over while "
@@ -331,11 +350,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--address", help="--backend ray: an existing cluster, auto or HOST:PORT (default: start a "
                                      "local Ray instance)")
     b.add_argument("--no-progress", action="store_true")
+    _trust_flag(b)
     b.set_defaults(func=_cmd_benchmark)
 
     g = sub.add_parser("generate", help="write a labelled encounter dataset (JSON Lines, Parquet or Minari)")
     g.add_argument("--n", type=int, required=True, help="number of episodes (> 0)")
-    g.add_argument("--policy", default="vo:thesis", help="los, vo, sbg (with :thesis/:improved), sbmpc, or MODEL.zip")
+    g.add_argument("--policy", default="vo:thesis", help="los, vo, sbg (with :thesis/:improved), sbmpc, or a saved model NAME.json")
     g.add_argument("--suite", default="random",
                    help="random, imazu or thesis (default random), or your own scenarios: a directory of "
                         "scenario .json files, a glob pattern (quoted) or one file (episode i uses file "
@@ -361,7 +381,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="continue an interrupted run from OUT.partial (same arguments; the result is "
                         "identical to an uninterrupted run)")
     g.add_argument("--no-progress", action="store_true")
+    _trust_flag(g)
     g.set_defaults(func=_cmd_generate)
+
+    v = sub.add_parser("convert-model", help="convert an SB3 model you trust (MODEL.zip, its statistics and "
+                                             "config.json) to the safe format, which cannot run code")
+    v.add_argument("model", help="the SB3 model: MODEL.zip, with MODEL_vecnormalize.pkl and config.json beside it")
+    v.add_argument("--out", required=True, help="NAME.json, or a folder (then the zip's stem: DIR/MODEL.json); "
+                                                "NAME.safetensors is written beside it")
+    _trust_flag(v, required=True)
+    v.set_defaults(func=_cmd_convert_model)
 
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")

@@ -231,9 +231,9 @@ def partial_path(out: str | os.PathLike, fmt: str) -> str:
 
 
 @functools.lru_cache(maxsize=4)
-def _resolved(policy: str) -> Resolved:
+def _resolved(policy: str, trusted: bool) -> Resolved:
     """The policy of a run, resolved (a saved model loaded) once per process."""
-    return resolve_policy(policy)
+    return resolve_policy(policy, trusted=trusted)
 
 
 @dataclass(frozen=True)
@@ -248,13 +248,14 @@ class _Job:
     random_config: dict | None
     own: list[Scenario] | None
     runner: Any | None
+    trusted: bool = False
 
     def records(self, start: int, stop: int) -> list[dict[str, Any]]:
         scs = [suite_scenario(self.suite, i, self.seed, self.random_config, self.own) for i in range(start, stop)]
         if self.runner is not None:
             eps = [self.runner(s) for s in scs]
         else:
-            eps = evaluate_many(scs, _resolved(self.policy), self.threads)
+            eps = evaluate_many(scs, _resolved(self.policy, self.trusted), self.threads)
         return [_record(ep, i, self.suite, self.seed, self.sample_dt) for i, ep in zip(range(start, stop), eps, strict=True)]
 
 
@@ -304,6 +305,7 @@ def generate(
     address: str | None = None,
     shard_size: int = SHARD_SIZE,
     dataset_id: str | None = None,
+    trusted: bool = False,
 ) -> dict[str, Any]:
     """Runs ``n`` episodes and writes one record each to ``out``: JSON Lines (``.jsonl``,
     ``.jsonl.gz``), Parquet (``.parquet``: one file; a directory: shard files), or, with
@@ -319,7 +321,8 @@ def generate(
     ``{"episodes", "seconds", "episodes_per_s", "path", "resumed"}`` (``resumed``: records kept from
     the ``.partial``).
 
-    ``policy`` is a baseline name or a saved SB3 model (``MODEL.zip``); ``runner`` (a callable
+    ``policy`` is a baseline name or a saved model (``NAME.json``; an SB3 ``MODEL.zip`` only with
+    ``trusted=True``, its pickles run code when loaded: docs/security.md); ``runner`` (a callable
     ``Scenario -> Episode``) replaces it. ``random_config`` overrides the random generator's settings
     (:func:`colregs_gym.scenarios.random_defaults`, e.g. ``{"min_targets": 3, "max_targets": 3,
     "duration_s": 120}``); it is checked before anything is written. ``backend="ray"`` runs shards of
@@ -370,7 +373,7 @@ def generate(
             progress=progress, resume=resume, backend=backend, address=address, shard_size=shard_size,
         )
     assert out is not None
-    job = _Job(suite, seed, policy, float(sample_dt), threads, random_config, own, runner)
+    job = _Job(suite, seed, policy, float(sample_dt), threads, random_config, own, runner, trusted)
     write = _generate_parquet if fmt == "parquet" else _generate_jsonl
     r = write(n, os.fspath(out), job, progress, resume, backend, address, shard_size)
     if backend == "ray":
