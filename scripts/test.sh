@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test and quality gate: formatting and lints (cargo fmt, clippy, ruff, mypy), the Rust crates
 # (cargo test), a smoke test with the oldest supported numpy and gymnasium (scripts/test_oldest.sh),
-# and the Python package (pytest, warnings are errors).
+# the Python package (pytest, warnings are errors), and the fuzz targets for 15 s each
+# (scripts/fuzz.sh: with the nightly toolchain and cargo-fuzz; it says so and skips without them).
 # Installs what it needs (the package with its test extras; this builds the extension) into the Python
 # that scripts/python.sh picks: an active virtual environment, else ./.venv for a system-managed
 # Python, else python3.
@@ -21,3 +22,4 @@ cargo test --workspace --exclude colregs-gym-py
 bash scripts/test_oldest.sh
 bash scripts/test_rllib.sh  # RLlib smoke tests in a venv of their own (ray[rllib] pins gymnasium)
 "$PY" -m pytest tests/python -q
+bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"

@@ -353,6 +353,7 @@ pub fn simulate_observed(
         let sp = pilot.decide(&w.own_input(&obs));
         observe(w, &*pilot);
         run.step(sp);
+        run.world().check_finite()?;
     }
     observe(run.world(), &*pilot);
     Ok(run.into_episode())

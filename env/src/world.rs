@@ -6,7 +6,7 @@
 use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::{control, control_in, ControllerParams, SetPoint};
 use crate::disturbance::{Environment, Sea};
-use crate::error::Result;
+use crate::error::{EnvError, Result};
 use crate::frame::{unit, Vec2};
 use crate::guidance::{Los, LosOutput, LosParams, Path};
 use crate::obstacle::{polygons, Polygon};
@@ -355,6 +355,34 @@ impl World {
     }
 
     /// Whether the own ship has reached its last waypoint.
+    /// An error naming the first ship whose state is not finite (the integration diverged: a step
+    /// `dt` too long for the vessel's dynamics, or extreme parameters), with the time and the state.
+    /// Every runner checks it after each step, so a diverged world is an error, never a record of
+    /// NaN or an observation that hides them.
+    pub fn check_finite(&self) -> Result<()> {
+        let ships = std::iter::once(("own ship".to_string(), &self.own.state)).chain(
+            self.targets
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (format!("targets[{i}]"), &t.ship.state)),
+        );
+        for (name, state) in ships {
+            let x = state.as_array();
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(EnvError::invalid(
+                    format!("state of the {name}"),
+                    format!("{x:?} at t = {} s (step {})", self.t, self.step_count),
+                    format!(
+                        "finite values [x, y, psi, u, v, r]: the integration diverged; a shorter dt_s \
+                         (now {} s) or milder vessel parameters keep it stable",
+                        self.config.dt
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     pub fn goal_reached(&self) -> bool {
         self.own_guide.los.finished
     }
