@@ -21,7 +21,7 @@ const METHODS: [&str; 7] = [
 
 #[test]
 fn imazu_table() {
-    let mut collisions = [0usize; METHODS.len()];
+    let mut collisions: [Vec<usize>; METHODS.len()] = Default::default();
     let mut timeouts = [0usize; METHODS.len()];
     let mut worst = [f64::INFINITY; METHODS.len()];
     println!("case | {}", METHODS.map(|m| format!("{m:>13}")).join(" | "));
@@ -33,7 +33,7 @@ fn imazu_table() {
             let d = min_distance(&ep);
             let tag = match ep.outcome {
                 Outcome::Collision => {
-                    collisions[k] += 1;
+                    collisions[k].push(case);
                     "X"
                 }
                 Outcome::TimeLimit => {
@@ -50,19 +50,46 @@ fn imazu_table() {
     }
     println!(
         "coll | {}",
-        collisions.map(|c| format!("{c:13}")).join(" | ")
+        collisions
+            .each_ref()
+            .map(|c| format!("{:13}", c.len()))
+            .join(" | ")
     );
     println!("time | {}", timeouts.map(|c| format!("{c:13}")).join(" | "));
     println!("min  | {}", worst.map(|d| format!("{d:13.1}")).join(" | "));
     println!("(distances between hull centres [m]; X collision, T time limit)");
 
-    let col = |m: &str| collisions[METHODS.iter().position(|x| *x == m).unwrap()];
-    // Every Imazu case is a collision course: path following alone must be hit in all of them.
-    assert_eq!(col("los"), IMAZU_CASES);
-    // The improvements must not make things worse.
-    assert!(col("vo:improved") <= col("vo:thesis"));
-    assert!(col("sbg:improved") <= col("sbg:thesis"));
-    // SB-MPC: no collision in any case (issue 11's target).
-    assert_eq!(col("sbmpc"), 0);
-    assert_eq!(col("sbmpc:improved"), 0);
+    let at = |m: &str| METHODS.iter().position(|x| *x == m).unwrap();
+    // docs/thesis-reproduction.md, "Imazu cases": the cases each method collides in, its worst
+    // minimum distance [m] (one decimal) and its time limits (none for any method).
+    let quoted: [(&str, &[usize], f64); 5] = [
+        (
+            "los",
+            &[
+                1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
+            ],
+            3.6,
+        ),
+        ("vo:thesis", &[], 29.5),
+        ("sbg:thesis", &[4, 6, 12, 13, 14, 16, 17], 3.5),
+        ("vo:improved", &[], 30.3),
+        ("sbg:improved", &[], 12.2),
+    ];
+    for (m, cases, d_min) in quoted {
+        assert_eq!(
+            collisions[at(m)],
+            cases,
+            "{m}: the Imazu cases it collides in"
+        );
+        assert_eq!(
+            (worst[at(m)] * 10.0).round() / 10.0,
+            d_min,
+            "{m}: worst d_min [m]"
+        );
+        assert_eq!(timeouts[at(m)], 0, "{m}: time limits");
+    }
+    // SB-MPC: no collision in any case (docs/thesis-reproduction.md: "Imazu collisions | 0 (-)" for
+    // both presets; issue 11's target).
+    assert_eq!(collisions[at("sbmpc")], [] as [usize; 0]);
+    assert_eq!(collisions[at("sbmpc:improved")], [] as [usize; 0]);
 }

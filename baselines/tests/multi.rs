@@ -6,6 +6,8 @@ use colregs_baselines::BaselineFactory;
 use colregs_env::gym::obs;
 use colregs_env::multi::{Finish, FleetSource, MultiBuffers, MultiConfig, MultiEnv, RingSource};
 use colregs_env::reward::N_TERMS;
+use colregs_env::scoring::Role;
+use colregs_env::Situation;
 
 fn run(c: MultiConfig) -> MultiEnv {
     let mut m = MultiEnv::new(c, Arc::new(BaselineFactory)).unwrap();
@@ -46,11 +48,25 @@ fn run(c: MultiConfig) -> MultiEnv {
     m
 }
 
-/// Two ships meeting head-on: the agent holds its course; each baseline, as the thesis's methods do
-/// in the head-on case (Rule 14), turns to starboard and passes, so both ships arrive.
+/// Two ships meeting head-on (a ring of two: Imazu case 1's geometry): the agent holds its course,
+/// the baseline ship meets it. Read off the baseline ship's own COLREGs report: the pair is head-on
+/// with the give-way role and both ships arrive without contact; its closest approach is the
+/// `d_min` that docs/thesis-reproduction.md ("Imazu cases", case 1) quotes for the method. VO and
+/// SB-MPC give way as Rule 14 asks (S14 > 0: a starboard manoeuvre of at least the scoring
+/// reference's 3°, the pass outside R_col = 30 m); SBG turns to starboard but passes inside R_col,
+/// which S14 scores 0 (as the docs record: 6.4 m and 20.4 m).
 #[test]
-fn each_baseline_gives_way_to_a_head_on_agent() {
-    for pilot in ["vo", "sbg", "sbmpc"] {
+fn each_baseline_meets_a_head_on_agent_as_in_imazu_case_1() {
+    // (pilot, d_min of Imazu case 1 [m] from the docs' table or None, gives way under Rule 14)
+    let cases = [
+        ("vo", Some(32.1), true),
+        ("vo:improved", Some(32.2), true),
+        ("sbg", Some(6.4), false),
+        ("sbg:improved", Some(20.4), false),
+        ("sbmpc", None, true),
+        ("sbmpc:improved", None, true),
+    ];
+    for (pilot, d_min, gives_way) in cases {
         let c = MultiConfig {
             source: FleetSource::Ring(RingSource {
                 ships: 2,
@@ -62,8 +78,33 @@ fn each_baseline_gives_way_to_a_head_on_agent() {
         let m = run(c);
         assert_eq!(m.n_agents(), 1);
         assert_eq!(m.finish(0), Some(Finish::Arrival), "{pilot}");
-        let report = m.colregs_report(0).unwrap();
-        assert!(!report.collision, "{pilot}");
+        assert!(!m.colregs_report(0).unwrap().collision, "{pilot}");
+        let pair = &m.ship_report(1).unwrap().pairs[0];
+        assert_eq!(pair.situation, Situation::HeadOn, "{pilot}");
+        assert_eq!(pair.role, Role::GiveWay, "{pilot}");
+        if let Some(d) = d_min {
+            assert_eq!(
+                (pair.r_cpa_m * 10.0).round() / 10.0,
+                d,
+                "{pilot}: closest approach"
+            );
+        }
+        let stbd = pair.dpsi_starboard_deg.unwrap();
+        assert!(stbd >= 3.0, "{pilot}: turned {stbd:.1}° to starboard");
+        let s14 = pair.scores.s14.unwrap();
+        if gives_way {
+            assert!(
+                s14 > 0.0 && pair.r_cpa_m >= 30.0,
+                "{pilot}: S14 {s14}, r_cpa {}",
+                pair.r_cpa_m
+            );
+        } else {
+            assert!(
+                s14 == 0.0 && pair.r_cpa_m < 30.0,
+                "{pilot}: S14 {s14}, r_cpa {}",
+                pair.r_cpa_m
+            );
+        }
     }
 }
 

@@ -6,7 +6,6 @@ import io
 import json
 import re
 import shutil
-import time
 
 import numpy as np
 import pytest
@@ -100,13 +99,14 @@ def _browser():
 def test_playback_in_a_headless_browser(report):
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
 
     _, data = _data(report)
     k = next(i for i, e in enumerate(data["episodes"]) if e["scenario"] == "thesis/crossing_right" and e["method"] == "vo:improved")
     d = _browser()
     try:
         d.get(report.as_uri() + f"#ep={k}&t=0&view=route")
-        assert d.execute_script("return document.body.dataset.ready") == "1"
+        WebDriverWait(d, 10).until(lambda _: d.execute_script("return document.body.dataset.ready") == "1")
         canvas = d.find_element(By.ID, "canvas")
         d.execute_script("arguments[0].scrollIntoView()", canvas)
         before = canvas.screenshot_as_png
@@ -129,9 +129,9 @@ def test_playback_in_a_headless_browser(report):
         ActionChains(d).move_to_element_with_offset(
             canvas, int(own1[0] - r["width"] / 2), int(own1[1] - r["height"] / 2)
         ).perform()
-        time.sleep(0.2)
+        # Waits for what it needs (at most 5 s), not for a fixed time: the page answers when it answers.
         tip = d.find_element(By.ID, "tip")
-        assert tip.is_displayed()
+        WebDriverWait(d, 5).until(lambda _: tip.is_displayed())
         assert "own ship (vo:improved)" in tip.text and "heading" in tip.text
         # The other method's own ship on the same scenario (the canvas's own pixels, not the tooltip).
         pixels = "return arguments[0].toDataURL()"
@@ -140,8 +140,7 @@ def test_playback_in_a_headless_browser(report):
         assert d.execute_script(pixels, canvas) != alone
         # The URL's hash selects an episode and a time.
         d.execute_script(f"location.hash = 'ep={k}&t=30'")
-        time.sleep(0.2)
-        assert d.execute_script("return window.colregsPlayer.state()") == {"ep": k, "t": 30}
+        WebDriverWait(d, 5).until(lambda _: d.execute_script("return window.colregsPlayer.state()") == {"ep": k, "t": 30})
         errors = [e for e in d.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
         assert errors == []
     finally:

@@ -84,6 +84,18 @@ def test_compare_figure_with_a_score_table(tmp_path):
     table = [a for a in fig.axes if a.tables][0].tables[0]
     cells = table.get_celld()
     assert [cells[(i + 1, 0)].get_text().get_text() for i in range(3)] == ["los", "vo:improved", "sbg:improved"]
+    # Every score cell is the episode's own: its COLREGs report's overall and per-rule scores (the
+    # report's minimum over pairs), its outcome and its closest range, in the header's order.
+    from colregs_gym.rules import RULES
+
+    head = [cells[(0, j)].get_text().get_text() for j in range(4 + len(RULES))]
+    assert head == ["policy", "outcome", "d_min [m]", "overall", *RULES]
+    for i, ep in enumerate(eps, start=1):
+        row = [cells[(i, j)].get_text().get_text() for j in range(len(head))]
+        rep = ep.colregs
+        assert row[1:3] == [ep.outcome, f"{rep['min_range_m']:.0f}"]
+        scores = [rep["overall"]] + [rep["rules"][r]["min"] if r in rep["rules"] else float("nan") for r in RULES]
+        assert row[3:] == ["—" if not np.isfinite(v) else f"{v:.2f}" for v in scores], (ep.policy, row)
     import matplotlib.pyplot as plt
 
     plt.close(fig)

@@ -2,6 +2,7 @@
 is run again. On a local Ray instance of 2 CPUs (as CI has)."""
 
 import os
+import re
 import subprocess
 import sys
 
@@ -20,7 +21,12 @@ def test_the_cli_starts_a_local_ray_and_prints_episodes_per_s(tmp_path):
             "--shard-size", "5", "--out", str(tmp_path / "r.jsonl"), "--no-progress"]
     out = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
-    assert "on Ray (2 workers)" in out.stdout and "episodes/s" in out.stdout
+    # The local Ray it starts has every CPU Ray sees on this machine (2 on CI, more elsewhere).
+    import ray._private.utils as ray_utils
+
+    workers = re.search(r"on Ray \((\d+) workers\)", out.stdout)
+    assert workers and int(workers.group(1)) == int(ray_utils.get_num_cpus()), out.stdout
+    assert "episodes/s" in out.stdout
     datasets.generate(12, tmp_path / "l.jsonl", policy="los", progress=False)
     assert (tmp_path / "r.jsonl").read_bytes() == (tmp_path / "l.jsonl").read_bytes()
     bad = subprocess.run(args[:-4] + ["--address", "127.0.0.1:1", "--out", str(tmp_path / "x.jsonl")],

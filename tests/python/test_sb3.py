@@ -126,15 +126,25 @@ def test_vec_monitor_sees_the_episodes():
     assert seen >= 2
 
 
-def test_ppo_learns_a_few_hundred_steps_through_vec_normalize():
+def test_ppo_trains_a_few_hundred_steps_through_vec_normalize():
+    """PPO runs its updates on the native vector env through VecNormalize: every policy weight moves
+    (its gradient reached them), the losses are finite (the rollout's observations, rewards and
+    advantages were), and VecNormalize saw every observation. (A few hundred steps teach nothing
+    measurable; the training smoke tests and docs/results.md are about learning.)"""
     import torch
     from stable_baselines3 import PPO
 
     torch.set_num_threads(1)  # tiny updates: torch's thread pool only fights for the 2 shared cores
     venv = VecNormalize(VecMonitor(ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=4, seed=0, decision_steps=20)))
     model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=2, device="cpu", seed=0, verbose=0)
+    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
     model.learn(total_timesteps=256)
     assert model.num_timesteps >= 256
+    after = model.policy.state_dict()
+    moved = [k for k in before if not torch.equal(before[k], after[k])]
+    assert set(moved) == set(before), f"weights that did not move: {set(before) - set(moved)}"
+    logged = model.logger.name_to_value
+    assert all(np.isfinite(logged[k]) for k in ("train/loss", "train/value_loss", "train/policy_gradient_loss"))
     assert venv.obs_rms.count > 256  # VecNormalize saw every observation
     obs = venv.reset()
     action, _ = model.predict(obs, deterministic=True)

@@ -30,7 +30,19 @@ def test_smoke_training_run_writes_models_and_evaluations(tmp_path):
         assert (out / name).exists(), name
     with open(out / "eval.csv", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
-    assert rows and all(0.0 <= float(r["collision_rate"]) <= 1.0 for r in rows)
+    # smoke.toml: 4 envs, 2048 steps, eval.every_steps 100,000: evaluated after the first step of
+    # the 4 envs and when training ends.
+    assert [int(r["timesteps"]) for r in rows] == [4, 2048]
+    # The last row is the final policy's evaluation on the thesis suite (train.py evaluates once
+    # training ends, then saves final_model): evaluated again here from the saved file, the same
+    # figures, so eval.csv reports what the model does.
+    from colregs_gym.metrics import episode_metrics, validation_row
+    from colregs_gym.tools import benchmark
+
+    final = ModelPolicy.load(out / "final_model.json")
+    again = validation_row([episode_metrics(cg.evaluate(s, final)) for s in benchmark.suite_scenarios("thesis")])
+    for k in ("collision_rate", "arrival_rate", "colregs_overall"):
+        assert float(rows[-1][k]) == again[k], k
     # The saved model runs through the benchmark's runner on a thesis scenario.
     ep = model_runner(str(out / "best_model.json"))(cg.scenarios.thesis("head_on"))
     assert ep.colregs is not None and ep.own.shape[1] == 6
