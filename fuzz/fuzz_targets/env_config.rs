@@ -3,14 +3,11 @@
 #![no_main]
 
 use colregs_env::gym::{EnvConfig, GymEnv};
-use colregs_fuzz::{round_trip, text};
+use colregs_fuzz::accepted;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Some(s) = text(data) else { return };
-    let Ok(cfg) = EnvConfig::from_json(s) else {
-        return;
-    };
-    round_trip(&cfg, EnvConfig::from_json);
-    let _ = GymEnv::new(cfg);
+    if let Some(cfg) = accepted(data, EnvConfig::from_json) {
+        let _ = GymEnv::new(cfg);
+    }
 });

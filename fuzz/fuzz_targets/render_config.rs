@@ -5,7 +5,7 @@
 
 use colregs_env::error::parse_json;
 use colregs_env::render::{render_to_vec, RenderConfig, Scene};
-use colregs_fuzz::{round_trip, text};
+use colregs_fuzz::accepted;
 use libfuzzer_sys::fuzz_target;
 
 fn parse(s: &str) -> colregs_env::Result<RenderConfig> {
@@ -15,9 +15,9 @@ fn parse(s: &str) -> colregs_env::Result<RenderConfig> {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Some(s) = text(data) else { return };
-    let Ok(cfg) = parse(s) else { return };
-    round_trip(&cfg, parse);
+    let Some(cfg) = accepted(data, parse) else {
+        return;
+    };
     if cfg.width <= 256 && cfg.height <= 256 {
         let frame = render_to_vec(&Scene::default(), &cfg).expect("a valid config renders");
         assert_eq!(frame.len(), cfg.frame_len());

@@ -4,15 +4,13 @@
 #![no_main]
 
 use colregs_env::{simulate, CoreFactory, PathFollowing, Scenario};
-use colregs_fuzz::{round_trip, text};
+use colregs_fuzz::accepted;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Some(s) = text(data) else { return };
-    let Ok(mut sc) = Scenario::from_json(s) else {
+    let Some(mut sc) = accepted(data, Scenario::from_json) else {
         return;
     };
-    round_trip(&sc, Scenario::from_json);
     sc.duration_s = sc.duration_s.min(30.0);
     if sc.duration_s / sc.dt_s > 3000.0 {
         return;
@@ -21,7 +19,8 @@ fuzz_target!(|data: &[u8]| {
         for x in ep.own.iter().chain(ep.targets.iter().flatten()) {
             assert!(
                 x.iter().all(|v| v.is_finite()),
-                "a non-finite state {x:?} from {s}"
+                "a non-finite state {x:?} of {}",
+                sc.name
             );
         }
     }

@@ -25,3 +25,15 @@ where
 pub fn text(data: &[u8]) -> Option<&str> {
     std::str::from_utf8(data).ok()
 }
+
+/// The document a fuzz input parses to with `parse`, checked to [`round_trip`]; None when the input
+/// is not UTF-8 or `parse` refuses it (with an error: a panic is a finding).
+pub fn accepted<T, E>(data: &[u8], parse: impl Fn(&str) -> Result<T, E>) -> Option<T>
+where
+    T: Serialize + PartialEq + Debug,
+    E: Debug,
+{
+    let value = parse(text(data)?).ok()?;
+    round_trip(&value, parse);
+    Some(value)
+}
