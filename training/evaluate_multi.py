@@ -62,11 +62,12 @@ def aggregate(per_run: dict[str, dict[str, list[dict]]], reps: int) -> dict[str,
     return out
 
 
-def load_policy(path: str) -> tuple[Any, dict]:
-    """A saved model as a shared policy, with the core config it was trained with (but its source)."""
+def load_policy(path: str, trusted: bool = False) -> tuple[Any, dict]:
+    """A saved model as a shared policy, with the core config it was trained with (but its source);
+    ``trusted``: it may be an SB3 zip (its pickles run code when loaded: docs/security.md)."""
     from colregs_gym.agents.models import ModelPolicy
 
-    policy = ModelPolicy.load(path, True)
+    policy = ModelPolicy.load(path, True, trusted)
     cfg_path = os.path.join(os.path.dirname(os.path.abspath(path)), "config.json")
     core_cfg: dict = {}
     if os.path.exists(cfg_path):
@@ -79,6 +80,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--model", help="a model saved by train.py with multiagent = true")
     ap.add_argument("--models", nargs="+", default=[], help="several such models, one per training seed")
+    ap.add_argument("--trust-model", action="store_true",
+                    help="the models may be SB3 zips: their pickles run code when loaded (docs/security.md)")
     ap.add_argument("--methods", nargs="*", default=["vo", "sbg", "sbmpc"], help="baselines to compare")
     ap.add_argument("--ships", nargs="*", type=int, default=None, help="ring sizes (default 4 8 16 without --imazu)")
     ap.add_argument("--seeds", nargs=2, type=int, default=[0, 20], metavar=("FIRST", "N"))
@@ -129,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
 
         def episodes(s: str) -> list[dict]:
             if not loaded:
-                loaded.extend(load_policy(path))
+                loaded.extend(load_policy(path, args.trust_model))
             return run(*loaded)(s)
 
         return episodes

@@ -154,9 +154,10 @@ def _write_rows(path: str, rows: list[dict]) -> None:
 
 
 def model_metrics(run: str, suites: dict[str, list[Any]], model_file: str,
-                  shield: dict | None = None) -> dict[str, list[dict]]:
+                  shield: dict | None = None, trusted: bool = False) -> dict[str, list[dict]]:
     """Each suite's per-episode metrics of one run's model (behind ``shield``, the keyword arguments of
-    colregs_gym.agents.shield.Shielded, if given), cached in the run's folder."""
+    colregs_gym.agents.shield.Shielded, if given), cached in the run's folder; ``trusted``: the model
+    may be an SB3 zip (its pickles run code when loaded: docs/security.md)."""
     from colregs_gym.agents.models import ModelPolicy
     from colregs_gym.agents.shield import Shielded
 
@@ -168,7 +169,7 @@ def model_metrics(run: str, suites: dict[str, list[Any]], model_file: str,
         ms = _read_cache(cache, len(scs))
         if ms is None:
             if policy is None:
-                policy = ModelPolicy.load(os.path.join(run, model_file))
+                policy = ModelPolicy.load(os.path.join(run, model_file), trusted=trusted)
                 policy = policy if shield is None else Shielded(policy, **shield)
             ms = _metrics_of(policy, scs, 1)
             _write_rows(cache, ms)
@@ -186,7 +187,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+", help="training output folders (one per seed)")
     ap.add_argument("--out", required=True)
-    ap.add_argument("--model-file", default="best_model.json")
+    ap.add_argument("--model-file", default="best_model.json",
+                    help="the model in each run folder (default best_model.json, the safe format)")
+    ap.add_argument("--trust-model", action="store_true",
+                    help="--model-file may be an SB3 zip: its pickles run code when loaded (docs/security.md)")
     ap.add_argument("--baselines", default="vo:thesis,vo:improved,sbg:thesis,sbg:improved")
     ap.add_argument("--suites", default=",".join(SUITE_NAMES))
     ap.add_argument("--n-random", type=int, default=200)
@@ -207,7 +211,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = sorted(args.runs)
     shield = None if not args.shield else {"fallback": args.shield, "dcpa_m": args.shield_dcpa,
                                             "tcpa_s": args.shield_tcpa}
-    model = {r: model_metrics(r, suites, args.model_file, shield) for r in runs}
+    model = {r: model_metrics(r, suites, args.model_file, shield, args.trust_model) for r in runs}
     base = {b: {n: _metrics_of(b, scs, args.threads) for n, scs in suites.items()} for b in baselines}
 
     stats: dict[str, Any] = {"runs": runs, "suites": {n: len(s) for n, s in suites.items()}, "shield": shield,

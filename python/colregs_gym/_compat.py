@@ -52,12 +52,18 @@ def moved_module(old: str) -> ModuleType:
 class _Alias(importlib.abc.Loader):
     def __init__(self, old: str):
         self.old = old
+        self._spec: importlib.machinery.ModuleSpec | None = None
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
-        return moved_module(self.old)
+        module = moved_module(self.old)
+        self._spec = module.__spec__
+        return module
 
     def exec_module(self, module: ModuleType) -> None:
-        pass
+        # The import system has just set the alias's spec on the module (colregs_gym.OLD, parent
+        # colregs_gym): the module keeps its own, or its relative imports run against the wrong
+        # package (an ImportWarning, __package__ != __spec__.parent).
+        module.__spec__ = self._spec
 
 
 class _Finder(importlib.abc.MetaPathFinder):

@@ -177,6 +177,8 @@ def test_an_old_import_path_still_works_and_warns_with_the_new_one(old, new):
         mod = importlib.import_module(f"colregs_gym.{old}")
         assert getattr(cg, old) is mod
     assert mod is importlib.import_module(f"colregs_gym.{new}")
+    # ... and the module keeps its own spec (its relative imports stay right after the old path).
+    assert mod.__spec__.name == f"colregs_gym.{new}" and mod.__spec__.parent == mod.__package__
 
 
 def test_the_model_names_that_left_evaluation_still_import_from_it_with_a_warning():
