@@ -112,7 +112,17 @@ def test_demonstrator_scoring_takes_a_suite_and_checks_the_expert_parameters():
     assert r.returncode == 0, r.stderr[-2000:]
     assert "5 thesis encounters" in r.stdout and "'d_safe_m': 150" in r.stdout
     fields = dict(kv.split("=") for kv in r.stdout.strip().split("encounters: ", 1)[1].split(", "))
-    assert 0.0 <= float(fields["collision_rate"]) <= 1.0 and float(fields["effort_mean_s"]) > 0.0
+    assert float(fields["effort_mean_s"]) > 0.0
+    # The chosen demonstrator of docs/results.md ("... on Imazu (`--suite imazu`) 0 collisions, 86 %
+    # arrived, 0.484"), with the parameters it quotes.
+    chosen = ('{"d_safe_m":140,"course_offsets_deg":[-45,-30,-15,0,15,30,45],"decision_period_s":15,'
+              '"reference_lookahead_m":300,"stand_on_range_m":250}')
+    r = subprocess.run([sys.executable, script, "--suite", "imazu", "--params", chosen],
+                       capture_output=True, text=True, check=False, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    fields = dict(kv.split("=") for kv in r.stdout.strip().split("encounters: ", 1)[1].split(", "))
+    assert fields["collision_rate"] == "0.000" and round(100 * float(fields["arrival_rate"])) == 86
+    assert fields["colregs_overall"] == "0.484"
     bad = subprocess.run([sys.executable, script, "--suite", "thesis", "--params", '{"d_safe_m": -1}'],
                          capture_output=True, text=True, check=False, timeout=600)
     assert bad.returncode != 0 and "d_safe_m" in bad.stderr
