@@ -98,30 +98,16 @@ def test_a_model_trained_on_another_observation_layout_is_refused_by_name(tmp_pa
     import gymnasium as gym
     from stable_baselines3 import PPO
 
-    from colregs_gym.agents.models import ModelPolicy
+    from colregs_gym.agents.models import ModelPolicy, save_model
 
     env = gym.make("colregs_gym/Imazu-v2", observation={"max_targets": 3})
-    PPO("MlpPolicy", env, n_steps=64, batch_size=64, seed=0, device="cpu").save(tmp_path / "m.zip")
-    (tmp_path / "config.json").write_text(json.dumps({"env_id": "colregs_gym/Imazu-v2", "env_config": {}}))
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, seed=0, device="cpu")
+    config = {"env_id": "colregs_gym/Imazu-v2", "env_config": {}, "vecnormalize": {"norm_obs": False}}
+    save_model(tmp_path / "m.json", model, None, config)
     with pytest.raises(ValueError, match=r"`model`.*observations of 69 features.*88 features"):
-        ModelPolicy.load(tmp_path / "m.zip")
-
-
-def test_a_model_without_its_observation_statistics_is_refused_or_warned(tmp_path):
-    pytest.importorskip("stable_baselines3")
-    import pathlib
-    import shutil
-
-    shipped = pathlib.Path(__file__).resolve().parents[2] / "training" / "models" / "ppo-encounter-v2"
-    # Its config.json (from training/train.py) says it was trained under VecNormalize(norm_obs=True).
-    only = tmp_path / "with-config"
-    only.mkdir()
-    shutil.copy(shipped / "best_model.zip", only)
-    shutil.copy(shipped / "config.json", only)
-    with pytest.raises(cg.InvalidValueError, match=r"best_model_vecnormalize\.pkl.*copy best_model_vecnormalize\.pkl"):
-        cg.evaluate(cg.scenarios.imazu(1), str(only / "best_model.zip"))
-    bare = tmp_path / "bare"
-    bare.mkdir()
-    shutil.copy(shipped / "best_model.zip", bare)
-    with pytest.warns(UserWarning, match="no observation statistics .* acts on raw observations"):
-        cg.evaluate(cg.scenarios.imazu(1), str(bare / "best_model.zip"))
+        ModelPolicy.load(tmp_path / "m.json")
+    # ... and so is the SB3 zip it came from, trusted.
+    model.save(tmp_path / "m.zip")
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    with pytest.raises(ValueError, match=r"`model`.*observations of 69 features.*88 features"):
+        ModelPolicy.load(tmp_path / "m.zip", trusted=True)

@@ -25,19 +25,35 @@ def test_smoke_training_run_writes_models_and_evaluations(tmp_path):
         capture_output=True, text=True, check=False, timeout=600,
     )
     assert r.returncode == 0, r.stderr[-2000:]
-    for name in ("config.json", "best_model.zip", "best_model_vecnormalize.pkl", "final_model.zip", "eval.csv"):
+    for name in ("config.json", "best_model.json", "best_model.safetensors", "best_model.zip", "best_model_vecnormalize.pkl",
+                 "final_model.json", "final_model.zip", "eval.csv"):
         assert (out / name).exists(), name
     with open(out / "eval.csv", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
-    assert rows and all(0.0 <= float(r["collision_rate"]) <= 1.0 for r in rows)
+    # smoke.toml: 4 envs, 2048 steps, eval.every_steps 100,000: evaluated after the first step of
+    # the 4 envs and when training ends.
+    assert [int(r["timesteps"]) for r in rows] == [4, 2048]
+    # The last row is the final policy's evaluation on the thesis suite (train.py evaluates once
+    # training ends, then saves final_model): evaluated again here from the saved file, the same
+    # figures, so eval.csv reports what the model does.
+    from colregs_gym.metrics import episode_metrics, validation_row
+    from colregs_gym.tools import benchmark
+
+    final = ModelPolicy.load(out / "final_model.json")
+    again = validation_row([episode_metrics(cg.evaluate(s, final)) for s in benchmark.suite_scenarios("thesis")])
+    for k in ("collision_rate", "arrival_rate", "colregs_overall"):
+        assert float(rows[-1][k]) == again[k], k
     # The saved model runs through the benchmark's runner on a thesis scenario.
-    ep = model_runner(str(out / "best_model.zip"))(cg.scenarios.thesis("head_on"))
+    ep = model_runner(str(out / "best_model.json"))(cg.scenarios.thesis("head_on"))
     assert ep.colregs is not None and ep.own.shape[1] == 6
     # ... and through evaluate, by path or loaded: one record at the simulation step, the same episode.
     sc = cg.scenarios.thesis("head_on")
-    by_path = cg.evaluate(sc, str(out / "best_model.zip"))
-    loaded = cg.evaluate(sc, ModelPolicy.load(out / "best_model.zip"))
+    by_path = cg.evaluate(sc, str(out / "best_model.json"))
+    loaded = cg.evaluate(sc, ModelPolicy.load(out / "best_model.json"))
     assert np.array_equal(by_path.own, loaded.own) and by_path.colregs == loaded.colregs
+    # The SB3 zip it saved beside (trusted: our own file) gives the same episode.
+    sb3_zip = cg.evaluate(sc, str(out / "best_model.zip"), trusted=True)
+    assert np.array_equal(by_path.own, sb3_zip.own) and by_path.colregs == sb3_zip.colregs
     assert np.allclose(np.diff(by_path.t), sc.data["dt_s"])
     assert by_path.effort_s is not None and by_path.effort_s > 0
 
@@ -96,7 +112,17 @@ def test_demonstrator_scoring_takes_a_suite_and_checks_the_expert_parameters():
     assert r.returncode == 0, r.stderr[-2000:]
     assert "5 thesis encounters" in r.stdout and "'d_safe_m': 150" in r.stdout
     fields = dict(kv.split("=") for kv in r.stdout.strip().split("encounters: ", 1)[1].split(", "))
-    assert 0.0 <= float(fields["collision_rate"]) <= 1.0 and float(fields["effort_mean_s"]) > 0.0
+    assert float(fields["effort_mean_s"]) > 0.0
+    # The chosen demonstrator of docs/results.md ("... on Imazu (`--suite imazu`) 0 collisions, 86 %
+    # arrived, 0.484"), with the parameters it quotes.
+    chosen = ('{"d_safe_m":140,"course_offsets_deg":[-45,-30,-15,0,15,30,45],"decision_period_s":15,'
+              '"reference_lookahead_m":300,"stand_on_range_m":250}')
+    r = subprocess.run([sys.executable, script, "--suite", "imazu", "--params", chosen],
+                       capture_output=True, text=True, check=False, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    fields = dict(kv.split("=") for kv in r.stdout.strip().split("encounters: ", 1)[1].split(", "))
+    assert fields["collision_rate"] == "0.000" and round(100 * float(fields["arrival_rate"])) == 86
+    assert fields["colregs_overall"] == "0.484"
     bad = subprocess.run([sys.executable, script, "--suite", "thesis", "--params", '{"d_safe_m": -1}'],
                          capture_output=True, text=True, check=False, timeout=600)
     assert bad.returncode != 0 and "d_safe_m" in bad.stderr
