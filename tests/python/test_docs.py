@@ -49,9 +49,15 @@ def _harbour_geojson(tmp: Path) -> None:
     (tmp / "harbour.geojson").write_text(json.dumps(doc))
 
 
-SETUP = {"README.md": _shipped_model_as_runs_ppo, "docs/datasets.md": _datasets, "docs/scenarios.md": _harbour_geojson}
+def _stress_suites(tmp: Path) -> None:
+    pytest.importorskip("cma")
+    shutil.copytree(ROOT / "docs" / "stress", tmp / "docs" / "stress")
+
+
+SETUP = {"README.md": _shipped_model_as_runs_ppo, "docs/datasets.md": _datasets, "docs/scenarios.md": _harbour_geojson,
+         "docs/clients.md": _datasets, "docs/benchmark.md": _stress_suites}
 GUIDES = ["README.md", "docs/datasets.md", "docs/multiagent.md", "docs/scenarios.md", "docs/security.md",
-          "docs/benchmark.md", "docs/visuals.md", "docs/results.md", "docs/thesis-reproduction.md"]
+          "docs/benchmark.md", "docs/visuals.md", "docs/results.md", "docs/thesis-reproduction.md", "docs/clients.md"]
 
 
 def test_every_guide_with_python_examples_is_listed():
