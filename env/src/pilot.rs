@@ -29,6 +29,27 @@ pub struct Observed {
     pub beam: f64,
 }
 
+/// The observation of a vessel state.
+#[inline]
+pub fn observed(id: usize, s: &VesselState, v: &VesselParams) -> Observed {
+    let velocity = s.velocity();
+    let speed = velocity.norm();
+    Observed {
+        id,
+        position: s.position(),
+        velocity,
+        heading: s.psi,
+        course: if speed < 1e-9 {
+            s.psi
+        } else {
+            velocity.y.atan2(velocity.x)
+        },
+        speed,
+        length: v.length,
+        beam: v.beam,
+    }
+}
+
 /// Everything a pilot is given each step.
 #[derive(Debug, Clone, Copy)]
 pub struct PilotInput<'a> {

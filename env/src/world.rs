@@ -10,6 +10,7 @@ use crate::error::Result;
 use crate::frame::{unit, Vec2};
 use crate::guidance::{Los, LosOutput, LosParams, Path};
 use crate::obstacle::{grounded, polygons, Polygon};
+pub use crate::pilot::observed;
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::scenario::{Behaviour, Scenario};
 use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, VesselState};
@@ -608,25 +609,4 @@ pub(crate) fn advance(cfg: &WorldConfig, sea: &Sea, ship: &mut Ship) {
             sea.flow(),
         )
     };
-}
-
-/// The observation of a vessel state.
-#[inline]
-pub fn observed(id: usize, s: &VesselState, v: &VesselParams) -> Observed {
-    let velocity = s.velocity();
-    let speed = velocity.norm();
-    Observed {
-        id,
-        position: s.position(),
-        velocity,
-        heading: s.psi,
-        course: if speed < 1e-9 {
-            s.psi
-        } else {
-            velocity.y.atan2(velocity.x)
-        },
-        speed,
-        length: v.length,
-        beam: v.beam,
-    }
 }

@@ -36,9 +36,8 @@ pub use tracker::{Track, Tracker, RADAR_TRACK_ID_BASE};
 
 use crate::error::Result;
 use crate::obstacle::Polygon;
-use crate::pilot::Observed;
+use crate::pilot::{observed, Observed};
 use crate::vessel::{VesselParams, VesselState};
-use crate::world::observed;
 
 /// The first random stream of sensing ("SENS" in ASCII, shifted clear of the small streams).
 pub const SENSING_STREAM: u64 = 0x5345_4E53_0000_0000;
@@ -116,7 +115,7 @@ impl Sensing {
 
     /// One sensing step at time `t` `[s]` (called at every simulation step, `t` increasing):
     ///
-    /// 1. perfect sensing: every target as it is ([`crate::world::observed`]), and nothing else;
+    /// 1. perfect sensing: every target as it is ([`crate::pilot::observed`]), and nothing else;
     /// 2. the tracks are predicted to `t`;
     /// 3. each target's AIS transmitter sends what is due; each report received by `t` updates the
     ///    tracker;
