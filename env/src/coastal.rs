@@ -19,6 +19,7 @@ use crate::frame::{unit, Vec2};
 use crate::guidance::Compensation;
 use crate::obstacle::Obstacle;
 use crate::scenario::{Behaviour, OwnShip, Scenario, Target};
+use crate::sensing::{AisClass, SensorsConfig};
 use crate::vessel::VesselParams;
 
 /// Names of the coastal presets.
@@ -37,6 +38,7 @@ fn target(pos: [f64; 2], course_deg: f64, speed: f64, label: &str) -> Target {
         speed_mps: speed,
         behaviour: Behaviour::Constant,
         label: Some(label.into()),
+        ais: AisClass::A,
     }
 }
 
@@ -123,6 +125,8 @@ pub fn coastal(name: &str) -> Result<Scenario> {
         integrator: Default::default(),
         environment: Default::default(),
         obstacles,
+        sensors: SensorsConfig::default(),
+        sensors_seed: 0,
     };
     if name == "harbour" {
         // A cross-set at the entrance: 0.5 m/s flowing east; integral LOS holds the track in it.

@@ -13,6 +13,7 @@ use crate::error::{check, EnvError, Result};
 use crate::frame::{unit, Vec2};
 use crate::guidance::LosParams;
 use crate::scenario::{Behaviour, OwnShip, Scenario, Target};
+use crate::sensing::{AisClass, SensorsConfig};
 use crate::vessel::VesselParams;
 
 /// Places a target with course `course` `[rad]` and speed `speed` `[m/s]` so that, if both vessels
@@ -59,6 +60,7 @@ fn constant_target(pos: Vec2, course_deg: f64, speed: f64, label: &str) -> Targe
         speed_mps: speed,
         behaviour: Behaviour::Constant,
         label: Some(label.to_string()),
+        ais: AisClass::A,
     }
 }
 
@@ -143,6 +145,8 @@ pub fn thesis(name: &str) -> Result<Scenario> {
         integrator: Default::default(),
         environment: Default::default(),
         obstacles: Vec::new(),
+        sensors: SensorsConfig::default(),
+        sensors_seed: 0,
     })
 }
 
@@ -228,6 +232,8 @@ pub fn imazu(case: usize, own_speed: f64, meeting_time: f64) -> Result<Scenario>
         integrator: Default::default(),
         environment: Default::default(),
         obstacles: Vec::new(),
+        sensors: SensorsConfig::default(),
+        sensors_seed: 0,
     })
 }
 
@@ -497,6 +503,7 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
             speed_mps: speed,
             behaviour,
             label: Some(situation.label().to_string()),
+            ais: AisClass::A,
         });
     }
     let environment = random_environment(seed, cfg);
@@ -520,6 +527,8 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
         integrator: Default::default(),
         environment,
         obstacles: Vec::new(),
+        sensors: SensorsConfig::default(),
+        sensors_seed: 0,
     };
     crate::coastal::add_islands(&mut s, seed, &cfg.island_spec())?;
     Ok(s)

@@ -9,7 +9,10 @@
 //! ```
 //! Optional top-level sections (`vessel`, `controller`, `los`, `integrator`, `stop_at_goal`,
 //! `description`, `environment`) default to the thesis's values; `obstacles` (land polygons,
-//! [`crate::obstacle`]) defaults to none. Unknown keys are rejected.
+//! [`crate::obstacle`]) defaults to none; `sensors` (what the own ship senses of the targets,
+//! [`crate::sensing`]) defaults to `"perfect"` and `sensors_seed` to 0; each target's `ais` defaults
+//! to `"a"`. Those defaults are left out when written, so a document without them reads and writes
+//! as it always has. Unknown keys are rejected.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +21,7 @@ use crate::disturbance::Environment;
 use crate::error::{check, EnvError, Result};
 use crate::guidance::{LosParams, Path};
 use crate::obstacle::Obstacle;
+use crate::sensing::{AisClass, SensorsConfig};
 use crate::vessel::{Integrator, VesselParams};
 
 fn default_dt() -> f64 {
@@ -28,6 +32,15 @@ fn default_duration() -> f64 {
 }
 fn default_true() -> bool {
     true
+}
+fn default_ais() -> AisClass {
+    AisClass::A
+}
+fn is_class_a(c: &AisClass) -> bool {
+    *c == AisClass::A
+}
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }
 
 /// A complete scenario.
@@ -70,6 +83,15 @@ pub struct Scenario {
     /// Default none (open sea).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<Obstacle>,
+    /// What the own ship senses of the targets ([`SensorsConfig`]: `"perfect"`, `"ais"`, `"radar"`,
+    /// `"ais+radar"` or an object). Default `"perfect"`: the truth (left out when written).
+    /// Reactive (policy-driven) targets always see the truth.
+    #[serde(default, skip_serializing_if = "SensorsConfig::is_perfect")]
+    pub sensors: SensorsConfig,
+    /// The seed of the sensors' random streams ([`crate::sensing::stream`]): the same scenario with
+    /// the same seed senses the same, bit for bit. Default 0 (left out when written).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sensors_seed: u64,
 }
 
 /// The own ship's initial state and mission.
@@ -104,6 +126,10 @@ pub struct Target {
     /// An optional label for reports (e.g. the encounter type it was generated for).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
+    /// The AIS it carries, `"a"` (Class A), `"b"` (Class B "CS") or `"none"` (seen by radar only).
+    /// Default `"a"` (left out when written). Read only when the own ship has `sensors`.
+    #[serde(default = "default_ais", skip_serializing_if = "is_class_a")]
+    pub ais: AisClass,
 }
 
 /// A target's behaviour.
@@ -225,6 +251,7 @@ impl Scenario {
             }
         }
         crate::obstacle::polygons(&self.obstacles)?;
+        self.sensors.validate("sensors")?;
         Ok(())
     }
 }

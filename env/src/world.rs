@@ -2,6 +2,13 @@
 //! target ships, each with its behaviour, and the scenario's land ([`crate::obstacle`]). Collision is
 //! hull contact between the own ship and a target; grounding is hull contact between the own ship and
 //! land.
+//!
+//! What the own ship's pilot sees of the targets comes from its [`Sensing`] (the scenario's
+//! `sensors`, observer 0, seeded by `sensors_seed`), stepped once per simulation step at the end of
+//! [`World::step`] (and once when the world is built), so the pilots deciding from the world at time
+//! `t` see the tracks of `t`. Under perfect sensing (the default) the sensors are never stepped and
+//! the pilot sees every target as it is ([`observed`]). Reactive (policy-driven) targets always see
+//! the truth. Contact, grounding and everything read off the states stay on the truth.
 
 use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::{control, control_in, ControllerParams, SetPoint};
@@ -13,6 +20,7 @@ use crate::obstacle::{grounded, polygons, Polygon};
 pub use crate::pilot::observed;
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::scenario::{Behaviour, Scenario};
+use crate::sensing::{AisClass, Sensing, Truth};
 use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, VesselState};
 
 /// Length `[m]` of the straight path given to a policy-driven target without waypoints.
@@ -228,6 +236,12 @@ pub struct World {
     pub grounding: Option<Grounding>,
     /// Scratch buffer for observations, reused every step.
     scratch: Vec<Observed>,
+    /// The own ship's sensors and tracker (perfect: never stepped).
+    sensing: Sensing,
+    /// Each target's AIS class, in target order (the scenario's `targets[i].ais`).
+    ais: Vec<AisClass>,
+    /// Scratch buffer for the targets' true states handed to the sensors.
+    truths: Vec<Truth>,
     /// The hull contact pre-test for the vessel dimensions it was formed from.
     reach: Reach,
 }
@@ -349,9 +363,13 @@ impl World {
             grounding: None,
             scratch: Vec::new(),
             reach: Reach::new(config.vessel.length, config.vessel.beam),
+            sensing: Sensing::new(&s.sensors, s.sensors_seed, 0)?,
+            ais: s.targets.iter().map(|t| t.ais).collect(),
+            truths: Vec::with_capacity(s.targets.len()),
         };
         w.check_contact();
         w.check_grounding();
+        w.sense();
         Ok(w)
     }
 
@@ -391,11 +409,18 @@ impl World {
         observed(id, s, &self.config.vessel)
     }
 
-    /// Observations of every target, as the own ship's pilot sees them.
+    /// The targets as the own ship's pilot sees them: every target as it is under perfect sensing,
+    /// else the confirmed tracks of its sensors (ids of [`crate::sensing::Tracker`]: a target's
+    /// world id once AIS names it, `RADAR_TRACK_ID_BASE` and above for a radar-only track).
     pub fn observe_targets(&self) -> Vec<Observed> {
-        (1..=self.targets.len())
-            .map(|id| self.observe(id))
-            .collect()
+        let mut buf = Vec::with_capacity(self.targets.len());
+        self.fill_target_observations(&mut buf);
+        buf
+    }
+
+    /// The own ship's sensors and tracker (their tracks, reports and detections of the last step).
+    pub fn sensing(&self) -> &Sensing {
+        &self.sensing
     }
 
     /// The input for the own ship's pilot. `others` must come from [`World::observe_targets`] (or a
@@ -416,10 +441,30 @@ impl World {
         }
     }
 
-    /// Refills `buf` with the targets' observations without allocating once it has grown.
+    /// Refills `buf` with [`World::observe_targets`] without allocating once it has grown.
     pub fn fill_target_observations(&self, buf: &mut Vec<Observed>) {
         buf.clear();
-        buf.extend((1..=self.targets.len()).map(|id| self.observe(id)));
+        if self.sensing.config().is_perfect() {
+            buf.extend((1..=self.targets.len()).map(|id| self.observe(id)));
+        } else {
+            buf.extend_from_slice(self.sensing.observed());
+        }
+    }
+
+    /// One step of the own ship's sensors at the present time (nothing under perfect sensing).
+    fn sense(&mut self) {
+        if self.sensing.config().is_perfect() {
+            return;
+        }
+        self.truths.clear();
+        let truths = self.targets.iter().zip(&self.ais).enumerate();
+        self.truths.extend(truths.map(|(i, (t, &ais))| Truth {
+            id: i + 1,
+            state: t.ship.state,
+            ais,
+        }));
+        let (own, land, hull) = (&self.own.state, &self.land, &self.config.vessel);
+        self.sensing.step(self.t, own, &self.truths, land, hull);
     }
 
     /// The force vector the controller would apply for `sp` in the own ship's present state.
@@ -531,6 +576,9 @@ impl World {
         // 4. Contact with the targets and with land.
         self.check_contact();
         self.check_grounding();
+
+        // 5. The own ship's sensors at the new time (for the pilots' next decision).
+        self.sense();
     }
 
     /// Records the first step at which the own hull touches land.

@@ -722,3 +722,124 @@ fn bad_fields_are_refused_by_name() {
     let e = parse(r#"{"tracker": {}}"#).unwrap_err().to_string();
     assert!(e.contains("`ais` or `radar`"), "{e}");
 }
+
+// ── the sensors in the world (phase 2) ──────────────────────────────────────────────────────────
+
+mod wired {
+    use colregs_env::pilot::{observed, CoreFactory};
+    use colregs_env::presets::imazu;
+    use colregs_env::scenario::Scenario;
+    use colregs_env::sensing::{AisClass, SensorsConfig, RADAR_TRACK_ID_BASE};
+    use colregs_env::world::World;
+
+    fn imazu13() -> Scenario {
+        imazu(13, 8.0, 150.0).unwrap()
+    }
+
+    /// A scenario without sensors writes no sensing key, and reads back equal; with them they are
+    /// written and read back.
+    #[test]
+    fn scenario_documents_keep_their_keys() {
+        let s = imazu13();
+        let text = s.to_json();
+        for key in ["sensors", "\"ais\"", "sensors_seed"] {
+            assert!(!text.contains(key), "{key} in {text}");
+        }
+        assert_eq!(Scenario::from_json(&text).unwrap(), s);
+        let mut t = s.clone();
+        t.sensors = SensorsConfig::preset("ais+radar").unwrap();
+        t.sensors_seed = 3;
+        t.targets[0].ais = AisClass::B;
+        t.targets[1].ais = AisClass::None;
+        let text = t.to_json();
+        assert!(text.contains(r#""sensors":"ais+radar""#), "{text}");
+        assert!(text.contains(r#""sensors_seed":3"#), "{text}");
+        assert!(text.contains(r#""ais":"b""#) && text.contains(r#""ais":"none""#));
+        assert_eq!(Scenario::from_json(&text).unwrap(), t);
+    }
+
+    /// Bad sensing keys are refused with the field, the value and what is allowed.
+    #[test]
+    fn bad_sensing_keys_name_the_field() {
+        let mut v: serde_json::Value = serde_json::from_str(&imazu13().to_json()).unwrap();
+        v["targets"][0]["ais"] = "c".into();
+        let e = Scenario::from_json(&v.to_string()).unwrap_err().to_string();
+        assert!(e.contains("`c`") && e.contains("`a`, `b`, `none`"), "{e}");
+        let mut v: serde_json::Value = serde_json::from_str(&imazu13().to_json()).unwrap();
+        v["sensors"] = serde_json::json!({"ais": {"position_std_m": -1.0}});
+        let e = Scenario::from_json(&v.to_string()).unwrap_err().to_string();
+        assert!(
+            e.contains("sensors.ais.position_std_m") && e.contains("-1"),
+            "{e}"
+        );
+        v["sensors"] = "sonar".into();
+        let e = Scenario::from_json(&v.to_string()).unwrap_err().to_string();
+        assert!(e.contains("sonar") && e.contains("ais+radar"), "{e}");
+    }
+
+    /// An env config's `sensors` replace every drawn scenario's; its errors name the field.
+    #[test]
+    fn the_env_config_overrides_the_scenario_sensors() {
+        use colregs_env::gym::{EnvConfig, GymEnv, ImazuSource, SourceConfig};
+        let text = r#"{"source": {"type": "imazu"}, "sensors": "ais"}"#;
+        let c = EnvConfig::from_json(text).unwrap();
+        assert_eq!(c.sensors, Some(SensorsConfig::preset("ais").unwrap()));
+        let mut env = GymEnv::new(c.clone()).unwrap();
+        let mut obs = vec![0.0; env.obs_dim()];
+        env.reset(Some(1), Some(13), &mut obs).unwrap();
+        assert_eq!(
+            env.scenario().sensors,
+            SensorsConfig::preset("ais").unwrap()
+        );
+        assert_eq!(EnvConfig::from_json(&c.to_json()).unwrap(), c);
+        let plain = EnvConfig {
+            source: SourceConfig::Imazu(ImazuSource::default()),
+            ..Default::default()
+        };
+        assert!(plain.to_json().contains(r#""sensors":null"#));
+        let bad = r#"{"sensors": {"radar": {"detection_probability": 2.0}}}"#;
+        let e = EnvConfig::from_json(bad).unwrap_err().to_string();
+        assert!(
+            e.contains("sensors.radar.detection_probability") && e.contains('2'),
+            "{e}"
+        );
+    }
+
+    /// Perfect sensing (the default) shows every target as it is and keeps no track.
+    #[test]
+    fn perfect_sensing_is_the_truth() {
+        let mut w = World::from_scenario(&imazu13(), &CoreFactory).unwrap();
+        for _ in 0..50 {
+            w.step(w.own.setpoint);
+        }
+        let truth: Vec<_> = (0..w.targets.len())
+            .map(|i| observed(i + 1, &w.targets[i].ship.state, &w.config.vessel))
+            .collect();
+        assert_eq!(w.observe_targets(), truth);
+        assert!(w.sensing().tracks().is_empty());
+    }
+
+    /// With AIS (Class A, 10 s between reports below 14 kn: ITU-R M.1371-5 Table 1) every target
+    /// of case 13 has a confirmed track under its own id after 60 s, within 30 m (six times the AIS
+    /// position σ of 5 m) of the truth; a target without AIS is seen by radar only, under a radar id.
+    #[test]
+    fn the_pilots_see_the_tracks() {
+        let mut s = imazu13();
+        s.sensors = SensorsConfig::preset("ais+radar").unwrap();
+        s.targets[2].ais = AisClass::None;
+        let mut w = World::from_scenario(&s, &CoreFactory).unwrap();
+        for _ in 0..600 {
+            w.step(w.own.setpoint);
+        }
+        let seen = w.observe_targets();
+        for i in 0..2 {
+            let o = seen.iter().find(|o| o.id == i + 1).expect("an AIS track");
+            let d = (o.position - w.targets[i].ship.state.position()).norm();
+            assert!(d < 30.0, "target {i}: {d} m off");
+            assert_ne!(o.position, w.targets[i].ship.state.position());
+        }
+        let truth = w.targets[2].ship.state.position();
+        let radar = seen.iter().find(|o| (o.position - truth).norm() < 100.0);
+        assert!(radar.expect("a radar track").id >= RADAR_TRACK_ID_BASE);
+    }
+}

@@ -175,13 +175,16 @@ class ColregsEnv(gym.Env):
     ## Arguments
     ``gymnasium.make("colregs_gym/Encounter-v2", **config)`` with any of ``source``,
     ``decision_steps``, ``action``, ``observation``, ``risk``, ``reward``, ``classifier``,
-    ``record_tracks`` (see ``colregs_gym._core.env_config_defaults()``), plus ``render_mode``
+    ``record_tracks``, ``sensors`` (what the own ship senses of the targets: ``"perfect"``, ``"ais"``,
+    ``"radar"``, ``"ais+radar"`` or a dict; read by a scripted pilot on the own ship, not yet by the
+    observation) (see ``colregs_gym._core.env_config_defaults()``), plus ``render_mode``
     (``"rgb_array"`` or ``"human"``) and ``render_config`` (width, height, view); ``scoring`` holds
     the COLREGs scoring constants that the reward's encounter tracker and the report both use. Unknown keys or bad values raise a ``ValueError`` subclass naming
     the field. ``reset(options={"case": n})`` forces an Imazu case (1-22) or a thesis situation (1-5).
 
     ## Version History
-    * v2, later additions that change nothing by default: disturbances (a scenario's
+    * v2, later additions that change nothing by default: ``sensors`` (AIS, radar and a tracker for
+      the own ship's pilot; a scenario's ``sensors`` and its targets' ``ais``); disturbances (a scenario's
       ``environment`` current and wind, ``source={"type": "random", "current_speed_mps": ...}``,
       ``los.compensation``; docs/environment.md) and the ``observation.disturbances`` features.
     * v2: a task that rewards seamanship (docs/results.md): the ``goal`` term pays for *arriving*

@@ -190,3 +190,35 @@ def test_the_model_names_that_left_evaluation_still_import_from_it_with_a_warnin
 def test_the_thesis_reproduction_left_the_package_and_says_where_it_went():
     with pytest.raises(ModuleNotFoundError, match="thesis/"):
         import colregs_gym.experiments  # noqa: F401
+
+
+# -- sensing (issue 24) -----------------------------------------------------------------------------
+
+
+def _sensed(sc, sensors, ais=None, seed=0):
+    d = sc.data
+    d["sensors"] = sensors
+    d["sensors_seed"] = seed
+    if ais is not None:
+        for t in d["targets"]:
+            t["ais"] = ais
+    return cg.Scenario(d)
+
+
+def test_a_blind_own_ship_sails_its_path_with_any_pilot():
+    # AIS on but no target transmitting, no radar: no track, so VO steers as path following does.
+    sc = cg.scenarios.imazu(6)
+    los = cg.simulate(sc, "los")
+    assert not np.array_equal(cg.simulate(sc, "vo").own, los.own)
+    blind = cg.simulate(_sensed(sc, {"ais": {}}, ais="none"), "vo")
+    assert np.array_equal(blind.own, los.own) and blind.outcome == los.outcome
+
+
+def test_sensed_episodes_do_not_depend_on_the_threads():
+    scs = [_sensed(cg.scenarios.imazu(c), "ais+radar", seed=c) for c in (1, 6, 13)]
+    one = cg.simulate_many(scs, "vo", threads=1)
+    two = cg.simulate_many(scs, "vo", threads=2)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a.own, b.own) and np.array_equal(a.setpoint, b.setpoint)
+    assert scs[0].data["sensors"] == "ais+radar"
+    assert "sensors" not in cg.scenarios.imazu(1).data

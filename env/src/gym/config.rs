@@ -22,6 +22,7 @@ use crate::presets::{
 use crate::reward::{RewardConfig, RiskParams};
 use crate::scenario::Scenario;
 use crate::scoring::ScoringConfig;
+use crate::sensing::SensorsConfig;
 
 /// Where each episode's scenario comes from (`"type"`-tagged).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,6 +153,11 @@ pub struct EnvConfig {
     /// the one `simulate` gives for the same trajectory. `decision_steps` records at the decision
     /// rate (less memory; the report then sees a coarser track).
     pub record_every: usize,
+    /// What the own ship senses of the targets, for every episode: replaces the drawn scenario's
+    /// `sensors` ([`crate::sensing::SensorsConfig`]: `"perfect"`, `"ais"`, `"radar"`,
+    /// `"ais+radar"` or an object). Default none: each scenario's own (`"perfect"` unless it says
+    /// otherwise; written as `null`).
+    pub sensors: Option<SensorsConfig>,
 }
 
 impl Default for EnvConfig {
@@ -167,6 +173,7 @@ impl Default for EnvConfig {
             classifier: Classifier::default(),
             record_tracks: true,
             record_every: 1,
+            sensors: None,
         }
     }
 }
@@ -178,6 +185,9 @@ impl EnvConfig {
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
         self.agent_sections().validate()?;
+        if let Some(s) = &self.sensors {
+            s.validate("sensors")?;
+        }
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(
                 "record_every",

@@ -622,8 +622,22 @@ fn check_case(config: &EnvConfig, case: Option<usize>) -> Result<()> {
     Ok(())
 }
 
-/// Draws the scenario of an episode from `rng`.
+/// Draws the scenario of an episode from `rng`, with the config's `sensors` if it has them.
 fn draw(
+    config: &EnvConfig,
+    presets: &Presets,
+    rng: &mut ChaCha8Rng,
+    case: Option<usize>,
+) -> Result<Scenario> {
+    let mut s = draw_source(config, presets, rng, case)?;
+    if let Some(sensors) = config.sensors {
+        s.sensors = sensors;
+    }
+    Ok(s)
+}
+
+/// The scenario of the config's source.
+fn draw_source(
     config: &EnvConfig,
     presets: &Presets,
     rng: &mut ChaCha8Rng,

@@ -10,9 +10,11 @@
 //! * [`tracker`]: a Kalman filter per track on the constant-velocity model, AIS by identity, radar by
 //!   global nearest neighbour ([`assign`]), M-of-N confirmation, deletion.
 //!
-//! [`Sensing`] owns all of it for one observing ship. Not yet wired into the world, the pilots or the
-//! episode record: a caller gives it the time, the own ship's state, the targets' true states with
-//! their AIS classes, and the land, at every simulation step, and reads [`Observed`]s back.
+//! [`Sensing`] owns all of it for one observing ship: a caller gives it the time, the own ship's
+//! state, the targets' true states with their AIS classes, and the land, at every simulation step, and
+//! reads [`Observed`]s back. The [`crate::world::World`] owns one for its own ship (the scenario's
+//! `sensors` and `sensors_seed`, observer 0) and hands its tracks to the own ship's pilot; the
+//! learning agent's observation, the episode record and the fleets do not read it yet.
 //!
 //! **Determinism.** Every draw comes from two `ChaCha8Rng` streams of the episode seed that nothing
 //! else draws from, [`stream`]: `ChaCha8Rng::seed_from_u64(seed)` set to the stream
