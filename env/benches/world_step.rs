@@ -1,10 +1,13 @@
 //! The cost of one world step: 1 own ship and 4 targets (2 constant, 2 LOS-guided with dynamics),
-//! in calm water and with the disturbances of `env/src/disturbance.rs`; and one hull's RK4 step,
+//! in calm water, with the own ship sensing by AIS and radar (`"ais+radar"`: its sensors and
+//! tracker stepped with the world), and with the disturbances of `env/src/disturbance.rs`; and one
+//! hull's RK4 step,
 //! calm and disturbed. (The world-level figures with disturbances also differ in trajectory: e.g.
 //! the calm run's overtaking pair touches early, after which contact is no longer tested.)
 
 use colregs_env::disturbance::{CurrentConfig, Environment, GaussMarkov, Sea, WindConfig};
 use colregs_env::guidance::Compensation;
+use colregs_env::sensing::SensorsConfig;
 use colregs_env::vessel::{step, step_in};
 use colregs_env::{CoreFactory, Integrator, Scenario, SetPoint, VesselParams, VesselState, World};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -81,6 +84,9 @@ fn bench(c: &mut Criterion) {
     bench_vessel(c);
     let s = scenario();
     bench_world(c, "world_step_1_own_4_targets", &s);
+    let mut sensed = s.clone();
+    sensed.sensors = SensorsConfig::preset("ais+radar").unwrap();
+    bench_world(c, "world_step_1_own_4_targets_ais_radar", &sensed);
     let current = CurrentConfig {
         speed_mps: 1.0,
         direction_deg: 90.0,
