@@ -638,3 +638,20 @@ def test_an_unknown_keyword_argument_is_a_parse_error_and_pythons_type_error():
     assert "decision_steps" in str(e.value)  # what is allowed
     with pytest.raises(cg.ParseError, match="obsrvation"):
         cg.make_vec("colregs_gym/Encounter-v2", 2, obsrvation={})
+
+
+def test_the_env_config_sensors_reach_a_scripted_pilot():
+    env = gym.make("colregs_gym/Imazu-v2", sensors="ais+radar")
+    env.reset(seed=0)
+    assert env.unwrapped.config["sensors"] == "ais+radar"
+    assert env.unwrapped.scenario.data["sensors"] == "ais+radar"
+    assert gym.make("colregs_gym/Imazu-v2").unwrapped.config["sensors"] is None
+    # Through the env, as natively: a blind own ship's VO sails path following's track.
+    d = cg.scenarios.imazu(6).data
+    d["sensors"] = {"ais": {}}
+    for t in d["targets"]:
+        t["ais"] = "none"
+    blind = cg.evaluate(cg.Scenario(d), "vo", engine="env")
+    assert np.array_equal(blind.own, cg.evaluate(cg.scenarios.imazu(6), "los", engine="env").own)
+    with pytest.raises(cg.ColregsError, match="sonar"):
+        gym.make("colregs_gym/Imazu-v2", sensors="sonar")
