@@ -50,7 +50,18 @@ fn sensed_episodes_repeat_bit_for_bit() {
     for m in METHODS {
         let a = run(&s, m);
         let b = run(&s, m);
-        assert_eq!(a, b, "{m}");
+        // Field by field: the estimates hold NaN where a target has no track.
+        assert_eq!(
+            (&a.own, &a.targets, &a.setpoint),
+            (&b.own, &b.targets, &b.setpoint),
+            "{m}"
+        );
+        let bits = |e: &colregs_env::Episode| -> Vec<u64> {
+            let est = e.target_estimates.iter().flatten().flatten();
+            est.map(|x| x.to_bits()).collect()
+        };
+        assert_eq!(bits(&a), bits(&b), "{m}");
+        assert_eq!(a.target_estimates.len(), a.t.len());
         assert!(a.collision.is_none(), "{m}: {:?}", a.collision);
     }
     let mut other = s.clone();

@@ -63,6 +63,14 @@ pub struct Episode {
     pub grounding: Option<Grounding>,
     /// How the episode ended (`TimeLimit` while it is still running).
     pub outcome: Outcome,
+    /// `(n, k, 4)` the own ship's estimate of each target at each sample, `[north, east, v_north,
+    /// v_east]` (`[m]`, `[m/s]`): the confirmed track that AIS names as the target
+    /// (`sensing::Track::identity`), NaN where it has none (a radar-only track names no target).
+    /// Empty under perfect sensing.
+    pub target_estimates: Vec<Vec<[f64; 4]>>,
+    /// `(n, k, 4, 4)` the covariances of [`Episode::target_estimates`] (`[m²]`, `[m²/s]`,
+    /// `[m²/s²]`), NaN where the target has no track. Empty under perfect sensing.
+    pub target_covariances: Vec<Vec<[[f64; 4]; 4]>>,
 }
 
 impl Default for Episode {
@@ -84,6 +92,8 @@ impl Default for Episode {
             collision: None,
             grounding: None,
             outcome: Outcome::TimeLimit,
+            target_estimates: Vec::new(),
+            target_covariances: Vec::new(),
         }
     }
 }
@@ -104,6 +114,8 @@ impl Episode {
         self.setpoint.clear();
         self.cross_track.clear();
         self.progress.clear();
+        self.target_estimates.clear();
+        self.target_covariances.clear();
         self.targets
             .resize_with(if tracks { n_targets } else { 0 }, Vec::new);
         for v in &mut self.targets {
@@ -321,6 +333,20 @@ impl Runner {
         }
         self.ep.cross_track.push(w.own_guide.los_out.cross_track);
         self.ep.progress.push(w.own_guide.los_out.progress);
+        if !w.sensing().config().is_perfect() {
+            let k = w.targets.len();
+            let mut est = vec![[f64::NAN; 4]; k];
+            let mut cov = vec![[[f64::NAN; 4]; 4]; k];
+            for tr in w.sensing().confirmed_tracks() {
+                if let Some(i) = tr.identity.filter(|&id| (1..=k).contains(&id)) {
+                    est[i - 1] = std::array::from_fn(|a| tr.state[a]);
+                    cov[i - 1] =
+                        std::array::from_fn(|a| std::array::from_fn(|b| tr.covariance[(a, b)]));
+                }
+            }
+            self.ep.target_estimates.push(est);
+            self.ep.target_covariances.push(cov);
+        }
         self.row_open = true;
     }
 }

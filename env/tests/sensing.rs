@@ -805,6 +805,32 @@ mod wired {
         );
     }
 
+    /// The record keeps each target's AIS-named track beside the truth: within 30 m of it once the
+    /// track stands (after 60 s), NaN for the target seen by radar only; nothing under perfect
+    /// sensing.
+    #[test]
+    fn the_record_keeps_the_estimates() {
+        use colregs_env::pilot::PathFollowing;
+        use colregs_env::sim::simulate;
+        let mut s = imazu13();
+        let perfect = simulate(&s, &mut PathFollowing, &CoreFactory).unwrap();
+        assert!(perfect.target_estimates.is_empty() && perfect.target_covariances.is_empty());
+        s.sensors = SensorsConfig::preset("ais+radar").unwrap();
+        s.targets[2].ais = AisClass::None;
+        let ep = simulate(&s, &mut PathFollowing, &CoreFactory).unwrap();
+        assert_eq!(ep.target_estimates.len(), ep.t.len());
+        assert_eq!(ep.target_covariances.len(), ep.t.len());
+        let i = 600;
+        for k in 0..2 {
+            let (e, x) = (ep.target_estimates[i][k], ep.targets[k][i]);
+            let d = (e[0] - x[0]).hypot(e[1] - x[1]);
+            assert!(d < 30.0, "target {k}: {d} m");
+            let p = ep.target_covariances[i][k];
+            assert!(p[0][0] > 0.0 && p[1][1] > 0.0 && p[0][1] == p[1][0]);
+        }
+        assert!(ep.target_estimates[i][2].iter().all(|x| x.is_nan()));
+    }
+
     /// Perfect sensing (the default) shows every target as it is and keeps no track.
     #[test]
     fn perfect_sensing_is_the_truth() {

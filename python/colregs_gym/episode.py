@@ -43,6 +43,12 @@ class Episode:
         goal_distance_m: the own ship's distance to its last waypoint when it first reached the goal
             (LOS finished: inside the acceptance radius, or past the last waypoint's normal) [m];
             None when the goal was not reached. :attr:`arrived` compares it with the radius.
+        target_estimates: ``(n, k, 4)`` the own ship's estimate of each target ``[north, east,
+            v_north, v_east]`` ([m], [m/s]) from its sensors: the confirmed track that AIS names as
+            the target, NaN where it has none; None under perfect sensing (the scenario's
+            ``sensors``).
+        target_covariances: ``(n, k, 4, 4)`` their covariances, NaN where a target has no track;
+            None under perfect sensing.
     """
 
     scenario: Scenario
@@ -63,6 +69,8 @@ class Episode:
     goal_distance_m: float | None = field(default=None)
     grounding: bool = field(default=False)
     grounding_contact: dict | None = field(default=None)
+    target_estimates: np.ndarray | None = field(default=None)
+    target_covariances: np.ndarray | None = field(default=None)
 
     @classmethod
     def _from_core(cls, scenario: Scenario, d: dict) -> Episode:
@@ -102,7 +110,7 @@ class Episode:
         out: dict[str, Any] = {}
         for f in fields(self):
             v = getattr(self, f.name)
-            out[f.name] = self.scenario.data if f.name == "scenario" else v.tolist() if f.name in ARRAYS else v
+            out[f.name] = self.scenario.data if f.name == "scenario" else v.tolist() if isinstance(v, np.ndarray) else v
         return out
 
     def to_json(self) -> str:

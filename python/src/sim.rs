@@ -194,6 +194,33 @@ pub fn episode_dict<'py>(
         Outcome::Grounding => "grounding",
     };
     d.set_item("outcome", outcome)?;
+    if ep.target_estimates.is_empty() {
+        d.set_item("target_estimates", py.None())?;
+        d.set_item("target_covariances", py.None())?;
+    } else {
+        let est: Vec<f64> = ep
+            .target_estimates
+            .iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .collect();
+        let cov: Vec<f64> = ep
+            .target_covariances
+            .iter()
+            .flatten()
+            .flatten()
+            .flatten()
+            .copied()
+            .collect();
+        let m = ep.target_estimates.len();
+        d.set_item(
+            "target_estimates",
+            PyArray1::from_vec(py, est).reshape([m, k, 4])?,
+        )?;
+        let cov = PyArray1::from_vec(py, cov).reshape([m, k, 4, 4])?;
+        d.set_item("target_covariances", cov)?;
+    }
     Ok(d)
 }
 

@@ -222,3 +222,18 @@ def test_sensed_episodes_do_not_depend_on_the_threads():
         assert np.array_equal(a.own, b.own) and np.array_equal(a.setpoint, b.setpoint)
     assert scs[0].data["sensors"] == "ais+radar"
     assert "sensors" not in cg.scenarios.imazu(1).data
+
+
+def test_the_record_keeps_the_estimates_beside_the_truth():
+    sc = cg.scenarios.imazu(13)
+    perfect = cg.simulate(sc, "los")
+    assert perfect.target_estimates is None and perfect.target_covariances is None
+    assert set(perfect.to_dict()) >= {"target_estimates", "target_covariances"}
+    ep = cg.simulate(_sensed(sc, "ais+radar"), "los")
+    n, k = len(ep), ep.targets.shape[0]
+    assert ep.target_estimates.shape == (n, k, 4)
+    assert ep.target_covariances.shape == (n, k, 4, 4)
+    # After 60 s every Class A target has its AIS-named track, within 30 m (six AIS position sigmas).
+    err = np.linalg.norm(ep.target_estimates[600, :, :2] - ep.targets[:, 600, :2], axis=1)
+    assert np.all(err < 30.0), err
+    assert json.loads(ep.to_json())["target_estimates"][600][0][0] == ep.target_estimates[600, 0, 0]
