@@ -128,3 +128,20 @@ def test_targets_are_drawn_from_the_longest_episode():
     target_lines = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
     assert len(target_lines[0].get_xdata()) == len(eps[1])
     plt.close(fig)
+
+
+def test_the_estimates_are_drawn_beside_the_truth(crossing):
+    import matplotlib.pyplot as plt
+
+    d = cg.scenarios.imazu(12).data
+    d["sensors"] = "ais+radar"
+    sensed = cg.evaluate(cg.Scenario(d), "sbg:improved")
+    fig = plots.episode_figure(sensed)
+    lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
+    for k in range(sensed.targets.shape[0]):
+        est = lines[f"T{k + 1} estimate"]
+        assert np.array_equal(est.get_ydata(), sensed.target_estimates[:, k, 0], equal_nan=True)
+    plt.close(fig)
+    fig = plots.episode_figure(crossing)
+    assert not any(line.get_label().endswith("estimate") for line in fig.axes[0].get_lines())
+    plt.close(fig)

@@ -283,6 +283,11 @@ def _draw_episode_map(ax: Any, ep: Episode, box: tuple[float, float, float], cir
     _path(ax, ep)
     for k, tr in enumerate(ep.targets):
         ax.plot(tr[:, 1], tr[:, 0], "-", color=_target_colour(k), lw=1.1, label=f"T{k + 1} track")
+    if ep.target_estimates is not None:
+        # What the own ship's sensors made of each target, dotted beside its truth (gaps: no track).
+        for k in range(ep.target_estimates.shape[1]):
+            est = ep.target_estimates[:, k]
+            ax.plot(est[:, 1], est[:, 0], ":", color=_target_colour(k), lw=1.0, label=f"T{k + 1} estimate")
     ax.plot(ep.own[:, 1], ep.own[:, 0], "-", color=OWN_COLOUR, lw=1.4, label=f"own ship ({ep.policy})")
     for t in _snapshot_times(ep, box):
         i = _index(ep, t)
