@@ -192,3 +192,50 @@ def test_the_model_names_that_left_evaluation_still_import_from_it_with_a_warnin
 def test_the_thesis_reproduction_left_the_package_and_says_where_it_went():
     with pytest.raises(ModuleNotFoundError, match="thesis/"):
         import colregs_gym.experiments  # noqa: F401
+
+
+# -- sensing (issue 24) -----------------------------------------------------------------------------
+
+
+def _sensed(sc, sensors, ais=None, seed=0):
+    d = sc.data
+    d["sensors"] = sensors
+    d["sensors_seed"] = seed
+    if ais is not None:
+        for t in d["targets"]:
+            t["ais"] = ais
+    return cg.Scenario(d)
+
+
+def test_a_blind_own_ship_sails_its_path_with_any_pilot():
+    # AIS on but no target transmitting, no radar: no track, so VO steers as path following does.
+    sc = cg.scenarios.imazu(6)
+    los = cg.simulate(sc, "los")
+    assert not np.array_equal(cg.simulate(sc, "vo").own, los.own)
+    blind = cg.simulate(_sensed(sc, {"ais": {}}, ais="none"), "vo")
+    assert np.array_equal(blind.own, los.own) and blind.outcome == los.outcome
+
+
+def test_sensed_episodes_do_not_depend_on_the_threads():
+    scs = [_sensed(cg.scenarios.imazu(c), "ais+radar", seed=c) for c in (1, 6, 13)]
+    one = cg.simulate_many(scs, "vo", threads=1)
+    two = cg.simulate_many(scs, "vo", threads=2)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a.own, b.own) and np.array_equal(a.setpoint, b.setpoint)
+    assert scs[0].data["sensors"] == "ais+radar"
+    assert "sensors" not in cg.scenarios.imazu(1).data
+
+
+def test_the_record_keeps_the_estimates_beside_the_truth():
+    sc = cg.scenarios.imazu(13)
+    perfect = cg.simulate(sc, "los")
+    assert perfect.target_estimates is None and perfect.target_covariances is None
+    assert set(perfect.to_dict()) >= {"target_estimates", "target_covariances"}
+    ep = cg.simulate(_sensed(sc, "ais+radar"), "los")
+    n, k = len(ep), ep.targets.shape[0]
+    assert ep.target_estimates.shape == (n, k, 4)
+    assert ep.target_covariances.shape == (n, k, 4, 4)
+    # After 60 s every Class A target has its AIS-named track, within 30 m (six AIS position sigmas).
+    err = np.linalg.norm(ep.target_estimates[600, :, :2] - ep.targets[:, 600, :2], axis=1)
+    assert np.all(err < 30.0), err
+    assert json.loads(ep.to_json())["target_estimates"][600][0][0] == ep.target_estimates[600, 0, 0]

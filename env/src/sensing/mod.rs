@@ -10,9 +10,11 @@
 //! * [`tracker`]: a Kalman filter per track on the constant-velocity model, AIS by identity, radar by
 //!   global nearest neighbour ([`assign`]), M-of-N confirmation, deletion.
 //!
-//! [`Sensing`] owns all of it for one observing ship. Not yet wired into the world, the pilots or the
-//! episode record: a caller gives it the time, the own ship's state, the targets' true states with
-//! their AIS classes, and the land, at every simulation step, and reads [`Observed`]s back.
+//! [`Sensing`] owns all of it for one observing ship: a caller gives it the time, the own ship's
+//! state, the targets' true states with their AIS classes, and the land, at every simulation step, and
+//! reads [`Observed`]s back. The [`crate::world::World`] owns one for its own ship (the scenario's
+//! `sensors` and `sensors_seed`, observer 0) and hands its tracks to the own ship's pilot; the
+//! learning agent's observation, the episode record and the fleets do not read it yet.
 //!
 //! **Determinism.** Every draw comes from two `ChaCha8Rng` streams of the episode seed that nothing
 //! else draws from, [`stream`]: `ChaCha8Rng::seed_from_u64(seed)` set to the stream
@@ -36,9 +38,8 @@ pub use tracker::{Track, Tracker, RADAR_TRACK_ID_BASE};
 
 use crate::error::Result;
 use crate::obstacle::Polygon;
-use crate::pilot::Observed;
+use crate::pilot::{observed, Observed};
 use crate::vessel::{VesselParams, VesselState};
-use crate::world::observed;
 
 /// The first random stream of sensing ("SENS" in ASCII, shifted clear of the small streams).
 pub const SENSING_STREAM: u64 = 0x5345_4E53_0000_0000;
@@ -116,7 +117,7 @@ impl Sensing {
 
     /// One sensing step at time `t` `[s]` (called at every simulation step, `t` increasing):
     ///
-    /// 1. perfect sensing: every target as it is ([`crate::world::observed`]), and nothing else;
+    /// 1. perfect sensing: every target as it is ([`crate::pilot::observed`]), and nothing else;
     /// 2. the tracks are predicted to `t`;
     /// 3. each target's AIS transmitter sends what is due; each report received by `t` updates the
     ///    tracker;
