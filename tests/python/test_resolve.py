@@ -12,7 +12,7 @@ from colregs_gym.baselines import VelocityObstacle
 from colregs_gym.policies import Resolved, resolve_policy, scripted_env_config
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
-PPO = os.path.join(ROOT, "training", "models", "ppo-encounter-v2", "best_model.zip")
+PPO = os.path.join(ROOT, "training", "models", "ppo-encounter-v2", "best_model.json")
 
 
 @pytest.mark.parametrize("given", ["vo:improved", cg.Policy("vo:improved"), VelocityObstacle(preset="improved")])
@@ -43,7 +43,7 @@ def test_a_callable_is_a_callable_with_the_given_env_config():
 
 
 def test_a_saved_model_brings_its_env_config_unless_one_is_given():
-    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("safetensors")
     r = resolve_policy(PPO)
     assert r.kind == "model" and r.name == "model:best_model" and r.scripted is None
     assert r.env_config == r.policy.env_config
@@ -52,7 +52,7 @@ def test_a_saved_model_brings_its_env_config_unless_one_is_given():
 
 
 def test_an_episode_policy_such_as_the_shield_runs_its_own_episodes():
-    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("safetensors")
     from colregs_gym.agents.shield import Shielded
 
     sh = Shielded(PPO, fallback="sbmpc")

@@ -183,8 +183,10 @@ def test_training_envs_replay_every_failure_beside_random_encounters(found):
 @pytest.mark.filterwarnings("ignore:.*no observation statistics:UserWarning")  # an untrained bare model
 def test_a_saved_models_failures_reproduce_with_evaluate(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
-    path = tmp_path / "tiny.zip"
-    sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0).save(path)
+    from colregs_gym.agents.models import save_model
+
+    path = tmp_path / "tiny.json"  # the safe format: a saved model loads without trusting its author
+    save_model(path, sb3.PPO("MlpPolicy", cg.ColregsEnv(), n_steps=16, batch_size=16, device="cpu", seed=0), None, {})
     short = {"duration_s": 45, "tcpa_s": [25, 35], "min_start_range_m": 100}  # short episodes
     r = st.stress(str(path), 6, seed=0, objective="closest-approach", compare=False, suite_params=short)
     assert r["policy"] == "model:tiny" and r["runs"]["search"]["episodes"] == 6
