@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 
 import numpy as np
 
@@ -67,9 +68,10 @@ def main() -> int:
             from colregs_gym.shield import Shielded
         # The shipped models in the safe format (best_model.json); before issue 28 they were SB3 zips
         # (best_model.zip), whose lines these reproduce.
-        ppo = "training/models/ppo-encounter-v2/best_model.json"
+        models_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "training", "models")
+        ppo = os.path.join(models_dir, "ppo-encounter-v2", "best_model.json")
         models = {"ppo": lambda: ppo, "ppo+shield": lambda: Shielded(ppo, fallback="sbmpc"),
-                  "bc-ensemble": lambda: "training/models/bc-ensemble/ensemble.json"}
+                  "bc-ensemble": lambda: os.path.join(models_dir, "bc-ensemble", "ensemble.json")}
         for label, make in models.items():
             for suite, scs in suites.items():
                 h = hashlib.sha256()

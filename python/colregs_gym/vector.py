@@ -139,6 +139,8 @@ class ColregsVectorEnv(RebuiltFromArgs, VectorEnv):
                          self._flags[2:], self._columns)
         self._actions = np.zeros((n, self._batch.action_dim), dtype=np.float32)
         self._flag_views = tuple(self._flags)
+        self._buffers = StepBuffers(self._obs, self._rewards, self._terminated, self._truncated, self._terms,
+                                    self._flags[2], self._flags[3], self._flags[4], self._term_names)
         self._column_views = tuple(self._columns)
         # The keys of infos["rewards"] (each term, then its mask) and the values of the bound views.
         self._reward_keys = tuple(k for pair in zip(self._term_names, self._term_masks, strict=True) for k in pair)
@@ -163,8 +165,7 @@ class ColregsVectorEnv(RebuiltFromArgs, VectorEnv):
     @property
     def buffers(self) -> StepBuffers:
         """The buffers the native step writes into (views, overwritten by every step; copy to keep)."""
-        return StepBuffers(self._obs, self._rewards, self._terminated, self._truncated, self._terms,
-                           self._flags[2], self._flags[3], self._flags[4], self._term_names)
+        return self._buffers
 
     def step_native(self, actions: Any) -> int:
         """The step without Gymnasium's infos, for adapters that build their own (SB3's): checks the
