@@ -51,6 +51,11 @@ DEFAULTS: dict[str, Any] = {
     "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
     "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000},
     "checkpoint_every_steps": 500_000,
+    # Hard cases to train on (single-agent): `from` a folder of scenario files (a stress run's
+    # `distinct/`, a folder of extracted encounters); each reset draws one of them, or with
+    # probability `random_share` an encounter of the env's random source (the env's source is then
+    # the core's `list` source, colregs_gym.scenarios.list_source). `from` empty: the env's own source.
+    "scenarios": {"from": "", "random_share": 0.0},
     # A warm start from a scripted expert (PPO only; `episodes` 0: none): behaviour cloning on
     # `episodes` expert episodes, `dagger_rounds` rounds of DAgger, then PPO with the actor frozen for
     # `critic_warmup_steps` (the critic learns the cloned policy's values first); after it, `bc_batches`

@@ -54,6 +54,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
     cfg = load_config(args.config, args.set)
+    if cfg["scenarios"]["from"]:
+        cfg["env"] = dict(cfg["env"], source=hard_cases_source(cfg))
 
     import numpy as np
     import torch
@@ -337,6 +339,24 @@ def warm_start(model: Any, venv: Any, cfg: dict, out: str, quiet: bool = False) 
         w.writeheader()
         w.writerows(rows)
     return prep(obs), actions
+
+
+def hard_cases_source(cfg: dict) -> dict:
+    """The env's ``list`` source of ``[scenarios]``: the folder's scenarios, and with ``random_share``
+    encounters of the env's random source (its settings) beside them."""
+    from colregs_gym.scenarios import list_source
+
+    if cfg["multiagent"]:
+        raise SystemExit("train.py: `scenarios.from` is for single-agent training (the fleets have sources of their own)")
+    share = float(cfg["scenarios"]["random_share"])
+    source = {**_registered_kwargs(cfg["env_id"]), **cfg["env"]}.get("source", {"type": "random"})
+    random = None
+    if share > 0:
+        if source.get("type") != "random":
+            raise SystemExit(f"train.py: scenarios.random_share = {share} needs the env's random source, not "
+                             f"{source.get('type')!r}: set env.source.type = 'random' or random_share = 0")
+        random = {k: v for k, v in source.items() if k != "type"}
+    return list_source(cfg["scenarios"]["from"], random_share=share, random=random)
 
 
 def _registered_kwargs(env_id: str) -> dict:

@@ -45,6 +45,8 @@ def build_config(kwargs: dict[str, Any]) -> dict[str, Any]:
     src = cfg.get("source")
     if isinstance(src, dict) and src.get("type") == "fixed" and isinstance(src.get("scenario"), Scenario):
         cfg["source"] = dict(src, scenario=src["scenario"].data)
+    if isinstance(src, dict) and src.get("type") == "list" and isinstance(src.get("scenarios"), list | tuple):
+        cfg["source"] = dict(src, scenarios=[sc.data if isinstance(sc, Scenario) else sc for sc in src["scenarios"]])
     if isinstance(src, Mapping) and src.get("type") == "random":
         check_target_counts(src, "source.")
     return cfg

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, Union
 
 from . import _core
@@ -23,6 +23,7 @@ from .rules import IMAZU_CASES
 
 __all__ = [
     "Scenario",
+    "list_source",
     "ScenarioLike",
     "load",
     "thesis",
@@ -202,6 +203,30 @@ def load_folder(spec: str | os.PathLike) -> list[Scenario] | None:
             out.append(Scenario(path))
         except (_core.ColregsError, _core.ColregsIOError) as e:
             raise type(e)(f"{path}: {e}") from None
+    return out
+
+
+def list_source(scenarios: str | os.PathLike | Sequence[Scenario], random_share: float = 0.0,
+                random: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The env config's ``list`` source (``ColregsEnv(source=...)``, ``training/train.py``'s
+    ``[scenarios]``): every reset draws one of ``scenarios`` (a folder, glob or file as
+    :func:`load_folder` reads them, e.g. a stress run's ``distinct/`` or a folder of extracted
+    encounters; or Scenario objects) uniformly, or ``reset(options={"case": k})`` the k-th; with
+    probability ``random_share`` an encounter of the random generator with the ``random`` settings
+    instead (a curriculum's knob). Every file is validated here; the core checks the rest by name."""
+    if isinstance(scenarios, str | os.PathLike):
+        found = load_folder(scenarios)
+        if found is None:
+            raise _core.invalid_value("scenarios", repr(os.fspath(scenarios)),
+                                      "a directory of scenario .json files, a glob pattern or a .json file")
+        scenarios = found
+    items = list(scenarios)
+    for i, sc in enumerate(items):
+        if not isinstance(sc, Scenario):
+            raise _core.invalid_value(f"scenarios[{i}]", type(sc).__name__, "a Scenario (or give a folder)")
+    out: dict[str, Any] = {"type": "list", "scenarios": [sc.data for sc in items], "random_share": random_share}
+    if random is not None:
+        out["random"] = dict(random)
     return out
 
 

@@ -1,6 +1,7 @@
 """The training pipeline: a smoke run of a few thousand PPO steps, and model evaluation."""
 
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -178,3 +179,22 @@ def test_every_single_agent_config_is_valid():
     share = train.load_config(os.path.join(ROOT, "training", "configs", "bc-share.toml"), [])
     assert share["pretrain"]["expert_params"] == {"stand_on_speed_share": pytest.approx(1 / 6, abs=1e-4)}
     assert {**share, "pretrain": {**share["pretrain"], "expert_params": {}}} == bc
+
+
+def test_scenarios_from_a_folder_become_the_envs_list_source():
+    """``[scenarios] from = DIR`` trains on a folder's scenarios (a stress run's failures), with
+    ``random_share`` of the env's random encounters beside them; a share without a random source is
+    refused by name."""
+    train = _train_module()
+    folder = os.path.join(ROOT, "docs", "stress", "vo-thesis-s0")
+    cfg = train.load_config(os.path.join(ROOT, "training", "configs", "smoke.toml"),
+                            [f"scenarios.from={json.dumps(folder)}", "scenarios.random_share=0.25"])
+    src = train.hard_cases_source(cfg)
+    files = sorted(f for f in os.listdir(folder) if f.endswith(".json"))
+    assert src["type"] == "list" and src["random_share"] == 0.25 and src["random"] == {}
+    assert [s["name"] for s in src["scenarios"]] == [cg.Scenario(os.path.join(folder, f)).name for f in files]
+    env = cg.ColregsEnv(source=src)  # the core takes it
+    env.reset(seed=0)
+    cfg["env"] = {"source": {"type": "imazu"}}
+    with pytest.raises(SystemExit, match="random_share"):
+        train.hard_cases_source(cfg)

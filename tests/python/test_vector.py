@@ -495,3 +495,26 @@ def test_the_vector_envs_are_rebuilt_from_their_arguments_when_copied(how):
         assert np.array_equal(made.step(np.full((2, 2), 0.5, np.float32))[0], clone.step(np.full((2, 2), 0.5, np.float32))[0])
     sb3_env = ColregsVecEnv("colregs_gym/Encounter-v2", num_envs=2, seed=3)
     assert np.array_equal(dup(sb3_env).reset(), sb3_env.reset())  # seeded as it was made
+
+
+def test_a_list_source_draws_its_scenarios_alike_in_vector_and_single_envs():
+    """The core's ``list`` source (colregs_gym.scenarios.list_source): env i of a vector env seeded s
+    draws what a single env seeded s + i draws, reset after reset, and only listed scenarios (or, with
+    random_share, the generator's)."""
+    listed = [cg.scenarios.random(900 + i).replace(name=f"listed-{i}") for i in range(3)]
+    src = cg.scenarios.list_source(listed, random_share=0.3)
+    venv = cg.make_vec("colregs_gym/Encounter-v2", 4, source=src, decision_steps=600)
+    singles = [cg.ColregsEnv(source=src, decision_steps=600) for _ in range(4)]
+    venv.reset(seed=40)
+    for i, env in enumerate(singles):
+        env.reset(seed=40 + i)
+    seen = set()
+    for _ in range(6):
+        for i, env in enumerate(singles):
+            name = venv.unwrapped.env_copy(i).scenario()["name"]
+            assert name == env.scenario.name
+            seen.add(name)
+            env.reset()
+        venv.reset()  # the next draw of every env's stream
+    assert {"listed-0", "listed-1", "listed-2"} <= seen
+    assert seen - {"listed-0", "listed-1", "listed-2"}, "random_share 0.3 drew no random encounter in 24"

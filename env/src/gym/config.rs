@@ -37,6 +37,9 @@ pub enum SourceConfig {
     Thesis(ThesisSource),
     /// The same scenario every episode.
     Fixed(FixedSource),
+    /// One of a list of scenarios at every reset (e.g. a stress run's failures, a folder of
+    /// extracted encounters), or with `random_share` a random encounter instead.
+    List(ListSource),
 }
 
 impl Default for SourceConfig {
@@ -92,6 +95,23 @@ pub struct FixedSource {
     pub scenario: Scenario,
 }
 
+/// `{"type": "list", "scenarios": [{...}, ...], "random_share": 0, "random": {...}}`: every reset
+/// draws one of `scenarios` uniformly (or the reset's `case`, 1-based), except that with
+/// probability `random_share` it draws an encounter of the random generator with the `random`
+/// settings instead (a curriculum: the share of random encounters beside the listed hard cases).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ListSource {
+    /// The scenarios (the `Scenario` JSON schema), at least one.
+    pub scenarios: Vec<Scenario>,
+    /// The probability of a random encounter instead, in [0, 1]. Default 0.
+    #[serde(default)]
+    pub random_share: f64,
+    /// The random generator's settings for those. Default its defaults.
+    #[serde(default)]
+    pub random: RandomConfig,
+}
+
 impl SourceConfig {
     pub fn validate(&self) -> Result<()> {
         match self {
@@ -116,6 +136,21 @@ impl SourceConfig {
                 .scenario
                 .validate()
                 .map_err(|e| e.within("source.scenario")),
+            SourceConfig::List(l) => {
+                if l.scenarios.is_empty() {
+                    return Err(EnvError::invalid(
+                        "source.scenarios",
+                        "[]",
+                        "at least one scenario",
+                    ));
+                }
+                for (i, s) in l.scenarios.iter().enumerate() {
+                    s.validate()
+                        .map_err(|e| e.within(&format!("source.scenarios[{i}]")))?;
+                }
+                check::in_range("source.random_share", l.random_share, 0.0, 1.0)?;
+                l.random.validate().map_err(|e| e.within("source.random"))
+            }
         }
     }
 }

@@ -26,7 +26,7 @@ pub use crate::batch::{Autoreset, BatchBuffers};
 pub use crate::pilot::SharedFactory;
 pub use action::{ActionConfig, ActionKind, ActionMap};
 pub use batch::{BatchEnv, PARALLEL_FROM};
-pub use config::{EnvConfig, FixedSource, ImazuSource, SourceConfig, ThesisSource};
+pub use config::{EnvConfig, FixedSource, ImazuSource, ListSource, SourceConfig, ThesisSource};
 pub use obs::{
     Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
 };
@@ -598,7 +598,7 @@ fn build_presets(config: &EnvConfig) -> Result<Presets> {
                 p.thesis.push(presets::thesis(name)?);
             }
         }
-        SourceConfig::Random(_) | SourceConfig::Fixed(_) => {}
+        SourceConfig::Random(_) | SourceConfig::Fixed(_) | SourceConfig::List(_) => {}
     }
     Ok(p)
 }
@@ -608,11 +608,12 @@ fn check_case(config: &EnvConfig, case: Option<usize>) -> Result<()> {
     let n = match &config.source {
         SourceConfig::Imazu(_) => IMAZU_CASES,
         SourceConfig::Thesis(_) => THESIS_NAMES.len(),
+        SourceConfig::List(l) => l.scenarios.len(),
         SourceConfig::Random(_) | SourceConfig::Fixed(_) => {
             return Err(EnvError::invalid(
                 "case",
                 c,
-                "no case for a random or fixed source (only imazu 1..=22, thesis 1..=5)",
+                "no case for a random or fixed source (only imazu 1..=22, thesis 1..=5, list 1..=its length)",
             ))
         }
     };
@@ -664,5 +665,15 @@ fn draw_source(
             Ok(presets.thesis[idx].clone())
         }
         SourceConfig::Fixed(f) => Ok(f.scenario.clone()),
+        SourceConfig::List(l) => {
+            if let Some(c) = case {
+                return Ok(l.scenarios[c - 1].clone());
+            }
+            // The share's draw only when it is in play, so a list without it draws as a plain one.
+            if l.random_share > 0.0 && rng.gen::<f64>() < l.random_share {
+                return presets::random(rng.next_u64(), &l.random);
+            }
+            Ok(l.scenarios[rng.gen_range(0..l.scenarios.len())].clone())
+        }
     }
 }
