@@ -390,8 +390,8 @@ impl RandomConfig {
 }
 
 /// Target course relative to the own heading `[deg]` and speed relative to the own speed, for each
-/// situation: `(course range, speed-factor range)`.
-fn situation_ranges(s: Situation) -> ([f64; 2], [f64; 2]) {
+/// situation: `(course range, speed-factor range)` (the random generator's, [`random`]).
+pub fn situation_ranges(s: Situation) -> ([f64; 2], [f64; 2]) {
     match s {
         Situation::HeadOn => ([172.0, 188.0], [0.5, 1.0]),
         Situation::OvertakingGiveWay => ([-15.0, 15.0], [0.3, 0.6]),

@@ -31,6 +31,7 @@ __all__ = [
     "coastal_names",
     "random_scenario",
     "random_config_defaults",
+    "situation_ranges",
     "simulate",
     "simulate_many",
     "simulate_traced",
@@ -114,6 +115,10 @@ def random_scenario(seed: int, config: Mapping[str, Any] | None = None) -> dict[
 
 def random_config_defaults() -> dict[str, Any]:
     """The default RandomConfig."""
+
+def situation_ranges() -> dict[str, dict[str, list[float]]]:
+    """The random generator's ranges per situation label: ``course_deg`` (relative to the own
+    heading) and ``speed_ratio`` (the target's speed as a share of the own speed)."""
 
 def simulate(
     scenario: Mapping[str, Any],

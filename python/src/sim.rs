@@ -4,7 +4,7 @@ use colregs_env::presets::{self, RandomConfig};
 use colregs_env::scoring::{score_episode, ColregsReport, ScoringConfig};
 use colregs_env::sim::{simulate as run, Episode, Outcome};
 use colregs_env::world::Contact;
-use colregs_env::{EnvError, Pilot, PilotFactory, Scenario};
+use colregs_env::{EnvError, Pilot, PilotFactory, Scenario, Situation};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -99,6 +99,24 @@ pub fn random_scenario<'py>(
 #[pyfunction]
 pub fn random_config_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     convert::to_py(py, &RandomConfig::default())
+}
+
+/// The random generator's ranges per situation label: `{label: {"course_deg": [lo, hi],
+/// "speed_ratio": [lo, hi]}}` (the target's course relative to the own heading, its speed as a share
+/// of the own speed).
+#[pyfunction]
+pub fn situation_ranges(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    let table: std::collections::BTreeMap<&str, serde_json::Value> = Situation::ALL
+        .into_iter()
+        .map(|s| {
+            let (course, speed) = presets::situation_ranges(s);
+            (
+                s.label(),
+                serde_json::json!({"course_deg": course, "speed_ratio": speed}),
+            )
+        })
+        .collect();
+    convert::to_py(py, &table)
 }
 
 /// An episode and its COLREGs report.
@@ -371,6 +389,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(coastal_names, m)?)?;
     m.add_function(wrap_pyfunction!(random_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(random_config_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(situation_ranges, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_traced, m)?)?;

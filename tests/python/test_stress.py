@@ -61,6 +61,13 @@ def test_the_generators_own_encounters_lie_in_the_search_space():
             assert 0.3 - 1e-9 <= p["speed_ratio"] <= 1.6 + 1e-9
 
 
+def test_the_default_speed_ratio_covers_the_generators_situations():
+    # The search space holds every speed the generator draws (module doc of tools/stress.py).
+    ranges = cg._core.situation_ranges()
+    five = [ranges[k]["speed_ratio"] for k in ("HO", "OT-GW", "OT-SO", "CR-GW", "CR-SO")]
+    assert st.SPEED_RATIO == (min(r[0] for r in five), max(r[1] for r in five))
+
+
 @pytest.fixture(scope="module")
 def found(tmp_path_factory):
     out = tmp_path_factory.mktemp("stress")

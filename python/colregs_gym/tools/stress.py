@@ -73,7 +73,8 @@ DISTINCT = 0.1
 #: Failures within this share of every range of each other (chained) form one cluster.
 CLUSTER = 0.25
 #: The search space's own setting (beside the generator's) and its default: the target speed as a
-#: share of the own speed.
+#: share of the own speed, the hull of the generator's ranges of the five situations
+#: (``_core.situation_ranges()``: OT-GW's 0.3 to OT-SO's 1.6; tested).
 SPEED_RATIO = (0.3, 1.6)
 #: Generator settings that do not apply to the search (its targets hold course and speed; islands are
 #: placed clear of the generator's own targets, not of the search's).
