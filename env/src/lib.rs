@@ -13,6 +13,7 @@
 //! * [`obstacle`]: land and static obstacles (polygons), their contact and range geometry.
 //! * [`scenario`], [`presets`], [`coastal`]: scenario documents and the built-in scenarios (coastal:
 //!   among land, and the random generator's islands).
+//! * [`track`]: recorded tracks (AIS) and their interpolation, replayed by `"track"` targets.
 //! * [`world`], [`sim`], [`pilot`]: the multi-vessel world, episodes, and the steering interface.
 //! * [`scoring`], [`reward`]: the rules of the road, the per-step reward.
 //! * [`agent`]: one learning agent (action map, decision step, reward state, observation), shared
@@ -43,6 +44,7 @@ pub mod scenario;
 pub mod scoring;
 pub mod sensing;
 pub mod sim;
+pub mod track;
 pub mod vessel;
 pub mod world;
 

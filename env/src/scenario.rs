@@ -22,6 +22,7 @@ use crate::error::{check, EnvError, Result};
 use crate::guidance::{LosParams, Path};
 use crate::obstacle::Obstacle;
 use crate::sensing::{AisClass, SensorsConfig};
+use crate::track::Track;
 use crate::vessel::{Integrator, VesselParams};
 
 fn default_dt() -> f64 {
@@ -157,7 +158,47 @@ pub enum Behaviour {
         #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
         params: serde_json::Value,
     },
+    /// Replays a recorded, time-stamped track ([`crate::track`]: linear in position, or cubic
+    /// Hermite when `velocities_mps` are given), e.g. a vessel of an AIS log; `times_s` start at 0
+    /// (the scenario's start) and the target's `position_m`, `speed_mps` and `heading_deg` must be
+    /// the track's at 0 (within 1 m, 0.5 m/s and 5°). With `then`, a pilot takes the ship over at
+    /// `then.after_s` from its replayed state, so that the traffic can react.
+    Track {
+        /// The fixes' times `[s]`, strictly increasing from 0.
+        times_s: Vec<f64>,
+        /// The fixes' positions `[[north, east], ...]` `[m]`.
+        positions_m: Vec<[f64; 2]>,
+        /// The velocity over ground at each fix `[[north, east], ...]` `[m/s]` (from SOG and COG);
+        /// with them the track is a cubic Hermite spline, without them linear.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        velocities_mps: Option<Vec<[f64; 2]>>,
+        /// The pilot that takes over, if any.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        then: Option<TrackPilot>,
+    },
 }
+
+/// The pilot that takes a replayed ship over (a `"track"` behaviour's `then`): as a `"policy"`
+/// behaviour, from the ship's replayed state at `after_s`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackPilot {
+    /// When the pilot takes over `[s]` (> 0).
+    pub after_s: f64,
+    /// A pilot name as in a `"policy"` behaviour (`los`, `vo`, `sbg`, `sbmpc`, ...).
+    pub name: String,
+    /// Its path; without one, 100 km straight ahead of the ship at `after_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints_m: Option<Vec<[f64; 2]>>,
+    /// Its desired speed `[m/s]`; without one, the ship's speed at `after_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cruise_speed_mps: Option<f64>,
+    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    pub params: serde_json::Value,
+}
+
+/// Tolerances of a track target's start against its track at 0: `[m]`, `[m/s]`, `[deg]`.
+pub const TRACK_START_TOLERANCE: (f64, f64, f64) = (1.0, 0.5, 5.0);
 
 /// The longest scenario accepted, in steps (a guard against accidental huge allocations).
 pub const MAX_STEPS: f64 = 10_000_000.0;
@@ -248,12 +289,82 @@ impl Scenario {
                         check::non_negative(&f("behaviour.cruise_speed_mps"), *c)?;
                     }
                 }
+                Behaviour::Track {
+                    times_s,
+                    positions_m,
+                    velocities_mps,
+                    then,
+                } => {
+                    let track = Track::new(
+                        &f("behaviour"),
+                        times_s,
+                        positions_m,
+                        velocities_mps.as_deref(),
+                    )?;
+                    check_track_start(&f, t, &track)?;
+                    if let Some(p) = then {
+                        check::positive(&f("behaviour.then.after_s"), p.after_s)?;
+                        if p.name.is_empty() {
+                            return Err(EnvError::invalid(
+                                f("behaviour.then.name"),
+                                "\"\"",
+                                "a policy name",
+                            ));
+                        }
+                        if let Some(w) = &p.waypoints_m {
+                            Path::new(&f("behaviour.then.waypoints_m"), w)?;
+                        }
+                        if let Some(c) = p.cruise_speed_mps {
+                            check::non_negative(&f("behaviour.then.cruise_speed_mps"), c)?;
+                        }
+                    }
+                }
             }
         }
         crate::obstacle::polygons(&self.obstacles)?;
         self.sensors.validate("sensors")?;
         Ok(())
     }
+}
+
+/// A track target's `position_m`, `speed_mps` and `heading_deg` must be its track's at 0
+/// ([`TRACK_START_TOLERANCE`]; the heading only while it moves).
+fn check_track_start(f: &dyn Fn(&str) -> String, t: &Target, track: &Track) -> Result<()> {
+    let (dp, du, dpsi) = TRACK_START_TOLERANCE;
+    let start = track.state(0.0, t.heading_deg.to_radians());
+    let at0 = |what: &str| {
+        format!(
+            "{what} of the track at 0 s: position [{:.3}, {:.3}] m, speed {:.3} m/s, heading {:.3} deg",
+            start.x,
+            start.y,
+            start.u,
+            crate::frame::wrap_360(start.psi.to_degrees())
+        )
+    };
+    let off = (start.position() - crate::frame::Vec2::new(t.position_m[0], t.position_m[1])).norm();
+    if off > dp {
+        return Err(EnvError::invalid(
+            f("position_m"),
+            format!("[{}, {}]", t.position_m[0], t.position_m[1]),
+            at0(&format!("within {dp} m of the start")),
+        ));
+    }
+    if (start.u - t.speed_mps).abs() > du {
+        return Err(EnvError::invalid(
+            f("speed_mps"),
+            t.speed_mps,
+            at0(&format!("within {du} m/s of the speed")),
+        ));
+    }
+    let dh = crate::frame::wrap_180(start.psi.to_degrees() - t.heading_deg);
+    if start.u > du && dh.abs() > dpsi {
+        return Err(EnvError::invalid(
+            f("heading_deg"),
+            t.heading_deg,
+            at0(&format!("within {dpsi} deg of the course")),
+        ));
+    }
+    Ok(())
 }
 
 fn check_point(field: &str, p: [f64; 2]) -> Result<()> {

@@ -20,6 +20,7 @@ use crate::obstacle::{grounded, polygons, Polygon};
 pub use crate::pilot::observed;
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::scenario::{Behaviour, Scenario};
+use crate::track::Track;
 use crate::sensing::{AisClass, Sensing, Truth};
 use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, VesselState};
 
@@ -71,6 +72,24 @@ pub enum Motion {
         guide: Box<Guided>,
         pilot: Option<Box<dyn Pilot>>,
     },
+    /// Replays a recorded track ([`Track`]: the state at each step is the track's); with a
+    /// handover, its pilot takes the ship over from the replayed state at `after_s`.
+    Track {
+        track: Box<Track>,
+        handover: Option<Box<Handover>>,
+    },
+}
+
+/// A replayed ship's pilot, waiting for its time (a `"track"` behaviour's `then`).
+#[derive(Clone)]
+pub struct Handover {
+    /// When it takes over `[s]`.
+    pub after_s: f64,
+    pub pilot: Box<dyn Pilot>,
+    /// Its path (`None`: 100 km straight ahead of the ship at the handover).
+    pub path: Option<Path>,
+    /// Its desired speed `[m/s]` (`None`: the ship's speed at the handover).
+    pub cruise_speed: Option<f64>,
 }
 
 /// One vessel's kinematic record.
@@ -291,7 +310,7 @@ impl World {
         let mut targets = Vec::with_capacity(s.targets.len());
         for (i, t) in s.targets.iter().enumerate() {
             let psi = crate::frame::wrap_pi(t.heading_deg.to_radians());
-            let state = VesselState {
+            let mut state = VesselState {
                 x: t.position_m[0],
                 y: t.position_m[1],
                 psi,
@@ -300,6 +319,37 @@ impl World {
                 r: 0.0,
             };
             let motion = match &t.behaviour {
+                Behaviour::Track {
+                    times_s,
+                    positions_m,
+                    velocities_mps,
+                    then,
+                } => {
+                    let field = format!("targets[{i}].behaviour");
+                    let track = Track::new(&field, times_s, positions_m, velocities_mps.as_deref())?;
+                    state = track.state(0.0, psi);
+                    let handover = match then {
+                        None => None,
+                        Some(p) => {
+                            let path = match &p.waypoints_m {
+                                Some(w) => Some(Path::new(&format!("{field}.then.waypoints_m"), w)?),
+                                None => None,
+                            };
+                            let mut pilot = factory.make(&p.name, &p.params)?;
+                            pilot.reset();
+                            Some(Box::new(Handover {
+                                after_s: p.after_s,
+                                pilot,
+                                path,
+                                cruise_speed: p.cruise_speed_mps,
+                            }))
+                        }
+                    };
+                    Motion::Track {
+                        track: Box::new(track),
+                        handover,
+                    }
+                }
                 Behaviour::Constant => Motion::Constant {
                     velocity: unit(psi) * t.speed_mps,
                 },
@@ -340,7 +390,7 @@ impl World {
             targets.push(TargetShip {
                 ship: Ship {
                     state,
-                    setpoint: SetPoint::new(t.speed_mps, psi),
+                    setpoint: SetPoint::new(state.u, state.psi),
                     tau: [0.0; 3],
                 },
                 motion,
@@ -527,7 +577,7 @@ impl World {
         let mut scratch = std::mem::take(&mut self.scratch);
         for i in 0..self.targets.len() {
             let sp = match &self.targets[i].motion {
-                Motion::Constant { .. } => continue,
+                Motion::Constant { .. } | Motion::Track { .. } => continue,
                 Motion::Guided { pilot: None, guide } => {
                     SetPoint::new(guide.cruise_speed, guide.los_out.psi_d)
                 }
@@ -572,8 +622,10 @@ impl World {
 
         // 2. Integrate every vessel (in the current and wind held over the step; constant targets
         //    keep their velocity over ground), then advance the slowly varying current.
+        //    Replayed targets take their track's state at the new time.
         self.own.setpoint = own_sp;
         let sea = &self.sea;
+        let t_next = (self.step_count + 1) as f64 * cfg.dt;
         advance(cfg, sea, &mut self.own);
         for tgt in &mut self.targets {
             match &tgt.motion {
@@ -582,11 +634,19 @@ impl World {
                     tgt.ship.state.y += velocity.y * cfg.dt;
                 }
                 Motion::Guided { .. } => advance(cfg, sea, &mut tgt.ship),
+                Motion::Track { track, .. } => {
+                    tgt.ship.state = track.state(t_next, tgt.ship.state.psi);
+                    tgt.ship.setpoint = SetPoint::new(tgt.ship.state.u, tgt.ship.state.psi);
+                }
             }
         }
         self.sea.advance(cfg.dt);
         self.step_count += 1;
         self.t = self.step_count as f64 * cfg.dt;
+        //    A replayed ship whose pilot's time has come is handed over (guided from now on).
+        for tgt in &mut self.targets {
+            handover(tgt, self.t, &cfg.los);
+        }
 
         // 3. Guidance bookkeeping for the new positions (each output held over the next step).
         self.own_guide.los_out =
@@ -653,6 +713,42 @@ impl World {
                 return;
             }
         }
+    }
+}
+
+/// Hands a replayed ship over to its pilot once `t ≥ after_s`: its motion becomes guided from
+/// its replayed state, along the pilot's path (or 100 km straight ahead) at its cruise speed (or
+/// the ship's speed).
+fn handover(tgt: &mut TargetShip, t: f64, los: &LosParams) {
+    let s = tgt.ship.state;
+    let Motion::Track {
+        handover: Some(h), ..
+    } = &tgt.motion
+    else {
+        return;
+    };
+    if t < h.after_s {
+        return;
+    }
+    let path = match &h.path {
+        Some(p) => p.clone(),
+        None => {
+            let p = s.position();
+            let end = p + unit(s.psi) * DEFAULT_TARGET_PATH_M;
+            // Finite, as the replayed state is: a straight 100 km path is always valid.
+            let Ok(path) = Path::new("handover path", &[[p.x, p.y], [end.x, end.y]]) else {
+                return;
+            };
+            path
+        }
+    };
+    let cruise = h.cruise_speed.unwrap_or(s.u);
+    let guide = Box::new(Guided::new(path, cruise, los, &s));
+    let old = std::mem::replace(&mut tgt.motion, Motion::Guided { guide, pilot: None });
+    if let (Motion::Track { handover: Some(h), .. }, Motion::Guided { pilot, .. }) =
+        (old, &mut tgt.motion)
+    {
+        *pilot = Some(h.pilot);
     }
 }
 

@@ -15,6 +15,7 @@ const SIMULATION: [(&str, &str); 20] = [
     ("scenario.rs", include_str!("../src/scenario.rs")),
     ("presets.rs", include_str!("../src/presets.rs")),
     ("pilot.rs", include_str!("../src/pilot.rs")),
+    ("track.rs", include_str!("../src/track.rs")),
     ("world.rs", include_str!("../src/world.rs")),
     ("sim.rs", include_str!("../src/sim.rs")),
     ("error.rs", include_str!("../src/error.rs")),

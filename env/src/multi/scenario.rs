@@ -174,7 +174,7 @@ impl FleetScenario {
     }
 
     /// A fleet scenario from a single-agent one: the own ship is ship 0, target `i` ship `i + 1`.
-    /// A target with waypoints keeps them; one without sails its initial course for twice the
+    /// A target with waypoints keeps them (a replayed track: its recorded positions); one without sails its initial course for twice the
     /// distance it covers in `horizon_s` (through where it would meet the own ship). Every ship is
     /// an agent. The scenario's land and obstacles are the fleet's.
     pub fn from_scenario(s: &Scenario, horizon_s: f64) -> FleetScenario {
@@ -203,6 +203,20 @@ impl FleetScenario {
                     cruise_speed_mps,
                     ..
                 } => (w.clone(), cruise_speed_mps.unwrap_or(t.speed_mps)),
+                Behaviour::Track { positions_m, .. } => {
+                    // The recorded positions as its path (repeated fixes of a stopped ship dropped).
+                    let mut w: Vec<[f64; 2]> = Vec::with_capacity(positions_m.len());
+                    for p in positions_m {
+                        if w.last().is_none_or(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= 1.0) {
+                            w.push(*p);
+                        }
+                    }
+                    if w.len() < 2 {
+                        (straight(t.speed_mps), t.speed_mps)
+                    } else {
+                        (w, t.speed_mps)
+                    }
+                }
                 _ => (straight(t.speed_mps), t.speed_mps),
             };
             ships.push(FleetShip {
