@@ -3,7 +3,7 @@
 //! from the reward, the agent, the envs or the renderer; the renderer imports nothing from the rules,
 //! the reward, the agent or the envs; the agent and the batch, shared by both envs, use neither.
 
-const SIMULATION: [(&str, &str); 20] = [
+const SIMULATION: [(&str, &str); 21] = [
     ("frame.rs", include_str!("../src/frame.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
