@@ -32,7 +32,9 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
 HEAVY = {
     "matplotlib": ("tools.plots", "tools.report_html"),  # the report: its colours from the figures, when installed
     "ray": ("tools.ray_backend", "adapters.rllib"),
-    "pyarrow": ("tools.parquet",),
+    "pyarrow": ("tools.parquet", "tools.ais.read", "tools.ais.sample", "tools.ais.extract"),
+    "pyais": ("tools.ais.read", "tools.ais.sample"),
+    "scipy": ("tools.ais.encounters",),
     "minari": ("tools.minari",),
     "torch": ("agents.model_format", "agents.models", "agents.demonstrations"),
     "safetensors": ("agents.model_format",),

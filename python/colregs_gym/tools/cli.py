@@ -445,12 +445,88 @@ def build_parser() -> argparse.ArgumentParser:
     _trust_flag(v, required=True)
     v.set_defaults(func=_cmd_convert_model)
 
+    a = sub.add_parser("ais", help="AIS logs to encounter scenarios: extract, or make a sample "
+                                   "(pip install 'colregs-gym[ais]'; docs/real-traffic.md)")
+    asub = a.add_subparsers(dest="ais_command", required=True)
+    ae = asub.add_parser("extract", help="find the encounters in AIS logs (DMA, NOAA MarineCadastre or NMEA) and "
+                                         "write each as a scenario, with OUT/index.csv and OUT/index.parquet")
+    ae.add_argument("files", nargs="+", help="AIS files; their layout is detected from the first line")
+    ae.add_argument("--out", required=True, help="output directory (a suite: benchmark --suites OUT)")
+    ae.add_argument("--format", choices=("dma", "noaa", "nmea"), help="the files' layout (default: detected)")
+    ae.add_argument("--range", type=float, default=5556.0, help="pairs within this range [m] (default 5556, 3 NM)")
+    ae.add_argument("--cpa", type=float, default=926.0, help="... whose predicted CPA is nearer [m] (default 926)")
+    ae.add_argument("--tcpa", type=float, default=900.0, help="... within this time [s] (default 900)")
+    ae.add_argument("--min-speed", type=float, default=2.0, help="both ships faster than this [kn] (default 2)")
+    ae.add_argument("--resample", type=float, default=10.0,
+                    help="keep at most one report per vessel per this many seconds (default 10)")
+    ae.add_argument("--pilot", help="hand the replayed ships to this pilot (vo, sbg, sbmpc, ...) after "
+                                    "--pilot-after seconds, so that they react (default: replay to the end)")
+    ae.add_argument("--pilot-after", type=float, default=60.0, help="(default 60 s)")
+    ae.add_argument("--progress", action="store_true", help="print the rows read as they stream")
+    ae.set_defaults(func=_cmd_ais_extract)
+    am = asub.add_parser("sample", help="write AIS logs of the project's own ships in the real layouts: the "
+                                        "small sample (dma.csv, noaa.csv, nmea.txt) or, with --day, a day of DMA rows")
+    am.add_argument("--out", required=True, help="a directory (the sample), or a file with --day")
+    am.add_argument("--day", action="store_true", help="a day's DMA file for throughput measurements")
+    am.add_argument("--rows", type=int, default=11_000_000, help="--day: about this many rows (default 11 M)")
+    am.add_argument("--seed", type=int, default=0)
+    am.set_defaults(func=_cmd_ais_sample)
+
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")
     c.add_argument("--seed", type=int, default=0)
     c.add_argument("--out", help="write to this file instead of printing")
     c.set_defaults(func=_cmd_scenario)
     return p
+
+
+def _need_ais() -> None:
+    import importlib.util
+
+    missing = [m for m in ("pyarrow", "pyais", "scipy") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise _core.invalid_value("ais", f"{', '.join(missing)} not installed",
+                                  "the AIS tools need the [ais] extra: pip install 'colregs-gym[ais]'")
+
+
+def _cmd_ais_extract(args: argparse.Namespace) -> int:
+    _need_ais()
+    from .ais.clean import CleanConfig
+    from .ais.encounters import EncounterConfig
+    from .ais.extract import ExtractConfig, extract
+
+    for f in args.files:
+        if not os.path.isfile(f):
+            raise _core.io_error(f, "no such file")
+    if args.pilot:
+        check_policy_name(args.pilot)
+    for name, v in (("--resample", args.resample), ("--pilot-after", args.pilot_after)):
+        if not (math.isfinite(v) and v >= 0):
+            raise _core.invalid_value(name, str(v), "a finite number >= 0")
+    cfg = ExtractConfig(
+        clean=CleanConfig(resample_s=args.resample),
+        encounters=EncounterConfig(range_m=args.range, cpa_m=args.cpa, tcpa_s=args.tcpa,
+                                   min_speed_kn=args.min_speed),
+        pilot=args.pilot, pilot_after_s=args.pilot_after,
+    )
+    report = extract(args.files, args.out, args.format, cfg, progress=args.progress)
+    print(report.summary())
+    return 0
+
+
+def _cmd_ais_sample(args: argparse.Namespace) -> int:
+    _need_ais()
+    from .ais import sample
+
+    if args.day:
+        if args.rows <= 0:
+            raise _core.invalid_value("--rows", str(args.rows), "an integer > 0")
+        n = sample.write_day(args.out, rows=args.rows, seed=args.seed)
+        print(f"wrote {args.out} ({n:,} rows)")
+    else:
+        for path in sample.write_sample(args.out, seed=args.seed).values():
+            print(f"wrote {path}")
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

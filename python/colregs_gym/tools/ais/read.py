@@ -129,6 +129,7 @@ def _read_csv(path: str | os.PathLike, layout: str, counts: Counter, block_bytes
 
     def bad_row(row: Any) -> str:
         counts["malformed_line"] += 1
+        counts["rows"] += 1  # a line read, though not a row
         return "skip"
 
     reader = pacsv.open_csv(
