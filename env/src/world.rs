@@ -20,8 +20,8 @@ use crate::obstacle::{grounded, polygons, Polygon};
 pub use crate::pilot::observed;
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::scenario::{Behaviour, Scenario};
-use crate::track::Track;
 use crate::sensing::{AisClass, Sensing, Truth};
+use crate::track::Track;
 use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, VesselState};
 
 /// Length `[m]` of the straight path given to a policy-driven target without waypoints.
@@ -326,13 +326,16 @@ impl World {
                     then,
                 } => {
                     let field = format!("targets[{i}].behaviour");
-                    let track = Track::new(&field, times_s, positions_m, velocities_mps.as_deref())?;
+                    let track =
+                        Track::new(&field, times_s, positions_m, velocities_mps.as_deref())?;
                     state = track.state(0.0, psi);
                     let handover = match then {
                         None => None,
                         Some(p) => {
                             let path = match &p.waypoints_m {
-                                Some(w) => Some(Path::new(&format!("{field}.then.waypoints_m"), w)?),
+                                Some(w) => {
+                                    Some(Path::new(&format!("{field}.then.waypoints_m"), w)?)
+                                }
                                 None => None,
                             };
                             let mut pilot = factory.make(&p.name, &p.params)?;
@@ -745,8 +748,12 @@ fn handover(tgt: &mut TargetShip, t: f64, los: &LosParams) {
     let cruise = h.cruise_speed.unwrap_or(s.u);
     let guide = Box::new(Guided::new(path, cruise, los, &s));
     let old = std::mem::replace(&mut tgt.motion, Motion::Guided { guide, pilot: None });
-    if let (Motion::Track { handover: Some(h), .. }, Motion::Guided { pilot, .. }) =
-        (old, &mut tgt.motion)
+    if let (
+        Motion::Track {
+            handover: Some(h), ..
+        },
+        Motion::Guided { pilot, .. },
+    ) = (old, &mut tgt.motion)
     {
         *pilot = Some(h.pilot);
     }

@@ -43,9 +43,15 @@ fn linear_track_is_replayed_exactly() {
     ] {
         run_to(&mut w, t);
         let s = w.targets[0].ship.state;
-        assert!((s.x - x).abs() < 1e-9 && (s.y - y).abs() < 1e-9, "t={t}: {s:?}");
+        assert!(
+            (s.x - x).abs() < 1e-9 && (s.y - y).abs() < 1e-9,
+            "t={t}: {s:?}"
+        );
         assert!((s.psi.to_degrees() - psi_deg).abs() < 1e-9, "t={t}: {s:?}");
-        assert!((s.u - 5.0).abs() < 1e-9 && s.v == 0.0 && s.r == 0.0, "t={t}: {s:?}");
+        assert!(
+            (s.u - 5.0).abs() < 1e-9 && s.v == 0.0 && s.r == 0.0,
+            "t={t}: {s:?}"
+        );
     }
 }
 
@@ -64,7 +70,10 @@ fn hermite_track_reproduces_a_cubic() {
     for t in [0.0, 3.3, 10.0, 17.5, 31.0, 39.9] {
         let s = track.state(t, 0.0);
         let (pt, vt, at) = (p(t), v(t), a(t));
-        assert!((s.x - pt[0]).abs() < 1e-9 && (s.y - pt[1]).abs() < 1e-9, "t={t}");
+        assert!(
+            (s.x - pt[0]).abs() < 1e-9 && (s.y - pt[1]).abs() < 1e-9,
+            "t={t}"
+        );
         assert!((s.u - vt[0].hypot(vt[1])).abs() < 1e-9, "t={t}");
         assert!((s.psi - vt[1].atan2(vt[0])).abs() < 1e-9, "t={t}");
         let r = (vt[0] * at[1] - vt[1] * at[0]) / (vt[0] * vt[0] + vt[1] * vt[1]);

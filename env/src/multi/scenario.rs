@@ -207,7 +207,9 @@ impl FleetScenario {
                     // The recorded positions as its path (repeated fixes of a stopped ship dropped).
                     let mut w: Vec<[f64; 2]> = Vec::with_capacity(positions_m.len());
                     for p in positions_m {
-                        if w.last().is_none_or(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= 1.0) {
+                        if w.last()
+                            .is_none_or(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= 1.0)
+                        {
                             w.push(*p);
                         }
                     }
