@@ -22,5 +22,6 @@ cargo test --workspace --exclude colregs-gym-py
 bash scripts/test_oldest.sh
 bash scripts/test_rllib.sh  # RLlib smoke tests in a venv of their own (ray[rllib] pins gymnasium)
 bash scripts/test_d3rlpy.sh  # d3rlpy BC on a Minari dataset, in a venv of its own (d3rlpy pins gymnasium 1.0.0)
+bash scripts/test_commonocean.sh  # CommonOcean's own reader and writer, in a venv of its own (commonocean-io pins numpy 1.24)
 "$PY" -m pytest tests/python -q
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"

@@ -472,6 +472,16 @@ def build_parser() -> argparse.ArgumentParser:
     am.add_argument("--seed", type=int, default=0)
     am.set_defaults(func=_cmd_ais_sample)
 
+    cv = sub.add_parser("convert", help="convert a scenario between the native JSON, CommonOcean XML and DNV "
+                                        "maritime-schema traffic situations (the input's format is detected)")
+    cv.add_argument("input", help="a scenario file: native JSON, CommonOcean .xml or a maritime-schema .json")
+    cv.add_argument("output", help="the file to write")
+    cv.add_argument("--format", choices=("native", "commonocean", "maritime-schema"),
+                    help="the output's format (default: commonocean for .xml, else native)")
+    cv.add_argument("--origin", default="0,0", metavar="LAT,LON",
+                    help="maritime-schema: where the native frame's origin lies [deg] (default 0,0)")
+    cv.set_defaults(func=_cmd_convert)
+
     c = sub.add_parser("scenario", help="print or write a preset scenario as JSON")
     c.add_argument("spec", help="thesis:NAME, imazu:N, random:SEED, or a JSON file to validate")
     c.add_argument("--seed", type=int, default=0)
@@ -526,6 +536,22 @@ def _cmd_ais_sample(args: argparse.Namespace) -> int:
     else:
         for path in sample.write_sample(args.out, seed=args.seed).values():
             print(f"wrote {path}")
+    return 0
+
+
+def _cmd_convert(args: argparse.Namespace) -> int:
+    from . import convert
+
+    try:
+        lat, lon = (float(v) for v in args.origin.split(","))
+    except ValueError:
+        raise _core.invalid_value("--origin", repr(args.origin), "LAT,LON in degrees, e.g. 63.44,10.39") from None
+    if not (abs(lat) < 90 and abs(lon) <= 180):
+        raise _core.invalid_value("--origin", repr(args.origin), "a latitude in (-90, 90) and a longitude in [-180, 180]")
+    if not os.path.isfile(args.input):
+        raise _core.io_error(args.input, "no such file")
+    r = convert.convert(args.input, args.output, args.format, (lat, lon))
+    print(f"{r['name']}: {r['from']} -> {r['to']}, wrote {args.output}")
     return 0
 
 
