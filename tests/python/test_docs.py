@@ -54,10 +54,17 @@ def _stress_suites(tmp: Path) -> None:
     shutil.copytree(ROOT / "docs" / "stress", tmp / "docs" / "stress")
 
 
-SETUP = {"README.md": _shipped_model_as_runs_ppo, "docs/datasets.md": _datasets, "docs/scenarios.md": _harbour_geojson,
+def _ais_sample(tmp: Path) -> None:
+    for m in ("pyarrow", "pyais", "scipy"):
+        pytest.importorskip(m)
+    shutil.copytree(ROOT / "docs" / "data" / "ais-sample", tmp / "ais-sample")
+
+
+SETUP = {"docs/real-traffic.md": _ais_sample, "README.md": _shipped_model_as_runs_ppo, "docs/datasets.md": _datasets, "docs/scenarios.md": _harbour_geojson,
          "docs/clients.md": _datasets, "docs/benchmark.md": _stress_suites}
 GUIDES = ["README.md", "docs/datasets.md", "docs/multiagent.md", "docs/scenarios.md", "docs/security.md",
-          "docs/benchmark.md", "docs/visuals.md", "docs/results.md", "docs/thesis-reproduction.md", "docs/clients.md"]
+          "docs/benchmark.md", "docs/visuals.md", "docs/results.md", "docs/thesis-reproduction.md", "docs/clients.md",
+          "docs/real-traffic.md"]
 
 
 def test_every_guide_with_python_examples_is_listed():

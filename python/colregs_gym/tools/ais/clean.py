@@ -141,10 +141,16 @@ class Segment:
     y: np.ndarray
     sog: np.ndarray
     cog: np.ndarray
+    _v: tuple[np.ndarray, np.ndarray] | None = None
 
     def velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """``(v_north, v_east)`` [m/s] at each fix: from SOG and COG where both are given, else from the
-        neighbouring fixes (central differences)."""
+        neighbouring fixes (central differences). Computed once."""
+        if self._v is None:
+            self._v = self._velocity()
+        return self._v
+
+    def _velocity(self) -> tuple[np.ndarray, np.ndarray]:
         vn_fd = np.gradient(self.x, self.t) if self.t.size > 1 else np.zeros(1)
         ve_fd = np.gradient(self.y, self.t) if self.t.size > 1 else np.zeros(1)
         sog = self.sog.astype(np.float64) * KNOT_MPS

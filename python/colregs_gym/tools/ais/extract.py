@@ -73,6 +73,8 @@ class ExtractReport:
     elapsed_s: float
     peak_rss_mb: float
     out: str
+    #: Seconds spent reading and cleaning, forming tracks and finding encounters, writing scenarios.
+    phases: dict[str, float] = field(default_factory=dict)
 
     @property
     def rows_per_s(self) -> float:
@@ -81,7 +83,8 @@ class ExtractReport:
     def summary(self) -> str:
         c = self.counts
         lines = [f"read {c['rows']:,} rows from {len(self.files)} file(s) in {self.elapsed_s:.1f} s "
-                 f"({self.rows_per_s:,.0f} rows/s, peak memory {self.peak_rss_mb:,.0f} MB)"]
+                 f"({self.rows_per_s:,.0f} rows/s, peak memory {self.peak_rss_mb:,.0f} MB; "
+                 + ", ".join(f"{k[:-2].replace('_', ' and ')} {v:.1f} s" for k, v in self.phases.items()) + ")"]
         problems = ["malformed_line", "unreadable_time", "unreadable_mmsi", "not_a_vessel", "bad_checksum",
                     "undecodable_sentence", "not_a_sentence", *RULES]
         lines.append("cleaning: " + ", ".join(f"{k} {c[k]:,}" for k in problems if c[k]))
@@ -222,8 +225,11 @@ def extract(files: Sequence[str | os.PathLike], out: str | os.PathLike, layout: 
                 print(f"\r{path}: {counts['rows']:,} rows", end="", flush=True)
     if progress:
         print()
+    phases = {"read_clean_s": time.perf_counter() - start}
     segments = tracks(store, cfg.clean, counts)
     found = find(segments, cfg.encounters)
+    phases["tracks_find_s"] = time.perf_counter() - start - phases["read_clean_s"]
+    spans = np.array([[s.t[0], s.t[-1]] for s in segments]).reshape(-1, 2)
     origin = store.origin or (0.0, 0.0)
     rows: list[dict[str, Any]] = []
     skipped = 0
@@ -236,16 +242,17 @@ def extract(files: Sequence[str | os.PathLike], out: str | os.PathLike, layout: 
             skipped += 1
             continue
         for own, tgt in ((sa, sb), (sb, sa)):
-            rows.append(_write_scenario(out, own, tgt, segments, e, t0, t1, origin, statics, cfg, source))
+            rows.append(_write_scenario(out, own, tgt, segments, spans, e, t0, t1, origin, statics, cfg, source))
     _write_index(out, rows)
     elapsed = time.perf_counter() - start
+    phases["write_s"] = elapsed - phases["read_clean_s"] - phases["tracks_find_s"]
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return ExtractReport(names, counts, len({s.mmsi for s in segments}), len(segments), len(found), len(rows),
-                         skipped, elapsed, peak, out)
+                         skipped, elapsed, peak, out, phases)
 
 
-def _write_scenario(out: str, own: Segment, tgt: Segment, segments: list[Segment], e: Encounter, t0: float,
-                    t1: float, origin: tuple[float, float], statics: dict[int, Static], cfg: ExtractConfig,
+def _write_scenario(out: str, own: Segment, tgt: Segment, segments: list[Segment], spans: np.ndarray,
+                    e: Encounter, t0: float, t1: float, origin: tuple[float, float], statics: dict[int, Static], cfg: ExtractConfig,
                     source: str) -> dict[str, Any]:
     ox, oy, ovn, ove = (float(v[0]) for v in sample_segment(own, np.array([t0])))
     ref_lat, ref_lon = to_geo(np.array([ox]), np.array([oy]), *origin)
@@ -261,12 +268,11 @@ def _write_scenario(out: str, own: Segment, tgt: Segment, segments: list[Segment
     vt = main["behaviour"]["velocities_mps"][0]
     tcpa, dcpa = _core.cpa(own_doc["position_m"], list(vo), main["position_m"], vt)
     targets = [main]
-    for other in segments:
-        if other is own or other is tgt or other.mmsi in (own.mmsi, tgt.mmsi):
+    for k in np.flatnonzero((spans[:, 0] <= t0) & (spans[:, 1] > t0)):
+        other = segments[k]
+        if other.mmsi in (own.mmsi, tgt.mmsi):
             continue
-        if not (other.t[0] <= t0 and other.t[-1] > t0):
-            continue
-        px, py = (float(v[0]) for v in sample_segment(other, np.array([t0]))[:2])
+        px, py = np.interp(t0, other.t, other.x), np.interp(t0, other.t, other.y)
         if np.hypot(px - ox, py - oy) <= cfg.encounters.range_m:
             targets.append(_track_target(other, frame, t0, t1, statics.get(other.mmsi, Static()), "ais", cfg))
     ticks = np.arange(t0, t1, 1.0)
