@@ -38,7 +38,7 @@ def test_commonocean_reads_what_is_written(tmp_path):
         convert.write(sc, p, "commonocean")
         paths.append(str(p))
     facts = json.loads(_run("read", *paths))
-    for sc, path in zip(SCENARIOS, paths):
+    for sc, path in zip(SCENARIOS, paths, strict=True):
         d, f = sc.data, facts[path]
         o = d["own_ship"]
         # CommonOcean's x is east, y north, orientation counter-clockwise from east.
@@ -51,7 +51,7 @@ def test_commonocean_reads_what_is_written(tmp_path):
                                            d["los"]["acceptance_radius_m"]])
         assert f["goal_end"] == round(d["duration_s"] / d["dt_s"])
         assert len(f["obstacles"]) == sc.n_targets
-        for t, ob in zip(d["targets"], f["obstacles"]):
+        for t, ob in zip(d["targets"], f["obstacles"], strict=True):
             assert ob["initial"][:2] == pytest.approx([t["position_m"][1], t["position_m"][0]])
             assert ob["initial"][3] == pytest.approx(t["speed_mps"])
             assert (ob["length"], ob["width"]) == (d["vessel"]["length"], d["vessel"]["beam"])

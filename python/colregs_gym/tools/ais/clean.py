@@ -176,9 +176,9 @@ def tracks(store: Store, cfg: CleanConfig, counts: Counter, min_fixes: int = 3) 
     gap = same_prev & np.concatenate([[False], np.diff(t) > cfg.gap_s]) if t.size else same_prev
     counts["gap"] += int(gap.sum())
     starts = np.flatnonzero(~same_prev | gap)
-    ends = np.append(starts[1:], t.size)
+    ends = np.append(starts[1:], t.size) if starts.size else starts
     segs = []
-    for a, b in zip(starts, ends):
+    for a, b in zip(starts, ends, strict=True):
         if b - a >= min_fixes:
             segs.append(Segment(int(mmsi[a]), t[a:b], x[a:b].astype(np.float64), y[a:b].astype(np.float64),
                                 sog[a:b], cog[a:b]))

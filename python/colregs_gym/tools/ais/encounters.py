@@ -87,8 +87,8 @@ def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
         ve_all.append(ve)
     if not t_all:
         return []
-    t = np.concatenate(t_all)
-    seg = np.concatenate(seg_all)
+    t: np.ndarray = np.concatenate(t_all)
+    seg: np.ndarray = np.concatenate(seg_all)
     x, y, vn, ve = (np.concatenate(a) for a in (x_all, y_all, vn_all, ve_all))
     mmsi = np.array([s.mmsi for s in segments], dtype=np.int64)
     order = np.argsort(t, kind="stable")
@@ -98,7 +98,7 @@ def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
     ends = np.concatenate([bounds, [t.size]])
     min_speed = cfg.min_speed_kn * KNOT_MPS
     hits: list[np.ndarray] = []
-    for a0, a1 in zip(starts, ends):
+    for a0, a1 in zip(starts, ends, strict=True):
         if a1 - a0 < 2:
             continue
         pts = np.stack([x[a0:a1], y[a0:a1]], 1)
@@ -128,7 +128,7 @@ def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
     new[1:] = (h[1:, 0] != h[:-1, 0]) | (h[1:, 1] != h[:-1, 1]) | (h[1:, 2] - h[:-1, 2] > cfg.merge_s)
     firsts = np.flatnonzero(new)
     lasts = np.append(firsts[1:], len(h)) - 1
-    for f, last in zip(firsts, lasts):
+    for f, last in zip(firsts, lasts, strict=True):
         r = h[f]
         out.append(Encounter(int(r[0]), int(r[1]), float(r[2]), float(h[last, 2]), float(r[3]), float(r[4]),
                              float(r[5])))

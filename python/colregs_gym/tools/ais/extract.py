@@ -148,8 +148,8 @@ def _track_target(seg: Segment, frame: _Frame, t0: float, t1: float, static: Sta
     lx, ly = frame(x, y)
     behaviour: dict[str, Any] = {
         "type": "track", "times_s": [round(float(v), 3) for v in t],
-        "positions_m": [[float(a), float(b)] for a, b in zip(lx, ly)],
-        "velocities_mps": [[float(a), float(b)] for a, b in zip(vn, ve)],
+        "positions_m": [[float(a), float(b)] for a, b in zip(lx, ly, strict=True)],
+        "velocities_mps": [[float(a), float(b)] for a, b in zip(vn, ve, strict=True)],
     }
     if cfg.pilot:
         behaviour["then"] = {"after_s": cfg.pilot_after_s, "name": cfg.pilot}
@@ -168,7 +168,7 @@ def _own_ship(seg: Segment, frame: _Frame, t0: float, t1: float, spacing: float)
     keep = t <= t1 - t0 + 1e-6
     lx, ly = frame(x[keep], y[keep])
     route = [[float(lx[0]), float(ly[0])]]
-    for a, b in zip(lx[1:], ly[1:]):
+    for a, b in zip(lx[1:], ly[1:], strict=True):
         if np.hypot(a - route[-1][0], b - route[-1][1]) >= spacing:
             route.append([float(a), float(b)])
     end = [float(lx[-1]), float(ly[-1])]

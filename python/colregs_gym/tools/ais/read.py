@@ -219,12 +219,16 @@ def _read_nmea(path: str | os.PathLike, counts: Counter) -> Iterator[Batch]:
             counts["bad_checksum"] += 1
             continue
         try:
-            d = msg.decode().asdict()
+            d: dict[str, Any] = dict(msg.decode().asdict())
         except Exception:  # pyais raises several kinds on a payload it cannot decode
             counts["undecodable_sentence"] += 1
             continue
         kind = d.get("msg_type")
-        mmsi = d.get("mmsi")
+        raw_mmsi = d.get("mmsi")
+        if not isinstance(raw_mmsi, int):
+            counts["unreadable_mmsi"] += 1
+            continue
+        mmsi: int = raw_mmsi
         if kind in (1, 2, 3, 18, 19):
             t = _tag_time(msg)
             if t is None:

@@ -84,7 +84,7 @@ class Reports:
             vessels.update(p.vessels)
         cat = [np.concatenate([getattr(p, k) for p in parts]) for k in ("t", "mmsi", "lat", "lon", "sog", "cog",
                                                                           "heading")]
-        out = Reports(*cat, vessels=vessels)
+        out = Reports(cat[0], cat[1], cat[2], cat[3], cat[4], cat[5], cat[6], vessels)
         return out.take(np.argsort(out.t, kind="stable"))
 
     def __len__(self) -> int:
@@ -267,6 +267,7 @@ def write_nmea(path: str | os.PathLike, r: Reports, garbage: bool = True) -> Non
                 seen.add(v.mmsi)
                 dims = {"to_bow": int(round(v.length_m / 2)), "to_stern": int(round(v.length_m - round(v.length_m / 2))),
                         "to_port": int(round(v.width_m / 2)), "to_starboard": int(round(v.width_m - round(v.width_m / 2)))}
+                static: list[dict[str, Any]]
                 if v.ais == "A":
                     static = [{"type": 5, "mmsi": v.mmsi, "shipname": v.name, "ship_type": v.ship_type, **dims}]
                 else:

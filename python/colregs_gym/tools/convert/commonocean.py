@@ -213,9 +213,9 @@ def from_xml(text: str) -> dict[str, Any]:
         raise _core.invalid_value("root element", f"<{root.tag}>", "<commonOcean>")
     dt = _float_attr(root, "timeStepSize")
     keep: dict[str, Any] = {}
-    for node in root.iter(ET.Comment):
+    for node in root.iter():
         body = (node.text or "").strip()
-        if body.startswith(COMMENT_TAG):
+        if callable(node.tag) and body.startswith(COMMENT_TAG):  # a comment
             try:
                 keep = json.loads(body[len(COMMENT_TAG):].replace("- -", "--"))
             except ValueError:

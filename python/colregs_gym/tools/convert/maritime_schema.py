@@ -47,11 +47,11 @@ def _pos(north: float, east: float, origin: tuple[float, float]) -> dict[str, fl
 
 def _initial(position_m: list[float], heading_deg: float, speed_mps: float, origin: tuple[float, float]) -> dict:
     c = float(heading_deg) % 360.0
-    return {"position": _pos(*position_m, origin), "sog": speed_mps / KNOT_MPS, "cog": c, "heading": c}
+    return {"position": _pos(position_m[0], position_m[1], origin), "sog": speed_mps / KNOT_MPS, "cog": c, "heading": c}
 
 
 def _waypoints(points: list[list[float]], cruise_mps: float, origin: tuple[float, float]) -> list[dict]:
-    return [{"position": _pos(*p, origin), "turnRadius": 0.0, "data": {"sog": {"value": cruise_mps / KNOT_MPS}}}
+    return [{"position": _pos(p[0], p[1], origin), "turnRadius": 0.0, "data": {"sog": {"value": cruise_mps / KNOT_MPS}}}
             for p in points]
 
 
