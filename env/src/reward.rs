@@ -388,7 +388,7 @@ pub struct TargetAssessment {
 }
 
 impl TargetAssessment {
-    fn empty() -> TargetAssessment {
+    pub(crate) fn empty() -> TargetAssessment {
         TargetAssessment {
             range: 0.0,
             rel_pos_body: Vec2::zeros(),

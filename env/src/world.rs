@@ -156,6 +156,22 @@ impl<'a> Others<'a> {
         }
     }
 
+    /// The index among the others of the ship with world id `id` (the inverse of [`Others::id`]),
+    /// `None` when no other ship has it.
+    #[inline]
+    pub fn index_of(&self, id: usize) -> Option<usize> {
+        match *self {
+            Others::Targets(t) => (1..=t.len()).contains(&id).then(|| id - 1),
+            Others::Fleet { ships, skip, .. } => {
+                if id == skip || id >= ships.len() {
+                    None
+                } else {
+                    Some(if id < skip { id } else { id - 1 })
+                }
+            }
+        }
+    }
+
     /// The states of the other ships in order, `None` for those that have left.
     pub fn iter(&self) -> impl Iterator<Item = Option<&'a VesselState>> + 'a {
         let o = *self;
@@ -178,6 +194,10 @@ pub struct ShipView<'a> {
     pub sea: &'a Sea,
     /// Land and static obstacles (none in open sea).
     pub land: &'a [Polygon],
+    /// The ship's sensors and tracker when it senses (`None` under perfect sensing: it knows the
+    /// others as they are). The observation's target slots read its confirmed tracks; the reward
+    /// and the scoring read `others`, the truth.
+    pub sensing: Option<&'a Sensing>,
 }
 
 impl ShipView<'_> {
@@ -424,6 +444,7 @@ impl World {
             others: Others::Targets(&self.targets),
             sea: &self.sea,
             land: &self.land,
+            sensing: (!self.sensing.config().is_perfect()).then_some(&self.sensing),
         }
     }
 

@@ -4,6 +4,8 @@
 //!
 //! * [`action`]: the action space and its map to a set-point ([`ActionMap`]).
 //! * [`obs`]: the observation layout and its writer.
+//! * [`sensed`]: the targets as the agent's sensors see them (its confirmed tracks), for the
+//!   observation when its ship senses.
 //! * [`AgentSections`]: the config sections every agent reads (decision period, action,
 //!   observation, risk, reward, scoring, classifier) and their one validation.
 //! * [`Agent`]: one agent's episode state: its action map, the decision step's accumulators, its
@@ -16,6 +18,7 @@
 pub mod action;
 mod config;
 pub mod obs;
+pub mod sensed;
 
 pub use action::{ActionConfig, ActionKind, ActionMap};
 pub(crate) use config::agent_sections;
@@ -66,6 +69,9 @@ pub struct Agent {
     order: Vec<usize>,
     /// Body-frame unit vectors of the observation's sector edges.
     sector_edges: Vec<Vec2>,
+    /// Scratch: the targets as the sensors see them, and their tracks' quality (when sensing).
+    seen: Vec<TargetAssessment>,
+    quality: Vec<sensed::TrackQuality>,
 }
 
 impl Agent {
@@ -83,6 +89,8 @@ impl Agent {
             rudder: 0.0,
             order: Vec::new(),
             sector_edges: obs::sector_edges(s.observation.sectors),
+            seen: Vec::new(),
+            quality: Vec::new(),
         }
     }
 
@@ -184,7 +192,8 @@ impl Agent {
     }
 
     /// Writes the observation of the ship of `view` into `out` (length [`obs::ObsConfig::dim`]);
-    /// `duration` is the scenario's `[s]`.
+    /// `duration` is the scenario's `[s]`. Its target slots hold the other ships as they are, or,
+    /// when the ship senses ([`ShipView::sensing`]), its confirmed tracks ([`sensed`]).
     pub fn write_obs(
         &mut self,
         s: &AgentSections,
@@ -199,6 +208,26 @@ impl Agent {
             route_due: self.reward.route_due(),
             sector_edges: &self.sector_edges,
         };
-        obs::write(out, view, self.reward.assessments(), &mut self.order, &inp);
+        match view.sensing {
+            None => obs::write(out, view, self.reward.assessments(), &[], &mut self.order, &inp),
+            Some(sensing) => {
+                sensed::assess_tracks(
+                    view,
+                    sensing,
+                    self.reward.assessments(),
+                    s.risk,
+                    s.classifier,
+                    &mut self.seen,
+                    &mut self.quality,
+                );
+                obs::write(out, view, &self.seen, &self.quality, &mut self.order, &inp);
+            }
+        }
+    }
+
+    /// The targets of the last observation as the sensors saw them (one per confirmed track; empty
+    /// under perfect sensing, whose targets are [`Agent::assessments`]).
+    pub fn seen(&self) -> &[TargetAssessment] {
+        &self.seen
     }
 }

@@ -3,8 +3,16 @@
 //! Layout: the [`OWN_FEATURES`]; then `max_targets` slots of [`TARGET_FEATURES`], filled with the
 //! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
-//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`). Every value is clipped
-//! into its bounds and is never NaN.
+//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then, per target slot,
+//! the [`TRACK_FEATURES`] (optional, `track_quality`). Every value is clipped into its bounds and is
+//! never NaN.
+//!
+//! **Sensing.** When the ship senses ([`ShipView::sensing`]: a scenario's or env config's
+//! `sensors` other than `"perfect"`), the target slots hold its confirmed tracks, not the ships
+//! themselves ([`super::sensed`]): a ship without a confirmed track is absent, and a track's
+//! features are the estimate's. The engaged flag, frozen role and course change are the scorer's
+//! for the ship the track follows; `route_due` is the reward's; the range-finder sectors are a
+//! sensor of their own and stay exact. Under perfect sensing the slots read the truth, as always.
 //!
 //! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
 //! clockwise from the bow; its value is the distance from the own ship's reference point to the
@@ -21,6 +29,7 @@ use crate::encounter::Situation;
 use crate::error::{check, EnvError, Result};
 use crate::frame::{body_to_ned, ned_to_body, unit, wrap_2pi, wrap_pi, Vec2, TAU};
 use crate::obstacle::{nearest_on_segment, ray_segment};
+use super::sensed::TrackQuality;
 use crate::reward::TargetAssessment;
 use crate::world::ShipView;
 
@@ -43,6 +52,9 @@ pub struct ObsConfig {
     pub sector_range_m: f64,
     /// Append the [`DISTURBANCE_FEATURES`] (current and wind in the body frame). Default false.
     pub disturbances: bool,
+    /// Append the [`TRACK_FEATURES`] of every target slot (time since the track's last update and
+    /// its position uncertainty; 0 under perfect sensing). Default false.
+    pub track_quality: bool,
 }
 
 impl Default for ObsConfig {
@@ -55,6 +67,7 @@ impl Default for ObsConfig {
             sectors: 0,
             sector_range_m: 500.0,
             disturbances: false,
+            track_quality: false,
         }
     }
 }
@@ -90,6 +103,11 @@ impl ObsConfig {
             + self.sectors
             + if self.disturbances {
                 DISTURBANCE_DIM
+            } else {
+                0
+            }
+            + if self.track_quality {
+                self.max_targets * TRACK_DIM
             } else {
                 0
             }
@@ -318,6 +336,34 @@ pub const DISTURBANCE_FEATURES: [Feature; DISTURBANCE_DIM] = [
     ),
 ];
 
+/// Scale of `track_age` `[s]`: a little over two Class B AIS reporting intervals (30 s, ITU-R
+/// M.1371-5), near the tracker's default `max_coast_s` (70 s), so the feature spans the ages a
+/// track lives to.
+pub const TRACK_AGE_SCALE_S: f64 = 60.0;
+/// Scale of `track_position_std` `[m]`: about the radar's position error at 3 km (1° of bearing,
+/// 52 m, and 30 m of range, IMO MSC.192(79)), twice over.
+pub const TRACK_STD_SCALE_M: f64 = 120.0;
+/// Number of track-quality features per target slot.
+pub const TRACK_DIM: usize = 2;
+
+/// The track-quality features (with `track_quality: true`, the last `max_targets · TRACK_DIM`
+/// indices; slot `k`'s are named `target{k}.track_age` and `target{k}.track_position_std`); zero
+/// for an empty slot and for a ship seen as it is (perfect sensing).
+pub const TRACK_FEATURES: [Feature; TRACK_DIM] = [
+    feat(
+        "track_age",
+        "time since the track's last update (AIS report or radar detection) / 60 s",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "track_position_std",
+        "position uncertainty √(P_nn + P_ee) of the track's covariance / 120 m",
+        0.0,
+        1.0,
+    ),
+];
+
 /// Position of `s` in the one-hot block (the order of `Situation::ALL`).
 fn one_hot_index(s: Situation) -> usize {
     match s {
@@ -348,6 +394,15 @@ pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
                 .iter()
                 .map(|f| (f.name.to_string(), *f)),
         );
+    }
+    if cfg.track_quality {
+        for k in 0..cfg.max_targets {
+            v.extend(
+                TRACK_FEATURES
+                    .iter()
+                    .map(|f| (format!("target{k}.{}", f.name), *f)),
+            );
+        }
     }
     v
 }
@@ -398,12 +453,14 @@ pub fn sector_edges(n: usize) -> Vec<Vec2> {
 }
 
 /// Writes the observation of the ship of `view` into `out` (length [`ObsConfig::dim`]).
-/// `assessments` has one entry per other ship of the view; `order` is scratch of at least their
-/// count.
+/// `assessments` has one entry per target the ship sees (per other ship of the view, or per
+/// confirmed track when it senses), `quality` one per assessment or none (every track-quality
+/// feature 0); `order` is scratch.
 pub fn write(
     out: &mut [f32],
     view: &ShipView,
     assessments: &[TargetAssessment],
+    quality: &[TrackQuality],
     order: &mut Vec<usize>,
     inp: &ObsInputs,
 ) {
@@ -493,16 +550,35 @@ pub fn write(
         let sec = &mut out[sectors_at..sectors_at + cfg.sectors];
         write_sectors(sec, view, inp.sector_edges, cfg.sector_range_m);
     }
+    let mut at = sectors_at + cfg.sectors;
     if cfg.disturbances {
         let c = ned_to_body(s.psi, view.sea.current()) / CURRENT_SCALE_MPS;
         let w = ned_to_body(s.psi, view.sea.wind()) / WIND_SCALE_MPS;
-        let dist = &mut out[sectors_at + cfg.sectors..];
+        let dist = &mut out[at..at + DISTURBANCE_DIM];
         for ((o, v), f) in dist
             .iter_mut()
             .zip([c.x, c.y, w.x, w.y])
             .zip(DISTURBANCE_FEATURES.iter())
         {
             put(o, v, f);
+        }
+        at += DISTURBANCE_DIM;
+    }
+    if cfg.track_quality {
+        for k in 0..cfg.max_targets {
+            let slot = &mut out[at + k * TRACK_DIM..at + (k + 1) * TRACK_DIM];
+            let q = order.get(k).and_then(|&i| quality.get(i));
+            let Some(q) = q else {
+                slot.fill(0.0);
+                continue;
+            };
+            let vals = [
+                q.since_update_s / TRACK_AGE_SCALE_S,
+                q.position_std_m / TRACK_STD_SCALE_M,
+            ];
+            for ((o, v), f) in slot.iter_mut().zip(vals).zip(TRACK_FEATURES.iter()) {
+                put(o, v, f);
+            }
         }
     }
 }

@@ -138,6 +138,7 @@ impl Fleet {
             },
             sea: &self.sea,
             land: &self.land,
+            sensing: None,
         }
     }
 

@@ -82,6 +82,10 @@ pub struct Track {
     pub id: usize,
     /// The AIS identity (MMSI, the world id of the ship) once a report gave it.
     pub identity: Option<usize>,
+    /// The world id of the ship the track follows, for the record and the scorer's memory (see
+    /// [`Track::attributed`]): the source of the last radar detection that updated it (`None` for a
+    /// false alarm). Never read by the association.
+    pub radar_source: Option<usize>,
     /// The estimate `[north, east, v_north, v_east]` `[m, m, m/s, m/s]` at `t`.
     pub state: State,
     /// Its covariance `[m², m²/s, m²/s²]`.
@@ -125,6 +129,21 @@ impl Track {
     /// Time since its last update `[s]`.
     pub fn since_update(&self) -> f64 {
         self.t - self.updated
+    }
+
+    /// The world id of the ship this track follows: its AIS identity when a report gave it, else
+    /// the ship whose detection last updated it inside the track's gate (the radar's truth,
+    /// [`super::radar::Detection::source`]); `None` for a track of false alarms. The association
+    /// never reads it: it attributes a track in the episode record and to the scorer's encounter
+    /// memory, as an analyst reading the tracker's log against the truth would.
+    pub fn attributed(&self) -> Option<usize> {
+        self.identity.or(self.radar_source)
+    }
+
+    /// The position uncertainty `√(P₁₁ + P₂₂)` `[m]`: the root of the trace of the position
+    /// covariance (the RMS radial position error the filter expects).
+    pub fn position_std(&self) -> f64 {
+        (self.covariance[(0, 0)] + self.covariance[(1, 1)]).max(0.0).sqrt()
     }
 
     /// The track as a pilot sees a target: its id, estimated position and velocity, course and speed
@@ -295,6 +314,7 @@ impl Tracker {
         self.tracks.push(Track {
             id,
             identity,
+            radar_source: None,
             state,
             covariance,
             t,
@@ -369,11 +389,15 @@ impl Tracker {
             let hit = pair.is_some_and(|j| {
                 let d = &detections[j];
                 self.taken[j] = true;
-                k.update(
+                let made = k.update(
                     &h,
                     &SVector::<f64, 2>::new(d.position.x, d.position.y),
                     &d.covariance,
-                )
+                );
+                if made {
+                    k.radar_source = d.source;
+                }
+                made
             });
             if hit {
                 k.hits = k.hits.saturating_add(1);
@@ -411,6 +435,7 @@ impl Tracker {
                 let x = State::new(d.position.x, d.position.y, 0.0, 0.0);
                 let i = self.start(t, x, p, None);
                 self.tracks[i].confirmed = m <= 1;
+                self.tracks[i].radar_source = d.source;
             }
         }
     }

@@ -1,0 +1,145 @@
+//! The learning agent's observation under sensing (issue 24): its target slots are the confirmed
+//! tracks of its sensors, a ship without a track is absent, and perfect sensing is the truth.
+
+use colregs_env::frame::ned_to_body;
+use colregs_env::gym::obs::{OWN_DIM, TARGET_DIM};
+use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig};
+use colregs_env::presets::imazu;
+use colregs_env::scenario::Scenario;
+use colregs_env::sensing::{AisClass, SensorsConfig, Track};
+
+const RANGE: f64 = 2500.0;
+
+fn env_of(s: Scenario, track_quality: bool) -> GymEnv {
+    let mut c = EnvConfig {
+        source: SourceConfig::Fixed(FixedSource { scenario: s }),
+        ..Default::default()
+    };
+    c.observation.track_quality = track_quality;
+    GymEnv::new(c).unwrap()
+}
+
+/// Case 13 (three targets) with `sensors`, target 2 without AIS.
+fn case13(sensors: &str) -> Scenario {
+    let mut s = imazu(13, 8.0, 150.0).unwrap();
+    s.sensors = SensorsConfig::preset(sensors).unwrap();
+    s.targets[2].ais = AisClass::None;
+    s
+}
+
+/// Runs `steps` zero actions after a reset and returns the last observation.
+fn run(env: &mut GymEnv, steps: usize) -> Vec<f32> {
+    let mut obs = vec![0.0; env.obs_dim()];
+    env.reset(Some(4), None, &mut obs).unwrap();
+    for _ in 0..steps {
+        env.step(&[0.0, 0.0], &mut obs).unwrap();
+    }
+    obs
+}
+
+/// The slots' `(x, y, vx, vy, range)` of every present slot.
+fn slots(obs: &[f32], k: usize) -> Vec<[f32; 5]> {
+    (0..k)
+        .map(|i| &obs[OWN_DIM + i * TARGET_DIM..OWN_DIM + (i + 1) * TARGET_DIM])
+        .filter(|s| s[0] == 1.0)
+        .map(|s| [s[2], s[3], s[4], s[5], s[6]])
+        .collect()
+}
+
+/// The slot values a track's estimate gives, computed here from the track (the observation's
+/// documented scaling: positions and range over max_range_m, velocities over 20 m/s).
+fn expected(env: &GymEnv, t: &Track) -> [f32; 5] {
+    let own = &env.world().own.state;
+    let d = t.position() - own.position();
+    let p = ned_to_body(own.psi, d);
+    let v = ned_to_body(own.psi, t.velocity() - own.velocity());
+    [
+        (p.x / RANGE) as f32,
+        (p.y / RANGE) as f32,
+        (v.x / 20.0) as f32,
+        (v.y / 20.0) as f32,
+        (d.norm() / RANGE) as f32,
+    ]
+}
+
+#[test]
+fn the_slots_hold_the_tracks_estimates_not_the_truth() {
+    let mut env = env_of(case13("ais+radar"), false);
+    let obs = run(&mut env, 120); // 60 s at 5 simulation steps of 0.1 s per decision
+    let tracks: Vec<Track> = env.world().sensing().confirmed_tracks().cloned().collect();
+    assert!(tracks.len() >= 3, "{} confirmed tracks", tracks.len());
+    let seen = slots(&obs, 4);
+    assert_eq!(seen.len(), tracks.len().min(4));
+    for s in &seen {
+        let hit = tracks.iter().any(|t| {
+            let e = expected(&env, t);
+            s.iter().zip(e).all(|(a, b)| (a - b).abs() <= 1e-6)
+        });
+        assert!(hit, "slot {s:?} is no track's estimate");
+    }
+    // The estimates are not the truth (AIS position σ 5 m, radar 30 m).
+    let own = env.world().own.state;
+    for tgt in &env.world().targets {
+        let p = ned_to_body(own.psi, tgt.ship.state.position() - own.position());
+        let truth = [(p.x / RANGE) as f32, (p.y / RANGE) as f32];
+        assert!(!seen.iter().any(|s| s[0] == truth[0] && s[1] == truth[1]));
+    }
+}
+
+#[test]
+fn a_ship_without_a_track_is_absent() {
+    // AIS alone: target 2 carries none, so it has no track although it is within range.
+    let mut env = env_of(case13("ais"), false);
+    let obs = run(&mut env, 60);
+    let own = env.world().own.state;
+    let r2 = (env.world().targets[2].ship.state.position() - own.position()).norm();
+    assert!(r2 < RANGE, "target 2 at {r2} m");
+    let ids: Vec<usize> = env.world().sensing().confirmed_tracks().map(|t| t.id).collect();
+    assert_eq!(ids, vec![1, 2]);
+    assert_eq!(slots(&obs, 4).len(), 2);
+    // Radar alone: no track is confirmed at the reset (M = 2 scans), so every slot is empty while
+    // perfect sensing shows the three targets.
+    let mut radar = env_of(case13("radar"), false);
+    let mut obs = vec![0.0; radar.obs_dim()];
+    radar.reset(Some(4), None, &mut obs).unwrap();
+    assert!(slots(&obs, 4).is_empty());
+    let mut perfect = env_of(case13("perfect"), false);
+    perfect.reset(Some(4), None, &mut obs).unwrap();
+    assert_eq!(slots(&obs, 4).len(), 3);
+}
+
+#[test]
+fn the_track_quality_features_are_age_and_position_uncertainty() {
+    let mut env = env_of(case13("ais"), true);
+    let obs = run(&mut env, 60);
+    let names = env.obs_names();
+    let at = |n: &str| names.iter().position(|x| x == n).unwrap();
+    let tracks: Vec<Track> = env.world().sensing().confirmed_tracks().cloned().collect();
+    for k in 0..2 {
+        let base = OWN_DIM + k * TARGET_DIM;
+        let s = [obs[base + 2], obs[base + 3]];
+        let t = tracks
+            .iter()
+            .find(|t| {
+                let e = expected(&env, t);
+                (e[0] - s[0]).abs() <= 1e-6 && (e[1] - s[1]).abs() <= 1e-6
+            })
+            .unwrap();
+        let age = obs[at(&format!("target{k}.track_age"))];
+        let std = obs[at(&format!("target{k}.track_position_std"))];
+        // Class A below 14 kn reports every 10 s (ITU-R M.1371-5 Table 1): the age is under 10 s.
+        assert!((0.0..=10.0 / 60.0 + 1e-6).contains(&age), "age {age}");
+        assert!((age - (t.since_update() / 60.0) as f32).abs() < 1e-6);
+        let p = t.covariance;
+        let root = ((p[(0, 0)] + p[(1, 1)]).sqrt() / 120.0) as f32;
+        assert!((std - root).abs() < 1e-6 && std > 0.0, "{std} vs {root}");
+    }
+    // Empty slots and perfect sensing give zeros.
+    for k in 2..4 {
+        assert_eq!(obs[at(&format!("target{k}.track_age"))], 0.0);
+    }
+    let mut perfect = env_of(case13("perfect"), true);
+    let obs = run(&mut perfect, 5);
+    let tail = &obs[obs.len() - 8..];
+    assert!(tail.iter().all(|&x| x == 0.0), "{tail:?}");
+}
