@@ -68,3 +68,48 @@ fn sensed_episodes_repeat_bit_for_bit() {
     other.sensors_seed = 7;
     assert_ne!(run(&s, "vo").setpoint, run(&other, "vo").setpoint);
 }
+
+/// The fleet's pilots steer by their own tracks too (issue 24): in a head-on ring of two, a VO
+/// ship whose AIS reports are all lost (and no radar) sails as path following does, while with the
+/// truth, and with AIS, it gives way.
+#[test]
+fn a_blind_fleet_pilot_follows_its_path() {
+    use colregs_baselines::BaselineFactory;
+    use colregs_env::multi::{FleetSource, MultiConfig, MultiEnv, RingSource};
+    use std::sync::Arc;
+    let trail = |pilot: &str, sensors: Option<&str>| {
+        let c = MultiConfig {
+            source: FleetSource::Ring(RingSource {
+                ships: 2,
+                ..RingSource::default()
+            }),
+            drivers: vec!["los".into(), pilot.into()],
+            sensors: sensors.map(|s| serde_json::from_str(s).unwrap()),
+            ..MultiConfig::default()
+        };
+        let mut m = MultiEnv::new(c, Arc::new(BaselineFactory)).unwrap();
+        // No agent: the buffers are empty.
+        let (mut o, mut r, mut te, mut tr, mut t) = (vec![], vec![], vec![], vec![], vec![]);
+        macro_rules! bufs {
+            () => {
+                colregs_env::multi::MultiBuffers {
+                    obs: &mut o,
+                    rewards: &mut r,
+                    terminated: &mut te,
+                    truncated: &mut tr,
+                    terms: &mut t,
+                }
+            };
+        }
+        m.reset(Some(3), None, bufs!()).unwrap();
+        while m.running() {
+            m.step(&[], bufs!()).unwrap();
+        }
+        m.trails()[1].clone()
+    };
+    let los = trail("los", None);
+    assert_ne!(trail("vo", None), los, "VO gives way on the truth");
+    assert_ne!(trail("vo", Some(r#""ais""#)), los, "VO gives way on its AIS tracks");
+    let blind = r#"{"ais": {"dropout_probability": 1.0}}"#;
+    assert_eq!(trail("vo", Some(blind)), los, "a blind VO follows its path");
+}

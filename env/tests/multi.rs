@@ -204,6 +204,8 @@ fn parallel() -> FleetScenario {
         integrator: Default::default(),
         environment: Default::default(),
         obstacles: Vec::new(),
+        sensors: Default::default(),
+        sensors_seed: 0,
     }
 }
 

@@ -48,6 +48,8 @@ fn walled(driver0: Driver) -> FleetScenario {
         obstacles: vec![Obstacle::Polygon {
             vertices_m: vec![[300.0, -60.0], [340.0, -60.0], [340.0, 60.0], [300.0, 60.0]],
         }],
+        sensors: Default::default(),
+        sensors_seed: 0,
     }
 }
 

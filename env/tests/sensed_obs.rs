@@ -143,3 +143,61 @@ fn the_track_quality_features_are_age_and_position_uncertainty() {
     let tail = &obs[obs.len() - 8..];
     assert!(tail.iter().all(|&x| x == 0.0), "{tail:?}");
 }
+
+/// In the fleet env each agent observes its own tracks: in a ring of two with AIS, agent 0's slot
+/// is its track of ship 1 (the estimate, not the truth); blind (every report lost), it sees nobody.
+#[test]
+fn each_fleet_agent_observes_its_own_tracks() {
+    use colregs_env::multi::{FleetSource, MultiBuffers, MultiConfig, MultiEnv, RingSource};
+    use colregs_env::reward::N_TERMS;
+    use colregs_env::CoreFactory;
+    use std::sync::Arc;
+    let run = |sensors: &str| {
+        let c = MultiConfig {
+            source: FleetSource::Ring(RingSource {
+                ships: 2,
+                ..RingSource::default()
+            }),
+            sensors: Some(serde_json::from_str(sensors).unwrap()),
+            ..MultiConfig::default()
+        };
+        let mut m = MultiEnv::new(c, Arc::new(CoreFactory)).unwrap();
+        let (n, d) = (m.n_agents(), m.obs_dim());
+        let mut o = vec![0.0f32; n * d];
+        let (mut r, mut te, mut tr, mut t) =
+            (vec![0.0; n], vec![false; n], vec![false; n], vec![0.0; n * N_TERMS]);
+        macro_rules! bufs {
+            () => {
+                MultiBuffers {
+                    obs: &mut o,
+                    rewards: &mut r,
+                    terminated: &mut te,
+                    truncated: &mut tr,
+                    terms: &mut t,
+                }
+            };
+        }
+        m.reset(Some(3), None, bufs!()).unwrap();
+        for _ in 0..40 {
+            m.step(&vec![0.0; n * m.action_dim()], bufs!()).unwrap();
+        }
+        (m, o)
+    };
+    let (m, o) = run(r#""ais""#);
+    let fleet = m.fleet();
+    let own = fleet.ships[0].state;
+    let track = fleet.sensing(0).unwrap().confirmed_tracks().next().unwrap();
+    assert_eq!(track.id, 1);
+    let p = ned_to_body(own.psi, track.position() - own.position());
+    assert_eq!(o[OWN_DIM], 1.0);
+    assert!((o[OWN_DIM + 2] - (p.x / RANGE) as f32).abs() <= 1e-6);
+    assert!((o[OWN_DIM + 3] - (p.y / RANGE) as f32).abs() <= 1e-6);
+    let truth = ned_to_body(own.psi, fleet.ships[1].state.position() - own.position());
+    assert_ne!(o[OWN_DIM + 2], (truth.x / RANGE) as f32);
+    // Agent 1 has a track of ship 0 of its own.
+    let d = m.obs_dim();
+    assert_eq!(o[d + OWN_DIM], 1.0);
+    let (_, blind) = run(r#"{"ais": {"dropout_probability": 1.0}}"#);
+    assert_eq!(blind[OWN_DIM], 0.0);
+    assert_eq!(blind[d + OWN_DIM], 0.0);
+}

@@ -622,16 +622,23 @@ fn check_case(config: &EnvConfig, case: Option<usize>) -> Result<()> {
     Ok(())
 }
 
-/// Draws the scenario of an episode from `rng`, with the config's `sensors` if it has them.
+/// Draws the scenario of an episode from `rng`, with the config's `sensors` if it has them; their
+/// `sensors_seed` is the episode's own ([`crate::sensing::episode_seed`] of `rng` before the draw,
+/// which does not advance it), so each episode's sensor noise is its own and the same for the same
+/// reset seed.
 fn draw(
     config: &EnvConfig,
     presets: &Presets,
     rng: &mut ChaCha8Rng,
     case: Option<usize>,
 ) -> Result<Scenario> {
+    let seed = crate::sensing::episode_seed(rng);
     let mut s = draw_source(config, presets, rng, case)?;
     if let Some(sensors) = config.sensors {
         s.sensors = sensors;
+        if !sensors.is_perfect() {
+            s.sensors_seed = seed;
+        }
     }
     Ok(s)
 }

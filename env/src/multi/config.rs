@@ -16,6 +16,7 @@ use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
 use crate::reward::{RewardConfig, RiskParams};
 use crate::scoring::ScoringConfig;
+use crate::sensing::SensorsConfig;
 
 /// The name that makes a ship an agent in [`MultiConfig::drivers`].
 pub const AGENT: &str = "agent";
@@ -42,6 +43,12 @@ pub struct MultiConfig {
     pub scoring: ScoringConfig,
     /// Default `two_angle`.
     pub classifier: Classifier,
+    /// What every ship senses of the others, for every episode: replaces the drawn fleet
+    /// scenario's `sensors` ([`crate::sensing::SensorsConfig`]; every ship, agent or pilot, with
+    /// sensors and a tracker of its own: [`super::Fleet`]), with a `sensors_seed` of the episode's
+    /// own ([`crate::sensing::episode_seed`]). Default none: the scenario's own (`"perfect"`
+    /// unless a fixed scenario says otherwise).
+    pub sensors: Option<SensorsConfig>,
 }
 
 impl Default for MultiConfig {
@@ -56,6 +63,7 @@ impl Default for MultiConfig {
             reward: RewardConfig::default(),
             scoring: ScoringConfig::default(),
             classifier: Classifier::default(),
+            sensors: None,
         }
     }
 }
@@ -68,6 +76,9 @@ impl MultiConfig {
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
         self.agent_sections().validate()?;
+        if let Some(s) = &self.sensors {
+            s.validate("sensors")?;
+        }
         self.drivers()?;
         Ok(())
     }

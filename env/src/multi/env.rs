@@ -95,7 +95,7 @@ impl MultiEnv {
             }
         }
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let scenario = config.source.draw(&mut rng.clone(), None)?;
+        let scenario = draw(&config, &mut rng.clone(), None)?;
         let scenario = apply_drivers(scenario, &drivers);
         let fleet = Fleet::from_scenario(&scenario, &*factory)?;
         rng = ChaCha8Rng::seed_from_u64(0);
@@ -277,7 +277,7 @@ impl MultiEnv {
             Some(s) => ChaCha8Rng::seed_from_u64(s),
             None => self.rng.clone(),
         };
-        let scenario = apply_drivers(self.config.source.draw(&mut rng, case)?, &self.drivers);
+        let scenario = apply_drivers(draw(&self.config, &mut rng, case)?, &self.drivers);
         let fleet = Fleet::from_scenario(&scenario, &*self.factory)?;
         self.rng = rng;
         self.scenario = scenario;
@@ -539,6 +539,20 @@ impl MultiEnv {
         };
         scoring::report(r.tracker(), contact)
     }
+}
+
+/// Draws the fleet scenario of an episode from `rng`, with the config's `sensors` if it has them
+/// and then a `sensors_seed` of the episode's own (as the single-agent env's).
+fn draw(config: &MultiConfig, rng: &mut ChaCha8Rng, case: Option<usize>) -> Result<FleetScenario> {
+    let seed = crate::sensing::episode_seed(rng);
+    let mut s = config.source.draw(rng, case)?;
+    if let Some(sensors) = config.sensors {
+        s.sensors = sensors;
+        if !sensors.is_perfect() {
+            s.sensors_seed = seed;
+        }
+    }
+    Ok(s)
 }
 
 /// The scenario with the config's drivers (ship `i` takes `drivers[i]`).

@@ -2,6 +2,13 @@
 //! external set-point (an agent's) or by its pilot; a ship that touches another, grounds on the
 //! scenario's land ([`crate::obstacle`], as in the single-agent [`crate::world::World`]) or reaches
 //! its last waypoint leaves the sea (it is no longer moved, seen or touched).
+//!
+//! When the scenario senses (its `sensors`, not `"perfect"`), every ship has a [`Sensing`] of its
+//! own (observer = its fleet index, seeded by the scenario's `sensors_seed`), stepped at the end of
+//! every [`Fleet::step`] (and once when the fleet is built) over the other ships at sea, each with
+//! Class A AIS: the pilots decide from its confirmed tracks and the agents observe them
+//! ([`ShipView::sensing`]). A ship that has left the sea is no longer sensed; its track coasts until
+//! the tracker deletes it. Contact, grounding, the reward and the scoring stay on the truth.
 
 use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::SetPoint;
@@ -11,6 +18,7 @@ use crate::frame::wrap_pi;
 use crate::guidance::Path;
 use crate::obstacle::{grounded, polygons, Polygon};
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
+use crate::sensing::{AisClass, Sensing, Truth};
 use crate::vessel::VesselState;
 use crate::world::{advance, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig};
 
@@ -50,6 +58,10 @@ pub struct Fleet {
     sea: Sea,
     /// The scenario's land and static obstacles (none in open sea).
     pub land: Vec<Polygon>,
+    /// Each ship's sensors and tracker, by fleet index (empty under perfect sensing).
+    sensing: Vec<Sensing>,
+    /// Scratch: the true states handed to one ship's sensors.
+    truths: Vec<Truth>,
 }
 
 impl Fleet {
@@ -90,6 +102,13 @@ impl Fleet {
             });
         }
         let reach_sq = reach_squared(config.vessel.length, config.vessel.beam);
+        let sensing = if s.sensors.is_perfect() {
+            Vec::new()
+        } else {
+            (0..n)
+                .map(|i| Sensing::new(&s.sensors, s.sensors_seed, i as u64))
+                .collect::<Result<Vec<_>>>()?
+        };
         let mut fleet = Fleet {
             config,
             t: 0.0,
@@ -103,11 +122,39 @@ impl Fleet {
             reach_sq,
             sea: Sea::new(&config.environment, config.vessel.length),
             land: polygons(&s.obstacles)?,
+            sensing,
+            truths: Vec::with_capacity(n),
         };
         // A ship aground at the start leaves the sea before the first step.
         fleet.check_grounding(0);
         fleet.remove_departed();
+        fleet.sense();
         Ok(fleet)
+    }
+
+    /// Ship `i`'s sensors and tracker, when the fleet senses.
+    pub fn sensing(&self, i: usize) -> Option<&Sensing> {
+        self.sensing.get(i)
+    }
+
+    /// One step of every ship's sensors at sea at the present time (nothing under perfect
+    /// sensing): each senses the other ships at sea.
+    fn sense(&mut self) {
+        let hull = self.config.vessel;
+        for i in 0..self.sensing.len() {
+            if !self.present[i] {
+                continue;
+            }
+            self.truths.clear();
+            let others = (0..self.ships.len()).filter(|&j| j != i && self.present[j]);
+            self.truths.extend(others.map(|j| Truth {
+                id: j,
+                state: self.ships[j].state,
+                ais: AisClass::A,
+            }));
+            let own = self.ships[i].state;
+            self.sensing[i].step(self.t, &own, &self.truths, &self.land, &hull);
+        }
     }
 
     /// Number of ships (present or not).
@@ -138,7 +185,7 @@ impl Fleet {
             },
             sea: &self.sea,
             land: &self.land,
-            sensing: None,
+            sensing: self.sensing.get(i),
         }
     }
 
@@ -173,7 +220,9 @@ impl Fleet {
         }));
     }
 
-    /// Advances one simulation step. `setpoints[i]` steers agent `i` (ignored for pilot-driven
+    /// Advances one simulation step: 1. every ship decides (pilots from the truth, or from their
+    /// tracks when the fleet senses); 2. integration; 3. guidance; 4. contact, grounding, arrival;
+    /// 5. sensing. `setpoints[i]` steers agent `i` (ignored for pilot-driven
     /// ships and ships that have left); non-finite components fall back to path following.
     /// Returns nothing; departures of this step are in [`Fleet::departures`] with this step's index,
     /// and those ships are still `present` until [`Fleet::remove_departed`].
@@ -207,9 +256,14 @@ impl Fleet {
                 }
                 Some(pilot) => {
                     scratch.clear();
-                    for j in 0..n {
-                        if j != i && self.present[j] {
-                            scratch.push(observed(j, &self.ships[j].state, &cfg.vessel));
+                    match self.sensing.get(i) {
+                        Some(sensing) => scratch.extend_from_slice(sensing.observed()),
+                        None => {
+                            for j in 0..n {
+                                if j != i && self.present[j] {
+                                    scratch.push(observed(j, &self.ships[j].state, &cfg.vessel));
+                                }
+                            }
                         }
                     }
                     let input = PilotInput {
@@ -273,6 +327,9 @@ impl Fleet {
                 self.departures[i] = Some(Departure::Arrival { step });
             }
         }
+
+        // 5. Every ship's sensors at the new time (for the next decisions and observations).
+        self.sense();
     }
 
     /// Ships that departed take leave of the sea (after everybody has seen their last sample).

@@ -15,6 +15,7 @@ use crate::guidance::LosParams;
 use crate::obstacle::{polygons, Obstacle};
 use crate::presets::{self, RandomConfig, IMAZU_CASES, IMAZU_MEETING_TIME_S, IMAZU_OWN_SPEED_MPS};
 use crate::scenario::{Behaviour, Scenario, MAX_STEPS};
+use crate::sensing::SensorsConfig;
 use crate::vessel::{Integrator, VesselParams};
 use crate::world::WorldConfig;
 
@@ -86,6 +87,20 @@ pub struct FleetScenario {
     /// touches one grounds and leaves the sea. Default none (open sea; left out when written).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<Obstacle>,
+    /// What every ship senses of the others ([`SensorsConfig`], as a [`Scenario`]'s `sensors`):
+    /// each ship, agent or pilot-driven, has sensors and a tracker of its own (observer = its fleet
+    /// index, so its noise is its own), every ship carries Class A AIS, and the agents' observations
+    /// and the pilots read the tracks. Default `"perfect"`: the truth (left out when written).
+    #[serde(default, skip_serializing_if = "SensorsConfig::is_perfect")]
+    pub sensors: SensorsConfig,
+    /// The seed of the sensors' random streams ([`crate::sensing::stream`]). Default 0 (left out
+    /// when written).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sensors_seed: u64,
+}
+
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }
 
 fn default_dt() -> f64 {
@@ -134,6 +149,7 @@ impl FleetScenario {
         self.los.validate("los")?;
         self.environment.validate("environment")?;
         polygons(&self.obstacles)?;
+        self.sensors.validate("sensors")?;
         let min_sep = MIN_START_SEPARATION_LENGTHS * self.vessel.length;
         for (i, s) in self.ships.iter().enumerate() {
             let f = |x: &str| format!("ships[{i}].{x}");
@@ -225,6 +241,8 @@ impl FleetScenario {
             integrator: s.integrator,
             environment: s.environment,
             obstacles: s.obstacles.clone(),
+            sensors: s.sensors,
+            sensors_seed: s.sensors_seed,
         }
     }
 }
@@ -518,6 +536,8 @@ pub fn ring(r: &RingSource, rng: &mut ChaCha8Rng) -> FleetScenario {
         integrator: Integrator::default(),
         environment: Environment::default(),
         obstacles: Vec::new(),
+        sensors: SensorsConfig::default(),
+        sensors_seed: 0,
     }
 }
 

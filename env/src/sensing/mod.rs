@@ -55,6 +55,21 @@ pub fn stream(seed: u64, observer: u64, k: u64) -> ChaCha8Rng {
     rng
 }
 
+/// The stream of [`episode_seed`] ("SEED" in ASCII, shifted like [`SENSING_STREAM`]).
+pub const EPISODE_SEED_STREAM: u64 = 0x5345_4544_0000_0000;
+
+/// The `sensors_seed` of an episode whose scenario is drawn from `rng` as it is now: one draw
+/// from a copy of it moved to the stream [`EPISODE_SEED_STREAM`] (so `rng` itself is not
+/// advanced, and the scenario drawn after is the same with or without sensors). An env whose
+/// config gives the `sensors` senses each episode with its own seed, the same for the same reset
+/// seed.
+pub fn episode_seed(rng: &ChaCha8Rng) -> u64 {
+    use rand::RngCore;
+    let mut r = rng.clone();
+    r.set_stream(EPISODE_SEED_STREAM);
+    r.next_u64()
+}
+
 /// A target as it truly is, for the sensors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Truth {
