@@ -113,3 +113,31 @@ fn a_blind_fleet_pilot_follows_its_path() {
     let blind = r#"{"ais": {"dropout_probability": 1.0}}"#;
     assert_eq!(trail("vo", Some(blind)), los, "a blind VO follows its path");
 }
+
+/// Reactive targets steer by their own tracks when the scenario's `target_sensors` say so: in the
+/// head-on case a VO target gives way on the truth and on its AIS tracks of the own ship, and blind
+/// (every AIS report lost, no radar) it sails as a path-following target does. Its sensors are its
+/// own: the own ship's (perfect here) are untouched.
+#[test]
+fn a_blind_reactive_target_follows_its_path() {
+    use colregs_env::scenario::Behaviour;
+    let with_target = |name: &str, sensors: &str| {
+        let mut s = imazu(1, 8.0, 150.0).unwrap();
+        s.targets[0].behaviour = Behaviour::Policy {
+            name: name.into(),
+            waypoints_m: None,
+            cruise_speed_mps: None,
+            params: serde_json::Value::Null,
+        };
+        s.target_sensors = serde_json::from_str(sensors).unwrap();
+        run(&s, "los")
+    };
+    let los = with_target("los", r#""perfect""#);
+    let vo = with_target("vo", r#""perfect""#);
+    assert_ne!(vo.targets, los.targets, "VO gives way on the truth");
+    let ais = with_target("vo", r#""ais""#);
+    assert_ne!(ais.targets, los.targets, "VO gives way on its AIS tracks");
+    let blind = with_target("vo", r#"{"ais": {"dropout_probability": 1.0}}"#);
+    assert_eq!(blind.targets, los.targets, "a blind VO target follows its path");
+    assert!(blind.target_estimates.is_empty(), "the own ship still sees the truth");
+}

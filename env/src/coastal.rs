@@ -127,6 +127,7 @@ pub fn coastal(name: &str) -> Result<Scenario> {
         obstacles,
         sensors: SensorsConfig::default(),
         sensors_seed: 0,
+        target_sensors: SensorsConfig::default(),
     };
     if name == "harbour" {
         // A cross-set at the entrance: 0.5 m/s flowing east; integral LOS holds the track in it.

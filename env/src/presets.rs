@@ -147,6 +147,7 @@ pub fn thesis(name: &str) -> Result<Scenario> {
         obstacles: Vec::new(),
         sensors: SensorsConfig::default(),
         sensors_seed: 0,
+        target_sensors: SensorsConfig::default(),
     })
 }
 
@@ -234,6 +235,7 @@ pub fn imazu(case: usize, own_speed: f64, meeting_time: f64) -> Result<Scenario>
         obstacles: Vec::new(),
         sensors: SensorsConfig::default(),
         sensors_seed: 0,
+        target_sensors: SensorsConfig::default(),
     })
 }
 
@@ -529,6 +531,7 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
         obstacles: Vec::new(),
         sensors: SensorsConfig::default(),
         sensors_seed: 0,
+        target_sensors: SensorsConfig::default(),
     };
     crate::coastal::add_islands(&mut s, seed, &cfg.island_spec())?;
     Ok(s)

@@ -10,8 +10,8 @@
 //! Optional top-level sections (`vessel`, `controller`, `los`, `integrator`, `stop_at_goal`,
 //! `description`, `environment`) default to the thesis's values; `obstacles` (land polygons,
 //! [`crate::obstacle`]) defaults to none; `sensors` (what the own ship senses of the targets,
-//! [`crate::sensing`]) defaults to `"perfect"` and `sensors_seed` to 0; each target's `ais` defaults
-//! to `"a"`. Those defaults are left out when written, so a document without them reads and writes
+//! [`crate::sensing`]) defaults to `"perfect"` and `sensors_seed` to 0, and so does `target_sensors`
+//! (what reactive targets sense); each target's `ais` defaults to `"a"`. Those defaults are left out when written, so a document without them reads and writes
 //! as it always has. Unknown keys are rejected.
 
 use serde::{Deserialize, Serialize};
@@ -85,13 +85,21 @@ pub struct Scenario {
     pub obstacles: Vec<Obstacle>,
     /// What the own ship senses of the targets ([`SensorsConfig`]: `"perfect"`, `"ais"`, `"radar"`,
     /// `"ais+radar"` or an object). Default `"perfect"`: the truth (left out when written).
-    /// Reactive (policy-driven) targets always see the truth.
+    /// What reactive targets sense is `target_sensors`.
     #[serde(default, skip_serializing_if = "SensorsConfig::is_perfect")]
     pub sensors: SensorsConfig,
     /// The seed of the sensors' random streams ([`crate::sensing::stream`]): the same scenario with
     /// the same seed senses the same, bit for bit. Default 0 (left out when written).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub sensors_seed: u64,
+    /// What every reactive (policy-driven) target senses of the own ship and the other targets
+    /// ([`SensorsConfig`], as `sensors`): each such target has sensors and a tracker of its own
+    /// (observer = its world id `i + 1`, seeded by `sensors_seed`; the own ship carries Class A
+    /// AIS) and its pilot decides from the tracks. Default `"perfect"`: the truth (left out when
+    /// written). Targets that follow a line or waypoints sense nothing: nothing they do depends on
+    /// the others.
+    #[serde(default, skip_serializing_if = "SensorsConfig::is_perfect")]
+    pub target_sensors: SensorsConfig,
 }
 
 /// The own ship's initial state and mission.
@@ -252,6 +260,7 @@ impl Scenario {
         }
         crate::obstacle::polygons(&self.obstacles)?;
         self.sensors.validate("sensors")?;
+        self.target_sensors.validate("target_sensors")?;
         Ok(())
     }
 }

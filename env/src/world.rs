@@ -7,8 +7,11 @@
 //! `sensors`, observer 0, seeded by `sensors_seed`), stepped once per simulation step at the end of
 //! [`World::step`] (and once when the world is built), so the pilots deciding from the world at time
 //! `t` see the tracks of `t`. Under perfect sensing (the default) the sensors are never stepped and
-//! the pilot sees every target as it is ([`observed`]). Reactive (policy-driven) targets always see
-//! the truth. Contact, grounding and everything read off the states stay on the truth.
+//! the pilot sees every target as it is ([`observed`]). Each reactive (policy-driven) target senses
+//! by the scenario's `target_sensors` with a [`Sensing`] of its own (observer `i + 1`), stepped
+//! beside the own ship's, and its pilot decides from its tracks; under perfect `target_sensors` (the
+//! default) it sees the truth. Contact, grounding and everything read off the states stay on the
+//! truth.
 
 use crate::collision::{hulls_touch, reach_squared, HullBox};
 use crate::control::{control, control_in, ControllerParams, SetPoint};
@@ -262,6 +265,9 @@ pub struct World {
     ais: Vec<AisClass>,
     /// Scratch buffer for the targets' true states handed to the sensors.
     truths: Vec<Truth>,
+    /// Each reactive target's sensors and tracker, by target index (`None`: it sees the truth,
+    /// or it is not reactive).
+    target_sensing: Vec<Option<Sensing>>,
     /// The hull contact pre-test for the vessel dimensions it was formed from.
     reach: Reach,
 }
@@ -385,8 +391,19 @@ impl World {
             reach: Reach::new(config.vessel.length, config.vessel.beam),
             sensing: Sensing::new(&s.sensors, s.sensors_seed, 0)?,
             ais: s.targets.iter().map(|t| t.ais).collect(),
-            truths: Vec::with_capacity(s.targets.len()),
+            truths: Vec::with_capacity(s.targets.len() + 1),
+            target_sensing: Vec::new(),
         };
+        if !s.target_sensors.is_perfect() {
+            for (i, t) in w.targets.iter().enumerate() {
+                let reactive = matches!(t.motion, Motion::Guided { pilot: Some(_), .. });
+                w.target_sensing.push(if reactive {
+                    Some(Sensing::new(&s.target_sensors, s.sensors_seed, i as u64 + 1)?)
+                } else {
+                    None
+                });
+            }
+        }
         w.check_contact();
         w.check_grounding();
         w.sense();
@@ -500,20 +517,44 @@ impl World {
         }
     }
 
-    /// One step of the own ship's sensors at the present time (nothing under perfect sensing).
+    /// The sensors and tracker of target `i`, when it is reactive and senses (`target_sensors`).
+    pub fn target_sensing(&self, i: usize) -> Option<&Sensing> {
+        self.target_sensing.get(i).and_then(Option::as_ref)
+    }
+
+    /// One step of the own ship's sensors, then of each sensing reactive target's, at the present
+    /// time (nothing under perfect sensing).
     fn sense(&mut self) {
-        if self.sensing.config().is_perfect() {
-            return;
+        if !self.sensing.config().is_perfect() {
+            self.truths.clear();
+            let truths = self.targets.iter().zip(&self.ais).enumerate();
+            self.truths.extend(truths.map(|(i, (t, &ais))| Truth {
+                id: i + 1,
+                state: t.ship.state,
+                ais,
+            }));
+            let (own, land, hull) = (&self.own.state, &self.land, &self.config.vessel);
+            self.sensing.step(self.t, own, &self.truths, land, hull);
         }
-        self.truths.clear();
-        let truths = self.targets.iter().zip(&self.ais).enumerate();
-        self.truths.extend(truths.map(|(i, (t, &ais))| Truth {
-            id: i + 1,
-            state: t.ship.state,
-            ais,
-        }));
-        let (own, land, hull) = (&self.own.state, &self.land, &self.config.vessel);
-        self.sensing.step(self.t, own, &self.truths, land, hull);
+        for i in 0..self.target_sensing.len() {
+            let Some(sensing) = &mut self.target_sensing[i] else {
+                continue;
+            };
+            self.truths.clear();
+            self.truths.push(Truth {
+                id: 0,
+                state: self.own.state,
+                ais: AisClass::A,
+            });
+            let others = self.targets.iter().zip(&self.ais).enumerate();
+            self.truths.extend(others.filter(|(j, _)| *j != i).map(|(j, (t, &ais))| Truth {
+                id: j + 1,
+                state: t.ship.state,
+                ais,
+            }));
+            let me = &self.targets[i].ship.state;
+            sensing.step(self.t, me, &self.truths, &self.land, &self.config.vessel);
+        }
     }
 
     /// The force vector the controller would apply for `sp` in the own ship's present state.
@@ -554,10 +595,15 @@ impl World {
                 }
                 Motion::Guided { pilot: Some(_), .. } => {
                     scratch.clear();
-                    scratch.push(self.observe(0));
-                    for j in 0..self.targets.len() {
-                        if j != i {
-                            scratch.push(self.observe(j + 1));
+                    match self.target_sensing(i) {
+                        Some(sensing) => scratch.extend_from_slice(sensing.observed()),
+                        None => {
+                            scratch.push(self.observe(0));
+                            for j in 0..self.targets.len() {
+                                if j != i {
+                                    scratch.push(self.observe(j + 1));
+                                }
+                            }
                         }
                     }
                     let t = self.t;

@@ -742,7 +742,7 @@ mod wired {
     fn scenario_documents_keep_their_keys() {
         let s = imazu13();
         let text = s.to_json();
-        for key in ["sensors", "\"ais\"", "sensors_seed"] {
+        for key in ["sensors", "\"ais\"", "sensors_seed", "target_sensors"] {
             assert!(!text.contains(key), "{key} in {text}");
         }
         assert_eq!(Scenario::from_json(&text).unwrap(), s);
