@@ -75,8 +75,14 @@
 //!   190 m preferred passing distance. `d_safe` is that distance, so a pass is free of collision risk
 //!   exactly when it scores `S_r = 1`; `d_close` and the weights are documented on [`SbmpcParams`].
 //!
+//! * **Targets by id.** The encounter tracker keeps one pair per target id (a world id, or a
+//!   sensed track's id, [`colregs_env::sensing::Tracker`]): a target seen for the first time gets a
+//!   pair of its own, one no longer seen (its track deleted, a ship that has left the sea) keeps its
+//!   pair standing still, so the others keep their roles. A radar track that an AIS report later
+//!   names changes id, and its encounter starts again under the new one.
+//!
 //! The pilot allocates nothing per decision once built: trajectory buffers are sized from the
-//! parameters, and the tracker's pairs once per episode.
+//! parameters, and a pair is added when a new target id is seen.
 
 use std::f64::consts::PI;
 
@@ -573,8 +579,16 @@ pub struct Sbmpc {
     /// `cos` of the COLREGs angles, `(φ_AH, φ_OT, φ_HO, φ_CR)`.
     cos_phi: [f64; 4],
     tracker: EncounterTracker,
+    /// Per pair of the tracker: the id of the target it follows (`None` once it is no longer seen)
+    /// and its stand-on state.
+    pair_ids: Vec<Option<usize>>,
     stand_on: Vec<StandOn>,
-    /// Per target: whether it enters the hazard at this decision, and its role then.
+    /// Per target of the present input: its pair.
+    pair_of: Vec<usize>,
+    /// Scratch: each pair's sample of this step.
+    feed: Vec<Option<[f64; 6]>>,
+    /// Per target of the present input: whether it enters the hazard at this decision, and its
+    /// role then.
     in_hazard: Vec<bool>,
     roles: Vec<Option<Situation>>,
     next_decision: f64,
@@ -583,8 +597,8 @@ pub struct Sbmpc {
     /// Whether a decision has been taken this episode (`held` is the behaviour in force).
     decided: bool,
     choice: Choice,
-    /// The number of targets the tracker was started for.
-    tracked: Option<usize>,
+    /// Whether the tracker has been started this episode.
+    tracking: bool,
 }
 
 impl Sbmpc {
@@ -619,7 +633,10 @@ impl Sbmpc {
                 .collect(),
             cos_phi,
             tracker: EncounterTracker::new(&ScoringConfig::default(), Classifier::TwoAngle, 0),
+            pair_ids: Vec::new(),
             stand_on: Vec::new(),
+            pair_of: Vec::new(),
+            feed: Vec::new(),
             in_hazard: Vec::new(),
             roles: Vec::new(),
             next_decision: f64::NEG_INFINITY,
@@ -627,7 +644,7 @@ impl Sbmpc {
             held: Behaviour::default(),
             decided: false,
             choice: Choice::default(),
-            tracked: None,
+            tracking: false,
             params,
         })
     }
@@ -640,27 +657,52 @@ impl Sbmpc {
     /// whether a stand-on target has just been found not acting (a decision is due at once).
     fn track(&mut self, input: &PilotInput) -> bool {
         let n = input.others.len();
-        if self.tracked != Some(n) {
-            self.tracker.reset(n);
+        if !self.tracking {
+            self.tracker.reset(0);
+            self.pair_ids.clear();
             self.stand_on.clear();
-            self.stand_on.resize(n, StandOn::default());
-            self.in_hazard.clear();
-            self.in_hazard.resize(n, false);
-            self.roles.clear();
-            self.roles.resize(n, None);
-            self.tracked = Some(n);
+            self.tracking = true;
         }
+        // Each target's pair, by id (a new id gets a new pair).
+        self.pair_of.clear();
+        for o in input.others {
+            let k = match self.pair_ids.iter().position(|&x| x == Some(o.id)) {
+                Some(k) => k,
+                None => {
+                    self.pair_ids.push(Some(o.id));
+                    self.stand_on.push(StandOn::default());
+                    self.tracker.add_target()
+                }
+            };
+            self.pair_of.push(k);
+        }
+        self.feed.clear();
+        self.feed.resize(self.pair_ids.len(), None);
+        for (o, &k) in input.others.iter().zip(&self.pair_of) {
+            self.feed[k] = Some(target_state(o));
+        }
+        // A pair whose target is no longer seen stands still for good.
+        for (id, f) in self.pair_ids.iter_mut().zip(&self.feed) {
+            if f.is_none() {
+                *id = None;
+            }
+        }
+        self.in_hazard.clear();
+        self.in_hazard.resize(n, false);
+        self.roles.clear();
+        self.roles.resize(n, None);
         let own = input.state.as_array();
         self.tracker
-            .observe(input.t, &own, input.others.iter().map(target_state));
+            .observe_present(input.t, &own, self.feed.iter().copied());
         let p = &self.params;
         let p_a = input.state.position();
         let v_a = input.state.velocity();
         let mut fired = false;
-        for (i, (pair, o)) in self.tracker.pairs().iter().zip(input.others).enumerate() {
-            let role = pair.role();
+        for (i, o) in input.others.iter().enumerate() {
+            let k = self.pair_of[i];
+            let role = self.tracker.pairs()[k].role();
             self.roles[i] = role;
-            let so = &mut self.stand_on[i];
+            let so = &mut self.stand_on[k];
             match role {
                 Some(s) if p.stand_on && s.own_stands_on() && !so.acting => {
                     // Rule 17(a)(ii): is the give-way vessel evidently not acting?
@@ -685,7 +727,7 @@ impl Sbmpc {
     fn standing_on(&self, i: usize) -> bool {
         self.params.stand_on
             && self.roles[i].is_some_and(|s| s.own_stands_on())
-            && !self.stand_on[i].acting
+            && !self.stand_on[self.pair_of[i]].acting
     }
 
     /// Simulates behaviour `b` from the present state into the trajectory buffers.
@@ -958,7 +1000,7 @@ impl Sbmpc {
                 let mut hazard: f64 = 0.0;
                 for (i, o) in input.others.iter().enumerate() {
                     if self.in_hazard[i] {
-                        let so = self.stand_on[i];
+                        let so = self.stand_on[self.pair_of[i]];
                         let c = cpa(p_a, v_a, o.position, o.velocity);
                         let port_ban = (so.acting
                             && self.roles[i] == Some(Situation::CrossingStandOn)
@@ -1026,7 +1068,7 @@ impl Pilot for Sbmpc {
         self.held = Behaviour::default();
         self.decided = false;
         self.choice = Choice::default();
-        self.tracked = None;
+        self.tracking = false;
     }
 
     fn clone_box(&self) -> Box<dyn Pilot> {
@@ -1046,7 +1088,7 @@ impl Pilot for Sbmpc {
                     "index": i,
                     "situation": self.roles[i].map(|s| s.label()),
                     "standing_on": self.standing_on(i),
-                    "stand_on_acting": self.stand_on[i].acting,
+                    "stand_on_acting": self.stand_on[self.pair_of[i]].acting,
                     "in_hazard": self.in_hazard[i],
                 })
             })

@@ -262,3 +262,68 @@ fn thesis_situations_without_collision() {
     );
     assert_eq!(crossed_astern(&ep, 0), Some(true));
 }
+
+/// The set-points SB-MPC gives over `s` (own ship steered by them) and the role it holds for the
+/// target, with a far-off track of id `ghost_id` added first to what it sees while `t` lies in
+/// `window` `[s]`.
+fn setpoints_with_ghost(
+    s: &Scenario,
+    window: (f64, f64),
+    ghost_id: usize,
+) -> Vec<(f64, f64, Value)> {
+    use colregs_env::pilot::Observed;
+    use colregs_env::world::World;
+    let f = BaselineFactory;
+    let mut pilot = f.make("sbmpc", &Value::Null).unwrap();
+    let mut w = World::from_scenario(s, &f).unwrap();
+    let mut out = Vec::new();
+    for _ in 0..s.n_steps() {
+        let mut seen = w.observe_targets();
+        let ghost = w.t >= window.0 && w.t < window.1;
+        if ghost {
+            // A radar false alarm's track 50 km away, at rest: never a hazard.
+            seen.insert(
+                0,
+                Observed {
+                    id: ghost_id,
+                    position: Vec2::new(50_000.0, 50_000.0),
+                    velocity: Vec2::zeros(),
+                    heading: 0.0,
+                    course: 0.0,
+                    speed: 0.0,
+                    length: 8.5,
+                    beam: 3.0,
+                },
+            );
+        }
+        let sp = pilot.decide(&w.own_input(&seen));
+        let role = pilot.debug_state()["targets"][usize::from(ghost)]["situation"].clone();
+        out.push((sp.u_d, sp.psi_d, role));
+        w.step(sp);
+    }
+    out
+}
+
+/// SB-MPC keeps an encounter's memory by target id (issue 24): a track that appears and vanishes
+/// (a confirmed false alarm, far away) while the own ship gives way, stands on or meets a target
+/// head-on changes neither the role it holds for the target nor any set-point. (Keyed by position,
+/// the pairs shift when it appears and the encounters restart: the give-way role is lost while the
+/// own ship's manoeuvre keeps the predicted pass wide.)
+#[test]
+fn a_passing_false_track_leaves_the_encounters_as_they_were() {
+    for (course, speed, tcpa) in [(-90.0, 6.0, 100.0), (90.0, 6.0, 150.0), (180.0, 8.0, 100.0)] {
+        let s = encounter(course, speed, tcpa);
+        let clean = setpoints_with_ghost(&s, (0.0, 0.0), 1_000_007);
+        assert!(
+            clean.iter().any(|x| !x.2.is_null()),
+            "an encounter under way"
+        );
+        for window in [(20.0, 40.0), (60.0, 90.0), (120.0, 140.0)] {
+            let ghost = setpoints_with_ghost(&s, window, 1_000_007);
+            assert_eq!(
+                ghost, clean,
+                "target course {course}°, ghost in {window:?} s"
+            );
+        }
+    }
+}

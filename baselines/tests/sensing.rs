@@ -109,7 +109,11 @@ fn a_blind_fleet_pilot_follows_its_path() {
     };
     let los = trail("los", None);
     assert_ne!(trail("vo", None), los, "VO gives way on the truth");
-    assert_ne!(trail("vo", Some(r#""ais""#)), los, "VO gives way on its AIS tracks");
+    assert_ne!(
+        trail("vo", Some(r#""ais""#)),
+        los,
+        "VO gives way on its AIS tracks"
+    );
     let blind = r#"{"ais": {"dropout_probability": 1.0}}"#;
     assert_eq!(trail("vo", Some(blind)), los, "a blind VO follows its path");
 }
@@ -138,6 +142,12 @@ fn a_blind_reactive_target_follows_its_path() {
     let ais = with_target("vo", r#""ais""#);
     assert_ne!(ais.targets, los.targets, "VO gives way on its AIS tracks");
     let blind = with_target("vo", r#"{"ais": {"dropout_probability": 1.0}}"#);
-    assert_eq!(blind.targets, los.targets, "a blind VO target follows its path");
-    assert!(blind.target_estimates.is_empty(), "the own ship still sees the truth");
+    assert_eq!(
+        blind.targets, los.targets,
+        "a blind VO target follows its path"
+    );
+    assert!(
+        blind.target_estimates.is_empty(),
+        "the own ship still sees the truth"
+    );
 }

@@ -64,9 +64,10 @@ pub struct Episode {
     /// How the episode ended (`TimeLimit` while it is still running).
     pub outcome: Outcome,
     /// `(n, k, 4)` the own ship's estimate of each target at each sample, `[north, east, v_north,
-    /// v_east]` (`[m]`, `[m/s]`): the confirmed track that AIS names as the target
-    /// (`sensing::Track::identity`), NaN where it has none (a radar-only track names no target).
-    /// Empty under perfect sensing.
+    /// v_east]` (`[m]`, `[m/s]`): the confirmed track attributed to the target
+    /// ([`crate::sensing::Track::attributed`]: the track AIS names as the target, else a radar-only
+    /// track whose last update was a detection of the target inside the track's gate, the one
+    /// updated last when several are), NaN where it has none. Empty under perfect sensing.
     pub target_estimates: Vec<Vec<[f64; 4]>>,
     /// `(n, k, 4, 4)` the covariances of [`Episode::target_estimates`] (`[m²]`, `[m²/s]`,
     /// `[m²/s²]`), NaN where the target has no track. Empty under perfect sensing.
@@ -337,12 +338,21 @@ impl Runner {
             let k = w.targets.len();
             let mut est = vec![[f64::NAN; 4]; k];
             let mut cov = vec![[[f64::NAN; 4]; 4]; k];
+            // AIS-named tracks first; a radar-only track where no AIS track names the target (the
+            // one updated last when several follow it).
+            let mut by: Vec<Option<(bool, f64)>> = vec![None; k];
             for tr in w.sensing().confirmed_tracks() {
-                if let Some(i) = tr.identity.filter(|&id| (1..=k).contains(&id)) {
-                    est[i - 1] = std::array::from_fn(|a| tr.state[a]);
-                    cov[i - 1] =
-                        std::array::from_fn(|a| std::array::from_fn(|b| tr.covariance[(a, b)]));
+                let Some(i) = tr.attributed().filter(|&id| (1..=k).contains(&id)) else {
+                    continue;
+                };
+                let rank = (tr.identity.is_some(), tr.updated);
+                if by[i - 1].is_some_and(|r| (r.0 && !rank.0) || (r.0 == rank.0 && r.1 >= rank.1)) {
+                    continue;
                 }
+                by[i - 1] = Some(rank);
+                est[i - 1] = std::array::from_fn(|a| tr.state[a]);
+                cov[i - 1] =
+                    std::array::from_fn(|a| std::array::from_fn(|b| tr.covariance[(a, b)]));
             }
             self.ep.target_estimates.push(est);
             self.ep.target_covariances.push(cov);

@@ -398,7 +398,11 @@ impl World {
             for (i, t) in w.targets.iter().enumerate() {
                 let reactive = matches!(t.motion, Motion::Guided { pilot: Some(_), .. });
                 w.target_sensing.push(if reactive {
-                    Some(Sensing::new(&s.target_sensors, s.sensors_seed, i as u64 + 1)?)
+                    Some(Sensing::new(
+                        &s.target_sensors,
+                        s.sensors_seed,
+                        i as u64 + 1,
+                    )?)
                 } else {
                     None
                 });
@@ -547,11 +551,12 @@ impl World {
                 ais: AisClass::A,
             });
             let others = self.targets.iter().zip(&self.ais).enumerate();
-            self.truths.extend(others.filter(|(j, _)| *j != i).map(|(j, (t, &ais))| Truth {
-                id: j + 1,
-                state: t.ship.state,
-                ais,
-            }));
+            self.truths
+                .extend(others.filter(|(j, _)| *j != i).map(|(j, (t, &ais))| Truth {
+                    id: j + 1,
+                    state: t.ship.state,
+                    ais,
+                }));
             let me = &self.targets[i].ship.state;
             sensing.step(self.t, me, &self.truths, &self.land, &self.config.vessel);
         }

@@ -94,7 +94,12 @@ fn a_ship_without_a_track_is_absent() {
     let own = env.world().own.state;
     let r2 = (env.world().targets[2].ship.state.position() - own.position()).norm();
     assert!(r2 < RANGE, "target 2 at {r2} m");
-    let ids: Vec<usize> = env.world().sensing().confirmed_tracks().map(|t| t.id).collect();
+    let ids: Vec<usize> = env
+        .world()
+        .sensing()
+        .confirmed_tracks()
+        .map(|t| t.id)
+        .collect();
     assert_eq!(ids, vec![1, 2]);
     assert_eq!(slots(&obs, 4).len(), 2);
     // Radar alone: no track is confirmed at the reset (M = 2 scans), so every slot is empty while
@@ -164,8 +169,12 @@ fn each_fleet_agent_observes_its_own_tracks() {
         let mut m = MultiEnv::new(c, Arc::new(CoreFactory)).unwrap();
         let (n, d) = (m.n_agents(), m.obs_dim());
         let mut o = vec![0.0f32; n * d];
-        let (mut r, mut te, mut tr, mut t) =
-            (vec![0.0; n], vec![false; n], vec![false; n], vec![0.0; n * N_TERMS]);
+        let (mut r, mut te, mut tr, mut t) = (
+            vec![0.0; n],
+            vec![false; n],
+            vec![false; n],
+            vec![0.0; n * N_TERMS],
+        );
         macro_rules! bufs {
             () => {
                 MultiBuffers {

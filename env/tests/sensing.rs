@@ -805,9 +805,10 @@ mod wired {
         );
     }
 
-    /// The record keeps each target's AIS-named track beside the truth: within 30 m of it once the
-    /// track stands (after 60 s), NaN for the target seen by radar only; nothing under perfect
-    /// sensing.
+    /// The record keeps each target's track beside the truth: the AIS-named tracks within 30 m of
+    /// it once they stand (after 60 s); the target without AIS by its radar track, attributed by the
+    /// detection that last updated it (within 100 m: MSC.192(79)'s 30 m range and 1° bearing σ at
+    /// about 1 km, three times over), NaN for it with AIS alone; nothing under perfect sensing.
     #[test]
     fn the_record_keeps_the_estimates() {
         use colregs_env::pilot::PathFollowing;
@@ -828,7 +829,13 @@ mod wired {
             let p = ep.target_covariances[i][k];
             assert!(p[0][0] > 0.0 && p[1][1] > 0.0 && p[0][1] == p[1][0]);
         }
+        let (e, x) = (ep.target_estimates[i][2], ep.targets[2][i]);
+        let d = (e[0] - x[0]).hypot(e[1] - x[1]);
+        assert!(d < 100.0, "radar-only target: {d} m");
+        s.sensors = SensorsConfig::preset("ais").unwrap();
+        let ep = simulate(&s, &mut PathFollowing, &CoreFactory).unwrap();
         assert!(ep.target_estimates[i][2].iter().all(|x| x.is_nan()));
+        assert!(ep.target_estimates[i][0].iter().all(|x| x.is_finite()));
     }
 
     /// Perfect sensing (the default) shows every target as it is and keeps no track.

@@ -209,7 +209,14 @@ impl Agent {
             sector_edges: &self.sector_edges,
         };
         match view.sensing {
-            None => obs::write(out, view, self.reward.assessments(), &[], &mut self.order, &inp),
+            None => obs::write(
+                out,
+                view,
+                self.reward.assessments(),
+                &[],
+                &mut self.order,
+                &inp,
+            ),
             Some(sensing) => {
                 sensed::assess_tracks(
                     view,

@@ -24,12 +24,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::sensed::TrackQuality;
 use crate::collision::HullBox;
 use crate::encounter::Situation;
 use crate::error::{check, EnvError, Result};
 use crate::frame::{body_to_ned, ned_to_body, unit, wrap_2pi, wrap_pi, Vec2, TAU};
 use crate::obstacle::{nearest_on_segment, ray_segment};
-use super::sensed::TrackQuality;
 use crate::reward::TargetAssessment;
 use crate::world::ShipView;
 

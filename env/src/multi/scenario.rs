@@ -363,6 +363,7 @@ pub struct FixedFleetSource {
 /// Where each episode's fleet comes from (`"type"`-tagged).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
+#[allow(clippy::large_enum_variant)] // a config value, built once per env (as gym::SourceConfig)
 pub enum FleetSource {
     /// Default.
     Ring(RingSource),

@@ -460,6 +460,13 @@ impl EncounterTracker {
         self.pairs.resize(n_targets, PairTrack::new());
     }
 
+    /// Adds a pair for a target first seen now (a pilot's newly confirmed track), fed from the
+    /// next sample on; returns its index.
+    pub fn add_target(&mut self) -> usize {
+        self.pairs.push(PairTrack::new());
+        self.pairs.len() - 1
+    }
+
     pub fn config(&self) -> &ScoringConfig {
         &self.cfg
     }

@@ -143,7 +143,9 @@ impl Track {
     /// The position uncertainty `√(P₁₁ + P₂₂)` `[m]`: the root of the trace of the position
     /// covariance (the RMS radial position error the filter expects).
     pub fn position_std(&self) -> f64 {
-        (self.covariance[(0, 0)] + self.covariance[(1, 1)]).max(0.0).sqrt()
+        (self.covariance[(0, 0)] + self.covariance[(1, 1)])
+            .max(0.0)
+            .sqrt()
     }
 
     /// The track as a pilot sees a target: its id, estimated position and velocity, course and speed
