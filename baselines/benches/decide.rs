@@ -39,6 +39,7 @@ fn targets(u: f64) -> Vec<Observed> {
             speed,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         }
     })
     .collect()

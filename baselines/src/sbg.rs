@@ -1134,6 +1134,7 @@ mod tests {
             speed,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         }
     }
 
@@ -1401,6 +1402,7 @@ mod tests {
             speed: 0.0,
             length: 8.5,
             beam: 2.9,
+            status: Default::default(),
         };
         let mut p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
         let others = [obs(1, 1000.0), obs(129, -1000.0)];

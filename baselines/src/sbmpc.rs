@@ -1165,6 +1165,7 @@ mod tests {
             speed: 5.0,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         };
         let hazard = |closing_only: bool, x: f64| {
             let mut mpc = Sbmpc::new(SbmpcParams {

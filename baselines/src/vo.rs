@@ -914,6 +914,7 @@ mod tests {
             speed,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         }
     }
 

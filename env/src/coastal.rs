@@ -20,7 +20,6 @@ use crate::guidance::Compensation;
 use crate::obstacle::Obstacle;
 use crate::scenario::{Behaviour, OwnShip, Scenario, Target};
 use crate::sensing::{AisClass, SensorsConfig};
-use crate::vessel::VesselParams;
 
 /// Names of the coastal presets.
 pub const COASTAL_NAMES: [&str; 3] = ["strait", "harbour", "channel"];
@@ -39,6 +38,8 @@ fn target(pos: [f64; 2], course_deg: f64, speed: f64, label: &str) -> Target {
         behaviour: Behaviour::Constant,
         label: Some(label.into()),
         ais: AisClass::A,
+        vessel: None,
+        status: Default::default(),
     }
 }
 
@@ -117,9 +118,10 @@ pub fn coastal(name: &str) -> Result<Scenario> {
             speed_mps: speed,
             waypoints_m: waypoints,
             cruise_speed_mps: speed,
+            vessel: None,
         },
         targets,
-        vessel: VesselParams::default(),
+        vessel: Default::default(),
         controller: Default::default(),
         los: Default::default(),
         integrator: Default::default(),

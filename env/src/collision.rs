@@ -53,6 +53,14 @@ pub fn reach_squared(length: f64, beam: f64) -> f64 {
     rr * rr
 }
 
+/// [`reach_squared`] for two hulls of different sizes `[m]`.
+pub fn reach_squared_pair(length_a: f64, beam_a: f64, length_b: f64, beam_b: f64) -> f64 {
+    let a = HullBox::new(Vec2::zeros(), 0.0, length_a, beam_a);
+    let b = HullBox::new(Vec2::zeros(), 0.0, length_b, beam_b);
+    let rr = a.bounding_radius() + b.bounding_radius();
+    rr * rr
+}
+
 /// Whether two hull boxes touch or overlap.
 #[inline]
 pub fn hulls_touch(a: &HullBox, b: &HullBox) -> bool {

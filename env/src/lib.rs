@@ -33,6 +33,7 @@ pub mod error;
 pub mod frame;
 pub mod guidance;
 pub mod gym;
+pub mod models;
 pub mod multi;
 pub mod obstacle;
 pub mod pilot;
@@ -43,6 +44,7 @@ pub mod scenario;
 pub mod scoring;
 pub mod sensing;
 pub mod sim;
+pub mod status;
 pub mod vessel;
 pub mod world;
 

@@ -7,6 +7,7 @@ use crate::error::{EnvError, Result};
 use crate::frame::Vec2;
 use crate::guidance::{LosOutput, LosParams, Path};
 use crate::obstacle::Polygon;
+use crate::status::NavStatus;
 use crate::vessel::{VesselParams, VesselState};
 
 /// What a vessel observes of another vessel (the thesis's assumption 2: position, course, speed).
@@ -27,6 +28,18 @@ pub struct Observed {
     pub length: f64,
     /// Hull beam `[m]`.
     pub beam: f64,
+    /// Navigational status (power-driven unless the scenario says otherwise; with Rule 18 it sets
+    /// the observer's role, [`crate::status::responsibility`]).
+    pub status: NavStatus,
+}
+
+impl Observed {
+    /// The same observation with navigational status `status`.
+    #[inline]
+    pub fn with_status(mut self, status: NavStatus) -> Observed {
+        self.status = status;
+        self
+    }
 }
 
 /// The observation of a vessel state.
@@ -47,6 +60,7 @@ pub fn observed(id: usize, s: &VesselState, v: &VesselParams) -> Observed {
         speed,
         length: v.length,
         beam: v.beam,
+        status: NavStatus::PowerDriven,
     }
 }
 

@@ -61,6 +61,8 @@ fn constant_target(pos: Vec2, course_deg: f64, speed: f64, label: &str) -> Targe
         behaviour: Behaviour::Constant,
         label: Some(label.to_string()),
         ais: AisClass::A,
+        vessel: None,
+        status: Default::default(),
     }
 }
 
@@ -137,9 +139,10 @@ pub fn thesis(name: &str) -> Result<Scenario> {
             speed_mps: u0,
             waypoints_m: vec![[0.0, 0.0], [length, 0.0]],
             cruise_speed_mps: THESIS_CRUISE_MPS,
+            vessel: None,
         },
         targets,
-        vessel: VesselParams::default(),
+        vessel: Default::default(),
         controller: Default::default(),
         los: Default::default(),
         integrator: Default::default(),
@@ -224,9 +227,10 @@ pub fn imazu(case: usize, own_speed: f64, meeting_time: f64) -> Result<Scenario>
             speed_mps: own_speed,
             waypoints_m: vec![[-d, 0.0], [d, 0.0]],
             cruise_speed_mps: own_speed,
+            vessel: None,
         },
         targets,
-        vessel: VesselParams::default(),
+        vessel: Default::default(),
         controller: Default::default(),
         los: Default::default(),
         integrator: Default::default(),
@@ -504,6 +508,8 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
             behaviour,
             label: Some(situation.label().to_string()),
             ais: AisClass::A,
+            vessel: None,
+            status: Default::default(),
         });
     }
     let environment = random_environment(seed, cfg);
@@ -519,9 +525,10 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
             speed_mps: v,
             waypoints_m: vec![[0.0, 0.0], [goal, 0.0]],
             cruise_speed_mps: v,
+            vessel: None,
         },
         targets,
-        vessel,
+        vessel: crate::models::VesselSpec::Custom(vessel),
         controller: cfg.controller,
         los: cfg.los,
         integrator: Default::default(),

@@ -20,9 +20,11 @@ use crate::control::ControllerParams;
 use crate::disturbance::Environment;
 use crate::error::{check, EnvError, Result};
 use crate::guidance::{LosParams, Path};
+use crate::models::{VesselModel, VesselSpec};
 use crate::obstacle::Obstacle;
 use crate::sensing::{AisClass, SensorsConfig};
-use crate::vessel::{Integrator, VesselParams};
+use crate::status::NavStatus;
+use crate::vessel::Integrator;
 
 fn default_dt() -> f64 {
     0.1
@@ -41,6 +43,9 @@ fn is_class_a(c: &AisClass) -> bool {
 }
 fn is_zero(x: &u64) -> bool {
     *x == 0
+}
+fn is_power_driven(s: &NavStatus) -> bool {
+    s.is_power_driven()
 }
 
 /// A complete scenario.
@@ -64,10 +69,13 @@ pub struct Scenario {
     pub own_ship: OwnShip,
     #[serde(default)]
     pub targets: Vec<Target>,
-    /// Vessel model shared by every ship. Default: Viknes 830.
+    /// The vessel of every ship without one of its own ([`crate::models`]): a model name
+    /// (`"viknes830"`, `"otter"`, `"kvlcc2"`) or a custom parameter object. Default: the Viknes 830
+    /// parameters (as an object).
     #[serde(default)]
-    pub vessel: VesselParams,
-    /// Low-level controller gains. Default: thesis Table 5.3.
+    pub vessel: VesselSpec,
+    /// Low-level controller gains of the ships whose vessel is a custom parameter object (a named
+    /// model brings its own tuned gains). Default: thesis Table 5.3.
     #[serde(default)]
     pub controller: ControllerParams,
     /// LOS guidance parameters. Default: Δ = 40 m, acceptance 20 m.
@@ -108,6 +116,9 @@ pub struct OwnShip {
     pub waypoints_m: Vec<[f64; 2]>,
     /// Desired speed `u_d` `[m/s]`.
     pub cruise_speed_mps: f64,
+    /// Its vessel (a model name or a parameter object); default the scenario's `vessel`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vessel: Option<VesselSpec>,
 }
 
 /// A target ship.
@@ -130,6 +141,14 @@ pub struct Target {
     /// Default `"a"` (left out when written). Read only when the own ship has `sensors`.
     #[serde(default = "default_ais", skip_serializing_if = "is_class_a")]
     pub ais: AisClass,
+    /// Its vessel (a model name or a parameter object); default the scenario's `vessel`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vessel: Option<VesselSpec>,
+    /// Its navigational status ([`NavStatus`]: `power_driven`, `sailing`, `fishing`, `restricted`,
+    /// `not_under_command`, `constrained_by_draught`): with Rule 18 it sets the own ship's role
+    /// ([`crate::status`]). Default `power_driven` (left out when written).
+    #[serde(default, skip_serializing_if = "is_power_driven")]
+    pub status: NavStatus,
 }
 
 /// A target's behaviour.
@@ -192,6 +211,22 @@ impl Scenario {
         (self.duration_s / self.dt_s).round() as usize
     }
 
+    /// The own ship's hull and controller gains: its `vessel`, else the scenario's.
+    pub fn own_model(&self) -> Result<VesselModel> {
+        match &self.own_ship.vessel {
+            Some(v) => v.resolve("own_ship.vessel", &self.controller),
+            None => self.vessel.resolve("vessel", &self.controller),
+        }
+    }
+
+    /// Target `i`'s hull and controller gains: its `vessel`, else the scenario's.
+    pub fn target_model(&self, i: usize) -> Result<VesselModel> {
+        match &self.targets[i].vessel {
+            Some(v) => v.resolve(&format!("targets[{i}].vessel"), &self.controller),
+            None => self.vessel.resolve("vessel", &self.controller),
+        }
+    }
+
     /// Checks every field; the error names the first offending one.
     pub fn validate(&self) -> Result<()> {
         check::positive("dt_s", self.dt_s)?;
@@ -204,8 +239,13 @@ impl Scenario {
                 format!("at most {MAX_STEPS} steps of dt_s"),
             ));
         }
-        self.vessel.validate("vessel")?;
         self.controller.validate("controller")?;
+        self.own_model()?.params.validate("vessel")?;
+        for i in 0..self.targets.len() {
+            self.target_model(i)?
+                .params
+                .validate(&format!("targets[{i}].vessel"))?;
+        }
         self.los.validate("los")?;
         self.environment.validate("environment")?;
         let o = &self.own_ship;

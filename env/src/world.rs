@@ -10,12 +10,13 @@
 //! the pilot sees every target as it is ([`observed`]). Reactive (policy-driven) targets always see
 //! the truth. Contact, grounding and everything read off the states stay on the truth.
 
-use crate::collision::{hulls_touch, reach_squared, HullBox};
+use crate::collision::{hulls_touch, reach_squared, reach_squared_pair, HullBox};
 use crate::control::{control, control_in, ControllerParams, SetPoint};
 use crate::disturbance::{Environment, Sea};
 use crate::error::{EnvError, Result};
 use crate::frame::{unit, Vec2};
 use crate::guidance::{Los, LosOutput, LosParams, Path};
+use crate::models::VesselModel;
 use crate::obstacle::{grounded, polygons, Polygon};
 pub use crate::pilot::observed;
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
@@ -26,11 +27,14 @@ use crate::vessel::{step as integrate, step_in, Integrator, VesselParams, Vessel
 /// Length `[m]` of the straight path given to a policy-driven target without waypoints.
 pub const DEFAULT_TARGET_PATH_M: f64 = 100_000.0;
 
-/// Numerical settings shared by every vessel.
+/// Numerical settings shared by every vessel, and the own ship's hull and gains (each target
+/// carries its own, [`TargetShip::model`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorldConfig {
     pub dt: f64,
+    /// The own ship's hull.
     pub vessel: VesselParams,
+    /// The own ship's controller gains.
     pub controller: ControllerParams,
     pub los: LosParams,
     pub integrator: Integrator,
@@ -88,6 +92,10 @@ pub struct Ship {
 pub struct TargetShip {
     pub ship: Ship,
     pub motion: Motion,
+    /// Its hull and controller gains (the scenario's `targets[i].vessel`, else its `vessel`).
+    pub model: VesselModel,
+    /// Its navigational status (the scenario's `targets[i].status`).
+    pub status: crate::status::NavStatus,
 }
 
 /// The other ships around the ship of a [`ShipView`], in a fixed order (the order of its encounter
@@ -269,10 +277,11 @@ impl World {
     /// Builds the world of a scenario. Policy-driven targets are built by `factory`.
     pub fn from_scenario(s: &Scenario, factory: &dyn PilotFactory) -> Result<World> {
         s.validate()?;
+        let own_model = s.own_model()?;
         let config = WorldConfig {
             dt: s.dt_s,
-            vessel: s.vessel,
-            controller: s.controller,
+            vessel: own_model.params,
+            controller: own_model.controller,
             los: s.los,
             integrator: s.integrator,
             environment: s.environment,
@@ -344,6 +353,8 @@ impl World {
                     tau: [0.0; 3],
                 },
                 motion,
+                model: s.target_model(i)?,
+                status: t.status,
             });
         }
         let mut w = World {
@@ -429,12 +440,12 @@ impl World {
 
     /// The observed state of vessel `id` (0 own ship, `i + 1` target `i`).
     pub fn observe(&self, id: usize) -> Observed {
-        let s = if id == 0 {
-            &self.own.state
+        if id == 0 {
+            observed(id, &self.own.state, &self.config.vessel)
         } else {
-            &self.targets[id - 1].ship.state
-        };
-        observed(id, s, &self.config.vessel)
+            let t = &self.targets[id - 1];
+            observed(id, &t.ship.state, &t.model.params).with_status(t.status)
+        }
     }
 
     /// The targets as the own ship's pilot sees them: every target as it is under perfect sensing,
@@ -553,8 +564,8 @@ impl World {
                         t,
                         dt: cfg.dt,
                         state: &tgt.ship.state,
-                        vessel: &cfg.vessel,
-                        controller: &cfg.controller,
+                        vessel: &tgt.model.params,
+                        controller: &tgt.model.controller,
                         path: &guide.path,
                         los_params: &cfg.los,
                         los: guide.los_out,
@@ -574,14 +585,17 @@ impl World {
         //    keep their velocity over ground), then advance the slowly varying current.
         self.own.setpoint = own_sp;
         let sea = &self.sea;
-        advance(cfg, sea, &mut self.own);
+        advance(cfg, &cfg.vessel, &cfg.controller, sea, &mut self.own);
         for tgt in &mut self.targets {
             match &tgt.motion {
                 Motion::Constant { velocity } => {
                     tgt.ship.state.x += velocity.x * cfg.dt;
                     tgt.ship.state.y += velocity.y * cfg.dt;
                 }
-                Motion::Guided { .. } => advance(cfg, sea, &mut tgt.ship),
+                Motion::Guided { .. } => {
+                    let m = &tgt.model;
+                    advance(cfg, &m.params, &m.controller, sea, &mut tgt.ship)
+                }
             }
         }
         self.sea.advance(cfg.dt);
@@ -637,13 +651,21 @@ impl World {
         }
         let own_pos = self.own.state.position();
         for (i, t) in self.targets.iter().enumerate() {
-            // The first test of `hulls_touch`, without building the boxes.
+            // The first test of `hulls_touch`, without building the boxes; each hull its own size.
             let p = t.ship.state.position();
-            if (p - own_pos).norm_squared() > self.reach.squared {
+            let h = &t.model.params;
+            let same =
+                h.length.to_bits() == v.length.to_bits() && h.beam.to_bits() == v.beam.to_bits();
+            let reach = if same {
+                self.reach.squared
+            } else {
+                reach_squared_pair(v.length, v.beam, h.length, h.beam)
+            };
+            if (p - own_pos).norm_squared() > reach {
                 continue;
             }
             let own = HullBox::new(own_pos, self.own.state.psi, v.length, v.beam);
-            let b = HullBox::new(p, t.ship.state.psi, v.length, v.beam);
+            let b = HullBox::new(p, t.ship.state.psi, h.length, h.beam);
             if hulls_touch(&own, &b) {
                 self.contact = Some(Contact {
                     step: self.step_count,
@@ -663,21 +685,22 @@ pub(crate) fn sanitize(sp: SetPoint, u: f64, psi: f64) -> SetPoint {
     )
 }
 
+/// One step of `ship` with hull `vessel` and gains `gains` under `cfg`'s numerics.
 #[inline]
-pub(crate) fn advance(cfg: &WorldConfig, sea: &Sea, ship: &mut Ship) {
+pub(crate) fn advance(
+    cfg: &WorldConfig,
+    vessel: &VesselParams,
+    gains: &ControllerParams,
+    sea: &Sea,
+    ship: &mut Ship,
+) {
     ship.state = if sea.is_calm() {
-        ship.tau = control(&cfg.vessel, &cfg.controller, &ship.state, ship.setpoint);
-        integrate(&cfg.vessel, &ship.state, &ship.tau, cfg.dt, cfg.integrator)
+        ship.tau = control(vessel, gains, &ship.state, ship.setpoint);
+        integrate(vessel, &ship.state, &ship.tau, cfg.dt, cfg.integrator)
     } else {
-        ship.tau = control_in(
-            &cfg.vessel,
-            &cfg.controller,
-            &ship.state,
-            ship.setpoint,
-            sea.current(),
-        );
+        ship.tau = control_in(vessel, gains, &ship.state, ship.setpoint, sea.current());
         step_in(
-            &cfg.vessel,
+            vessel,
             &ship.state,
             &ship.tau,
             cfg.dt,

@@ -773,7 +773,7 @@ fn the_surge_controller_loses_ground_speed_in_a_head_current() {
 fn a_fleet_sails_in_the_scenario_current() {
     use colregs_env::multi::{Fleet, FleetScenario};
     let s = crossing_current("integral");
-    let fs = FleetScenario::from_scenario(&s, 300.0);
+    let fs = FleetScenario::from_scenario(&s, 300.0).unwrap();
     assert_eq!(fs.environment, s.environment);
     let mut fleet = Fleet::from_scenario(&fs, &CoreFactory).unwrap();
     let mut world = colregs_env::World::from_scenario(&s, &CoreFactory).unwrap();

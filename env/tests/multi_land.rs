@@ -181,7 +181,7 @@ fn a_fleet_from_a_coastal_preset_carries_its_land() {
     for name in COASTAL_NAMES {
         let s = coastal(name).unwrap();
         assert!(!s.obstacles.is_empty(), "{name}");
-        let fs = FleetScenario::from_scenario(&s, s.duration_s);
+        let fs = FleetScenario::from_scenario(&s, s.duration_s).unwrap();
         assert_eq!(fs.obstacles, s.obstacles, "{name}");
         let f = Fleet::from_scenario(&fs, &CoreFactory).unwrap();
         assert_eq!(f.land.len(), s.obstacles.len(), "{name}");

@@ -75,6 +75,6 @@ fn defaults_are_filled_in() {
     assert_eq!(s.dt_s, 0.1);
     assert_eq!(s.duration_s, 300.0);
     assert!(s.targets.is_empty());
-    assert_eq!(s.vessel.m, 3980.0);
+    assert_eq!(s.own_model().unwrap().params.m, 3980.0);
     assert_eq!(s.los.lookahead_m, 40.0);
 }

@@ -189,7 +189,8 @@ impl GymEnv {
         let rng_before_reset = RngState::of(&rng);
         let scenario = draw(&config, &presets, &mut rng, None)?;
         let run = runner(&config, &scenario, &*factory, &mut Episode::default())?;
-        let agent = Agent::new(&config.agent_sections(), action_map(&config, &scenario));
+        let map = action_map(&config, &scenario, &run.world().config.vessel);
+        let agent = Agent::new(&config.agent_sections(), map);
         let last_episode = run.episode().clone();
         let last_tracker = EncounterTracker::new(&config.scoring, config.classifier, 0);
         let mut env = GymEnv {
@@ -287,7 +288,11 @@ impl GymEnv {
 
     /// Resets the episode state for the freshly built `self.run`.
     fn begin_episode(&mut self) {
-        let map = action_map(&self.config, &self.scenario);
+        let map = action_map(
+            &self.config,
+            &self.scenario,
+            &self.run.world().config.vessel,
+        );
         let c = &self.config;
         let world = self.run.world();
         self.agent.reset(&c.agent_sections(), map, &world.view());
@@ -576,11 +581,12 @@ fn runner(
     Runner::reusing(s, factory, "env".into(), record, buffers)
 }
 
-fn action_map(config: &EnvConfig, s: &Scenario) -> ActionMap {
+/// The action map for scenario `s` with own hull `own` (the world's, resolved from `s`).
+fn action_map(config: &EnvConfig, s: &Scenario, own: &crate::vessel::VesselParams) -> ActionMap {
     ActionMap::new(
         &config.action,
         s.own_ship.cruise_speed_mps,
-        s.vessel.max_surge_speed(),
+        own.max_surge_speed(),
     )
 }
 

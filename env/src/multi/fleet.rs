@@ -235,7 +235,13 @@ impl Fleet {
         // 2. Integrate every ship at sea.
         for i in 0..n {
             if self.present[i] {
-                advance(cfg, &self.sea, &mut self.ships[i]);
+                advance(
+                    cfg,
+                    &cfg.vessel,
+                    &cfg.controller,
+                    &self.sea,
+                    &mut self.ships[i],
+                );
             }
         }
         self.sea.advance(cfg.dt);

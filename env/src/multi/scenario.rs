@@ -177,7 +177,9 @@ impl FleetScenario {
     /// A target with waypoints keeps them; one without sails its initial course for twice the
     /// distance it covers in `horizon_s` (through where it would meet the own ship). Every ship is
     /// an agent. The scenario's land and obstacles are the fleet's.
-    pub fn from_scenario(s: &Scenario, horizon_s: f64) -> FleetScenario {
+    /// Every ship takes the own ship's hull and gains (a fleet's ships are equal).
+    pub fn from_scenario(s: &Scenario, horizon_s: f64) -> Result<FleetScenario> {
+        let own = s.own_model()?;
         let o = &s.own_ship;
         let mut ships = vec![FleetShip {
             position_m: o.position_m,
@@ -214,18 +216,18 @@ impl FleetScenario {
                 driver: Driver::Agent,
             });
         }
-        FleetScenario {
+        Ok(FleetScenario {
             name: s.name.clone(),
             dt_s: s.dt_s,
             duration_s: s.duration_s,
             ships,
-            vessel: s.vessel,
-            controller: s.controller,
+            vessel: own.params,
+            controller: own.controller,
             los: s.los,
             integrator: s.integrator,
             environment: s.environment,
             obstacles: s.obstacles.clone(),
-        }
+        })
     }
 }
 
@@ -332,7 +334,7 @@ pub fn coastal_fleet(name: &str) -> Result<FleetScenario> {
         },
         e => e,
     })?;
-    Ok(FleetScenario::from_scenario(&s, s.duration_s))
+    FleetScenario::from_scenario(&s, s.duration_s)
 }
 
 /// `{"type": "fixed", "scenario": {...}}`.
@@ -455,7 +457,7 @@ impl FleetSource {
                 let mut last = None;
                 for _ in 0..100 {
                     let s = presets::random(rng.gen(), &e)?;
-                    let f = FleetScenario::from_scenario(&s, e.tcpa_s[1]);
+                    let f = FleetScenario::from_scenario(&s, e.tcpa_s[1])?;
                     match f.validate() {
                         Ok(()) => return Ok(f),
                         Err(err) => last = Some(err),
@@ -524,5 +526,5 @@ pub fn ring(r: &RingSource, rng: &mut ChaCha8Rng) -> FleetScenario {
 /// Imazu case `case` with every ship an agent.
 pub fn imazu_fleet(case: usize, i: &ImazuFleetSource) -> Result<FleetScenario> {
     let s = presets::imazu(case, i.own_speed_mps, i.meeting_time_s)?;
-    Ok(FleetScenario::from_scenario(&s, i.meeting_time_s))
+    FleetScenario::from_scenario(&s, i.meeting_time_s)
 }

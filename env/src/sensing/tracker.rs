@@ -143,6 +143,7 @@ impl Track {
             speed,
             length,
             beam,
+            status: Default::default(),
         }
     }
 

@@ -38,7 +38,7 @@ impl Bufs {
 /// `horizon_s`), and the single-agent scenario with the same LOS-driven targets: the two seas in
 /// which agent ship 0 and the own ship must see and earn the same.
 pub fn los_twins(single: &Scenario, horizon_s: f64) -> (FleetScenario, Scenario) {
-    let mut fleet = FleetScenario::from_scenario(single, horizon_s);
+    let mut fleet = FleetScenario::from_scenario(single, horizon_s).unwrap();
     for s in &mut fleet.ships[1..] {
         s.driver = Driver::Pilot {
             name: "los".into(),

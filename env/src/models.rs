@@ -1,0 +1,302 @@
+//! Named vessel models: published hulls reduced to the project's 3-DOF model ([`crate::vessel`]),
+//! each with its own tuned low-level controller gains ([`crate::control`]).
+//!
+//! | name | vessel | length × beam | top speed | source |
+//! |---|---|---|---|---|
+//! | `viknes830` | Viknes 830 ASV (the default) | 8.5 m × 3.0 m | 9.67 m/s | thesis Tables 5.1-5.3 |
+//! | `otter` | Maritime Robotics Otter USV | 2.0 m × 1.08 m | 3.09 m/s (6 kn) | Fossen, MSS `otter.m` |
+//! | `kvlcc2` | KVLCC2 VLCC tanker | 320 m × 58 m | 7.97 m/s (15.5 kn) | SIMMAN 2008; Yasukawa & Yoshimura (2015) |
+//!
+//! # How each source is reduced to `M ν̇ + C(ν)ν + D(ν)ν = τ`, `M = diag(m, m, I_z)`
+//! The project's model has one mass for surge and sway, no added-mass matrix and the actuator
+//! `τ = [F_x, F_y, l_r F_y]`; a reduction keeps what steers a ship in traffic (top speed, stopping,
+//! steady turn, yaw time constant) and says what it drops.
+//!
+//! **Otter** (MSS `CRAFT/USV/models/otter.m`, Fossen 2019-2026, a 6-DOF catamaran with two
+//! propellers): `m` = 55 kg hull + the file's default 25 kg payload; `I_z` = the source's `M(6,6)`:
+//! hull `m_hull (0.25 L)²` about the CG plus the payload's and hull's parallel-axis terms (14.4 kg·m²),
+//! times 2.7 for the source's added inertia `N_ṙ = −1.7 I_z` (40.5 kg·m²). The source *defines* its
+//! damping from design figures, which carry over exactly: `X_u = −24.4 g / U_max` (full bollard
+//! thrust 24.4 kgf balances damping at `U_max` = 6 kn), `Y_v = −M₂₂ / T_sway` with
+//! `M₂₂ = m + 1.5 m_hull` = 162.5 kg and `T_sway` = 1 s, `N_r = −M₆₆ / T_yaw` with `T_yaw` = 1 s, and
+//! its yaw damping `N_r (1 + 10 |r|) r`, i.e. `N_|r|r = 10 N_r`. The strip-theory cross-flow drag of
+//! the two pontoons becomes `Y_|v|v = −½ ρ C_d A_lat` with `C_d` = 1 (Hoerner) and `A_lat = 2 L T`
+//! at the 0.195 m draught of the 25 kg payload (−400 kg/m). Thrust limits: +24.4 g N and −13.6 g N
+//! (the source's positive and negative bollard pull of both propellers). The Otter steers by
+//! differential thrust (a yaw moment with no sway force): the largest moment, one propeller full
+//! ahead and the other full astern at ±0.395 m, is 0.395 (119.7 + 66.7) = 73.6 N·m; with the
+//! project's `τ` form it is `l_r F_y` with `l_r` = 10 m, so the residual sway force is at most 7.4 N
+//! (a steady drift below 0.05 m/s). Not kept: heave, roll, pitch, the Munk moment, the current's
+//! acceleration terms.
+//!
+//! **KVLCC2** (main particulars of the SIMMAN 2008 workshop: `L_pp` 320 m, `B` 58 m, `T` 20.8 m,
+//! `∇` 312 738 m³, yaw radius of gyration 0.25 `L_pp`, service speed 15.5 kn; hull, rudder and
+//! added-mass coefficients of the MMG standard method, Yasukawa & Yoshimura 2015, J. Mar. Sci.
+//! Technol. 20:37-52): `m = ρ∇ + m_x` with `m'_x` = 0.022 (surge added mass; sway added mass
+//! `m'_y` = 0.223 is dropped: the model has one mass); `I_z = ρ∇ (0.25 L)² + J_z`, `J'_z` = 0.011.
+//! The MMG hull forces `½ρLdU² Y'(v', r')` (`v' = v/U`, `r' = rL/U`) are linearised at the service
+//! speed `U₀`: `Y_v = ½ρLdU₀ Y'_v`, `Y_r = ½ρL²dU₀ Y'_R`, `N_v = ½ρL²dU₀ N'_v`,
+//! `N_r = ½ρL³dU₀ N'_R`, with `Y'_v` = −0.315, `Y'_R` = 0.083, `N'_v` = −0.137, `N'_R` = −0.049; the
+//! cubic terms likewise `Y_vvv = ½ρLd Y'_vvv / U₀`, `N_rrr = ½ρL⁵d N'_rrr / U₀` (`Y'_vvv` = −1.607,
+//! `N'_rrr` = −0.013); the mixed terms (`Y'_vvr`, ...) are dropped. Resistance `R = ½ρLdU² R'₀`,
+//! `R'₀` = 0.022, is `X_|u|u = −½ρLd R'₀`, and `F_x,max = R(U₀)` so the top speed is the service
+//! speed. The rudder at 35°: normal force `F_N = ½ρ A_R U_R² f_α sin 35°` with `A_R` = 112.5 m²,
+//! `f_α` = 2.747 and `U_R ≈ U₀` (wake and propeller race taken to cancel), sway force
+//! `F_y,max = (1 + a_H) F_N cos 35°` (`a_H` = 0.312) and yaw lever
+//! `l_r = −(x_R + a_H x_H)/(1 + a_H)` with `x'_R` = −0.5, `x'_H` = −0.464 (157.3 m). Full astern is
+//! a quarter of the service resistance (a fixed-pitch propeller astern, with the engine's reversal
+//! not modelled): the crash stop's track reach is 11.5 L, inside IMO MSC.137(76)'s 15 L. Not kept:
+//! the rudder's sway force pointing out of the turn (the project's `l_r > 0` puts it into the
+//! turn), the propeller model and the speed loss in a turn at constant revolutions.
+//!
+//! # Controllers
+//! The surge and heading controllers of thesis eqs. 5.2-5.3 are mass-normalised; what a hull
+//! changes is how long its saturated rudder takes to stop a turn, which the heading derivative time
+//! `T_d,ψ` must match. Tuned on heading steps of 10°, 30° and 90° at 80 % of top speed
+//! (`colregs-env` test `models::tests`, docs/environment.md): `viknes830` keeps Table 5.3; `otter`
+//! keeps it too (no overshoot on any step, 90 % of a 90° step in 4.8 s); `kvlcc2` has
+//! `T_d,ψ` = 40 s (10° and 30° steps without overshoot, 90 % reached in 101 s and 128 s; a 90°
+//! alteration overshoots by about 79°: the saturated PD of eq. 5.3 cannot stop a VLCC's turn in
+//! time, a limit of that controller, not tuned away).
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::control::ControllerParams;
+use crate::error::{EnvError, Result};
+use crate::vessel::{ActuatorLimits, VesselParams};
+
+/// The names of the built-in models, the default first.
+pub const MODEL_NAMES: [&str; 3] = ["viknes830", "otter", "kvlcc2"];
+
+/// The default model's name.
+pub const DEFAULT_MODEL: &str = "viknes830";
+
+/// A hull and the gains of its low-level controllers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VesselModel {
+    pub params: VesselParams,
+    pub controller: ControllerParams,
+}
+
+/// Sea water density `[kg/m³]` (the MMG standard method and MSS use 1025).
+const RHO: f64 = 1025.0;
+/// Gravity `[m/s²]` (MSS `otter.m`).
+const G: f64 = 9.81;
+/// One knot `[m/s]`.
+const KNOT: f64 = 0.5144;
+
+/// The Otter USV (module doc).
+fn otter() -> VesselModel {
+    let (m_hull, payload, l) = (55.0_f64, 25.0_f64, 2.0_f64);
+    let m = m_hull + payload;
+    let u_max = 6.0 * KNOT;
+    // Yaw inertia about the CG (hull at x = 0.2 m, payload at the origin) and the source's added
+    // inertia N_ṙ = −1.7 I_z: M(6,6) = 2.7 I_zG + m x_G².
+    let x_g = m_hull * 0.2 / m;
+    let iz_g = m_hull * (0.25 * l).powi(2) + m_hull * (0.2 - x_g).powi(2) + payload * x_g.powi(2);
+    let iz = 2.7 * iz_g + m * x_g * x_g;
+    let m22 = m + 1.5 * m_hull;
+    let draught = 0.195;
+    let l_r = 10.0;
+    let n_max = 0.395 * (0.5 * 24.4 * G + 0.5 * 13.6 * G);
+    VesselModel {
+        params: VesselParams {
+            m,
+            iz,
+            xu: -24.4 * G / u_max,
+            yv: -m22 / 1.0,
+            yr: 0.0,
+            nv: 0.0,
+            nr: -iz / 1.0,
+            xuu: 0.0,
+            yvv: -0.5 * RHO * 1.0 * (2.0 * l * draught),
+            nrr: -10.0 * iz,
+            xuuu: 0.0,
+            yvvv: 0.0,
+            nrrr: 0.0,
+            length: l,
+            beam: 1.08,
+            actuator: ActuatorLimits {
+                enabled: true,
+                fx_min: -13.6 * G,
+                fx_max: 24.4 * G,
+                fy_min: -n_max / l_r,
+                fy_max: n_max / l_r,
+                l_r,
+            },
+        },
+        controller: ControllerParams::default(),
+    }
+}
+
+/// The KVLCC2 tanker (module doc).
+fn kvlcc2() -> VesselModel {
+    let (l, b, d, vol) = (320.0_f64, 58.0_f64, 20.8_f64, 312_738.0_f64);
+    let u0 = 15.5 * KNOT;
+    let q = 0.5 * RHO * l * d; // ½ρLd
+    let m_rb = RHO * vol;
+    let m = m_rb + 0.022 * q * l; // m'_x = m_x / (½ρL²d)
+    let iz = m_rb * (0.25 * l).powi(2) + 0.011 * q * l.powi(3); // J'_z = J_z / (½ρL⁴d)
+    let xuu = -0.022 * q;
+    let delta = 35.0_f64.to_radians();
+    let f_n = 0.5 * RHO * 112.5 * u0 * u0 * 2.747 * delta.sin();
+    let a_h = 0.312;
+    let fy = (1.0 + a_h) * f_n * delta.cos();
+    let l_r = (0.5 + a_h * 0.464) * l / (1.0 + a_h);
+    let fx_max = -xuu * u0 * u0;
+    VesselModel {
+        params: VesselParams {
+            m,
+            iz,
+            xu: 0.0,
+            yv: q * u0 * -0.315,
+            yr: q * l * u0 * 0.083,
+            nv: q * l * u0 * -0.137,
+            nr: q * l * l * u0 * -0.049,
+            xuu,
+            yvv: 0.0,
+            nrr: 0.0,
+            xuuu: 0.0,
+            yvvv: q * -1.607 / u0,
+            nrrr: q * l.powi(4) * -0.013 / u0,
+            length: l,
+            beam: b,
+            actuator: ActuatorLimits {
+                enabled: true,
+                fx_min: -0.25 * fx_max,
+                fx_max,
+                fy_min: -fy,
+                fy_max: fy,
+                l_r,
+            },
+        },
+        controller: ControllerParams {
+            td_psi: 40.0,
+            ..ControllerParams::default()
+        },
+    }
+}
+
+/// The built-in model `name`, if there is one.
+pub fn model(name: &str) -> Option<VesselModel> {
+    match name {
+        "viknes830" => Some(VesselModel {
+            params: VesselParams::default(),
+            controller: ControllerParams::default(),
+        }),
+        "otter" => Some(otter()),
+        "kvlcc2" => Some(kvlcc2()),
+        _ => None,
+    }
+}
+
+/// The built-in model `name`, or an error naming `field` and the known names.
+pub fn model_or_error(field: &str, name: &str) -> Result<VesselModel> {
+    model(name).ok_or_else(|| EnvError::Unknown {
+        kind: format!("vessel model (field `{field}`)"),
+        name: name.to_string(),
+        known: MODEL_NAMES.join(", "),
+    })
+}
+
+/// A ship's vessel in a scenario document: a model name (`"otter"`) or a custom parameter object
+/// ([`VesselParams`]: every field optional, the Viknes 830's by default).
+#[derive(Debug, Clone, PartialEq)]
+pub enum VesselSpec {
+    /// A built-in model, with its own controller gains.
+    Named(String),
+    /// A custom parameter set, steered with the scenario's `controller`.
+    Custom(VesselParams),
+}
+
+impl Default for VesselSpec {
+    /// The Viknes 830 as a custom parameter set, as documents without `vessel` have always read.
+    fn default() -> Self {
+        VesselSpec::Custom(VesselParams::default())
+    }
+}
+
+impl VesselSpec {
+    /// The hull and gains: a named model's own, or the custom set with `controller`.
+    pub fn resolve(&self, field: &str, controller: &ControllerParams) -> Result<VesselModel> {
+        match self {
+            VesselSpec::Named(n) => model_or_error(field, n),
+            VesselSpec::Custom(p) => Ok(VesselModel {
+                params: *p,
+                controller: *controller,
+            }),
+        }
+    }
+
+    /// Whether this is the default (the Viknes 830 parameters as a custom set).
+    pub fn is_default(&self) -> bool {
+        *self == VesselSpec::default()
+    }
+}
+
+impl Serialize for VesselSpec {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            VesselSpec::Named(n) => s.serialize_str(n),
+            VesselSpec::Custom(p) => p.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for VesselSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error;
+        let v = serde_json::Value::deserialize(d)?;
+        match v {
+            serde_json::Value::String(n) => Ok(VesselSpec::Named(n)),
+            serde_json::Value::Object(_) => serde_json::from_value::<VesselParams>(v)
+                .map(VesselSpec::Custom)
+                .map_err(D::Error::custom),
+            other => Err(D::Error::custom(format!(
+                "a vessel is a model name ({}) or a parameter object, not {other}",
+                MODEL_NAMES.join(", ")
+            ))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_model_validates_and_the_default_is_the_thesis_vessel() {
+        for n in MODEL_NAMES {
+            let m = model(n).unwrap();
+            m.params.validate(n).unwrap();
+            m.controller.validate(n).unwrap();
+        }
+        assert_eq!(
+            model(DEFAULT_MODEL).unwrap().params,
+            VesselParams::default()
+        );
+        assert!(model("titanic").is_none());
+        let e = model_or_error("targets[0].vessel", "titanic")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("titanic") && e.contains("kvlcc2") && e.contains("targets[0].vessel"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn spec_reads_a_name_or_an_object_and_writes_it_back() {
+        let s: VesselSpec = serde_json::from_str("\"otter\"").unwrap();
+        assert_eq!(s, VesselSpec::Named("otter".into()));
+        let c: VesselSpec = serde_json::from_str("{\"length\": 12}").unwrap();
+        let VesselSpec::Custom(p) = &c else { panic!() };
+        assert_eq!(p.length, 12.0);
+        assert_eq!(serde_json::to_string(&s).unwrap(), "\"otter\"");
+        let e = serde_json::from_str::<VesselSpec>("{\"lenght\": 12}")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lenght"), "{e}");
+        assert!(serde_json::from_str::<VesselSpec>("3").is_err());
+    }
+}
