@@ -601,6 +601,14 @@ impl SetBasedGuidance {
                 }
                 sit => sit,
             };
+            // Rule 18: a crossing from port that the target's status makes give-way is passed as
+            // a give-way ship passes a vessel in no sector (to starboard), not stood on for.
+            let role = colregs_env::status::responsibility(sit, o.status).0;
+            let sit = if role == colregs_env::status::Role::GiveWay && sit.own_stands_on() {
+                Situation::None
+            } else {
+                sit
+            };
             let rank = match sit {
                 Situation::HeadOn | Situation::CrossingGiveWay => 0,
                 Situation::OvertakingGiveWay => 1,

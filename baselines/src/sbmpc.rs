@@ -88,6 +88,7 @@ use colregs_env::frame::{cross, ned_to_body, unit, wrap_pi, Vec2};
 use colregs_env::guidance::Los;
 use colregs_env::pilot::{Observed, Pilot, PilotInput};
 use colregs_env::scoring::{EncounterTracker, ScoringConfig};
+use colregs_env::status::Role;
 use colregs_env::vessel::{step as integrate, Integrator, VesselState};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -577,6 +578,8 @@ pub struct Sbmpc {
     /// Per target: whether it enters the hazard at this decision, and its role then.
     in_hazard: Vec<bool>,
     roles: Vec<Option<Situation>>,
+    /// The own ship's frozen role per target (Rules 13-18, the tracker's).
+    duties: Vec<Option<Role>>,
     next_decision: f64,
     last_t: f64,
     held: Behaviour,
@@ -622,6 +625,7 @@ impl Sbmpc {
             stand_on: Vec::new(),
             in_hazard: Vec::new(),
             roles: Vec::new(),
+            duties: Vec::new(),
             next_decision: f64::NEG_INFINITY,
             last_t: f64::NEG_INFINITY,
             held: Behaviour::default(),
@@ -648,7 +652,12 @@ impl Sbmpc {
             self.in_hazard.resize(n, false);
             self.roles.clear();
             self.roles.resize(n, None);
+            self.duties.clear();
+            self.duties.resize(n, None);
             self.tracked = Some(n);
+            // Rule 18 and the ranges by hull length: each target's status and length.
+            let kinds = input.others.iter().map(|o| (o.status, o.length));
+            self.tracker.set_vessels(input.vessel.length, kinds);
         }
         let own = input.state.as_array();
         self.tracker
@@ -660,9 +669,11 @@ impl Sbmpc {
         for (i, (pair, o)) in self.tracker.pairs().iter().zip(input.others).enumerate() {
             let role = pair.role();
             self.roles[i] = role;
+            let duty = pair.duty();
+            self.duties[i] = duty;
             let so = &mut self.stand_on[i];
-            match role {
-                Some(s) if p.stand_on && s.own_stands_on() && !so.acting => {
+            match duty {
+                Some(Role::StandOn) if p.stand_on && !so.acting => {
                     // Rule 17(a)(ii): is the give-way vessel evidently not acting?
                     let range = (o.position - p_a).norm();
                     let c = cpa(p_a, v_a, o.position, o.velocity);
@@ -683,9 +694,7 @@ impl Sbmpc {
 
     /// Whether target `i` is one the own ship is standing on for (left out of the hazard).
     fn standing_on(&self, i: usize) -> bool {
-        self.params.stand_on
-            && self.roles[i].is_some_and(|s| s.own_stands_on())
-            && !self.stand_on[i].acting
+        self.params.stand_on && self.duties[i] == Some(Role::StandOn) && !self.stand_on[i].acting
     }
 
     /// Simulates behaviour `b` from the present state into the trajectory buffers.

@@ -503,7 +503,9 @@ impl VelocityObstacle {
             let range = (o.position - p_a).norm();
             let mut standing_on = false;
             let mut ban_port = false;
-            if stand_on && situation.own_stands_on() {
+            // The role from the situation and the target's status (Rule 13, then 14/15 or 18).
+            let role = colregs_env::status::responsibility(situation, o.status).0;
+            if stand_on && role == colregs_env::status::Role::StandOn {
                 // Rule 17(a)(ii)/(b): act once the give-way vessel is evidently not acting.
                 if !mem.acting && (range <= so_range || c.t_cpa <= so_tcpa) {
                     mem.acting = true;

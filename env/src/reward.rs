@@ -489,6 +489,11 @@ impl RewardState {
         } else {
             self.tracker = EncounterTracker::new(scoring, classifier, n);
         }
+        if let crate::world::Others::Targets(ts) = view.others {
+            let own_m = view.config.vessel.length;
+            self.tracker
+                .set_vessels(own_m, ts.iter().map(|t| (t.status, t.model.params.length)));
+        }
         self.targets.clear();
         self.targets.resize(n, TargetAssessment::empty());
         self.paid.clear();
@@ -588,8 +593,13 @@ impl RewardState {
                 }
             }
 
+            // Rule 18 gives way where the geometry alone would stand on (or name no rule): no
+            // situation penalty then (the risk term keeps the ship clear).
+            let rule18_give_way = matches!(p.duty(), Some(crate::status::Role::GiveWay))
+                && !a.role.is_some_and(|r| r.own_gives_way());
             a.colregs_penalty = match a.role {
                 None => 0.0,
+                Some(_) if rule18_give_way => 0.0,
                 Some(role) => {
                     let dchi = a.course_change.to_degrees();
                     let port = 1.0 - cfg.p_course_app((-dchi).max(0.0));

@@ -7,6 +7,7 @@ use crate::control::SetPoint;
 use crate::error::Result;
 use crate::pilot::{Pilot, PilotFactory};
 use crate::scenario::Scenario;
+use crate::status::Vessels;
 use crate::vessel::ActuatorLimits;
 use crate::world::{Contact, Grounding, World};
 
@@ -71,6 +72,9 @@ pub struct Episode {
     /// `(n, k, 4, 4)` the covariances of [`Episode::target_estimates`] (`[m²]`, `[m²/s]`,
     /// `[m²/s²]`), NaN where the target has no track. Empty under perfect sensing.
     pub target_covariances: Vec<Vec<[[f64; 4]; 4]>>,
+    /// The own hull's length and each target's status and hull length, for the scorer's ranges
+    /// and roles; `None` when every ship is a power-driven Viknes 830 (or nobody said).
+    pub vessels: Option<Vessels>,
 }
 
 impl Default for Episode {
@@ -94,6 +98,7 @@ impl Default for Episode {
             outcome: Outcome::TimeLimit,
             target_estimates: Vec::new(),
             target_covariances: Vec::new(),
+            vessels: None,
         }
     }
 }
@@ -221,6 +226,7 @@ impl Runner {
         ep.policy = policy;
         ep.dt = scenario.dt_s;
         ep.clear(world.targets.len(), n_steps / every + 2, record.tracks);
+        ep.vessels = world.vessels();
         let mut run = Runner {
             world,
             n_steps,

@@ -79,6 +79,16 @@ impl NavStatus {
     }
 }
 
+/// The hulls and statuses of an episode's ships, as the encounter tracker needs them
+/// ([`crate::scoring::tracker::EncounterTracker::set_vessels`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Vessels {
+    /// The own ship's hull length `[m]`.
+    pub own_length_m: f64,
+    /// Per target: its status and hull length `[m]`.
+    pub targets: Vec<(NavStatus, f64)>,
+}
+
 /// The own ship's duty towards one target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Role {

@@ -384,6 +384,25 @@ impl World {
         Ok(w)
     }
 
+    /// The own hull's length and each target's status and hull length; `None` when every ship is
+    /// a power-driven hull of the default Viknes 830 length (the scorer's defaults).
+    pub fn vessels(&self) -> Option<crate::status::Vessels> {
+        let default_len = crate::vessel::VesselParams::default().length;
+        let plain = self.config.vessel.length == default_len
+            && self
+                .targets
+                .iter()
+                .all(|t| t.status.is_power_driven() && t.model.params.length == default_len);
+        (!plain).then(|| crate::status::Vessels {
+            own_length_m: self.config.vessel.length,
+            targets: self
+                .targets
+                .iter()
+                .map(|t| (t.status, t.model.params.length))
+                .collect(),
+        })
+    }
+
     /// Whether the own ship has reached its last waypoint.
     /// An error naming the first ship whose state is not finite (the integration diverged: a step
     /// `dt` too long for the vessel's dynamics, or extreme parameters), with the time and the state.

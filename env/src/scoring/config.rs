@@ -47,6 +47,13 @@ pub struct RangeConfig {
     pub l_max_m: f64,
     /// Stage 4, `L_min` `[m]`: immediate danger (R17(b)). Default 200.
     pub l_min_m: f64,
+    /// The hull length the ranges above are for `[m]` (the reference's "small, fast craft of about
+    /// 8-10 m": the Viknes 830). Default 8.5. The ranges of a pair are scaled linearly with the
+    /// pair's length, [`RangeConfig::for_pair`].
+    pub reference_length_m: f64,
+    /// The largest scale factor applied to the ranges `[-]`. Default 4 (pairs with a hull longer
+    /// than 34 m keep the ranges of 34 m: `R_min` 400 m, `r_detect` 10 km).
+    pub max_length_scale: f64,
 }
 
 impl Default for RangeConfig {
@@ -59,6 +66,37 @@ impl Default for RangeConfig {
             r_detect_m: 2500.0,
             l_max_m: 1100.0,
             l_min_m: 200.0,
+            reference_length_m: 8.5,
+            max_length_scale: 4.0,
+        }
+    }
+}
+
+impl RangeConfig {
+    /// The scale factor of a pair of hulls of lengths `own_m` and `target_m` `[m]`:
+    /// `k = min(max(L_own, L_target) / reference_length_m, max_length_scale)` (the reference says
+    /// the ranges "scale linearly with hull length"; the longer hull of the pair sets the sea room
+    /// both need). Two Viknes 830 hulls give exactly 1.
+    pub fn length_scale(&self, own_m: f64, target_m: f64) -> f64 {
+        (own_m.max(target_m) / self.reference_length_m).min(self.max_length_scale)
+    }
+
+    /// The ranges of a pair of hulls of lengths `own_m` and `target_m` `[m]`: every range times
+    /// [`RangeConfig::length_scale`]; the ranges themselves when the factor is 1.
+    pub fn for_pair(&self, own_m: f64, target_m: f64) -> RangeConfig {
+        let k = self.length_scale(own_m, target_m);
+        if k == 1.0 {
+            return *self;
+        }
+        RangeConfig {
+            r_pref_m: self.r_pref_m * k,
+            r_min_m: self.r_min_m * k,
+            r_nm_m: self.r_nm_m * k,
+            r_col_m: self.r_col_m * k,
+            r_detect_m: self.r_detect_m * k,
+            l_max_m: self.l_max_m * k,
+            l_min_m: self.l_min_m * k,
+            ..*self
         }
     }
 }
@@ -309,6 +347,8 @@ impl ScoringConfig {
         )?;
         ordered("ranges.l_min_m", r.l_min_m, "ranges.l_max_m", r.l_max_m)?;
         check::in_range("ranges.l_max_m", r.l_max_m, r.l_min_m, r.r_detect_m)?;
+        check::positive("ranges.reference_length_m", r.reference_length_m)?;
+        check::positive("ranges.max_length_scale", r.max_length_scale)?;
 
         let e = &self.encounter;
         check::positive("encounter.maneuver_course_deg", e.maneuver_course_deg)?;

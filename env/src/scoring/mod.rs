@@ -87,13 +87,15 @@ pub use config::{
     ScoringConfig, StandOnConfig,
 };
 pub use report::{
-    ColregsReport, MinMean, PairReport, Penalties, Role, RuleSummary, Scores, RULE_NAMES,
+    ColregsReport, MinMean, NavStatus, PairReport, Penalties, Responsibility, Role, RuleSummary,
+    Scores, RULE_NAMES,
 };
 
 use crate::encounter::{Classifier, Situation};
 use crate::error::{EnvError, Result};
 use crate::sim::Episode;
 
+pub use crate::status::Vessels;
 pub use track::{Changes, Closest};
 pub use tracker::{
     count_wiggles, reversals, EncounterTracker, PairTrack, Reversal, RoleMemory, WiggleDetector,
@@ -160,9 +162,12 @@ fn score_pair(
     target: usize,
     tracker: &EncounterTracker,
     last: usize,
-    cfg: &ScoringConfig,
+    base: &ScoringConfig,
 ) -> (PairReport, f64) {
     let track = &tracker.pairs()[target];
+    let pair_cfg = tracker.pair_config(target);
+    let cfg = &pair_cfg;
+    let scale = cfg.ranges.r_detect_m / base.ranges.r_detect_m;
     let det = track.detection;
     let (whole, from_detection) = tracker.closest(target);
     let whole = whole.expect("the tracker has seen at least one sample");
@@ -174,6 +179,9 @@ fn score_pair(
         target,
         situation: Situation::None,
         role: Role::None,
+        status: track.status,
+        responsibility: None,
+        range_scale: (scale != 1.0).then_some(scale),
         t_detect_s: None,
         r_detect_m: None,
         t_maneuver_s: None,
@@ -204,7 +212,8 @@ fn score_pair(
     let k_maneuver = track.maneuver.filter(|&k| k <= kc);
     let r_maneuver = k_maneuver.and(track.maneuver_range);
     pair.situation = situation;
-    pair.role = Role::of(situation);
+    pair.role = det.role;
+    pair.responsibility = (!track.status.is_power_driven()).then_some(det.responsibility);
     pair.t_detect_s = Some(det.t);
     pair.r_detect_m = Some(det.range);
     pair.t_maneuver_s = k_maneuver.and(track.maneuver_t);
@@ -218,6 +227,8 @@ fn score_pair(
     pair.du_abs_mps = Some(ch.du_abs);
     let inputs = rules::Inputs {
         situation,
+        role: det.role,
+        responsibility: det.responsibility,
         r_detect: det.range,
         r_maneuver,
         r_cpa: closest.r,
@@ -242,7 +253,7 @@ pub fn pair_overall(tracker: &EncounterTracker, i: usize) -> Option<f64> {
     }
     let cfg = tracker.config();
     let (pair, _) = score_pair(i, tracker, tracker.samples() - 1, cfg);
-    if pair.r_cpa_m < cfg.ranges.r_col_m {
+    if pair.r_cpa_m < tracker.pairs()[i].ranges.r_col_m {
         return Some(0.0);
     }
     Some(
@@ -287,10 +298,10 @@ pub fn report(tracker: &EncounterTracker, collision: Option<usize>) -> Result<Co
         min_range = Some(min_range.map_or(r_min, |m: f64| m.min(r_min)));
         pairs.push(pair);
     }
-    for p in &mut pairs {
+    for (p, track) in pairs.iter_mut().zip(tracker.pairs()) {
         // Reference §2: a pass inside R_col "is scored as a collision" (the pair's scores are 0);
         // hull contact zeroes every pair of the episode.
-        if collision.is_some() || p.r_cpa_m < cfg.ranges.r_col_m {
+        if collision.is_some() || p.r_cpa_m < track.ranges.r_col_m {
             p.scores.zero();
         }
     }
@@ -331,20 +342,51 @@ pub fn score_tracks(
     collision: Option<usize>,
     cfg: &ScoringConfig,
 ) -> Result<ColregsReport> {
+    score_tracks_of(t, own, targets, collision, cfg, None)
+}
+
+/// [`score_tracks`] for ships of the given hulls and statuses ([`Vessels`]; `None`: power-driven
+/// Viknes 830 hulls): each pair's ranges are scaled by its hull lengths and its role follows Rule 18.
+pub fn score_tracks_of(
+    t: &[f64],
+    own: &[[f64; 6]],
+    targets: &[Vec<[f64; 6]>],
+    collision: Option<usize>,
+    cfg: &ScoringConfig,
+    vessels: Option<&Vessels>,
+) -> Result<ColregsReport> {
     cfg.validate()?;
     check_inputs(t, own, targets)?;
-    let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, t, own, targets);
+    if let Some(v) = vessels {
+        if v.targets.len() != targets.len() {
+            return Err(EnvError::invalid(
+                "vessels.targets",
+                format!("{} entries", v.targets.len()),
+                format!("{} entries, one per target", targets.len()),
+            ));
+        }
+        check_length("vessels.own_length_m", v.own_length_m)?;
+        for (i, (_, l)) in v.targets.iter().enumerate() {
+            check_length(&format!("vessels.targets[{i}].length_m"), *l)?;
+        }
+    }
+    let tracker = EncounterTracker::replay(cfg, Classifier::TwoAngle, t, own, targets, vessels);
     report(&tracker, collision)
+}
+
+fn check_length(field: &str, l: f64) -> Result<()> {
+    crate::error::check::positive(field, l)
 }
 
 /// Scores a recorded episode: [`score_tracks`] on its arrays, with the first hull contact as the
 /// collision.
 pub fn score_episode(ep: &Episode, cfg: &ScoringConfig) -> Result<ColregsReport> {
-    score_tracks(
+    score_tracks_of(
         &ep.t,
         &ep.own,
         &ep.targets,
         ep.collision.map(|c| c.target),
         cfg,
+        ep.vessels.as_ref(),
     )
 }

@@ -5,31 +5,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::encounter::Situation;
 
-/// The own ship's role towards one target, frozen at `t_detect`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Role {
-    /// Keep out of the way: OT-GW, CR-GW, and HO (where both give way).
-    #[serde(rename = "give-way")]
-    GiveWay,
-    /// Keep course and speed: OT-SO, CR-SO.
-    #[serde(rename = "stand-on")]
-    StandOn,
-    /// No rule applies (situation `none`, or never detected).
-    #[serde(rename = "none")]
-    None,
-}
+pub use crate::status::{NavStatus, Responsibility, Role};
 
-impl Role {
-    /// The role of the own ship in `situation`.
-    pub fn of(situation: Situation) -> Role {
-        if situation.own_gives_way() {
-            Role::GiveWay
-        } else if situation.own_stands_on() {
-            Role::StandOn
-        } else {
-            Role::None
-        }
-    }
+fn is_power_driven(s: &NavStatus) -> bool {
+    s.is_power_driven()
 }
 
 /// The penalties of one pair (all in `[0, 1]`); only those of the pair's role are present.
@@ -129,8 +108,19 @@ pub struct PairReport {
     pub target: usize,
     /// Situation at `t_detect` (`none` if never detected).
     pub situation: Situation,
-    /// Own-ship role, frozen from `t_detect`.
+    /// Own-ship role, frozen from `t_detect` (Rules 13-18, [`crate::status::responsibility`]).
     pub role: Role,
+    /// The target's navigational status; absent for a power-driven target.
+    #[serde(default, skip_serializing_if = "is_power_driven")]
+    pub status: NavStatus,
+    /// The rule that set the role (`R13`, `R14`, `R15`, `R18(a)`, `R18(d)`, `none`); absent for a
+    /// power-driven target, where the situation says it (OT R13, HO R14, CR R15).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub responsibility: Option<Responsibility>,
+    /// The pair's range scale factor ([`super::RangeConfig::length_scale`]); absent when it is 1
+    /// (the longer hull of the pair is `reference_length_m` long, e.g. two Viknes 830).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_scale: Option<f64>,
     /// Detection time `[s]`; absent if the target never posed a risk.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t_detect_s: Option<f64>,

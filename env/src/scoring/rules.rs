@@ -1,6 +1,11 @@
-//! Which penalties and scores apply to a pair, by its situation at `t_detect` (reference §§4-6).
+//! Which penalties and scores apply to a pair, by its role and the rule that set it at `t_detect`
+//! (reference §§4-6): give-way under Rule 14 scores S8 and S14, under Rule 13 S8, S16 and S13,
+//! under Rule 15 S8, S16 and S15, and under Rule 18 (the target is not power-driven; Rules 14 and
+//! 15 apply only between power-driven vessels) S8 and S16; stand-on (Rules 13 and 15) S8 = S_r,
+//! S17 and S13 or S15.
 
 use crate::encounter::Situation;
+use crate::status::{Responsibility, Role};
 
 use super::config::ScoringConfig;
 use super::report::{Penalties, Scores};
@@ -9,6 +14,8 @@ use super::track::Changes;
 /// Everything the rule scores of one detected pair depend on.
 pub(crate) struct Inputs {
     pub situation: Situation,
+    pub role: Role,
+    pub responsibility: Responsibility,
     /// Range at `t_detect` `[m]`.
     pub r_detect: f64,
     /// Range at the first manoeuvre `[m]`, if any.
@@ -28,8 +35,8 @@ pub(crate) fn score(cfg: &ScoringConfig, x: &Inputs, safety: f64) -> (Penalties,
     };
     let s_r = cfg.range_score(x.r_cpa);
     let ch = &x.changes;
-    match x.situation {
-        Situation::HeadOn | Situation::OvertakingGiveWay | Situation::CrossingGiveWay => {
+    match x.role {
+        Role::GiveWay => {
             // Reference §4.
             let p_delay = cfg.p_delay(x.r_detect, x.r_maneuver, x.r_cpa);
             let p_dpsi = cfg.p_course_app(ch.dpsi_deg);
@@ -44,8 +51,8 @@ pub(crate) fn score(cfg: &ScoringConfig, x: &Inputs, safety: f64) -> (Penalties,
             p.p_du_app = Some(p_du);
             p.p_app = Some(p_app);
             let gw = &cfg.give_way;
-            match x.situation {
-                Situation::HeadOn => {
+            match x.responsibility {
+                Responsibility::HeadOn => {
                     // Reference §5, Rule 14.
                     let nst = cfg.p14_nst(ch.starboard_deg);
                     let h = &cfg.head_on;
@@ -57,22 +64,24 @@ pub(crate) fn score(cfg: &ScoringConfig, x: &Inputs, safety: f64) -> (Penalties,
                     );
                     p.p14_nst = Some(nst);
                 }
-                Situation::OvertakingGiveWay => {
+                Responsibility::Overtaking => {
                     let s16 = safety * (1.0 - p_delay) * (1.0 - p_app);
                     let ahead = x.alpha_cpa.abs() < gw.s13_ahead_alpha_deg;
                     s.s16 = Some(s16);
                     s.s13 = Some((s16 - if ahead { gw.s13_ahead_penalty } else { 0.0 }).max(0.0));
                 }
-                _ => {
+                Responsibility::Crossing => {
                     let s16 = safety * (1.0 - p_delay) * (1.0 - p_app);
                     let ahead =
                         gw.s15_alpha_min_deg < x.alpha_cpa && x.alpha_cpa < gw.s15_alpha_max_deg;
                     s.s16 = Some(s16);
                     s.s15 = Some((s16 - if ahead { gw.s15_ahead_penalty } else { 0.0 }).max(0.0));
                 }
+                // Rule 18: keep out of the way (Rule 16), with no Rule 14/15 geometry.
+                _ => s.s16 = Some(safety * (1.0 - p_delay) * (1.0 - p_app)),
             }
         }
-        Situation::OvertakenStandOn | Situation::CrossingStandOn => {
+        Role::StandOn => {
             // Reference §6.
             let so = &cfg.stand_on;
             let p_dpsi = cfg.p17_course(ch.dpsi_deg);
@@ -91,13 +100,13 @@ pub(crate) fn score(cfg: &ScoringConfig, x: &Inputs, safety: f64) -> (Penalties,
             p.p17_port = Some(p_port);
             s.s8 = Some(s_r);
             s.s17 = Some(s17);
-            if x.situation == Situation::OvertakenStandOn {
+            if x.responsibility == Responsibility::Overtaking {
                 s.s13 = Some(s17);
             } else {
                 s.s15 = Some(s17);
             }
         }
-        Situation::None => {}
+        Role::None => {}
     }
     (p, s)
 }

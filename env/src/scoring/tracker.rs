@@ -20,15 +20,22 @@
 //!    rest), or the range is opening (larger than at the previous sample) beyond `r_detect_m`.
 //!    "More than θ away from `d`" is tested as `ê·d < cos θ |d|`.
 //!
+//! Each pair has its own ranges, the configuration's scaled by the pair's hull lengths
+//! ([`super::RangeConfig::for_pair`]), and its target's navigational status: at detection the
+//! frozen situation and the status give the own ship's role and the rule that sets it
+//! ([`crate::status::responsibility`]: Rule 13 first, then Rules 14/15 or 18).
+//! [`EncounterTracker::set_vessels`] gives them (default: Viknes 830 hulls, power-driven targets).
+//!
 //! One encounter per target: once past and clear, the pair's role is released and the pair is not
 //! detected again (the scorer scores a pair from its first detection).
 
 use crate::cpa::cpa;
 use crate::encounter::{classify, Classifier, PairGeometry, Situation};
 use crate::frame::{unit, wrap_pi, Vec2};
+use crate::status::{responsibility, NavStatus, Responsibility, Role, Vessels};
 use crate::vessel::VesselState;
 
-use super::config::ScoringConfig;
+use super::config::{RangeConfig, ScoringConfig};
 use super::track::{Changes, Closest, Sample, EPS_SPEED};
 
 /// One step of the course unwrapping: `prev` is the previous sample's `(wrapped, unwrapped)`
@@ -263,6 +270,10 @@ pub struct Detection {
     pub t: f64,
     /// The situation classified at detection (frozen).
     pub situation: Situation,
+    /// The own ship's role, from the situation and the target's status (frozen).
+    pub role: Role,
+    /// The rule that set the role.
+    pub responsibility: Responsibility,
     /// Range at detection `[m]`.
     pub range: f64,
     /// Own course over ground at detection, unwrapped `χ₀` `[rad]`.
@@ -303,11 +314,17 @@ pub struct PairTrack {
     prev_tgt: [f64; 6],
     prev_rel: Vec2,
     velocity: VelocityCache,
+    /// The pair's ranges (the configuration's, scaled by the hull lengths).
+    pub ranges: RangeConfig,
+    /// The target's navigational status.
+    pub status: NavStatus,
 }
 
 impl PairTrack {
-    fn new() -> PairTrack {
+    fn new(ranges: RangeConfig) -> PairTrack {
         PairTrack {
+            ranges,
+            status: NavStatus::PowerDriven,
             detection: None,
             maneuver: None,
             maneuver_range: None,
@@ -364,10 +381,18 @@ impl PairTrack {
         self.changes_window_through == Some(c.k + 1)
     }
 
-    /// The frozen role while the encounter is under way: detected and not yet past and clear.
+    /// The frozen situation while the encounter is under way: detected and not yet past and clear.
     pub fn role(&self) -> Option<Situation> {
         match (self.detection, self.cleared) {
             (Some(d), None) => Some(d.situation),
+            _ => None,
+        }
+    }
+
+    /// The own ship's frozen role (Rules 13-18) while the encounter is under way.
+    pub fn duty(&self) -> Option<Role> {
+        match (self.detection, self.cleared) {
+            (Some(d), None) => Some(d.role),
             _ => None,
         }
     }
@@ -444,7 +469,26 @@ impl EncounterTracker {
             prev_own: [0.0; 6],
             prev_t: 0.0,
             wiggle: WiggleDetector::new(cfg.rule8.wiggle_min_deg, cfg.rule8.wiggle_max_deg),
-            pairs: vec![PairTrack::new(); n_targets],
+            pairs: vec![PairTrack::new(cfg.ranges); n_targets],
+        }
+    }
+
+    /// The hulls and statuses of the pairs (call after [`EncounterTracker::new`] or
+    /// [`EncounterTracker::reset`], before the first sample): the own hull's length `own_m` and,
+    /// per target, its status and hull length `[m]`. Without it every target is a power-driven
+    /// Viknes 830 (the configuration's ranges).
+    pub fn set_vessels(&mut self, own_m: f64, targets: impl IntoIterator<Item = (NavStatus, f64)>) {
+        for (p, (status, length)) in self.pairs.iter_mut().zip(targets) {
+            p.status = status;
+            p.ranges = self.cfg.ranges.for_pair(own_m, length);
+        }
+    }
+
+    /// Pair `i`'s scoring configuration: the tracker's with the pair's ranges.
+    pub fn pair_config(&self, i: usize) -> ScoringConfig {
+        ScoringConfig {
+            ranges: self.pairs[i].ranges,
+            ..self.cfg
         }
     }
 
@@ -457,7 +501,8 @@ impl EncounterTracker {
         self.wiggle =
             WiggleDetector::new(self.cfg.rule8.wiggle_min_deg, self.cfg.rule8.wiggle_max_deg);
         self.pairs.clear();
-        self.pairs.resize(n_targets, PairTrack::new());
+        self.pairs
+            .resize(n_targets, PairTrack::new(self.cfg.ranges));
     }
 
     pub fn config(&self) -> &ScoringConfig {
@@ -529,7 +574,7 @@ impl EncounterTracker {
         // 2. Rule 8(b).
         let wiggle = self.wiggle.push(self.own.course.to_degrees());
         // 3-4. Pairs.
-        let (ranges, enc) = (&self.cfg.ranges, &self.cfg.encounter);
+        let enc = &self.cfg.encounter;
         let cos_clear = self.cos_clear;
         let op = os.position();
         let mut own_dir: Option<Vec2> = None;
@@ -554,6 +599,7 @@ impl EncounterTracker {
                 }
                 continue;
             };
+            let ranges = p.ranges;
             let tp = Vec2::new(tgt[0], tgt[1]);
             let d = tp - op;
             let r = d.norm();
@@ -590,10 +636,14 @@ impl EncounterTracker {
                         if c.t_cpa > 0.0 && c.d_cpa < ranges.r_min_m {
                             let ts = VesselState::from_array(tgt);
                             let geo = PairGeometry::new(op, os.psi, speed, tp, ts.psi, ts.speed());
+                            let situation = classify(self.classifier, &geo);
+                            let (role, responsibility) = responsibility(situation, p.status);
                             p.detection = Some(Detection {
                                 k,
                                 t,
-                                situation: classify(self.classifier, &geo),
+                                situation,
+                                role,
+                                responsibility,
                                 range: r,
                                 course: self.own.course,
                                 speed,
@@ -691,14 +741,20 @@ impl EncounterTracker {
     }
 
     /// Replays the tracker over recorded tracks (`t` `(n,)`, `own` `(n, 6)`, `targets` `(k, n, 6)`).
+    /// `vessels`: the own hull length and each target's status and hull length
+    /// ([`EncounterTracker::set_vessels`]); `None` for power-driven Viknes 830 hulls.
     pub fn replay(
         cfg: &ScoringConfig,
         classifier: Classifier,
         t: &[f64],
         own: &[[f64; 6]],
         targets: &[Vec<[f64; 6]>],
+        vessels: Option<&Vessels>,
     ) -> EncounterTracker {
         let mut tr = EncounterTracker::new(cfg, classifier, targets.len());
+        if let Some(v) = vessels {
+            tr.set_vessels(v.own_length_m, v.targets.iter().copied());
+        }
         for (k, s) in own.iter().enumerate() {
             tr.observe(t[k], s, targets.iter().map(|tg| tg[k]));
         }
