@@ -22,6 +22,7 @@
 //!   wired into the world).
 
 pub mod agent;
+pub mod ais_types;
 pub mod batch;
 pub mod coastal;
 pub mod collision;

@@ -199,14 +199,32 @@ pub fn model_or_error(field: &str, name: &str) -> Result<VesselModel> {
     })
 }
 
-/// A ship's vessel in a scenario document: a model name (`"otter"`) or a custom parameter object
+/// A ship's vessel in a scenario document: a model name (`"otter"`), a model of another size
+/// (`{"model": "kvlcc2", "length": 250, "beam": 44}`: the model's dynamics and gains with the hull
+/// box, for contact and the scoring ranges, of that size), or a custom parameter object
 /// ([`VesselParams`]: every field optional, the Viknes 830's by default).
 #[derive(Debug, Clone, PartialEq)]
 pub enum VesselSpec {
     /// A built-in model, with its own controller gains.
     Named(String),
+    /// A built-in model with its hull length and/or beam replaced `[m]`.
+    Sized(SizedModel),
     /// A custom parameter set, steered with the scenario's `controller`.
     Custom(VesselParams),
+}
+
+/// A built-in model of another size.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SizedModel {
+    /// The model's name ([`MODEL_NAMES`]).
+    pub model: String,
+    /// Hull length `[m]`; default the model's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// Hull beam `[m]`; default the model's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beam: Option<f64>,
 }
 
 impl Default for VesselSpec {
@@ -221,6 +239,12 @@ impl VesselSpec {
     pub fn resolve(&self, field: &str, controller: &ControllerParams) -> Result<VesselModel> {
         match self {
             VesselSpec::Named(n) => model_or_error(field, n),
+            VesselSpec::Sized(m) => {
+                let mut v = model_or_error(&format!("{field}.model"), &m.model)?;
+                v.params.length = m.length.unwrap_or(v.params.length);
+                v.params.beam = m.beam.unwrap_or(v.params.beam);
+                Ok(v)
+            }
             VesselSpec::Custom(p) => Ok(VesselModel {
                 params: *p,
                 controller: *controller,
@@ -238,6 +262,7 @@ impl Serialize for VesselSpec {
     fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         match self {
             VesselSpec::Named(n) => s.serialize_str(n),
+            VesselSpec::Sized(m) => m.serialize(s),
             VesselSpec::Custom(p) => p.serialize(s),
         }
     }
@@ -249,6 +274,11 @@ impl<'de> Deserialize<'de> for VesselSpec {
         let v = serde_json::Value::deserialize(d)?;
         match v {
             serde_json::Value::String(n) => Ok(VesselSpec::Named(n)),
+            serde_json::Value::Object(ref o) if o.contains_key("model") => {
+                serde_json::from_value::<SizedModel>(v)
+                    .map(VesselSpec::Sized)
+                    .map_err(D::Error::custom)
+            }
             serde_json::Value::Object(_) => serde_json::from_value::<VesselParams>(v)
                 .map(VesselSpec::Custom)
                 .map_err(D::Error::custom),

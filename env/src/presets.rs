@@ -291,6 +291,141 @@ pub struct RandomConfig {
     /// Default: the thesis's.
     #[serde(skip_serializing_if = "is_default")]
     pub controller: ControllerParams,
+    /// A traffic mix ([`TrafficMix`]): each target's vessel model, size and navigational status,
+    /// drawn from a stream of its own (the encounter's geometry is the same with or without it).
+    /// Default none: every target a power-driven Viknes 830 (left out when written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub traffic: Option<TrafficMix>,
+}
+
+/// The random generator's traffic mix: per target, a model drawn with `models`' weights, a size
+/// factor drawn uniformly from `size_factor` (applied to the model's length and beam), and a
+/// status drawn with `statuses`' weights. Keys of `models` are model names
+/// ([`crate::models::MODEL_NAMES`]); keys of `statuses` are status names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrafficMix {
+    /// Model weights. Default viknes830 3, otter 1, kvlcc2 1.
+    pub models: std::collections::BTreeMap<String, f64>,
+    /// Range of the size factor `[-]`, within [0.25, 4]. Default [0.8, 1.2].
+    pub size_factor: [f64; 2],
+    /// Status weights. Default power_driven 4, sailing 1, fishing 1, restricted 1,
+    /// not_under_command 1, constrained_by_draught 1 (constrained by draught only for hulls of
+    /// 100 m or more; smaller ones draw again from the others).
+    pub statuses: std::collections::BTreeMap<crate::status::NavStatus, f64>,
+}
+
+impl Default for TrafficMix {
+    fn default() -> Self {
+        use crate::status::NavStatus as N;
+        TrafficMix {
+            models: [("viknes830", 3.0), ("otter", 1.0), ("kvlcc2", 1.0)]
+                .into_iter()
+                .map(|(k, w)| (k.to_string(), w))
+                .collect(),
+            size_factor: [0.8, 1.2],
+            statuses: [
+                (N::PowerDriven, 4.0),
+                (N::Sailing, 1.0),
+                (N::Fishing, 1.0),
+                (N::Restricted, 1.0),
+                (N::NotUnderCommand, 1.0),
+                (N::ConstrainedByDraught, 1.0),
+            ]
+            .into_iter()
+            .collect(),
+        }
+    }
+}
+
+/// A hull of at least this length `[m]` may be constrained by her draught in a traffic mix.
+pub const DEEP_DRAUGHT_LENGTH_M: f64 = 100.0;
+
+impl TrafficMix {
+    pub fn validate(&self) -> Result<()> {
+        let weights = |field: &str, w: &mut dyn Iterator<Item = (String, f64)>| -> Result<()> {
+            let mut total = 0.0;
+            for (k, v) in w {
+                check::non_negative(&format!("traffic.{field}.{k}"), v)?;
+                total += v;
+            }
+            if total > 0.0 {
+                Ok(())
+            } else {
+                Err(EnvError::invalid(
+                    format!("traffic.{field}"),
+                    "no positive weight",
+                    "at least one weight > 0",
+                ))
+            }
+        };
+        for k in self.models.keys() {
+            crate::models::model_or_error(&format!("traffic.models.{k}"), k)?;
+        }
+        weights(
+            "models",
+            &mut self.models.iter().map(|(k, v)| (k.clone(), *v)),
+        )?;
+        weights(
+            "statuses",
+            &mut self
+                .statuses
+                .iter()
+                .map(|(k, v)| (k.label().to_string(), *v)),
+        )?;
+        check::in_range("traffic.size_factor[0]", self.size_factor[0], 0.25, 4.0)?;
+        check::in_range(
+            "traffic.size_factor[1]",
+            self.size_factor[1],
+            self.size_factor[0],
+            4.0,
+        )?;
+        Ok(())
+    }
+
+    /// One target's vessel and status.
+    fn draw(
+        &self,
+        rng: &mut ChaCha8Rng,
+    ) -> (crate::models::VesselSpec, f64, crate::status::NavStatus) {
+        let pick = |rng: &mut ChaCha8Rng, w: &[f64]| -> usize {
+            let total: f64 = w.iter().sum();
+            let mut x = rng.gen_range(0.0..total);
+            for (i, wi) in w.iter().enumerate() {
+                if x < *wi {
+                    return i;
+                }
+                x -= wi;
+            }
+            w.len() - 1
+        };
+        let names: Vec<&String> = self.models.keys().collect();
+        let mw: Vec<f64> = self.models.values().copied().collect();
+        let name = names[pick(rng, &mw)].clone();
+        let k = uniform(rng, self.size_factor);
+        let m = crate::models::model(&name).expect("validated");
+        let length = m.params.length * k;
+        let statuses: Vec<_> = self
+            .statuses
+            .iter()
+            .filter(|(s, _)| {
+                length >= DEEP_DRAUGHT_LENGTH_M
+                    || **s != crate::status::NavStatus::ConstrainedByDraught
+            })
+            .collect();
+        let sw: Vec<f64> = statuses.iter().map(|(_, w)| **w).collect();
+        let status = if sw.iter().sum::<f64>() > 0.0 {
+            *statuses[pick(rng, &sw)].0
+        } else {
+            crate::status::NavStatus::PowerDriven
+        };
+        let spec = crate::models::VesselSpec::Sized(crate::models::SizedModel {
+            model: name,
+            length: Some(length),
+            beam: Some(m.params.beam * k),
+        });
+        (spec, m.params.max_surge_speed(), status)
+    }
 }
 
 fn is_default<T: Default + PartialEq>(x: &T) -> bool {
@@ -323,6 +458,7 @@ impl Default for RandomConfig {
             island_clearance_m: 60.0,
             los: LosParams::default(),
             controller: ControllerParams::default(),
+            traffic: None,
         }
     }
 }
@@ -380,6 +516,9 @@ impl RandomConfig {
         self.island_spec().validate()?;
         self.los.validate("los")?;
         self.controller.validate("controller")?;
+        if let Some(t) = &self.traffic {
+            t.validate()?;
+        }
         Ok(())
     }
 
@@ -461,7 +600,11 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
         (goal / v + 60.0).ceil()
     };
     let mut targets = Vec::with_capacity(n);
+    // The traffic mix's own stream (3; 1 is the sea's, 2 the islands').
+    let mut traffic_rng = ChaCha8Rng::seed_from_u64(seed);
+    traffic_rng.set_stream(3);
     for i in 0..n {
+        let kind = cfg.traffic.as_ref().map(|t| t.draw(&mut traffic_rng));
         let situation = cfg.situations[rng.gen_range(0..cfg.situations.len())];
         let (course_r, speed_r) = situation_ranges(situation);
         let mut placed = None;
@@ -476,9 +619,18 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
             };
             let g = PairGeometry::new(Vec2::zeros(), 0.0, v, pos, course, speed);
             let check = cpa(Vec2::zeros(), own_vel, pos, unit(course) * speed);
+            // A long hull starts clear of the own ship: at least its length plus 300 m away.
+            let clear = kind.as_ref().map_or(true, |(spec, _, _)| {
+                let l = match spec {
+                    crate::models::VesselSpec::Sized(m) => m.length.unwrap_or(0.0),
+                    _ => 0.0,
+                };
+                pos.norm() >= l + 300.0
+            });
             if classify_two_angle(&g) == situation
                 && pos.norm() >= cfg.min_start_range_m
                 && (check.t_cpa - tcpa).abs() < 1e-6
+                && clear
             {
                 placed = Some((pos, course, speed));
                 break;
@@ -491,7 +643,8 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
                 "a situation the TCPA/DCPA ranges can produce",
             ));
         };
-        let waypoints = rng.gen_bool(cfg.waypoint_share) && speed <= 0.95 * u_max;
+        let top = kind.as_ref().map_or(u_max, |(_, top, _)| *top);
+        let waypoints = rng.gen_bool(cfg.waypoint_share) && speed <= 0.95 * top;
         let behaviour = if waypoints {
             let end = pos + unit(course) * speed * 2.0 * duration;
             Behaviour::Waypoints {
@@ -508,8 +661,8 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
             behaviour,
             label: Some(situation.label().to_string()),
             ais: AisClass::A,
-            vessel: None,
-            status: Default::default(),
+            vessel: kind.as_ref().map(|(spec, _, _)| spec.clone()),
+            status: kind.map_or_else(Default::default, |(_, _, s)| s),
         });
     }
     let environment = random_environment(seed, cfg);

@@ -240,11 +240,19 @@ impl Scenario {
             ));
         }
         self.controller.validate("controller")?;
-        self.own_model()?.params.validate("vessel")?;
-        for i in 0..self.targets.len() {
-            self.target_model(i)?
-                .params
-                .validate(&format!("targets[{i}].vessel"))?;
+        let own_field = if self.own_ship.vessel.is_some() {
+            "own_ship.vessel"
+        } else {
+            "vessel"
+        };
+        self.own_model()?.params.validate(own_field)?;
+        for (i, t) in self.targets.iter().enumerate() {
+            let field = if t.vessel.is_some() {
+                format!("targets[{i}].vessel")
+            } else {
+                "vessel".to_string()
+            };
+            self.target_model(i)?.params.validate(&field)?;
         }
         self.los.validate("los")?;
         self.environment.validate("environment")?;

@@ -29,7 +29,9 @@ use serde::{Deserialize, Serialize};
 use crate::encounter::Situation;
 
 /// A vessel's navigational status (COLREGs Rules 3 and 18; the lights and shapes of Rules 23-28).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum NavStatus {
     /// A power-driven vessel underway (Rule 3(b)). Default.

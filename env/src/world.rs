@@ -164,6 +164,19 @@ impl<'a> Others<'a> {
         }
     }
 
+    /// Other ship `i`'s navigational status, hull length and beam `[m]` (a fleet's ships are
+    /// power-driven hulls of `own`'s size).
+    #[inline]
+    pub fn vessel(&self, i: usize, own: &VesselParams) -> (crate::status::NavStatus, f64, f64) {
+        match *self {
+            Others::Targets(t) => {
+                let p = &t[i].model.params;
+                (t[i].status, p.length, p.beam)
+            }
+            Others::Fleet { .. } => (crate::status::NavStatus::PowerDriven, own.length, own.beam),
+        }
+    }
+
     /// The states of the other ships in order, `None` for those that have left.
     pub fn iter(&self) -> impl Iterator<Item = Option<&'a VesselState>> + 'a {
         let o = *self;

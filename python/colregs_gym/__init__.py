@@ -38,7 +38,7 @@ from .env import ColregsEnv
 from .episode import Episode
 from .evaluation import evaluate, evaluate_many
 from .registration import ENV_IDS, register_envs
-from .scenarios import Scenario
+from .scenarios import Scenario, nav_statuses, vessel_from_ais, vessel_model, vessel_names
 from .sim import Policy, policy_names, simulate, simulate_many
 from .vector import ColregsVectorEnv, make_vec
 
@@ -73,6 +73,10 @@ __all__ = [
     "ENV_IDS",
     "Scenario",
     "scenarios",
+    "vessel_names",
+    "vessel_model",
+    "nav_statuses",
+    "vessel_from_ais",
     "cpa",
     "classify_encounter",
     "ColregsError",

@@ -99,6 +99,20 @@ def thesis_scenario(name: str) -> dict[str, Any]:
 def thesis_names() -> list[str]:
     """The names of the thesis presets."""
 
+def vessel_names() -> list[str]:
+    """The names of the built-in vessel models, the default first."""
+
+def nav_statuses() -> list[str]:
+    """The navigational statuses a target may have, the default first."""
+
+def vessel_model(name: str) -> dict[str, Any]:
+    """``{"params", "controller"}`` of the built-in model ``name``."""
+
+def vessel_from_ais(
+    ship_type: int, nav_status: int, length_m: float | None = None, beam_m: float | None = None
+) -> dict[str, Any]:
+    """``{"vessel", "status"}``: the scenario fields of an AIS target."""
+
 def coastal_scenario(name: str) -> dict[str, Any]:
     """The coastal preset ``name`` as a scenario dict."""
 
@@ -170,7 +184,7 @@ def reversals(signal: npt.NDArray[np.float64], h: float) -> list[tuple[int, floa
 # -- rule values (python/src/rules.rs) -------------------------------------------------------------
 
 def rule_values() -> dict[str, Any]:
-    """``{"rules", "r_col_m", "imazu_cases", "situations"}``: the rule score names, the default R_col [m],
+    """``{"rules", "r_col_m", "r_min_m", "imazu_cases", "situations"}``: the rule score names, the default R_col [m],
     the number of Imazu cases, and per situation label ``(own ship gives way, own ship stands on)``."""
 
 # -- the Gymnasium core (python/src/gym.rs) ------------------------------------------------------

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from .episode import Episode
-from .rules import R_COL_M, RULES
+from .rules import R_COL_M, R_MIN_M, RULES
 
 __all__ = ["episode_metrics", "validation_row", "inside_rcol_rate", "bottleneck", "score_losses", "RULES", "R_COL_M",
            "ROUTE_RETURN_S"]
@@ -144,6 +144,24 @@ def score_losses(rows: list[dict[str, Any]], keys: Sequence[str] = ("suite", "me
     return out
 
 
+def rule18_give_way(report: Mapping[str, Any] | None) -> tuple[int, int]:
+    """``(required, kept_clear)``: the pairs of a COLREGs report where Rule 18 made the own ship give
+    way (``responsibility`` ``R18(a)`` or ``R18(d)``), and those of them where it manoeuvred
+    (a ``t_maneuver_s``) and passed at ``R_min`` or more (the pair's ``R_min``: the default scaled by
+    its ``range_scale``)."""
+    if report is None:
+        return (0, 0)
+    required = kept = 0
+    for p in report.get("pairs", []):
+        if p.get("role") != "give-way" or p.get("responsibility") not in ("R18(a)", "R18(d)"):
+            continue
+        required += 1
+        r_min = R_MIN_M * float(p.get("range_scale", 1.0))
+        if p.get("t_maneuver_s") is not None and float(p["r_cpa_m"]) >= r_min:
+            kept += 1
+    return (required, kept)
+
+
 def episode_metrics(ep: Episode) -> dict[str, Any]:
     """Outcome and quality figures of one episode.
 
@@ -159,6 +177,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
       (``Episode.effort_s``, from the core).
     * ``wiggles``: heading reversals (from the COLREGs report when present).
     * ``overall`` and ``S8`` ... ``S17``: the episode's COLREGs scores (min over pairs), when reported.
+    * ``rule18_required``, ``rule18_kept_clear``: :func:`rule18_give_way` of the report.
     * ``bottleneck``, ``bottleneck_kind``, ``conflict``, ``bottleneck_r_maneuver_m``,
       ``bottleneck_r_cpa_m``: what set ``overall`` (:func:`bottleneck`).
     """
@@ -193,6 +212,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         m["wiggles"] = -1
         for r in RULES:
             m[r] = math.nan
+    m["rule18_required"], m["rule18_kept_clear"] = rule18_give_way(rep)
     b = bottleneck(rep)
     m["bottleneck"] = b["bottleneck"]
     m["bottleneck_kind"] = b["kind"]

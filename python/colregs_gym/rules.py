@@ -2,6 +2,8 @@
 
 * ``RULES``: the rule scores of a COLREGs report, in report order (``S8``, ``S13`` ... ``S17``);
 * ``R_COL_M``: the default collision range R_col [m] (``colregs-scoring.md`` §2);
+* ``R_MIN_M``: the default minimum acceptable passing distance R_min [m] (§2; a pair's report
+  carries ``range_scale`` when its hulls scale it);
 * ``IMAZU_CASES``: the number of Imazu problems;
 * ``SITUATIONS``: every situation label (``HO``, ``OT-GW``, ...) with the own ship's role in it,
   ``"give-way (both)"`` (head-on), ``"give-way"``, ``"stand-on"`` or ``"none"``.
@@ -11,12 +13,13 @@ from __future__ import annotations
 
 from . import _core
 
-__all__ = ["RULES", "R_COL_M", "IMAZU_CASES", "SITUATIONS"]
+__all__ = ["RULES", "R_COL_M", "R_MIN_M", "IMAZU_CASES", "SITUATIONS"]
 
 _values = _core.rule_values()
 
 RULES: tuple[str, ...] = tuple(_values["rules"])
 R_COL_M: float = float(_values["r_col_m"])
+R_MIN_M: float = float(_values["r_min_m"])
 IMAZU_CASES: int = int(_values["imazu_cases"])
 
 

@@ -39,14 +39,24 @@ __all__ = [
     "SUITES",
     "COASTAL_RANDOM",
     "COASTAL_RANDOM_CONFIG",
+    "MIXED_RANDOM",
+    "MIXED_RANDOM_CONFIG",
     "suite",
     "suite_member",
+    "vessel_names",
+    "vessel_model",
+    "nav_statuses",
+    "vessel_from_ais",
 ]
 
 #: The built-in suites: ``thesis`` (the five Chapter 6 situations), ``imazu`` (every Imazu case),
 #: ``random`` (seeded random encounters) and ``coastal`` (the coastal presets and random encounters
 #: among islands).
-SUITES = ("thesis", "imazu", "random", "coastal")
+SUITES = ("thesis", "imazu", "random", "coastal", "mixed")
+#: The mixed suite: how many random encounters, and the generator's settings for them (the traffic
+#: mix's defaults: docs/scenarios.md, "Traffic mix").
+MIXED_RANDOM = 50
+MIXED_RANDOM_CONFIG: dict[str, Any] = {"traffic": {}}
 #: The coastal suite's random encounters: how many, and the generator's settings for them.
 COASTAL_RANDOM = 20
 COASTAL_RANDOM_CONFIG: dict[str, Any] = {"islands": 3}
@@ -205,6 +215,33 @@ def load_folder(spec: str | os.PathLike) -> list[Scenario] | None:
     return out
 
 
+def vessel_names() -> list[str]:
+    """The built-in vessel models a scenario's ``vessel`` may name: ``viknes830`` (the default),
+    ``otter``, ``kvlcc2`` (docs/scenarios.md, "Vessels")."""
+    return list(_core.vessel_names())
+
+
+def vessel_model(name: str) -> dict[str, Any]:
+    """``{"params", "controller"}`` of the built-in model ``name``: its hull parameters (the custom
+    ``vessel`` object's fields) and its tuned controller gains."""
+    return dict(_core.vessel_model(name))
+
+
+def nav_statuses() -> list[str]:
+    """The navigational statuses a target's ``status`` may have, ``power_driven`` (the default) first."""
+    return list(_core.nav_statuses())
+
+
+def vessel_from_ais(
+    ship_type: int, nav_status: int, length_m: float | None = None, beam_m: float | None = None
+) -> dict[str, Any]:
+    """The scenario fields ``{"vessel", "status"}`` of an AIS target: ITU-R M.1371 message 5 type of
+    ship and cargo ``ship_type`` (0-99), message 1-3 navigational status ``nav_status`` (0-15, 15 =
+    undefined: the ship type decides) and the reported length and beam [m] (None or 0: not
+    available). The mapping is in docs/scenarios.md ("AIS codes")."""
+    return dict(_core.vessel_from_ais(ship_type, nav_status, length_m, beam_m))
+
+
 def thesis_names() -> list[str]:
     """The thesis presets: head_on, overtaking, crossing_left, crossing_right, combined."""
     return list(_core.thesis_names())
@@ -302,7 +339,9 @@ def suite(name: str, n_random: int = 100, seed: int = 0, random_config: dict | N
     The random suite is ``n_random`` encounters from ``seed`` with ``random_config`` over the
     generator's defaults (:func:`random_defaults`); the coastal suite is the coastal presets
     (:func:`coastal_names`) and ``COASTAL_RANDOM`` random encounters from ``seed`` with
-    ``COASTAL_RANDOM_CONFIG`` (three islands each), named ``islands/SEED``."""
+    ``COASTAL_RANDOM_CONFIG`` (three islands each), named ``islands/SEED``; the mixed suite is
+    ``MIXED_RANDOM`` random encounters from ``seed`` with a traffic mix (``MIXED_RANDOM_CONFIG``:
+    models, sizes and navigational statuses), named ``mixed/SEED``."""
     if name == "thesis":
         return [thesis(n) for n in thesis_names()]
     if name == "imazu":
@@ -315,6 +354,10 @@ def suite(name: str, n_random: int = 100, seed: int = 0, random_config: dict | N
         presets = [coastal(n) for n in coastal_names()]
         return presets + [
             random(seed + i, **COASTAL_RANDOM_CONFIG).replace(name=f"islands/{seed + i}") for i in range(COASTAL_RANDOM)
+        ]
+    if name == "mixed":
+        return [
+            random(seed + i, **MIXED_RANDOM_CONFIG).replace(name=f"mixed/{seed + i}") for i in range(MIXED_RANDOM)
         ]
     own = load_folder(name)
     if own is not None:

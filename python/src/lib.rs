@@ -12,6 +12,7 @@ mod gym;
 mod multi;
 mod rules;
 mod sim;
+mod vessels;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -22,5 +23,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     gym::register(m)?;
     multi::register(m)?;
     rules::register(m)?;
+    vessels::register(m)?;
     Ok(())
 }

@@ -3,8 +3,9 @@
 //! Layout: the [`OWN_FEATURES`]; then `max_targets` slots of [`TARGET_FEATURES`], filled with the
 //! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
-//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`). Every value is clipped
-//! into its bounds and is never NaN.
+//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then, per target slot
+//! in the same order, the [`VESSEL_FEATURES`] (optional, `vessels`: the target's navigational status
+//! and hull length). Every value is clipped into its bounds and is never NaN.
 //!
 //! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
 //! clockwise from the bow; its value is the distance from the own ship's reference point to the
@@ -43,6 +44,9 @@ pub struct ObsConfig {
     pub sector_range_m: f64,
     /// Append the [`DISTURBANCE_FEATURES`] (current and wind in the body frame). Default false.
     pub disturbances: bool,
+    /// Append the [`VESSEL_FEATURES`] of every target slot (its status and hull length). Default
+    /// false.
+    pub vessels: bool,
 }
 
 impl Default for ObsConfig {
@@ -55,6 +59,7 @@ impl Default for ObsConfig {
             sectors: 0,
             sector_range_m: 500.0,
             disturbances: false,
+            vessels: false,
         }
     }
 }
@@ -90,6 +95,11 @@ impl ObsConfig {
             + self.sectors
             + if self.disturbances {
                 DISTURBANCE_DIM
+            } else {
+                0
+            }
+            + if self.vessels {
+                self.max_targets * VESSEL_DIM
             } else {
                 0
             }
@@ -318,6 +328,33 @@ pub const DISTURBANCE_FEATURES: [Feature; DISTURBANCE_DIM] = [
     ),
 ];
 
+/// Number of [`VESSEL_FEATURES`] per target slot.
+pub const VESSEL_DIM: usize = 3;
+/// Hull length scale of the `length` feature `[m]` (the KVLCC2's 320 m reads 0.8).
+pub const LENGTH_SCALE_M: f64 = 400.0;
+
+/// Per target slot, with `vessels` (0 in an empty slot).
+pub const VESSEL_FEATURES: [Feature; VESSEL_DIM] = [
+    feat(
+        "privileged",
+        "1 when the target's status makes the own ship keep out of her way under Rule 18 (sailing, fishing, restricted, not under command, constrained by draught), else 0",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "status",
+        "navigational status code / 5: power_driven 0, sailing 1, fishing 2, restricted 3, not_under_command 4, constrained_by_draught 5",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "length",
+        "target hull length / 400 m",
+        0.0,
+        1.0,
+    ),
+];
+
 /// Position of `s` in the one-hot block (the order of `Situation::ALL`).
 fn one_hot_index(s: Situation) -> usize {
     match s {
@@ -348,6 +385,15 @@ pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
                 .iter()
                 .map(|f| (f.name.to_string(), *f)),
         );
+    }
+    if cfg.vessels {
+        for k in 0..cfg.max_targets {
+            v.extend(
+                VESSEL_FEATURES
+                    .iter()
+                    .map(|f| (format!("target{k}.{}", f.name), *f)),
+            );
+        }
     }
     v
 }
@@ -493,10 +539,30 @@ pub fn write(
         let sec = &mut out[sectors_at..sectors_at + cfg.sectors];
         write_sectors(sec, view, inp.sector_edges, cfg.sector_range_m);
     }
+    let vessels_at = sectors_at + cfg.sectors + if cfg.disturbances { DISTURBANCE_DIM } else { 0 };
+    if cfg.vessels {
+        for k in 0..cfg.max_targets {
+            let at = vessels_at + k * VESSEL_DIM;
+            let slot = &mut out[at..at + VESSEL_DIM];
+            let Some(&i) = order.get(k) else {
+                slot.fill(0.0);
+                continue;
+            };
+            let (status, length, _) = view.others.vessel(i, &view.config.vessel);
+            let vals = [
+                if status.is_power_driven() { 0.0 } else { 1.0 },
+                f64::from(status.code()) / 5.0,
+                length / LENGTH_SCALE_M,
+            ];
+            for ((o, v), f) in slot.iter_mut().zip(vals).zip(VESSEL_FEATURES.iter()) {
+                put(o, v, f);
+            }
+        }
+    }
     if cfg.disturbances {
         let c = ned_to_body(s.psi, view.sea.current()) / CURRENT_SCALE_MPS;
         let w = ned_to_body(s.psi, view.sea.wind()) / WIND_SCALE_MPS;
-        let dist = &mut out[sectors_at + cfg.sectors..];
+        let dist = &mut out[sectors_at + cfg.sectors..vessels_at];
         for ((o, v), f) in dist
             .iter_mut()
             .zip([c.x, c.y, w.x, w.y])
@@ -553,8 +619,10 @@ fn write_sectors(out: &mut [f32], view: &ShipView, edges: &[Vec2], range: f64) {
     let v = &view.config.vessel;
     let width = TAU / n as f64;
     // Ships that have left the sea are not seen.
-    for t in view.others.iter().flatten() {
-        let b = HullBox::new(t.position(), t.psi, v.length, v.beam);
+    for (i, t) in view.others.iter().enumerate() {
+        let Some(t) = t else { continue };
+        let (_, length, beam) = view.others.vessel(i, v);
+        let b = HullBox::new(t.position(), t.psi, length, beam);
         if (b.centre - own).norm() - b.bounding_radius() > range {
             continue;
         }

@@ -184,6 +184,8 @@ def summarise(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         s["time_to_goal_mean_s"] = _nanmean(r["time_to_goal_s"] for r in rs)
         s["wiggles_mean"] = _nanmean(float(r["wiggles"]) for r in rs if r["wiggles"] >= 0)
         s["effort_mean"] = _nanmean(r["effort"] for r in rs)
+        s["rule18_required"] = int(sum(r.get("rule18_required", 0) for r in rs))
+        s["rule18_kept_clear"] = int(sum(r.get("rule18_kept_clear", 0) for r in rs))
         out.append(s)
     return out
 
@@ -249,6 +251,13 @@ def format_markdown(summary: list[dict[str, Any]], suite: str) -> str:
     head = [h for _, _, h in _COLUMNS]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(r) + " |" for r in _cells(summary, suite)]
+    rule18 = [s for s in summary if s["suite"] == suite and s.get("rule18_required", 0) > 0]
+    if rule18:
+        lines += [""] + [
+            f"Rule 18 ({s['method']}): gave way to {s['rule18_kept_clear']} of the {s['rule18_required']} "
+            "vessels it had to keep out of the way of (a manoeuvre, and passed at R_min or more)."
+            for s in rule18
+        ]
     return "\n".join(lines)
 
 
