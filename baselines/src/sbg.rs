@@ -601,6 +601,14 @@ impl SetBasedGuidance {
                 }
                 sit => sit,
             };
+            // Rule 18: a crossing from port that the target's status makes give-way is passed as
+            // a give-way ship passes a vessel in no sector (to starboard), not stood on for.
+            let role = colregs_env::status::responsibility(sit, o.status).0;
+            let sit = if role == colregs_env::status::Role::GiveWay && sit.own_stands_on() {
+                Situation::None
+            } else {
+                sit
+            };
             let rank = match sit {
                 Situation::HeadOn | Situation::CrossingGiveWay => 0,
                 Situation::OvertakingGiveWay => 1,
@@ -1134,6 +1142,7 @@ mod tests {
             speed,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         }
     }
 
@@ -1401,6 +1410,7 @@ mod tests {
             speed: 0.0,
             length: 8.5,
             beam: 2.9,
+            status: Default::default(),
         };
         let mut p = SetBasedGuidance::new(SbgParams::improved()).unwrap();
         let others = [obs(1, 1000.0), obs(129, -1000.0)];

@@ -94,6 +94,7 @@ use colregs_env::frame::{cross, ned_to_body, unit, wrap_pi, Vec2};
 use colregs_env::guidance::Los;
 use colregs_env::pilot::{Observed, Pilot, PilotInput};
 use colregs_env::scoring::{EncounterTracker, ScoringConfig};
+use colregs_env::status::Role;
 use colregs_env::vessel::{step as integrate, Integrator, VesselState};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -591,6 +592,8 @@ pub struct Sbmpc {
     /// role then.
     in_hazard: Vec<bool>,
     roles: Vec<Option<Situation>>,
+    /// The own ship's frozen role per target (Rules 13-18, the tracker's).
+    duties: Vec<Option<Role>>,
     next_decision: f64,
     last_t: f64,
     held: Behaviour,
@@ -639,6 +642,7 @@ impl Sbmpc {
             feed: Vec::new(),
             in_hazard: Vec::new(),
             roles: Vec::new(),
+            duties: Vec::new(),
             next_decision: f64::NEG_INFINITY,
             last_t: f64::NEG_INFINITY,
             held: Behaviour::default(),
@@ -671,7 +675,11 @@ impl Sbmpc {
                 None => {
                     self.pair_ids.push(Some(o.id));
                     self.stand_on.push(StandOn::default());
-                    self.tracker.add_target()
+                    // Rule 18 and the ranges by hull length: the target's status and length.
+                    let k = self.tracker.add_target();
+                    self.tracker
+                        .set_vessel(k, input.vessel.length, o.status, o.length);
+                    k
                 }
             };
             self.pair_of.push(k);
@@ -691,6 +699,8 @@ impl Sbmpc {
         self.in_hazard.resize(n, false);
         self.roles.clear();
         self.roles.resize(n, None);
+        self.duties.clear();
+        self.duties.resize(n, None);
         let own = input.state.as_array();
         self.tracker
             .observe_present(input.t, &own, self.feed.iter().copied());
@@ -702,9 +712,11 @@ impl Sbmpc {
             let k = self.pair_of[i];
             let role = self.tracker.pairs()[k].role();
             self.roles[i] = role;
+            let duty = self.tracker.pairs()[k].duty();
+            self.duties[i] = duty;
             let so = &mut self.stand_on[k];
-            match role {
-                Some(s) if p.stand_on && s.own_stands_on() && !so.acting => {
+            match duty {
+                Some(Role::StandOn) if p.stand_on && !so.acting => {
                     // Rule 17(a)(ii): is the give-way vessel evidently not acting?
                     let range = (o.position - p_a).norm();
                     let c = cpa(p_a, v_a, o.position, o.velocity);
@@ -726,7 +738,7 @@ impl Sbmpc {
     /// Whether target `i` is one the own ship is standing on for (left out of the hazard).
     fn standing_on(&self, i: usize) -> bool {
         self.params.stand_on
-            && self.roles[i].is_some_and(|s| s.own_stands_on())
+            && self.duties[i] == Some(Role::StandOn)
             && !self.stand_on[self.pair_of[i]].acting
     }
 
@@ -1207,6 +1219,7 @@ mod tests {
             speed: 5.0,
             length: 8.5,
             beam: 3.0,
+            status: Default::default(),
         };
         let hazard = |closing_only: bool, x: f64| {
             let mut mpc = Sbmpc::new(SbmpcParams {

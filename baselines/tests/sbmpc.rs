@@ -293,6 +293,7 @@ fn setpoints_with_ghost(
                     speed: 0.0,
                     length: 8.5,
                     beam: 3.0,
+                    status: Default::default(),
                 },
             );
         }

@@ -23,6 +23,7 @@
 //!   wired into the world).
 
 pub mod agent;
+pub mod ais_types;
 pub mod batch;
 pub mod coastal;
 pub mod collision;
@@ -34,6 +35,7 @@ pub mod error;
 pub mod frame;
 pub mod guidance;
 pub mod gym;
+pub mod models;
 pub mod multi;
 pub mod obstacle;
 pub mod pilot;
@@ -44,6 +46,7 @@ pub mod scenario;
 pub mod scoring;
 pub mod sensing;
 pub mod sim;
+pub mod status;
 pub mod track;
 pub mod vessel;
 pub mod world;

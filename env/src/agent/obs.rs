@@ -4,15 +4,18 @@
 //! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
 //! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then, per target slot,
-//! the [`TRACK_FEATURES`] (optional, `track_quality`). Every value is clipped into its bounds and is
-//! never NaN.
+//! the [`TRACK_FEATURES`] (optional, `track_quality`); then, per target slot in the same order, the
+//! [`VESSEL_FEATURES`] (optional, `vessels`: the target's navigational status and hull length).
+//! Every value is clipped into its bounds and is never NaN.
 //!
 //! **Sensing.** When the ship senses ([`ShipView::sensing`]: a scenario's or env config's
 //! `sensors` other than `"perfect"`), the target slots hold its confirmed tracks, not the ships
 //! themselves ([`super::sensed`]): a ship without a confirmed track is absent, and a track's
 //! features are the estimate's. The engaged flag, frozen role and course change are the scorer's
 //! for the ship the track follows; `route_due` is the reward's; the range-finder sectors are a
-//! sensor of their own and stay exact. Under perfect sensing the slots read the truth, as always.
+//! sensor of their own and stay exact; the vessel features are those of the ship the track follows
+//! (as AIS static data tells them), 0 for a track that follows none. Under perfect sensing the
+//! slots read the truth, as always.
 //!
 //! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
 //! clockwise from the bow; its value is the distance from the own ship's reference point to the
@@ -55,6 +58,9 @@ pub struct ObsConfig {
     /// Append the [`TRACK_FEATURES`] of every target slot (time since the track's last update and
     /// its position uncertainty; 0 under perfect sensing). Default false.
     pub track_quality: bool,
+    /// Append the [`VESSEL_FEATURES`] of every target slot (its status and hull length). Default
+    /// false.
+    pub vessels: bool,
 }
 
 impl Default for ObsConfig {
@@ -68,6 +74,7 @@ impl Default for ObsConfig {
             sector_range_m: 500.0,
             disturbances: false,
             track_quality: false,
+            vessels: false,
         }
     }
 }
@@ -108,6 +115,11 @@ impl ObsConfig {
             }
             + if self.track_quality {
                 self.max_targets * TRACK_DIM
+            } else {
+                0
+            }
+            + if self.vessels {
+                self.max_targets * VESSEL_DIM
             } else {
                 0
             }
@@ -364,6 +376,33 @@ pub const TRACK_FEATURES: [Feature; TRACK_DIM] = [
     ),
 ];
 
+/// Number of [`VESSEL_FEATURES`] per target slot.
+pub const VESSEL_DIM: usize = 3;
+/// Hull length scale of the `length` feature `[m]` (the KVLCC2's 320 m reads 0.8).
+pub const LENGTH_SCALE_M: f64 = 400.0;
+
+/// Per target slot, with `vessels` (0 in an empty slot).
+pub const VESSEL_FEATURES: [Feature; VESSEL_DIM] = [
+    feat(
+        "privileged",
+        "1 when the target's status makes the own ship keep out of her way under Rule 18 (sailing, fishing, restricted, not under command, constrained by draught), else 0",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "status",
+        "navigational status code / 5: power_driven 0, sailing 1, fishing 2, restricted 3, not_under_command 4, constrained_by_draught 5",
+        0.0,
+        1.0,
+    ),
+    feat(
+        "length",
+        "target hull length / 400 m",
+        0.0,
+        1.0,
+    ),
+];
+
 /// Position of `s` in the one-hot block (the order of `Situation::ALL`).
 fn one_hot_index(s: Situation) -> usize {
     match s {
@@ -399,6 +438,15 @@ pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
         for k in 0..cfg.max_targets {
             v.extend(
                 TRACK_FEATURES
+                    .iter()
+                    .map(|f| (format!("target{k}.{}", f.name), *f)),
+            );
+        }
+    }
+    if cfg.vessels {
+        for k in 0..cfg.max_targets {
+            v.extend(
+                VESSEL_FEATURES
                     .iter()
                     .map(|f| (format!("target{k}.{}", f.name), *f)),
             );
@@ -580,6 +628,34 @@ pub fn write(
                 put(o, v, f);
             }
         }
+        at += cfg.max_targets * TRACK_DIM;
+    }
+    if cfg.vessels {
+        for k in 0..cfg.max_targets {
+            let slot = &mut out[at + k * VESSEL_DIM..at + (k + 1) * VESSEL_DIM];
+            // The ship the slot shows: the assessment's own under perfect sensing, else the one
+            // its track follows (none: unknown, zeros).
+            let ship = order.get(k).and_then(|&i| {
+                if quality.is_empty() {
+                    Some(i)
+                } else {
+                    quality.get(i).and_then(|q| q.ship)
+                }
+            });
+            let Some(i) = ship else {
+                slot.fill(0.0);
+                continue;
+            };
+            let (status, length, _) = view.others.vessel(i, &view.config.vessel);
+            let vals = [
+                if status.is_power_driven() { 0.0 } else { 1.0 },
+                f64::from(status.code()) / 5.0,
+                length / LENGTH_SCALE_M,
+            ];
+            for ((o, v), f) in slot.iter_mut().zip(vals).zip(VESSEL_FEATURES.iter()) {
+                put(o, v, f);
+            }
+        }
     }
 }
 
@@ -629,8 +705,10 @@ fn write_sectors(out: &mut [f32], view: &ShipView, edges: &[Vec2], range: f64) {
     let v = &view.config.vessel;
     let width = TAU / n as f64;
     // Ships that have left the sea are not seen.
-    for t in view.others.iter().flatten() {
-        let b = HullBox::new(t.position(), t.psi, v.length, v.beam);
+    for (i, t) in view.others.iter().enumerate() {
+        let Some(t) = t else { continue };
+        let (_, length, beam) = view.others.vessel(i, v);
+        let b = HullBox::new(t.position(), t.psi, length, beam);
         if (b.centre - own).norm() - b.bounding_radius() > range {
             continue;
         }

@@ -25,6 +25,9 @@ pub struct TrackQuality {
     pub since_update_s: f64,
     /// Its position uncertainty `√(P₁₁ + P₂₂)` `[m]` (0 for a ship seen as it is).
     pub position_std_m: f64,
+    /// The index among the view's other ships of the ship the track follows
+    /// (`Track::attributed`), if any.
+    pub ship: Option<usize>,
 }
 
 /// Fills `out` and `quality` with one entry per confirmed track of `sensing` (in its order), seen
@@ -55,10 +58,8 @@ pub fn assess_tracks(
         a.rel_vel_body = ned_to_body(s.psi, seen.velocity - own_v);
         a.cpa = c;
         a.risk = collision_risk(range, &c, risk);
-        let memory = track
-            .attributed()
-            .and_then(|id| view.others.index_of(id))
-            .and_then(|i| truth.get(i));
+        let ship = track.attributed().and_then(|id| view.others.index_of(id));
+        let memory = ship.and_then(|i| truth.get(i));
         match memory.and_then(|m| m.role.map(|r| (r, m.course_change))) {
             Some((role, change)) => {
                 a.role = Some(role);
@@ -81,6 +82,7 @@ pub fn assess_tracks(
         quality.push(TrackQuality {
             since_update_s: track.since_update(),
             position_std_m: track.position_std(),
+            ship,
         });
     }
 }

@@ -164,6 +164,7 @@ impl Track {
             speed,
             length,
             beam,
+            status: Default::default(),
         }
     }
 
