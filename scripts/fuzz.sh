@@ -40,7 +40,9 @@ for t in "${targets[@]}"; do
         exit 1
     fi
     stat() { awk -v k="$1" '$1 == k {print $2}' "$log"; }
-    cov=$(awk '$2 == "DONE" {for (i = 3; i < NF; i++) if ($i == "cov:") print $(i + 1)}' "$log")
+    done_field() { awk -v k="$1" '$2 == "DONE" {for (i = 3; i < NF; i++) if ($i == k) print $(i + 1)}' "$log"; }
+    cov=$(done_field cov:)
+    ft=$(done_field ft:)
     echo "fuzz: $t: $(stat stat::number_of_executed_units:) runs in ${secs} s ($(stat stat::average_exec_per_sec:) execs/s)," \
-         "coverage ${cov:-?} edges, corpus $(find "corpus-run/$t" -type f | wc -l) inputs, no failure"
+         "coverage ${cov:-?} edges, ${ft:-?} features, corpus $(find "corpus-run/$t" -type f | wc -l) inputs, no failure"
 done

@@ -377,6 +377,7 @@ impl<E: BatchMember> Batch<E> {
                         &mut self.acting[rm],
                     ),
                 )
+                .map_err(|err| err.within(&format!("{} {w}", E::NAME)))
             })
         } else {
             (
@@ -394,8 +395,11 @@ impl<E: BatchMember> Batch<E> {
                 self.acting.par_chunks_mut(m),
             )
                 .into_par_iter()
+                .enumerate()
                 .with_min_len(E::MIN_PER_TASK)
-                .try_for_each(|row| step_member(mode, row))
+                .try_for_each(|(w, row)| {
+                    step_member(mode, row).map_err(|err| err.within(&format!("{} {w}", E::NAME)))
+                })
         };
         self.refresh_masks();
         result

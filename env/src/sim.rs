@@ -179,8 +179,9 @@ impl Default for RecordConfig {
 /// [`Episode`].
 ///
 /// Each [`Runner::step`]: 1. applies the own set-point for one simulation step (`World::step`: the
-/// targets act, every vessel is integrated, LOS bookkeeping, contact); 2. adds the step's control
-/// effort; 3. records the new sample (when due).
+/// targets act, every vessel is integrated, LOS bookkeeping, contact); 2. checks that every state
+/// is finite ([`World::check_finite`]: an error otherwise, and the step is not recorded); 3. adds
+/// the step's control effort; 4. records the new sample (when due).
 #[derive(Clone)]
 pub struct Runner {
     world: World,
@@ -273,13 +274,18 @@ impl Runner {
     }
 
     /// One simulation step with the own ship steered to `sp` (the pipeline in the type's doc).
-    pub fn step(&mut self, sp: SetPoint) {
+    /// A state that is not finite after it is an error naming the ship ([`World::check_finite`]);
+    /// the record then ends at the last finite sample and the world cannot go on (its caller ends
+    /// the episode).
+    pub fn step(&mut self, sp: SetPoint) -> Result<()> {
         // 1. The world.
         self.world.step(sp);
+        // 2. A diverged integration.
+        self.world.check_finite()?;
         let w = &self.world;
-        // 2. Effort.
+        // 3. Effort.
         self.ep.effort_s += effort_rate(&w.own.tau, &w.config.vessel.actuator) * w.config.dt;
-        // 3. Record: close the previous row with what was applied, then the new sample.
+        // 4. Record: close the previous row with what was applied, then the new sample.
         if self.row_open {
             self.ep
                 .setpoint
@@ -297,6 +303,7 @@ impl Runner {
         {
             self.push_sample();
         }
+        Ok(())
     }
 
     /// Closes the record: the final row's set-point and force (see [`Episode`]), the contact and
@@ -378,8 +385,7 @@ pub fn simulate_observed(
         w.fill_target_observations(&mut obs);
         let sp = pilot.decide(&w.own_input(&obs));
         observe(w, &*pilot);
-        run.step(sp);
-        run.world().check_finite()?;
+        run.step(sp)?;
     }
     observe(run.world(), &*pilot);
     Ok(run.into_episode())

@@ -373,35 +373,20 @@ impl World {
         Ok(w)
     }
 
-    /// Whether the own ship has reached its last waypoint.
     /// An error naming the first ship whose state is not finite (the integration diverged: a step
     /// `dt` too long for the vessel's dynamics, or extreme parameters), with the time and the state.
     /// Every runner checks it after each step, so a diverged world is an error, never a record of
     /// NaN or an observation that hides them.
     pub fn check_finite(&self) -> Result<()> {
-        let ships = std::iter::once(("own ship".to_string(), &self.own.state)).chain(
-            self.targets
-                .iter()
-                .enumerate()
-                .map(|(i, t)| (format!("targets[{i}]"), &t.ship.state)),
-        );
-        for (name, state) in ships {
-            let x = state.as_array();
-            if x.iter().any(|v| !v.is_finite()) {
-                return Err(EnvError::invalid(
-                    format!("state of the {name}"),
-                    format!("{x:?} at t = {} s (step {})", self.t, self.step_count),
-                    format!(
-                        "finite values [x, y, psi, u, v, r]: the integration diverged; a shorter dt_s \
-                         (now {} s) or milder vessel parameters keep it stable",
-                        self.config.dt
-                    ),
-                ));
-            }
+        let (t, step, dt) = (self.t, self.step_count, self.config.dt);
+        check_state_finite(&self.own.state, || "own ship".into(), t, step, dt)?;
+        for (i, tg) in self.targets.iter().enumerate() {
+            check_state_finite(&tg.ship.state, || format!("targets[{i}]"), t, step, dt)?;
         }
         Ok(())
     }
 
+    /// Whether the own ship has reached its last waypoint.
     pub fn goal_reached(&self) -> bool {
         self.own_guide.los.finished
     }
@@ -654,6 +639,29 @@ impl World {
             }
         }
     }
+}
+
+/// An error naming the ship (`name()`, built only on an error) when its `state` is not finite (see
+/// [`World::check_finite`]), with the time `t` `[s]`, the step and the step length `dt` `[s]`.
+pub(crate) fn check_state_finite(
+    state: &VesselState,
+    name: impl FnOnce() -> String,
+    t: f64,
+    step: usize,
+    dt: f64,
+) -> Result<()> {
+    let x = state.as_array();
+    if x.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Err(EnvError::invalid(
+        format!("state of the {}", name()),
+        format!("{x:?} at t = {t} s (step {step})"),
+        format!(
+            "finite values [x, y, psi, u, v, r]: the integration diverged; a shorter dt_s \
+             (now {dt} s) or milder vessel parameters keep it stable"
+        ),
+    ))
 }
 
 pub(crate) fn sanitize(sp: SetPoint, u: f64, psi: f64) -> SetPoint {

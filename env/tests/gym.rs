@@ -246,6 +246,117 @@ fn observations_stay_in_bounds_on_every_source() {
     }
 }
 
+/// The fuzz finding of 2026-12-24 (fuzz/regressions/scenario_json): coastal:harbour with `dt_s` 5.1
+/// s, at which RK4 with the Viknes 830's yaw dynamics diverges within a few steps.
+fn diverging() -> EnvConfig {
+    let text = include_str!("../../fuzz/regressions/scenario_json/rk4-dt-5.1-diverges.json");
+    let scenario = Scenario::from_json(text).unwrap();
+    with_source(SourceConfig::Fixed(FixedSource { scenario }))
+}
+
+/// Asserts that `e` is the error naming the own ship's diverged state and the step length.
+fn assert_diverged(e: &colregs_env::EnvError, field: &str) {
+    match e {
+        colregs_env::EnvError::InvalidValue {
+            field: f,
+            value,
+            allowed,
+        } => {
+            assert_eq!(f, field);
+            assert!(value.contains("NaN") || value.contains("inf"), "{value}");
+            assert!(
+                allowed.contains("dt_s") && allowed.contains("5.1"),
+                "{allowed}"
+            );
+        }
+        other => panic!("expected the diverged state, got {other:?}"),
+    }
+}
+
+/// A state that stops being finite upstream of the observation (here the integration diverging
+/// under an extreme config) is an error naming the ship, raised before a reward or observation is
+/// made of it: the bounds check above sees every observation up to it, the buffer keeps the last
+/// one, the episode has ended (its record finite), and a reset starts afresh bit for bit.
+#[test]
+fn a_diverging_state_is_an_error_before_the_observation() {
+    let c = diverging();
+    let mut env = GymEnv::new(c.clone()).unwrap();
+    let (lo, hi) = (env.obs_low(), env.obs_high());
+    let mut o = vec![0.0f32; env.obs_dim()];
+    env.reset(Some(7), None, &mut o).unwrap();
+    let mut steps = 0;
+    let in_bounds = |o: &[f32]| {
+        for (i, x) in o.iter().enumerate() {
+            assert!(
+                x.is_finite() && *x >= lo[i] && *x <= hi[i],
+                "obs[{i}] = {x}"
+            );
+        }
+    };
+    in_bounds(&o);
+    let err = loop {
+        let before = bits(&o);
+        match env.step(&[0.0, 0.0], &mut o) {
+            Ok(r) => {
+                in_bounds(&o);
+                assert!(r.reward.is_finite());
+                assert!(!(r.terminated || r.truncated), "ended before diverging");
+            }
+            Err(e) => {
+                assert_eq!(bits(&o), before, "the failed step wrote the observation");
+                break e;
+            }
+        }
+        steps += 1;
+        assert!(steps < 20, "did not diverge");
+    };
+    assert_diverged(&err, "state of the own ship");
+    assert_eq!(env.status(), Status::Done);
+    let again = env.step(&[0.0, 0.0], &mut o).unwrap_err().to_string();
+    assert!(again.contains("call reset"), "{again}");
+    let record = env.history();
+    assert!(record.own.iter().flatten().all(|v| v.is_finite()));
+    assert!(record
+        .targets
+        .iter()
+        .flatten()
+        .flatten()
+        .all(|v| v.is_finite()));
+    // The env is not corrupted: a reset gives what a fresh env's gives.
+    let mut fresh = GymEnv::new(c.clone()).unwrap();
+    let mut o2 = vec![0.0f32; fresh.obs_dim()];
+    fresh.reset(Some(7), None, &mut o2).unwrap();
+    env.reset(Some(7), None, &mut o).unwrap();
+    assert_eq!(bits(&o), bits(&o2));
+    assert_eq!(env.status(), Status::Running);
+    // (The scenario diverges again, at the same step and state as in the fresh env.)
+    let (r1, r2) = (
+        env.step(&[0.3, 0.0], &mut o).map(|r| r.reward.to_bits()),
+        fresh.step(&[0.3, 0.0], &mut o2).map(|r| r.reward.to_bits()),
+    );
+    assert_eq!(bits(&o), bits(&o2));
+    assert_eq!(r1, r2);
+    // In a batch the error also names the env.
+    let mut batch = BatchEnv::new(c, 2, Arc::new(CoreFactory), Autoreset::SameStep).unwrap();
+    let mut obs = vec![0.0f32; 2 * batch.obs_dim()];
+    let (mut rew, mut term, mut trunc) = (vec![0.0; 2], vec![false; 2], vec![false; 2]);
+    let mut terms = vec![0.0; 2 * N_TERMS];
+    batch.reset(Some(7), &mut obs).unwrap();
+    let e = loop {
+        let out = BatchBuffers {
+            obs: &mut obs,
+            rewards: &mut rew,
+            terminated: &mut term,
+            truncated: &mut trunc,
+            terms: &mut terms,
+        };
+        if let Err(e) = batch.step(&[0.0; 4], out) {
+            break e;
+        }
+    };
+    assert_diverged(&e, "env 0.state of the own ship");
+}
+
 #[test]
 fn target_slot_and_sectors_match_the_geometry() {
     // One target 100 m dead ahead heading east (broadside on), standing still, a second one

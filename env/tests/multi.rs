@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig};
+use colregs_env::gym::{obs, EnvConfig, FixedSource, GymEnv, SourceConfig};
 use colregs_env::multi::{
     Departure, Driver, Finish, FixedFleetSource, FleetScenario, FleetShip, FleetSource,
     ImazuFleetSource, MultiBatch, MultiConfig, MultiEnv, RandomFleetSource, RingSource,
@@ -232,6 +232,72 @@ fn agents_that_arrive_leave_with_the_goal() {
     // 800 m at 8 m/s is 100 s; LOS finishes inside its acceptance radius, a little earlier.
     let t = steps as f64 * 0.5;
     assert!((85.0..=100.5).contains(&t), "arrived after {t} s");
+}
+
+/// A ship whose state stops being finite (the integration diverging at `dt_s` 5.1 s, as in the fuzz
+/// finding of env/tests/fuzz_regressions.rs) is an error naming it, raised before any reward or
+/// observation is made of it: the buffers keep the last step's, the episode has ended, and a reset
+/// starts afresh as a fresh env does.
+#[test]
+fn a_diverging_ship_is_an_error_before_the_observations() {
+    let mut fleet = parallel();
+    fleet.dt_s = 5.1;
+    // Ship 0 starts 60° off its path, so that its autopilot turns it (on a straight course the
+    // step is stable).
+    fleet.ships[0].heading_deg = 60.0;
+    let c = MultiConfig {
+        source: FleetSource::Fixed(FixedFleetSource { scenario: fleet }),
+        ..MultiConfig::default()
+    };
+    let mut m = env(c.clone());
+    let d = m.obs_dim();
+    let mut b = Bufs::new(2, d);
+    m.reset(Some(0), None, b.b()).unwrap();
+    let (lo, hi) = (obs::low(&c.observation), obs::high(&c.observation));
+    let mut steps = 0;
+    let in_bounds = |o: &[f32]| {
+        for (i, x) in o.iter().enumerate() {
+            let j = i % d;
+            assert!(
+                x.is_finite() && *x >= lo[j] && *x <= hi[j],
+                "obs[{i}] = {x}"
+            );
+        }
+    };
+    in_bounds(&b.obs);
+    let e = loop {
+        let before: Vec<u32> = b.obs.iter().map(|x| x.to_bits()).collect();
+        match m.step(&[0.0; 4], b.b()) {
+            Ok(()) => {
+                in_bounds(&b.obs);
+                assert!(b.rewards.iter().all(|r| r.is_finite()));
+                assert!(m.running(), "ended before diverging");
+            }
+            Err(e) => {
+                let after: Vec<u32> = b.obs.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(after, before, "the failed step wrote the observations");
+                break e.to_string();
+            }
+        }
+        steps += 1;
+        assert!(steps < 20, "did not diverge");
+    };
+    assert!(e.contains("state of the ship_0"), "{e}");
+    assert!(e.contains("NaN") || e.contains("inf"), "{e}");
+    assert!(e.contains("dt_s") && e.contains("5.1"), "{e}");
+    assert!(!m.running() && m.active().iter().all(|&a| !a));
+    let again = m.step(&[0.0; 4], b.b()).unwrap_err().to_string();
+    assert!(again.contains("after the episode ended"), "{again}");
+    let mut fresh = env(c.clone());
+    let mut b2 = Bufs::new(2, d);
+    fresh.reset(Some(0), None, b2.b()).unwrap();
+    m.reset(Some(0), None, b.b()).unwrap();
+    assert!(m.running());
+    // (It diverges again, at the same step and state as the fresh env.)
+    let r = m.step(&[0.2; 4], b.b()).map_err(|e| e.to_string());
+    assert_eq!(r, fresh.step(&[0.2; 4], b2.b()).map_err(|e| e.to_string()));
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&b.obs), bits(&b2.obs));
 }
 
 #[test]

@@ -223,6 +223,10 @@ class GymCore:
     def n_discrete(self) -> int | None:
         """The number of discrete actions, or None for the continuous action space."""
     def obs_names(self) -> list[str]: ...
+    @property
+    def running(self) -> bool:
+        """Whether an episode is under way (reset, and not ended: by its end or by a step that
+        failed because a state stopped being finite)."""
     def obs_low(self) -> npt.NDArray[np.float32]: ...
     def obs_high(self) -> npt.NDArray[np.float32]: ...
     def reset(self, seed: int | None = None, case: int | None = None) -> npt.NDArray[np.float32]:

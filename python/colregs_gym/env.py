@@ -328,7 +328,13 @@ class ColregsEnv(gym.Env):
         if self._needs_reset:
             raise gym.error.ResetNeeded("Cannot call env.step() before calling env.reset() or after the episode ended")
         a = self._as_core_action(action)
-        obs, reward, terminated, truncated, terms, collision, goal, grounding = self._core.step(a)
+        try:
+            obs, reward, terminated, truncated, terms, collision, goal, grounding = self._core.step(a)
+        except ValueError:
+            # A state that stopped being finite (the integration diverged) ends the episode with an
+            # error naming the ship; a bad action leaves it running.
+            self._needs_reset = not self._core.running
+            raise
         info = self._info(
             final=terminated or truncated, terms=terms, collision=collision, goal=goal, grounding=grounding
         )

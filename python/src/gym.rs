@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use colregs_env::gym::{Autoreset, BatchEnv, EnvConfig, GymEnv, SharedFactory};
+use colregs_env::gym::{Autoreset, BatchEnv, EnvConfig, GymEnv, SharedFactory, Status};
 use colregs_env::render::{render_to_vec, Circle, RenderConfig, Scene};
 use colregs_env::reward::{N_TERMS, TERM_NAMES};
 use colregs_env::scoring::score_episode;
@@ -203,6 +203,13 @@ core_class!(PyGymEnv: dims spaces;
 
     fn obs_names(&self) -> Vec<String> {
         self.inner.obs_names()
+    }
+
+    /// Whether an episode is under way (reset, and not ended: by its end or by a step that
+    /// failed because a state stopped being finite).
+    #[getter]
+    fn running(&self) -> bool {
+        self.inner.status() == Status::Running
     }
 
     /// Starts an episode and returns the first observation.

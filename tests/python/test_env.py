@@ -270,6 +270,36 @@ def test_observations_stay_in_the_box_over_long_random_rollouts(env_id, variant)
     assert episodes >= 1
 
 
+#: The fuzz finding of 2026-12-24: coastal:harbour with dt_s 5.1 s, at which the integration diverges.
+DIVERGING = Path(__file__).parents[2] / "fuzz" / "regressions" / "scenario_json" / "rk4-dt-5.1-diverges.json"
+
+
+def test_a_state_that_stops_being_finite_is_an_error_naming_it_not_an_observation():
+    source = {"type": "fixed", "scenario": json.loads(DIVERGING.read_text())}
+    env = gym.make("colregs_gym/Encounter-v2", source=source)
+    first, _ = env.reset(seed=0)
+    obs = first
+    with pytest.raises(cg.InvalidValueError) as e:
+        for _ in range(20):
+            assert env.observation_space.contains(obs), obs  # the check a NaN would fail
+            obs, r, te, tr, _ = env.step(np.zeros(2, np.float32))
+            assert math.isfinite(r) and not (te or tr)
+    message = str(e.value)
+    assert "state of the own ship" in message and ("NaN" in message or "inf" in message), message
+    assert "dt_s" in message and "5.1" in message, message
+    # The episode has ended; a reset starts it afresh.
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(2, np.float32))
+    again, _ = env.reset(seed=0)
+    assert again.tobytes() == first.tobytes()
+    # The vector env names the env too.
+    venv = cg.ColregsVectorEnv(num_envs=2, source=source)
+    venv.reset(seed=0)
+    with pytest.raises(cg.InvalidValueError, match=r"env 0\.state of the own ship"):
+        for _ in range(20):
+            venv.step(np.zeros((2, 2), np.float32))
+
+
 def test_the_reset_info_has_the_step_keys_with_zero_terms():
     obs, info = gym.make("colregs_gym/HeadOn-v2").reset(seed=0)
     assert info["rewards"] == {name: 0.0 for name in _core.reward_term_names()}

@@ -4,7 +4,8 @@
 //! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
 //! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`). Every value is clipped
-//! into its bounds and is never NaN.
+//! into its bounds; a NaN input is not hidden (the envs refuse a non-finite state before they build
+//! an observation, so none reaches it from a finite state).
 //!
 //! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
 //! clockwise from the bow; its value is the distance from the own ship's reference point to the
@@ -367,14 +368,12 @@ pub fn high(cfg: &ObsConfig) -> Vec<f32> {
     features(cfg).into_iter().map(|(_, f)| f.high).collect()
 }
 
-/// Clips `v` into `f`'s bounds (NaN becomes 0, which every feature's bounds contain).
+/// Clips `v` into `f`'s bounds. A NaN stays NaN: it is not hidden as a value inside the bounds, so
+/// the bounds checks of the tests and the fuzz targets see it (the envs refuse a state that is not
+/// finite before the observation is built, so a NaN here is a bug upstream).
 #[inline]
 fn put(out: &mut f32, v: f64, f: &Feature) {
-    *out = if v.is_nan() {
-        0.0
-    } else {
-        v.clamp(f64::from(f.low), f64::from(f.high)) as f32
-    };
+    *out = v.clamp(f64::from(f.low), f64::from(f.high)) as f32;
 }
 
 /// Everything the observation needs beyond the world and the assessments.

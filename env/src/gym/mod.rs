@@ -144,7 +144,8 @@ struct Presets {
 /// 2. for each of `decision_steps` simulation steps, stopping early on contact, goal or the time
 ///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position) and
 ///    `Runner::step`, in which 3. the targets act and every vessel's controller gives τ and is
-///    integrated, then 4. LOS bookkeeping, the contact check and the record;
+///    integrated, then 4. LOS bookkeeping, the contact check, the check that every state is
+///    finite (an error ends the episode: see [`GymEnv::step`]) and the record;
 /// 5. COLREGs assessment: the encounter tracker has seen every simulation step; CPA, risk and the
 ///    roles' penalties from it ([`RewardState::step`]);
 /// 6. reward terms;
@@ -302,7 +303,11 @@ impl GymEnv {
 
     /// Advances one decision step (the pipeline in the type's doc) and writes the observation into
     /// `obs`. A non-finite action, a wrong length, or a step outside a running episode is an error
-    /// and leaves the env untouched.
+    /// and leaves the env untouched. A state that stops being finite (the integration diverged:
+    /// extreme parameters or a `dt_s` too long for them) is an error naming the ship, the time and
+    /// the state ([`World::check_finite`]), raised before any reward or observation is made of
+    /// it: `obs` is left as it was, the episode has ended (its record stops at the last finite
+    /// sample) and `step` is refused until `reset`.
     pub fn step(&mut self, action: &[f64], obs: &mut [f32]) -> Result<StepOutcome> {
         self.check_obs_len(obs)?;
         match self.status {
@@ -338,7 +343,12 @@ impl GymEnv {
         while ran < decision_steps && self.run.outcome().is_none() {
             let psi_los = self.run.world().own_guide.los_out.psi_d;
             let sp = self.agent.setpoint(psi_los, dt);
-            self.run.step(sp);
+            if let Err(e) = self.run.step(sp) {
+                // A diverged integration ends the episode here, before anything reads the state:
+                // no reward or observation is made of it, and `step` is refused until `reset`.
+                self.status = Status::Done;
+                return Err(e);
+            }
             self.agent.observe(&self.run.world().view());
             ran += 1;
         }

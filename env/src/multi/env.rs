@@ -335,6 +335,10 @@ impl MultiEnv {
     ///    out);
     /// 4. per agent: the COLREGs assessment and the reward terms ([`RewardState::step`]);
     /// 5. every agent that acted observes; those that finished stop acting.
+    ///
+    /// A ship whose state stops being finite in 2. (the integration diverged) is an error naming
+    /// it ([`Fleet::check_finite`]), raised before any reward or observation is made of it: the
+    /// buffers are left as they were, the episode has ended and `step` is refused until `reset`.
     pub fn step(&mut self, actions: &[f64], out: MultiBuffers) -> Result<()> {
         self.check_buffers(&out)?;
         if !self.running {
@@ -392,6 +396,14 @@ impl MultiEnv {
                 }
             }
             self.fleet.step(&self.setpoints);
+            if let Err(e) = self.fleet.check_finite() {
+                // A diverged integration ends the episode before anything reads the states.
+                self.running = false;
+                for a in &mut self.agents {
+                    a.active = false;
+                }
+                return Err(e);
+            }
             for a in &mut self.agents {
                 if a.active && self.fleet.present[a.ship] {
                     a.agent.observe(&self.fleet.view(a.ship));

@@ -12,7 +12,9 @@ use crate::guidance::Path;
 use crate::obstacle::{grounded, polygons, Polygon};
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::vessel::VesselState;
-use crate::world::{advance, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig};
+use crate::world::{
+    advance, check_state_finite, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig,
+};
 
 use super::scenario::{Driver, FleetScenario};
 
@@ -272,6 +274,18 @@ impl Fleet {
                 self.departures[i] = Some(Departure::Arrival { step });
             }
         }
+    }
+
+    /// An error naming the first ship at sea (`ship_N`, its fleet index) whose state is not finite
+    /// (the integration diverged), with the time and the state, as [`crate::World::check_finite`].
+    pub fn check_finite(&self) -> Result<()> {
+        for (i, sh) in self.ships.iter().enumerate() {
+            if self.present[i] {
+                let name = || format!("ship_{i}");
+                check_state_finite(&sh.state, name, self.t, self.step_count, self.config.dt)?;
+            }
+        }
+        Ok(())
     }
 
     /// Ships that departed take leave of the sea (after everybody has seen their last sample).
