@@ -140,9 +140,16 @@ fn each_agent_has_its_own_roles() {
 }
 
 /// With nobody giving way the ring meets in the middle: every agent collides (both ships of a
-/// contact terminate), near t = R/U.
+/// contact terminate), at the time the geometry gives.
+///
+/// The ships run straight at the centre at U = 8 m/s from R = 1000 m. Neighbours θ = 360°/n apart
+/// are mirror images across their bisector, so their hulls (L = 8.5 m by B = 3 m, thesis Table 5.2)
+/// first touch when a bow corner reaches it: at the centre distance d = L/2 + (B/2)·cot(θ/2) (head on,
+/// θ = 180°: d = L/2; θ = 90°: (L + B)/2). Contact is checked after every step of dt = 0.1 s, so it is
+/// found at the first step at or after t* = (R − d)/U.
 #[test]
 fn a_ring_that_holds_course_collides_in_the_middle() {
+    let (radius, u, length, beam, dt) = (1000.0, 8.0, 8.5, 3.0, 0.1);
     for n in [2, 4, 8] {
         let c = ring(n);
         let mut m = env(c.clone());
@@ -177,9 +184,14 @@ fn a_ring_that_holds_course_collides_in_the_middle() {
         for k in 0..n {
             assert!(matches!(m.finish(k), Some(Finish::Collision { .. })));
         }
-        // R = 1000 m at 8 m/s: the hulls (8.5 m long) touch a few metres before the centre.
+        let half = std::f64::consts::PI / n as f64;
+        let d = length / 2.0 + beam / 2.0 / half.tan();
+        let t_star = (radius - d) / u;
         let t = m.fleet().t;
-        assert!((115.0..=126.0).contains(&t), "ring {n}: contact at {t} s");
+        assert!(
+            t >= t_star - 1e-6 && t < t_star + dt + 1e-6,
+            "ring {n}: contact at {t} s, the geometry gives {t_star} s"
+        );
     }
 }
 
