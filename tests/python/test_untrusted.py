@@ -13,6 +13,7 @@ import json
 import pickle
 import shutil
 
+import numpy as np
 import pytest
 
 sb3 = pytest.importorskip("stable_baselines3")
@@ -151,3 +152,35 @@ def test_pickles_under_the_safe_format_names_are_refused_as_unparsable(traps, tm
     with pytest.raises(cg.ParseError, match=r"best_model\.json"):
         ModelPolicy.load(folder / "best_model.json")
     assert not sentinel.exists()
+
+
+def test_the_multi_agent_drivers_load_an_sb3_zip_only_when_trusted(traps, tmp_path):
+    pytest.importorskip("pettingzoo")
+    import copy
+
+    from colregs_gym.adapters.pettingzoo import evaluate_fleet, parallel_env, ring
+
+    sentinel, paths = traps
+    genuine = _folder(tmp_path, "genuine") / "best_model.zip"
+    source, drivers = ring(2), ["agent", f"model:{genuine}"]
+    with pytest.raises(UntrustedModelError, match="trusted=True"):
+        parallel_env(source=source, drivers=drivers)
+    env = parallel_env(source=source, drivers=drivers, trusted=True)
+    assert env.possible_agents == ["ship_0"]
+    (driver,) = env._model_slots.values()
+    assert driver.obs_stats is not None  # the zip with its pickled statistics
+    env.reset(seed=0)
+    _, rew, *_ = env.step({"ship_0": np.zeros(2, np.float32)})
+    assert np.isfinite(rew["ship_0"])
+    assert copy.deepcopy(env).possible_agents == ["ship_0"]  # a copy keeps the flag
+    with pytest.raises(UntrustedModelError, match="trusted=True"):
+        evaluate_fleet(str(genuine), {"type": "ring", "ships": 2, "radius_m": 300.0}, [0])
+    (ep,) = evaluate_fleet(str(genuine), {"type": "ring", "ships": 2, "radius_m": 300.0}, [0], trusted=True)
+    assert ep["seed"] == 0 and ep["ships"] == 2
+    # The flag reaches the loader: a trap given through it runs (which is why it is not the default).
+    assert not sentinel.exists()
+    try:
+        parallel_env(source=source, drivers=["agent", f"model:{paths['stats']}"], trusted=True)
+    except Exception:  # the payload replaced the statistics: loading may fail after running it
+        pass
+    assert sentinel.read_text() == "ran"

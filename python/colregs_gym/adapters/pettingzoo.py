@@ -72,7 +72,8 @@ class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
     (N ships around the clock converging on the centre), ``random`` (random typed encounters around
     ship 0), ``imazu`` (the 22 Imazu cases, every ship an agent) or ``fixed`` (a fleet scenario).
     ``drivers`` chooses per ship: ``"agent"``, a baseline (``los``, ``vo``, ``sbg``, ``sbmpc``,
-    optionally ``:preset``) or a saved SB3 model (``"model:PATH"``), which then steers its ship here.
+    optionally ``:preset``) or a saved model (``"model:PATH"``: the safe format ``NAME.json``, or an
+    SB3 zip only with ``trusted=True``), which then steers its ship here.
 
     ## Action Space
     Each agent's is the single-agent env's: ``Box(-1, 1, (2,))`` (course offset on the LOS heading,
@@ -96,7 +97,9 @@ class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
     ``arrival``, ``timeout``) and ``"colregs"``, the agent's COLREGs report.
 
     ## Arguments
-    ``render_mode`` (None or ``"rgb_array"``), ``render_config`` (the render settings), and the
+    ``render_mode`` (None or ``"rgb_array"``), ``render_config`` (the render settings), ``trusted``
+    (default False: a driver's model may be an SB3 zip with pickled statistics, whose pickles run
+    code when loaded, ``docs/security.md``; otherwise such a file is refused by name), and the
     multi-agent core config's keys (``source``, ``drivers``, ``decision_steps``, ``action``,
     ``observation``, ``risk``, ``reward``, ``scoring``, ``classifier``; ``docs/multiagent.md``).
 
@@ -111,8 +114,9 @@ class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "name": "colregs_multi_v0", "render_fps": 2.0}
 
-    def __init__(self, render_mode: str | None = None, render_config: Mapping[str, Any] | None = None, **config: Any):
-        self._remember_args(render_mode=render_mode, render_config=render_config, **config)
+    def __init__(self, render_mode: str | None = None, render_config: Mapping[str, Any] | None = None,
+                 trusted: bool = False, **config: Any):
+        self._remember_args(render_mode=render_mode, render_config=render_config, trusted=trusted, **config)
         # What a copy replays: the resets since the last seeded one, the present episode's actions.
         self._resets: list[tuple[int | None, dict | None]] = []
         self._steps: list[dict[str, np.ndarray]] = []
@@ -133,7 +137,7 @@ class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
             from ..agents.models import ModelPolicy
 
             for i, path in models.items():
-                self._model_slots[ships.index(i)] = ModelPolicy.load(path, True)
+                self._model_slots[ships.index(i)] = ModelPolicy.load(path, deterministic=True, trusted=trusted)
         self.possible_agents = [f"ship_{i}" for k, i in enumerate(ships) if k not in self._model_slots]
         if not self.possible_agents:
             raise _core.invalid_value("drivers", repr(config.get("drivers")), "at least one ship driven by 'agent'")
@@ -247,13 +251,14 @@ class ColregsParallelEnv(RebuiltFromArgs, ParallelEnv):
         self._obs_spaces, self._act_spaces = state["spaces"]
 
 
-def parallel_env(render_mode: str | None = None, **config: Any) -> ColregsParallelEnv:
-    """A :class:`ColregsParallelEnv` of the multi-agent core config ``config`` (keyword arguments)."""
-    return ColregsParallelEnv(render_mode=render_mode, **config)
+def parallel_env(render_mode: str | None = None, trusted: bool = False, **config: Any) -> ColregsParallelEnv:
+    """A :class:`ColregsParallelEnv` of the multi-agent core config ``config`` (keyword arguments);
+    ``trusted``: a driver's saved model may be an SB3 zip (its pickles run code when loaded)."""
+    return ColregsParallelEnv(render_mode=render_mode, trusted=trusted, **config)
 
 
 def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
-                   config: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+                   config: Mapping[str, Any] | None = None, trusted: bool = False) -> list[dict[str, Any]]:
     """One episode per seed of ``source``, every ship steered by ``policy``: a baseline name (``vo``,
     ``sbg``, ``sbmpc``, ``los``, with ``:preset``: every ship that pilot) or a shared policy for every
     ship as an agent (a callable ``obs (n, obs_dim) -> actions (n, action_dim)``, e.g. a
@@ -261,8 +266,10 @@ def evaluate_fleet(policy: Any, source: Mapping[str, Any], seeds: Sequence[int],
 
     Returns one dict per episode: ``seed``, ``ships``, and over its ships the shares that collided, grounded,
     arrived and timed out, the mean COLREGs ``overall`` score (0 for a ship that collided), the mean
-    of its pairs' ``safety`` scores, and the smallest range between any two ships ``min_range_m``."""
-    resolved = resolve_policy(policy)
+    of its pairs' ``safety`` scores, and the smallest range between any two ships ``min_range_m``.
+    ``trusted``: a saved model given by path may be an SB3 zip with pickled statistics, which run
+    code when loaded (otherwise only the safe format loads: docs/security.md)."""
+    resolved = resolve_policy(policy, trusted=trusted)
     if resolved.kind not in ("scripted", "model", "callable"):
         raise _core.invalid_value("policy", repr(policy), "a baseline name, a saved model or a callable obs -> actions")
     if resolved.scripted is not None and resolved.scripted.params:
