@@ -1,7 +1,9 @@
 """The Python examples of the README and the guides run as written (docs/environment.md's have their
 own test in test_env.py). Each file's blocks run in order in one namespace, in a temporary folder
 holding the files they name (a trained model where ``runs/ppo/best_model.json`` is named, the
-datasets ``encounters.*``, a GeoJSON harbour), so an example that no longer works fails here."""
+datasets ``encounters.*``, a GeoJSON harbour), so an example that no longer works fails here. The
+shell examples (``bash`` blocks) are checked below: every ``colregs-gym`` command parses and names files
+that exist, the cheap ones run, and every other command says why it is not run."""
 
 from __future__ import annotations
 
@@ -78,3 +80,109 @@ def test_the_examples_run(name, tmp_path, monkeypatch):
     for i, code in enumerate(blocks(name)):
         exec(compile(code, f"{name}[python block {i}]", "exec"), namespace)
     assert os.getcwd() == str(tmp_path)
+
+
+# -- the shell examples -----------------------------------------------------------------------------
+#
+# Every command of the README's and the docs' ```bash blocks is accounted for: a `colregs-gym` command
+# is parsed by the CLI's own parser and every model, ensemble or suite it names under training/ or docs/
+# exists; the cheap ones (simulate, scenario, compare, generate with --n 2) run in a temporary folder in
+# the order of their page; every other command (training, installing, a cluster, a search or benchmark
+# of many episodes) matches a NOT_RUN rule that says why it is not run here, and each rule is used.
+
+SHELL_PAGES = ["README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md")), "fuzz/README.md"]
+
+#: Commands not run here, by what they do (a pattern of the command, the reason).
+NOT_RUN: list[tuple[str, str]] = [
+    (r"^pip install|^rustup toolchain install|cargo install|&& pip install", "installs packages"),
+    (r"^bash scripts/(run|test|fuzz)\.sh", "a whole gate script (minutes; CI runs it)"),
+    (r"^python training/train\.py|train_seeds\.sh|^for k in", "trains models (minutes to hours)"),
+    (r"^python training/(evaluate_seeds|make_ensemble)\.py", "needs the trained runs of the commands above"),
+    (r"^python training/examples/", "trains with an RL library (minutes; its smoke test is in test_cleanrl, test_rllib, test_d3rlpy)"),
+    (r"^P=|^S=|^#|^python -c", "a shell variable, comment or one-liner the page's Python examples cover"),
+    (r"--backend ray", "needs a Ray cluster (test_ray runs the backend)"),
+    (r"^for [ps] in|^colregs-gym stress", "a search of hundreds of episodes (test_stress runs small searches)"),
+    (r"^colregs-gym benchmark", "a benchmark of hundreds of episodes (test_benchmark runs small ones)"),
+    (r"^colregs-gym convert-model", "converts an SB3 zip of the reader's own (test_model_format converts one)"),
+    (r"--format minari", "writes a Minari dataset (test_minari)"),
+]
+
+
+def shell_commands(name: str) -> list[str]:
+    """The commands of page ``name``'s bash blocks: continuation lines joined, comments dropped."""
+    out = []
+    for block in re.findall(r"```(?:bash|sh)\n(.*?)```", (ROOT / name).read_text(encoding="utf-8"), flags=re.S):
+        for line in block.replace("\\\n", " ").splitlines():
+            line = re.split(r"\s+#\s", line, maxsplit=1)[0].strip()
+            if line:
+                out.append(line)
+    return out
+
+
+def _not_run_reason(cmd: str) -> str | None:
+    return next((why for pat, why in NOT_RUN if re.search(pat, cmd)), None)
+
+
+def _cheap(cmd: str) -> list[str] | None:
+    """The arguments of a cheap `colregs-gym` command, budgets made small, or None."""
+    import shlex
+
+    if not cmd.startswith("colregs-gym ") or _not_run_reason(cmd):
+        return None
+    args = shlex.split(cmd)[1:]
+    if args[0] == "generate":
+        args[args.index("--n") + 1] = "2"
+        args.append("--no-progress")
+    if "--video" in args and "--speed" not in args:
+        args += ["--speed", "30"]  # a real-time video renders a frame per step
+    return args
+
+
+def _runs_here(name: str) -> list[list[str]]:
+    """The cheap commands of page ``name`` that no page before it in SHELL_PAGES has."""
+    before = {c for p in SHELL_PAGES[: SHELL_PAGES.index(name)] for c in shell_commands(p)}
+    return [a for c in shell_commands(name) if c not in before and (a := _cheap(c)) is not None]
+
+
+def test_every_shell_command_is_run_or_says_why_not():
+    import shlex
+
+    from colregs_gym.tools.cli import build_parser
+
+    used = set()
+    for name in SHELL_PAGES:
+        for cmd in shell_commands(name):
+            why = _not_run_reason(cmd)
+            if why is not None:
+                used.add(why)
+            if cmd.startswith("colregs-gym "):
+                # Parsed as the CLI parses it ("[--x y]" is the pages' notation for an option; a loop's
+                # variable stands for a number, and its "; done" ends it).
+                plain = re.sub(r"\[(--[^\]]*)\]", r"\1", cmd)
+                plain = re.sub(r"\$\{[^}]*\}|\$\w+", "0", plain.split(";")[0])
+                args = shlex.split(plain)[1:]
+                try:
+                    build_parser().parse_args(args)
+                except SystemExit:
+                    pytest.fail(f"{name}: the CLI refuses `{cmd}`")
+                for a in args:
+                    if re.match(r"(training/models|docs/stress)/", a):
+                        for part in a.split(","):
+                            assert (ROOT / part).exists(), f"{name}: `{cmd}` names {part}, which does not exist"
+            else:
+                assert why is not None, f"{name}: `{cmd}` is neither run nor marked in NOT_RUN with a reason"
+    assert used == {why for _, why in NOT_RUN}, "a NOT_RUN rule no command needs"
+
+
+@pytest.mark.parametrize("name", [p for p in SHELL_PAGES if _runs_here(p)])
+def test_the_cheap_shell_commands_run(name, tmp_path, monkeypatch, capsys):
+    from colregs_gym.tools.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    for d in ("training", "docs"):
+        (tmp_path / d).symlink_to(ROOT / d)
+    _shipped_model_as_runs_ppo(tmp_path)
+    for args in _runs_here(name):
+        if any(a.endswith(".mp4") for a in args):
+            pytest.importorskip("imageio_ffmpeg")
+        assert main(args) == 0, f"{name}: `colregs-gym {' '.join(args)}` failed: {capsys.readouterr().err[-2000:]}"
