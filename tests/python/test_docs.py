@@ -186,3 +186,41 @@ def test_the_cheap_shell_commands_run(name, tmp_path, monkeypatch, capsys):
         if any(a.endswith(".mp4") for a in args):
             pytest.importorskip("imageio_ffmpeg")
         assert main(args) == 0, f"{name}: `colregs-gym {' '.join(args)}` failed: {capsys.readouterr().err[-2000:]}"
+
+
+# -- tables tied to the code ----------------------------------------------------------------------------
+
+
+def _table_rows(name: str, header: str) -> list[list[str]]:
+    """The cells of the Markdown table of page ``name`` that starts with the row ``header``."""
+    text = (ROOT / name).read_text(encoding="utf-8")
+    start = text.index(header + "\n")
+    rows = []
+    for line in text[start:].splitlines()[2:]:
+        if not line.startswith("|"):
+            break
+        rows.append([c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]])
+    return rows
+
+
+def test_environment_md_tables_are_the_codes():
+    from colregs_gym import _core
+    from colregs_gym.env import DEFAULTS
+
+    # The observation table: every own-ship and slot-0 index, its name and its bounds (the one-hot
+    # block as one row), as the Rust constants give them.
+    feats = {i: f for i, f in enumerate(_core.obs_features(None))}
+    rows = _table_rows("docs/environment.md", "| index | name | description | low | high |")
+    shown = [r for r in rows if r[0].isdigit()]
+    assert [int(r[0]) for r in shown] == list(range(len(shown)))
+    for idx, name, _desc, lo, hi in shown:
+        fname, _, flo, fhi = feats[int(idx)]
+        assert (name.strip("`"), float(lo), float(hi)) == (fname, flo, fhi), idx
+    one_hot = next(r for r in rows if r[1] == "`target0.sit_*`")
+    a, b = (int(x) for x in one_hot[0].split("-"))
+    assert [feats[i][0] for i in range(a, b + 1)] == [f"target0.sit_{s}" for s in re.findall(r"`(\w+)`", one_hot[2])]
+    # The reward table: every term, in the core's order, with its default weight.
+    rows = _table_rows("docs/environment.md", "| term | default weight | raw value per step |")
+    weights = DEFAULTS["reward"]["weights"]
+    assert [r[0].strip("`") for r in rows] == list(_core.reward_term_names())
+    assert all(float(r[1]) == weights[r[0].strip("`")] for r in rows)
