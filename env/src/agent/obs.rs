@@ -6,7 +6,8 @@
 //! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then, per target slot,
 //! the [`TRACK_FEATURES`] (optional, `track_quality`); then, per target slot in the same order, the
 //! [`VESSEL_FEATURES`] (optional, `vessels`: the target's navigational status and hull length).
-//! Every value is clipped into its bounds and is never NaN.
+//! Every value is clipped into its bounds; a NaN input is not hidden (the envs refuse a non-finite
+//! state before they build an observation, so none reaches it from a finite state).
 //!
 //! **Sensing.** When the ship senses ([`ShipView::sensing`]: a scenario's or env config's
 //! `sensors` other than `"perfect"`), the target slots hold its confirmed tracks, not the ships
@@ -470,14 +471,12 @@ pub fn high(cfg: &ObsConfig) -> Vec<f32> {
     features(cfg).into_iter().map(|(_, f)| f.high).collect()
 }
 
-/// Clips `v` into `f`'s bounds (NaN becomes 0, which every feature's bounds contain).
+/// Clips `v` into `f`'s bounds. A NaN stays NaN: it is not hidden as a value inside the bounds, so
+/// the bounds checks of the tests and the fuzz targets see it (the envs refuse a state that is not
+/// finite before the observation is built, so a NaN here is a bug upstream).
 #[inline]
 fn put(out: &mut f32, v: f64, f: &Feature) {
-    *out = if v.is_nan() {
-        0.0
-    } else {
-        v.clamp(f64::from(f.low), f64::from(f.high)) as f32
-    };
+    *out = v.clamp(f64::from(f.low), f64::from(f.high)) as f32;
 }
 
 /// Everything the observation needs beyond the world and the assessments.

@@ -20,7 +20,9 @@ use crate::obstacle::{grounded, polygons, Polygon};
 use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::sensing::{AisClass, Sensing, Truth};
 use crate::vessel::VesselState;
-use crate::world::{advance, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig};
+use crate::world::{
+    advance, check_state_finite, observed, sanitize, Guided, Others, Ship, ShipView, WorldConfig,
+};
 
 use super::scenario::{Driver, FleetScenario};
 
@@ -336,6 +338,18 @@ impl Fleet {
 
         // 5. Every ship's sensors at the new time (for the next decisions and observations).
         self.sense();
+    }
+
+    /// An error naming the first ship at sea (`ship_N`, its fleet index) whose state is not finite
+    /// (the integration diverged), with the time and the state, as [`crate::World::check_finite`].
+    pub fn check_finite(&self) -> Result<()> {
+        for (i, sh) in self.ships.iter().enumerate() {
+            if self.present[i] {
+                let name = || format!("ship_{i}");
+                check_state_finite(&sh.state, name, self.t, self.step_count, self.config.dt)?;
+            }
+        }
+        Ok(())
     }
 
     /// Ships that departed take leave of the sea (after everybody has seen their last sample).
