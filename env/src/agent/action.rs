@@ -322,7 +322,14 @@ impl ActionMap {
         if self.cfg.kind == ActionKind::Setpoint {
             return SetPoint::new(a[1], a[0]);
         }
-        let target = self.course_offset(a[0]);
+        self.limit_offset(self.course_offset(a[0]), offset, dt);
+        SetPoint::new(self.speed(a[1]), psi_los + *offset)
+    }
+
+    /// Moves the applied course offset `offset` `[rad]` toward `target` `[rad]` by at most
+    /// `max_offset_rate_deg_s · dt` (`dt` `[s]`), or sets it to `target` without a rate limit.
+    #[inline]
+    pub fn limit_offset(&self, target: f64, offset: &mut f64, dt: f64) {
         *offset = match self.cfg.max_offset_rate_deg_s {
             Some(rate) => {
                 let step = rate.to_radians() * dt;
@@ -330,7 +337,6 @@ impl ActionMap {
             }
             None => target,
         };
-        SetPoint::new(self.speed(a[1]), psi_los + *offset)
     }
 
     /// The continuous action `[a₀, a₁] ∈ [−1, 1]²` closest to set-point `sp` for LOS heading
@@ -385,7 +391,25 @@ impl ActionMap {
             };
             return Ok(());
         }
-        let [a0, a1] = self.continuous_from_setpoint(sp, psi_los);
+        self.write_continuous(self.continuous_from_setpoint(sp, psi_los), out)
+    }
+
+    /// Writes the env action of the continuous command `[a₀, a₁] ∈ [−1, 1]²` into `out` (length
+    /// [`ActionConfig::dim`]): itself, rounded to float32, or the nearest discrete cell. The
+    /// set-point kind has no such command (an error).
+    pub fn write_continuous(&self, [a0, a1]: [f64; 2], out: &mut [f64]) -> Result<()> {
+        let dim = self.cfg.dim();
+        if out.len() != dim || self.cfg.kind == ActionKind::Setpoint {
+            return Err(EnvError::invalid(
+                "action",
+                format!(
+                    "a buffer of {} value(s) of kind {}",
+                    out.len(),
+                    self.cfg.kind.name()
+                ),
+                format!("{dim} value(s) of kind continuous or discrete"),
+            ));
+        }
         match self.cfg.kind {
             ActionKind::Continuous | ActionKind::Setpoint => {
                 // Rounded to the float32 of the learning action space.

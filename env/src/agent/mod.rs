@@ -4,6 +4,7 @@
 //!
 //! * [`action`]: the action space and its map to a set-point ([`ActionMap`]).
 //! * [`obs`]: the observation layout and its writer.
+//! * [`residual`]: the residual action mode (a bounded correction of a base planner's set-point).
 //! * [`AgentSections`]: the config sections every agent reads (decision period, action,
 //!   observation, risk, reward, scoring, classifier) and their one validation.
 //! * [`Agent`]: one agent's episode state: its action map, the decision step's accumulators, its
@@ -16,11 +17,13 @@
 pub mod action;
 mod config;
 pub mod obs;
+pub mod residual;
 
 pub use action::{ActionConfig, ActionKind, ActionMap};
 pub(crate) use config::agent_sections;
 pub use config::{AgentSections, HasAgentSections};
 pub use obs::ObsConfig;
+pub use residual::{Residual, ResidualConfig};
 
 use crate::control::SetPoint;
 use crate::error::Result;
@@ -147,6 +150,15 @@ impl Agent {
             .setpoint_limited(self.a, psi_los, &mut self.offset, dt)
     }
 
+    /// The set-point of the held action as a correction of the base planner's next set-point
+    /// ([`residual`]), its course offset rate-limited over `dt` `[s]`.
+    #[inline]
+    pub fn residual_setpoint(&mut self, r: &Residual, dt: f64) -> SetPoint {
+        self.map
+            .limit_offset(r.course_offset(self.a[0]), &mut self.offset, dt);
+        r.setpoint(self.offset, self.a[1])
+    }
+
     /// Feeds one simulation step of the ship of `view` (just stepped): the rudder share and the
     /// encounter tracker.
     #[inline]
@@ -184,16 +196,19 @@ impl Agent {
     }
 
     /// Writes the observation of the ship of `view` into `out` (length [`obs::ObsConfig::dim`]);
-    /// `duration` is the scenario's `[s]`.
+    /// `duration` is the scenario's `[s]`; `base` the residual's next base set-point, if the agent
+    /// has one (the observation's `base_*` features).
     pub fn write_obs(
         &mut self,
         s: &AgentSections,
         view: &ShipView,
         duration: f64,
+        base: Option<SetPoint>,
         out: &mut [f32],
     ) {
         let inp = obs::ObsInputs {
             cfg: s.observation,
+            base,
             last_action: self.last_action,
             duration,
             route_due: self.reward.route_due(),

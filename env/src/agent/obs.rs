@@ -3,7 +3,8 @@
 //! Layout: the [`OWN_FEATURES`]; then `max_targets` slots of [`TARGET_FEATURES`], filled with the
 //! targets within `max_range_m` in decreasing order of [`crate::reward::collision_risk`] (ties: the
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
-//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`). Every value is clipped
+//! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then the
+//! [`BASE_FEATURES`] (optional, `base_setpoint`: the residual's base set-point). Every value is clipped
 //! into its bounds and is never NaN.
 //!
 //! Range-finder sector `i` of `N` covers the body-frame bearings `[(i − ½) 360°/N, (i + ½) 360°/N)`
@@ -17,6 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::collision::HullBox;
+use crate::control::SetPoint;
 use crate::encounter::Situation;
 use crate::error::{check, EnvError, Result};
 use crate::frame::{body_to_ned, ned_to_body, unit, wrap_2pi, wrap_pi, Vec2, TAU};
@@ -43,6 +45,9 @@ pub struct ObsConfig {
     pub sector_range_m: f64,
     /// Append the [`DISTURBANCE_FEATURES`] (current and wind in the body frame). Default false.
     pub disturbances: bool,
+    /// Append the [`BASE_FEATURES`]: the residual base planner's next set-point (needs the env's
+    /// `residual`). Default false.
+    pub base_setpoint: bool,
 }
 
 impl Default for ObsConfig {
@@ -55,6 +60,7 @@ impl Default for ObsConfig {
             sectors: 0,
             sector_range_m: 500.0,
             disturbances: false,
+            base_setpoint: false,
         }
     }
 }
@@ -93,6 +99,7 @@ impl ObsConfig {
             } else {
                 0
             }
+            + if self.base_setpoint { BASE_DIM } else { 0 }
     }
 }
 
@@ -288,7 +295,7 @@ pub const WIND_SCALE_MPS: f64 = 20.0;
 /// Number of disturbance features.
 pub const DISTURBANCE_DIM: usize = 4;
 
-/// The disturbance features (the last indices, with `disturbances: true`): the scenario's current
+/// The disturbance features (after the sectors, with `disturbances: true`): the scenario's current
 /// and wind ([`crate::disturbance`]) as the own ship's body-frame velocities over ground; all zero in
 /// calm water.
 pub const DISTURBANCE_FEATURES: [Feature; DISTURBANCE_DIM] = [
@@ -315,6 +322,27 @@ pub const DISTURBANCE_FEATURES: [Feature; DISTURBANCE_DIM] = [
         "true wind velocity, starboard (own body frame) / 20 m/s",
         -1.0,
         1.0,
+    ),
+];
+
+/// Number of base set-point features.
+pub const BASE_DIM: usize = 2;
+
+/// The base set-point features (the last indices, with `base_setpoint: true`): the set-point the
+/// residual's base planner gives for the next simulation step ([`crate::agent::residual`]), which
+/// the zero action applies.
+pub const BASE_FEATURES: [Feature; BASE_DIM] = [
+    feat(
+        "base_course_offset",
+        "Γ(ψ_base − ψ_LOS) / π, the base planner's course beside the LOS course (+ starboard)",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "base_speed",
+        "u_base / cruise speed, the base planner's speed",
+        0.0,
+        2.0,
     ),
 ];
 
@@ -349,6 +377,9 @@ pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
                 .map(|f| (f.name.to_string(), *f)),
         );
     }
+    if cfg.base_setpoint {
+        v.extend(BASE_FEATURES.iter().map(|f| (f.name.to_string(), *f)));
+    }
     v
 }
 
@@ -380,6 +411,8 @@ fn put(out: &mut f32, v: f64, f: &Feature) {
 /// Everything the observation needs beyond the world and the assessments.
 pub struct ObsInputs<'a> {
     pub cfg: &'a ObsConfig,
+    /// The residual's next base set-point (the `base_*` features; zeros without one).
+    pub base: Option<SetPoint>,
     /// The last action's continuous equivalent (zeros after a reset).
     pub last_action: [f64; 2],
     /// The scenario duration `[s]`.
@@ -496,12 +529,25 @@ pub fn write(
     if cfg.disturbances {
         let c = ned_to_body(s.psi, view.sea.current()) / CURRENT_SCALE_MPS;
         let w = ned_to_body(s.psi, view.sea.wind()) / WIND_SCALE_MPS;
-        let dist = &mut out[sectors_at + cfg.sectors..];
+        let dist = &mut out[sectors_at + cfg.sectors..sectors_at + cfg.sectors + DISTURBANCE_DIM];
         for ((o, v), f) in dist
             .iter_mut()
             .zip([c.x, c.y, w.x, w.y])
             .zip(DISTURBANCE_FEATURES.iter())
         {
+            put(o, v, f);
+        }
+    }
+    if cfg.base_setpoint {
+        let vals = match inp.base {
+            Some(b) => [
+                wrap_pi(b.psi_d - los.psi_d) / std::f64::consts::PI,
+                b.u_d / view.guide.cruise_speed.max(1e-9),
+            ],
+            None => [0.0, 0.0],
+        };
+        let at = out.len() - BASE_DIM;
+        for ((o, v), f) in out[at..].iter_mut().zip(vals).zip(BASE_FEATURES.iter()) {
             put(o, v, f);
         }
     }

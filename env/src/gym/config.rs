@@ -7,13 +7,16 @@
 //!  "action": {"kind": "continuous", "max_course_offset_deg": 90},
 //!  "observation": {"max_targets": 4, "sectors": 0},
 //!  "reward": {"weights": {"collision": 10}},
-//!  "classifier": "two_angle"}
+//!  "classifier": "two_angle",
+//!  "residual": null}
 //! ```
 //! Every section and field is optional; unknown keys are rejected.
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
+use crate::agent::{
+    agent_sections, ActionConfig, ActionKind, HasAgentSections, ObsConfig, ResidualConfig,
+};
 use crate::encounter::Classifier;
 use crate::error::{check, EnvError, Result};
 use crate::presets::{
@@ -158,6 +161,13 @@ pub struct EnvConfig {
     /// `"ais+radar"` or an object). Default none: each scenario's own (`"perfect"` unless it says
     /// otherwise; written as `null`).
     pub sensors: Option<SensorsConfig>,
+    /// The residual action mode ([`crate::agent::residual`]): the action (continuous or discrete)
+    /// is a bounded correction of this base planner's set-point, so the zero action is the planner
+    /// itself; `{"base": "sbmpc:improved", "params": null, "max_course_offset_deg": 30,
+    /// "max_speed_factor": 0.5}`. The plain action's `max_course_offset_deg`, `min_speed_mps` and
+    /// `max_speed_mps` then go unused; its `kind`, cells and `max_offset_rate_deg_s` apply. Default
+    /// none (null): the action corrects the LOS course at the cruise speed.
+    pub residual: Option<ResidualConfig>,
 }
 
 impl Default for EnvConfig {
@@ -174,6 +184,7 @@ impl Default for EnvConfig {
             record_tracks: true,
             record_every: 1,
             sensors: None,
+            residual: None,
         }
     }
 }
@@ -187,6 +198,28 @@ impl EnvConfig {
         self.agent_sections().validate()?;
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
+        }
+        match &self.residual {
+            Some(r) => {
+                r.validate("residual")?;
+                if self.action.kind == ActionKind::Setpoint {
+                    return Err(EnvError::invalid(
+                        "action.kind",
+                        "setpoint",
+                        "continuous or discrete with `residual` (a residual corrects the base \
+                         planner's set-point; leave `residual` null to pass set-points)",
+                    ));
+                }
+            }
+            None if self.observation.base_setpoint => {
+                return Err(EnvError::invalid(
+                    "observation.base_setpoint",
+                    true,
+                    "false without `residual` (the features are the residual's base set-point; \
+                     set `residual` too)",
+                ));
+            }
+            None => {}
         }
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(

@@ -4,7 +4,9 @@
 //! * [`EnvConfig`] (serde): the episode source, the decision period, and the action, observation,
 //!   risk and reward settings.
 //! * Actions ([`action`]): a course offset on the LOS heading and a speed command in `[−1, 1]²`, or
-//!   a discrete grid; the zero action is pure path following at cruise speed.
+//!   a discrete grid; the zero action is pure path following at cruise speed. With `residual`
+//!   ([`crate::agent::residual`]) the same action corrects a base planner's set-point instead, and
+//!   the zero action is that planner.
 //! * Observations ([`obs`]): a flat `f32` vector with a name and bounds for every index.
 //! * Reward: [`crate::reward`].
 //!
@@ -31,7 +33,7 @@ pub use obs::{
     Feature, ObsConfig, OWN_DIM, OWN_FEATURES, SECTOR_FEATURE, TARGET_DIM, TARGET_FEATURES,
 };
 
-use crate::agent::{Agent, HasAgentSections, StepEvents};
+use crate::agent::{Agent, HasAgentSections, Residual, StepEvents};
 use crate::control::SetPoint;
 use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
@@ -142,9 +144,11 @@ struct Presets {
 /// 1. decode the action (validate, clip) into a held command: course offset and speed, or a
 ///    set-point;
 /// 2. for each of `decision_steps` simulation steps, stopping early on contact, goal or the time
-///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position) and
-///    `Runner::step`, in which 3. the targets act and every vessel's controller gives τ and is
-///    integrated, then 4. LOS bookkeeping, the contact check and the record;
+///    limit: the set-point (`u_d`, `ψ_LOS + offset`, the LOS heading of the current position; with
+///    `residual`, the base planner's set-point corrected) and `Runner::step`, in which 3. the
+///    targets act and every vessel's controller gives τ and is integrated, then 4. LOS
+///    bookkeeping, the contact check and the record; with `residual`, the base planner then
+///    decides at the new state (the set-point of the next simulation step);
 /// 5. COLREGs assessment: the encounter tracker has seen every simulation step; CPA, risk and the
 ///    roles' penalties from it ([`RewardState::step`]);
 /// 6. reward terms;
@@ -163,6 +167,8 @@ pub struct GymEnv {
     run: Runner,
     /// The own ship's agent.
     agent: Agent,
+    /// The residual action mode's base planner (`residual` in the config), if any.
+    residual: Option<Residual>,
     status: Status,
     /// The actions of the present episode, as given (validated, before clipping).
     actions: Vec<[f64; 2]>,
@@ -180,9 +186,14 @@ impl GymEnv {
         GymEnv::with_factory(config, Arc::new(CoreFactory))
     }
 
-    /// A new env whose policy-driven targets are built by `factory`.
+    /// A new env whose policy-driven targets (and the residual's base planner) are built by
+    /// `factory`.
     pub fn with_factory(config: EnvConfig, factory: SharedFactory) -> Result<GymEnv> {
         config.validate()?;
+        let residual = match &config.residual {
+            Some(r) => Some(Residual::new(r, r.build(&*factory, "residual")?)),
+            None => None,
+        };
         let presets = Arc::new(build_presets(&config)?);
         let config = Arc::new(config);
         let mut rng = ChaCha8Rng::seed_from_u64(0);
@@ -202,6 +213,7 @@ impl GymEnv {
             scenario,
             run,
             agent,
+            residual,
             status: Status::NeedsReset,
             actions: Vec::new(),
             last_episode,
@@ -291,6 +303,9 @@ impl GymEnv {
         let c = &self.config;
         let world = self.run.world();
         self.agent.reset(&c.agent_sections(), map, &world.view());
+        if let Some(r) = &mut self.residual {
+            r.reset(world);
+        }
         let k = world.targets.len();
         self.actions.clear();
         self.actions
@@ -336,9 +351,18 @@ impl GymEnv {
         let mut ran = 0;
         let dt = self.run.world().config.dt;
         while ran < decision_steps && self.run.outcome().is_none() {
-            let psi_los = self.run.world().own_guide.los_out.psi_d;
-            let sp = self.agent.setpoint(psi_los, dt);
+            let sp = match &self.residual {
+                Some(r) => self.agent.residual_setpoint(r, dt),
+                None => {
+                    let psi_los = self.run.world().own_guide.los_out.psi_d;
+                    self.agent.setpoint(psi_los, dt)
+                }
+            };
             self.run.step(sp);
+            if let Some(r) = &mut self.residual {
+                // The base decides at the new state, as `simulate` asks a pilot before each step.
+                r.decide(self.run.world());
+            }
             self.agent.observe(&self.run.world().view());
             ran += 1;
         }
@@ -400,8 +424,15 @@ impl GymEnv {
             &self.config.agent_sections(),
             &self.run.world().view(),
             self.scenario.duration_s,
+            self.base_setpoint(),
             out,
         );
+    }
+
+    /// The residual base planner's set-point for the next simulation step (the one the zero action
+    /// applies), or `None` without `residual`.
+    pub fn base_setpoint(&self) -> Option<SetPoint> {
+        self.residual.as_ref().map(Residual::base)
     }
 
     /// Writes the current observation into `obs` without stepping.
@@ -413,10 +444,13 @@ impl GymEnv {
 
     /// The env action nearest to set-point `sp` in the present state (see
     /// [`ActionMap::action_from_setpoint`]), written into `action` (length [`GymEnv::action_dim`]).
+    /// With `residual`, the command is the correction of the base's next set-point toward `sp`.
     pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f64]) -> Result<()> {
-        self.agent
-            .map()
-            .action_from_setpoint(sp, self.run.world().own_guide.los_out.psi_d, action)
+        let map = self.agent.map();
+        match &self.residual {
+            Some(r) => map.write_continuous(r.continuous_from_setpoint(sp), action),
+            None => map.action_from_setpoint(sp, self.run.world().own_guide.los_out.psi_d, action),
+        }
     }
 
     /// Asks `pilot` for its set-point in the present world (as `sim::simulate` would) and writes the

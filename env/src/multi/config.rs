@@ -68,6 +68,14 @@ impl MultiConfig {
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
         self.agent_sections().validate()?;
+        if self.observation.base_setpoint {
+            return Err(EnvError::invalid(
+                "observation.base_setpoint",
+                true,
+                "false: the fleet env's agents have no base planner (the residual action mode is the \
+                 single-agent env's `residual`)",
+            ));
+        }
         self.drivers()?;
         Ok(())
     }

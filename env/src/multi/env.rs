@@ -489,7 +489,7 @@ impl MultiEnv {
             self.fleet.present_when_left(a.ship, &mut self.mask);
             let view = self.fleet.view_with(a.ship, &self.mask);
             a.agent
-                .write_obs(&sections, &view, self.scenario.duration_s, row);
+                .write_obs(&sections, &view, self.scenario.duration_s, None, row);
         }
     }
 
