@@ -68,13 +68,20 @@ def load_policy(path: str, trusted: bool = False) -> tuple[Any, dict]:
     ``trusted``: it may be an SB3 zip (its pickles run code when loaded: docs/security.md)."""
     from colregs_gym.agents.models import ModelPolicy
 
+    from colregs_gym import _core
+
     policy = ModelPolicy.load(path, True, trusted)
     cfg_path = os.path.join(os.path.dirname(os.path.abspath(path)), "config.json")
     core_cfg: dict = {}
     if os.path.exists(cfg_path):
         with open(cfg_path, encoding="utf-8") as f:
-            core_cfg = {k: v for k, v in json.load(f)["env_config"].items() if k not in ("source", "drivers")}
-    return policy, core_cfg
+            core_cfg = json.load(f)["env_config"]
+    elif policy.env_config:  # the safe format carries it: a single-agent model (e.g. a residual one)
+        core_cfg = dict(policy.env_config)
+    # A single-agent model's config has keys the fleet env has not (record_tracks, sensors, ...):
+    # the fleet keeps the agent's sections (decision period, action, observation, reward, residual).
+    fleet_keys = set(_core.multi_config_defaults()) - {"source", "drivers"}
+    return policy, {k: v for k, v in core_cfg.items() if k in fleet_keys}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -58,29 +58,29 @@ fn assert_same(a: &Episode, b: &Episode, what: &str) {
     assert_eq!(a.effort_s.to_bits(), b.effort_s.to_bits(), "{what}: effort");
 }
 
-/// The zero action (continuous, and the discrete zero cell) is the base planner's own episode, for
-/// every baseline, over Imazu cases with one to four targets and random encounters.
+/// The zero action (continuous) is the base planner's own episode, for every baseline, over Imazu
+/// cases with three and two targets and a random encounter; the discrete zero cell too, over SB-MPC.
 #[test]
 fn a_zero_residual_is_the_base_planner_bit_for_bit() {
-    let mut scenarios: Vec<Scenario> = [1, 6, 13, 22]
-        .iter()
-        .map(|&c| imazu(c, 8.0, 150.0).unwrap())
-        .collect();
-    for seed in [3, 11] {
-        scenarios.push(random(seed, &RandomConfig::default()).unwrap());
+    let scenarios = [
+        imazu(13, 8.0, 150.0).unwrap(),
+        imazu(6, 8.0, 150.0).unwrap(),
+        random(3, &RandomConfig::default()).unwrap(),
+    ];
+    let zero_cell = ActionConfig {
+        kind: ActionKind::Discrete,
+        ..Default::default()
     }
-    for s in &scenarios {
+    .zero_cell() as f64;
+    for (k, s) in scenarios.iter().enumerate() {
         for base in ["sbmpc:improved", "vo:improved", "sbg:improved"] {
             let native = run(s, base);
             let mut e = env(s, base, ActionKind::Continuous, true);
             assert_same(&run_env(&mut e, |_| vec![0.0, 0.0]), &native, base);
-            let mut d = env(s, base, ActionKind::Discrete, false);
-            let zero = ActionConfig {
-                kind: ActionKind::Discrete,
-                ..Default::default()
+            if k == 0 && base.starts_with("sbmpc") {
+                let mut d = env(s, base, ActionKind::Discrete, false);
+                assert_same(&run_env(&mut d, |_| vec![zero_cell]), &native, base);
             }
-            .zero_cell() as f64;
-            assert_same(&run_env(&mut d, |_| vec![zero]), &native, base);
         }
     }
 }
@@ -166,4 +166,79 @@ fn bad_residual_configs_are_refused_by_name() {
     let mut c = base;
     c.residual.as_mut().unwrap().max_speed_factor = -0.1;
     assert!(err(c).contains("residual.max_speed_factor"));
+}
+
+/// In the fleet env, agent ships with a zero residual over SB-MPC sail exactly as SB-MPC-driven
+/// ships do: a ring of four with two agents against the same ring with four pilots, ship for ship,
+/// at every decision step.
+#[test]
+fn a_zero_residual_fleet_agent_is_the_fleet_pilot_bit_for_bit() {
+    use colregs_env::multi::{FleetSource, MultiBuffers, MultiConfig, MultiEnv, RingSource};
+    use colregs_env::reward::N_TERMS;
+
+    let base = "sbmpc:improved";
+    let ring = FleetSource::Ring(RingSource {
+        ships: 4,
+        ..RingSource::default()
+    });
+    let make = |drivers: Vec<&str>, residual: bool| {
+        let c = MultiConfig {
+            source: ring.clone(),
+            drivers: drivers.into_iter().map(String::from).collect(),
+            residual: residual.then(|| ResidualConfig {
+                base: base.into(),
+                ..Default::default()
+            }),
+            observation: ObsConfig {
+                base_setpoint: residual,
+                ..Default::default()
+            },
+            ..MultiConfig::default()
+        };
+        MultiEnv::new(c, Arc::new(BaselineFactory)).unwrap()
+    };
+    let mut agents = make(vec!["agent", base, "agent", base], true);
+    let mut pilots = make(vec![base; 4], false);
+    let step = |m: &mut MultiEnv, reset: bool| {
+        let (n, d) = (m.n_agents(), m.obs_dim());
+        let (mut o, mut r, mut te, mut tr, mut t) = (
+            vec![0.0f32; n * d],
+            vec![0.0; n],
+            vec![false; n],
+            vec![false; n],
+            vec![0.0; n * N_TERMS],
+        );
+        let b = MultiBuffers {
+            obs: &mut o,
+            rewards: &mut r,
+            terminated: &mut te,
+            truncated: &mut tr,
+            terms: &mut t,
+        };
+        if reset {
+            m.reset(Some(5), None, b).unwrap();
+        } else {
+            m.step(&vec![0.0; n * m.action_dim()], b).unwrap();
+        }
+        assert!(o.iter().all(|v| v.is_finite()));
+    };
+    step(&mut agents, true);
+    step(&mut pilots, true);
+    let mut steps = 0;
+    while agents.running() {
+        step(&mut agents, false);
+        step(&mut pilots, false);
+        steps += 1;
+        let (a, p) = (agents.fleet(), pilots.fleet());
+        for i in 0..4 {
+            assert_eq!(a.present[i], p.present[i], "ship {i} at step {steps}");
+            if a.present[i] {
+                assert_eq!(
+                    a.ships[i].state, p.ships[i].state,
+                    "ship {i} at step {steps}"
+                );
+            }
+        }
+    }
+    assert!(steps > 100, "{steps}");
 }

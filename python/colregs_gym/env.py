@@ -135,7 +135,11 @@ class ColregsEnv(gym.Env):
     infinite values raise ``colregs_gym.InvalidValueError``. With ``action={"kind": "discrete"}``:
     ``Discrete(course_cells · speed_cells)`` (default 13 × 5), cell ``k`` = course index ``k mod
     course_cells``, speed index ``k // course_cells``; the zero cell is the middle one (32). The
-    action is held for ``decision_steps`` simulation steps (default 5, i.e. 0.5 s).
+    action is held for ``decision_steps`` simulation steps (default 5, i.e. 0.5 s). With
+    ``residual={"base": "sbmpc:improved", ...}`` the same action corrects the base planner's set-point
+    instead (``a[0] · residual.max_course_offset_deg`` on its course, default ±30°; its speed times
+    ``1 + a[1] · residual.max_speed_factor``, default 0.5), and the zero action is that planner
+    (``docs/environment.md``, residual actions).
 
     ## Observation Space
     ``Box(low, high, (12 + 19·K + S + 4·D,), float32)`` with K = ``observation.max_targets`` (default
@@ -186,7 +190,9 @@ class ColregsEnv(gym.Env):
     * v2, later additions that change nothing by default: ``sensors`` (AIS, radar and a tracker for
       the own ship's pilot; a scenario's ``sensors`` and its targets' ``ais``); disturbances (a scenario's
       ``environment`` current and wind, ``source={"type": "random", "current_speed_mps": ...}``,
-      ``los.compensation``; docs/environment.md) and the ``observation.disturbances`` features.
+      ``los.compensation``; docs/environment.md) and the ``observation.disturbances`` features;
+      ``residual`` (the action corrects a base planner's set-point) and the
+      ``observation.base_setpoint`` features.
     * v2: a task that rewards seamanship (docs/results.md): the ``goal`` term pays for *arriving*
       (inside the acceptance radius, fading over ``reward.goal_fade_m``), not for passing the last
       waypoint's normal (down to −1 far off); the ``cross_track`` term (weight 0.1) applies in

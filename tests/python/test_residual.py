@@ -115,3 +115,20 @@ def test_a_saved_residual_model_runs_through_every_driver(tmp_path, capsys):
     ra, rb = list(datasets.iter_records(a)), list(datasets.iter_records(b))
     for x, y in zip(ra, rb, strict=True):
         assert x["own"] == y["own"] and x["colregs"] == y["colregs"]
+
+
+def test_a_saved_residual_model_runs_in_the_fleet_drivers(tmp_path):
+    """The multi-agent drivers (evaluate_fleet, training/evaluate_multi.py): every ship an agent with
+    the zero residual over SB-MPC is every ship SB-MPC."""
+    from colregs_gym.adapters.pettingzoo import evaluate_fleet
+    from colregs_gym.agents.models import ModelPolicy
+    from training.evaluate_multi import load_policy
+
+    path = _zero_model(tmp_path)
+    policy, cfg = load_policy(path)
+    assert isinstance(policy, ModelPolicy) and cfg["residual"]["base"] == "sbmpc:improved"
+    ring = {"type": "ring", "ships": 4}
+    assert evaluate_fleet(policy, ring, [0, 1], cfg) == evaluate_fleet("sbmpc:improved", ring, [0, 1])
+    # The fleet env refuses the same bad fields by name.
+    with pytest.raises(cg.ColregsError, match="observation.base_setpoint"):
+        cg._core.MultiCore({"observation": {"base_setpoint": True}})

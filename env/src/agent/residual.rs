@@ -27,10 +27,11 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::agent::{ActionConfig, ActionKind, ObsConfig};
 use crate::control::SetPoint;
 use crate::error::{check, EnvError, Result};
 use crate::frame::wrap_pi;
-use crate::pilot::{Observed, Pilot, PilotFactory};
+use crate::pilot::{Observed, Pilot, PilotFactory, PilotInput};
 use crate::world::World;
 
 /// `{"base": "sbmpc:improved", "params": null, "max_course_offset_deg": 30, "max_speed_factor": 0.5}`.
@@ -100,6 +101,37 @@ impl ResidualConfig {
     }
 }
 
+/// Checks an env config's `residual` against its action and observation sections (the single-agent
+/// and the fleet env's alike): its bounds, no set-point action kind with it, no base features
+/// without it.
+pub fn validate_sections(
+    residual: Option<&ResidualConfig>,
+    action: &ActionConfig,
+    observation: &ObsConfig,
+) -> Result<()> {
+    match residual {
+        Some(r) => {
+            r.validate("residual")?;
+            if action.kind == ActionKind::Setpoint {
+                return Err(EnvError::invalid(
+                    "action.kind",
+                    "setpoint",
+                    "continuous or discrete with `residual` (a residual corrects the base \
+                     planner's set-point; leave `residual` null to pass set-points)",
+                ));
+            }
+            Ok(())
+        }
+        None if observation.base_setpoint => Err(EnvError::invalid(
+            "observation.base_setpoint",
+            true,
+            "false without `residual` (the features are the residual's base set-point; set \
+             `residual` too)",
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The residual's state in an episode: the base planner and the set-point it gave at the present
 /// state (module doc).
 #[derive(Clone)]
@@ -126,16 +158,35 @@ impl Residual {
         }
     }
 
-    /// Starts an episode in `world`: the planner is reset and decides at the first state.
-    pub fn reset(&mut self, world: &World) {
+    /// Starts an episode: the planner forgets its state (then [`Residual::decide`] at the first
+    /// state).
+    pub fn reset(&mut self) {
         self.pilot.reset();
-        self.decide(world);
     }
 
-    /// The planner decides at the present state of `world` (after every simulation step).
+    /// The planner decides at the present state of `world`, for its own ship (at the reset and
+    /// after every simulation step).
     pub fn decide(&mut self, world: &World) {
-        world.fill_target_observations(&mut self.observed);
-        self.next = self.pilot.decide(&world.own_input(&self.observed));
+        let mut observed = std::mem::take(&mut self.observed);
+        world.fill_target_observations(&mut observed);
+        self.decide_input(&world.own_input(&observed));
+        self.observed = observed;
+    }
+
+    /// The planner decides on `input` (a fleet ship's, as the fleet's own pilots see it).
+    pub fn decide_input(&mut self, input: &PilotInput) {
+        self.next = self.pilot.decide(input);
+    }
+
+    /// The observation buffer, lent out to build a [`PilotInput`] (give it back with
+    /// [`Residual::give_back`]).
+    pub fn take_buffer(&mut self) -> Vec<Observed> {
+        std::mem::take(&mut self.observed)
+    }
+
+    /// Returns the buffer of [`Residual::take_buffer`].
+    pub fn give_back(&mut self, buf: Vec<Observed>) {
+        self.observed = buf;
     }
 
     /// The base set-point for the next simulation step.

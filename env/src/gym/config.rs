@@ -14,9 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{
-    agent_sections, ActionConfig, ActionKind, HasAgentSections, ObsConfig, ResidualConfig,
-};
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig, ResidualConfig};
 use crate::encounter::Classifier;
 use crate::error::{check, EnvError, Result};
 use crate::presets::{
@@ -199,28 +197,11 @@ impl EnvConfig {
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
         }
-        match &self.residual {
-            Some(r) => {
-                r.validate("residual")?;
-                if self.action.kind == ActionKind::Setpoint {
-                    return Err(EnvError::invalid(
-                        "action.kind",
-                        "setpoint",
-                        "continuous or discrete with `residual` (a residual corrects the base \
-                         planner's set-point; leave `residual` null to pass set-points)",
-                    ));
-                }
-            }
-            None if self.observation.base_setpoint => {
-                return Err(EnvError::invalid(
-                    "observation.base_setpoint",
-                    true,
-                    "false without `residual` (the features are the residual's base set-point; \
-                     set `residual` too)",
-                ));
-            }
-            None => {}
-        }
+        crate::agent::residual::validate_sections(
+            self.residual.as_ref(),
+            &self.action,
+            &self.observation,
+        )?;
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(
                 "record_every",

@@ -304,7 +304,8 @@ impl GymEnv {
         let world = self.run.world();
         self.agent.reset(&c.agent_sections(), map, &world.view());
         if let Some(r) = &mut self.residual {
-            r.reset(world);
+            r.reset();
+            r.decide(world);
         }
         let k = world.targets.len();
         self.actions.clear();

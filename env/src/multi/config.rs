@@ -11,7 +11,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::scenario::{Driver, FleetSource};
-use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig, ResidualConfig};
 use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
 use crate::reward::{RewardConfig, RiskParams};
@@ -42,6 +42,10 @@ pub struct MultiConfig {
     pub scoring: ScoringConfig,
     /// Default `two_angle`.
     pub classifier: Classifier,
+    /// The residual action mode for every agent ship ([`crate::agent::residual`]; as the
+    /// single-agent env's `residual`): each agent's base planner sees the other ships at sea as the
+    /// fleet's pilots do. Default none (null).
+    pub residual: Option<ResidualConfig>,
 }
 
 impl Default for MultiConfig {
@@ -56,6 +60,7 @@ impl Default for MultiConfig {
             reward: RewardConfig::default(),
             scoring: ScoringConfig::default(),
             classifier: Classifier::default(),
+            residual: None,
         }
     }
 }
@@ -68,14 +73,11 @@ impl MultiConfig {
     pub fn validate(&self) -> Result<()> {
         self.source.validate()?;
         self.agent_sections().validate()?;
-        if self.observation.base_setpoint {
-            return Err(EnvError::invalid(
-                "observation.base_setpoint",
-                true,
-                "false: the fleet env's agents have no base planner (the residual action mode is the \
-                 single-agent env's `residual`)",
-            ));
-        }
+        crate::agent::residual::validate_sections(
+            self.residual.as_ref(),
+            &self.action,
+            &self.observation,
+        )?;
         self.drivers()?;
         Ok(())
     }

@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use super::config::MultiConfig;
 use super::fleet::{Departure, Fleet};
 use super::scenario::{Driver, FleetScenario, MAX_SHIPS};
-use crate::agent::{ActionMap, Agent, HasAgentSections, StepEvents};
+use crate::agent::{ActionMap, Agent, HasAgentSections, Residual, StepEvents};
 use crate::batch::{check_len, BatchBuffers, RowEvents};
 use crate::control::SetPoint;
 use crate::error::{EnvError, Result};
@@ -48,6 +48,20 @@ struct Slot {
     in_episode: bool,
     finish: Option<Finish>,
     agent: Agent,
+    /// Its residual base planner (`residual` in the config), if any.
+    residual: Option<Residual>,
+}
+
+impl Slot {
+    /// Its residual base planner decides for its ship in `fleet`'s present state.
+    fn base_decides(&mut self, fleet: &Fleet) {
+        if let Some(r) = &mut self.residual {
+            let mut buf = r.take_buffer();
+            fleet.fill_observed(self.ship, &mut buf);
+            r.decide_input(&fleet.pilot_input(self.ship, &buf));
+            r.give_back(buf);
+        }
+    }
 }
 
 /// A multi-agent env (see the module doc of [`super`]).
@@ -107,6 +121,10 @@ impl MultiEnv {
             .collect();
         let map = ActionMap::new(&config.action, 1.0, scenario.vessel.max_surge_speed());
         let agent = Agent::new(&config.agent_sections(), map);
+        let residual = match &config.residual {
+            Some(r) => Some(Residual::new(r, r.build(&*factory, "residual")?)),
+            None => None,
+        };
         let agents: Vec<Slot> = agent_ships
             .iter()
             .map(|&ship| Slot {
@@ -115,6 +133,7 @@ impl MultiEnv {
                 in_episode: false,
                 finish: None,
                 agent: agent.clone(),
+                residual: residual.clone(),
             })
             .collect();
         let n = drivers.len();
@@ -297,6 +316,10 @@ impl MultiEnv {
                     self.scenario.vessel.max_surge_speed(),
                 );
                 a.agent.reset(&sections, map, &self.fleet.view(a.ship));
+                if let Some(r) = &mut a.residual {
+                    r.reset();
+                }
+                a.base_decides(&self.fleet);
             }
         }
         self.pilots.clear();
@@ -327,10 +350,12 @@ impl MultiEnv {
     ///
     /// 1. decode every acting agent's action into its held command;
     /// 2. for each of `decision_steps` simulation steps, while an agent is acting and time is
-    ///    left: each agent's set-point from its command and its LOS heading, the pilots decide,
+    ///    left: each agent's set-point from its command and its LOS heading (with `residual`: its
+    ///    base planner's set-point corrected), the pilots decide,
     ///    every ship at sea is integrated, LOS bookkeeping, contacts, groundings and arrivals
     ///    ([`Fleet::step`]); every agent that was at sea feeds its encounter tracker (so the ships
-    ///    that have just left are seen once more), then the departed leave the sea;
+    ///    that have just left are seen once more), then the departed leave the sea, and each
+    ///    agent's residual base (if any) decides at the new state;
     /// 3. per agent: termination (it touched a ship or land, or arrived) and truncation (time ran
     ///    out);
     /// 4. per agent: the COLREGs assessment and the reward terms ([`RewardState::step`]);
@@ -387,8 +412,13 @@ impl MultiEnv {
         {
             for a in &mut self.agents {
                 if a.active && self.fleet.present[a.ship] {
-                    let psi_los = self.fleet.guides[a.ship].los_out.psi_d;
-                    self.setpoints[a.ship] = a.agent.setpoint(psi_los, dt);
+                    self.setpoints[a.ship] = match &a.residual {
+                        Some(r) => a.agent.residual_setpoint(r, dt),
+                        None => {
+                            let psi_los = self.fleet.guides[a.ship].los_out.psi_d;
+                            a.agent.setpoint(psi_los, dt)
+                        }
+                    };
                 }
             }
             self.fleet.step(&self.setpoints);
@@ -403,6 +433,13 @@ impl MultiEnv {
                 }
             }
             self.fleet.remove_departed();
+            // Each residual base decides at the new state, as the fleet's pilots will at the next
+            // step's start.
+            for a in &mut self.agents {
+                if a.active && a.residual.is_some() && self.fleet.present[a.ship] {
+                    a.base_decides(&self.fleet);
+                }
+            }
             ran += 1;
         }
         for (i, t) in self.trails.iter_mut().enumerate() {
@@ -488,8 +525,9 @@ impl MultiEnv {
             }
             self.fleet.present_when_left(a.ship, &mut self.mask);
             let view = self.fleet.view_with(a.ship, &self.mask);
+            let base = a.residual.as_ref().map(Residual::base);
             a.agent
-                .write_obs(&sections, &view, self.scenario.duration_s, None, row);
+                .write_obs(&sections, &view, self.scenario.duration_s, base, row);
         }
     }
 

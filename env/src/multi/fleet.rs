@@ -141,6 +141,36 @@ impl Fleet {
         }
     }
 
+    /// Refills `buf` with what ship `i`'s pilot sees of the others at sea (as the fleet's own pilots
+    /// see them: every other ship at sea, perfectly).
+    pub fn fill_observed(&self, i: usize, buf: &mut Vec<Observed>) {
+        buf.clear();
+        buf.extend(
+            (0..self.ships.len())
+                .filter(|&j| j != i && self.present[j])
+                .map(|j| observed(j, &self.ships[j].state, &self.config.vessel)),
+        );
+    }
+
+    /// The input of a pilot on ship `i` seeing `others` ([`Fleet::fill_observed`]), as the fleet's
+    /// own pilots are given it.
+    pub fn pilot_input<'a>(&'a self, i: usize, others: &'a [Observed]) -> PilotInput<'a> {
+        let g = &self.guides[i];
+        PilotInput {
+            t: self.t,
+            dt: self.config.dt,
+            state: &self.ships[i].state,
+            vessel: &self.config.vessel,
+            controller: &self.config.controller,
+            path: &g.path,
+            los_params: &self.config.los,
+            los: g.los_out,
+            cruise_speed: g.cruise_speed,
+            others,
+            land: &self.land,
+        }
+    }
+
     /// Ship `i`'s view with the ships in `present` (a mask over the fleet) instead of those at sea.
     pub fn view_with<'a>(&'a self, i: usize, present: &'a [bool]) -> ShipView<'a> {
         ShipView {
