@@ -152,7 +152,14 @@ pub struct SbmpcParams {
     /// `q`, the exponent of `d_safe/d` in `R` `[-]`, [1, 8]. Default 4 (Johansen: `q ≥ 1`; 4 makes
     /// the risk grow steeply inside `d_safe`, Rule 16's "substantial action").
     pub risk_distance_exponent: f64,
-    /// `K_coll`, scale of the collision cost `[s²/m²]`. Default 0.5 (SB-MPC implementations).
+    /// `K_coll`, scale of the collision cost `C = K_coll |v₀ − v_i|²` `[s²/m²]`. Default 0.5,
+    /// applied as it is. Provenance: 0.5 is the default scale factor of public SB-MPC
+    /// implementations (NTNU's colav-simulator family's Python `sbmpc.py`; AutoBargeSim's MATLAB
+    /// `sbmpc`), but the Python one multiplies it by both hull lengths,
+    /// `K_coll · l_own · l_target · |v₀ − v_i|²`; for two 8.5 m Viknes hulls that is 72.25 times
+    /// this cost. So this value equals theirs of 0.5 / 72.25 ≈ 0.0069 per m² of hull; Johansen et al.
+    /// (2016), eq. (6), give no value. Kept (issue 30) so that every figure measured with the presets
+    /// stands; a change is a behaviour change, to re-measure.
     pub k_coll: f64,
     /// `κ`, weight of the COLREGs violation `μ` `[-]`. Default 3 (SB-MPC implementations).
     pub kappa: f64,

@@ -54,8 +54,9 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
     (hull contact or a pass inside R_col) or the label itself (``"none"``, ``""``); the two ranges
     of that pair (NaN where there is none), and ``conflict``:
     that pair is a stand-on pair whose first manoeuvre after its ``t_detect`` came while the own
-    ship was giving way to another target (inside a give-way pair's ``[t_detect, t_cpa]``). The
-    reference counts that manoeuvre against the stand-on pair whatever target it was for.
+    ship was giving way to another target (inside a give-way pair's ``[t_detect, t_cpa]``), and it
+    did not pass inside R_col (a pass inside R_col loses its points to the pass). The reference
+    counts that manoeuvre against the stand-on pair whatever target it was for.
     ``label`` is
 
     * ``"contact"`` for hull contact (the report zeroes every score);
@@ -93,7 +94,9 @@ def bottleneck(report: Mapping[str, Any] | None, r_col_m: float = R_COL_M) -> di
     r_man = p.get("r_maneuver_m")
     out.update(pair=at, r_maneuver_m=math.nan if r_man is None else float(r_man), r_cpa_m=float(p["r_cpa_m"]))
     t_man = p.get("t_maneuver_s")
-    out["conflict"] = p.get("role") == "stand-on" and t_man is not None and any(
+    # A pair that passed inside R_col lost its points to the pass (the report zeroes its scores,
+    # reference §2), not to the timing of a manoeuvre: never a role conflict.
+    out["conflict"] = not (low == 0.0 and inside(p)) and p.get("role") == "stand-on" and t_man is not None and any(
         q.get("role") == "give-way" and q.get("t_detect_s") is not None and q["t_detect_s"] <= t_man <= q["t_cpa_s"]
         for q in pairs
     )

@@ -95,6 +95,13 @@ def test_the_bottleneck_is_the_lowest_pair_and_its_rules_at_the_minimum():
                                "r_cpa_m": 140.0, "conflict": True}
     rep["pairs"][1]["t_maneuver_s"] = 120.0  # after the give-way pairs' closest approaches (100 s)
     assert not bottleneck(rep)["conflict"]
+    # The same stand-on pair passing inside R_col (reference §2 zeroes its scores) lost its points to
+    # the pass, not to a role conflict (issue 30: such pairs were counted as conflicts).
+    inside = {"collision": False, "overall": 0.0, "pairs": [
+        _pair("HO", 190.0, 1500.0, S8=0.9, S14=0.7),
+        _pair("CR-SO", 20.0, 900.0, S8=0.0, S15=0.0, S17=0.0),
+    ]}
+    assert bottleneck(inside)["bottleneck"] == "inside R_col" and not bottleneck(inside)["conflict"]
     rep["pairs"][1]["t_maneuver_s"] = 10.0
     rep["pairs"][1]["scores"]["S17"] = 0.52
     assert bottleneck(rep)["bottleneck"] == "CR-SO S15"
