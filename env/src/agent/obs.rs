@@ -5,9 +5,10 @@
 //! nearer first, then the lower index), absent slots all zero; then `sectors` range-finder sectors
 //! (optional); then the [`DISTURBANCE_FEATURES`] (optional, `disturbances`); then, per target slot,
 //! the [`TRACK_FEATURES`] (optional, `track_quality`); then, per target slot in the same order, the
-//! [`VESSEL_FEATURES`] (optional, `vessels`: the target's navigational status and hull length).
-//! Every value is clipped into its bounds; a NaN input is not hidden (the envs refuse a non-finite
-//! state before they build an observation, so none reaches it from a finite state).
+//! [`VESSEL_FEATURES`] (optional, `vessels`: the target's navigational status and hull length);
+//! then the [`BASE_FEATURES`] (optional, `base_setpoint`: the residual's base set-point). Every
+//! value is clipped into its bounds; a NaN input is not hidden (the envs refuse a non-finite state
+//! before they build an observation, so none reaches it from a finite state).
 //!
 //! **Sensing.** When the ship senses ([`ShipView::sensing`]: a scenario's or env config's
 //! `sensors` other than `"perfect"`), the target slots hold its confirmed tracks, not the ships
@@ -30,6 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use super::sensed::TrackQuality;
 use crate::collision::HullBox;
+use crate::control::SetPoint;
 use crate::encounter::Situation;
 use crate::error::{check, EnvError, Result};
 use crate::frame::{body_to_ned, ned_to_body, unit, wrap_2pi, wrap_pi, Vec2, TAU};
@@ -62,6 +64,9 @@ pub struct ObsConfig {
     /// Append the [`VESSEL_FEATURES`] of every target slot (its status and hull length). Default
     /// false.
     pub vessels: bool,
+    /// Append the [`BASE_FEATURES`]: the residual base planner's next set-point (needs the env's
+    /// `residual`). Default false.
+    pub base_setpoint: bool,
 }
 
 impl Default for ObsConfig {
@@ -76,6 +81,7 @@ impl Default for ObsConfig {
             disturbances: false,
             track_quality: false,
             vessels: false,
+            base_setpoint: false,
         }
     }
 }
@@ -124,6 +130,7 @@ impl ObsConfig {
             } else {
                 0
             }
+            + if self.base_setpoint { BASE_DIM } else { 0 }
     }
 }
 
@@ -319,7 +326,7 @@ pub const WIND_SCALE_MPS: f64 = 20.0;
 /// Number of disturbance features.
 pub const DISTURBANCE_DIM: usize = 4;
 
-/// The disturbance features (the last indices, with `disturbances: true`): the scenario's current
+/// The disturbance features (after the sectors, with `disturbances: true`): the scenario's current
 /// and wind ([`crate::disturbance`]) as the own ship's body-frame velocities over ground; all zero in
 /// calm water.
 pub const DISTURBANCE_FEATURES: [Feature; DISTURBANCE_DIM] = [
@@ -404,6 +411,27 @@ pub const VESSEL_FEATURES: [Feature; VESSEL_DIM] = [
     ),
 ];
 
+/// Number of base set-point features.
+pub const BASE_DIM: usize = 2;
+
+/// The base set-point features (the last indices, with `base_setpoint: true`): the set-point the
+/// residual's base planner gives for the next simulation step ([`crate::agent::residual`]), which
+/// the zero action applies.
+pub const BASE_FEATURES: [Feature; BASE_DIM] = [
+    feat(
+        "base_course_offset",
+        "Γ(ψ_base − ψ_LOS) / π, the base planner's course beside the LOS course (+ starboard)",
+        -1.0,
+        1.0,
+    ),
+    feat(
+        "base_speed",
+        "u_base / cruise speed, the base planner's speed",
+        0.0,
+        2.0,
+    ),
+];
+
 /// Position of `s` in the one-hot block (the order of `Situation::ALL`).
 fn one_hot_index(s: Situation) -> usize {
     match s {
@@ -453,6 +481,9 @@ pub fn features(cfg: &ObsConfig) -> Vec<(String, Feature)> {
             );
         }
     }
+    if cfg.base_setpoint {
+        v.extend(BASE_FEATURES.iter().map(|f| (f.name.to_string(), *f)));
+    }
     v
 }
 
@@ -482,6 +513,8 @@ fn put(out: &mut f32, v: f64, f: &Feature) {
 /// Everything the observation needs beyond the world and the assessments.
 pub struct ObsInputs<'a> {
     pub cfg: &'a ObsConfig,
+    /// The residual's next base set-point (the `base_*` features; zeros without one).
+    pub base: Option<SetPoint>,
     /// The last action's continuous equivalent (zeros after a reset).
     pub last_action: [f64; 2],
     /// The scenario duration `[s]`.
@@ -654,6 +687,19 @@ pub fn write(
             for ((o, v), f) in slot.iter_mut().zip(vals).zip(VESSEL_FEATURES.iter()) {
                 put(o, v, f);
             }
+        }
+    }
+    if cfg.base_setpoint {
+        let vals = match inp.base {
+            Some(b) => [
+                wrap_pi(b.psi_d - los.psi_d) / std::f64::consts::PI,
+                b.u_d / view.guide.cruise_speed.max(1e-9),
+            ],
+            None => [0.0, 0.0],
+        };
+        let at = out.len() - BASE_DIM;
+        for ((o, v), f) in out[at..].iter_mut().zip(vals).zip(BASE_FEATURES.iter()) {
+            put(o, v, f);
         }
     }
 }

@@ -7,13 +7,14 @@
 //!  "action": {"kind": "continuous", "max_course_offset_deg": 90},
 //!  "observation": {"max_targets": 4, "sectors": 0},
 //!  "reward": {"weights": {"collision": 10}},
-//!  "classifier": "two_angle"}
+//!  "classifier": "two_angle",
+//!  "residual": null}
 //! ```
 //! Every section and field is optional; unknown keys are rejected.
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig, ResidualConfig};
 use crate::encounter::Classifier;
 use crate::error::{check, EnvError, Result};
 use crate::presets::{
@@ -193,6 +194,13 @@ pub struct EnvConfig {
     /// `"ais+radar"` or an object). Default none: each scenario's own (`"perfect"` unless it says
     /// otherwise; written as `null`).
     pub sensors: Option<SensorsConfig>,
+    /// The residual action mode ([`crate::agent::residual`]): the action (continuous or discrete)
+    /// is a bounded correction of this base planner's set-point, so the zero action is the planner
+    /// itself; `{"base": "sbmpc:improved", "params": null, "max_course_offset_deg": 30,
+    /// "max_speed_factor": 0.5}`. The plain action's `max_course_offset_deg`, `min_speed_mps` and
+    /// `max_speed_mps` then go unused; its `kind`, cells and `max_offset_rate_deg_s` apply. Default
+    /// none (null): the action corrects the LOS course at the cruise speed.
+    pub residual: Option<ResidualConfig>,
 }
 
 impl Default for EnvConfig {
@@ -209,6 +217,7 @@ impl Default for EnvConfig {
             record_tracks: true,
             record_every: 1,
             sensors: None,
+            residual: None,
         }
     }
 }
@@ -223,6 +232,11 @@ impl EnvConfig {
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
         }
+        crate::agent::residual::validate_sections(
+            self.residual.as_ref(),
+            &self.action,
+            &self.observation,
+        )?;
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(
                 "record_every",

@@ -11,7 +11,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::scenario::{Driver, FleetSource};
-use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig};
+use crate::agent::{agent_sections, ActionConfig, HasAgentSections, ObsConfig, ResidualConfig};
 use crate::encounter::Classifier;
 use crate::error::{EnvError, Result};
 use crate::reward::{RewardConfig, RiskParams};
@@ -49,6 +49,10 @@ pub struct MultiConfig {
     /// own ([`crate::sensing::episode_seed`]). Default none: the scenario's own (`"perfect"`
     /// unless a fixed scenario says otherwise).
     pub sensors: Option<SensorsConfig>,
+    /// The residual action mode for every agent ship ([`crate::agent::residual`]; as the
+    /// single-agent env's `residual`): each agent's base planner sees the other ships at sea as the
+    /// fleet's pilots do. Default none (null).
+    pub residual: Option<ResidualConfig>,
 }
 
 impl Default for MultiConfig {
@@ -64,6 +68,7 @@ impl Default for MultiConfig {
             scoring: ScoringConfig::default(),
             classifier: Classifier::default(),
             sensors: None,
+            residual: None,
         }
     }
 }
@@ -79,6 +84,11 @@ impl MultiConfig {
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
         }
+        crate::agent::residual::validate_sections(
+            self.residual.as_ref(),
+            &self.action,
+            &self.observation,
+        )?;
         self.drivers()?;
         Ok(())
     }
