@@ -66,9 +66,8 @@ def aggregate(per_run: dict[str, dict[str, list[dict]]], reps: int) -> dict[str,
 def load_policy(path: str, trusted: bool = False) -> tuple[Any, dict]:
     """A saved model as a shared policy, with the core config it was trained with (but its source);
     ``trusted``: it may be an SB3 zip (its pickles run code when loaded: docs/security.md)."""
-    from colregs_gym.agents.models import ModelPolicy
-
     from colregs_gym import _core
+    from colregs_gym.agents.models import ModelPolicy
 
     policy = ModelPolicy.load(path, True, trusted)
     cfg_path = os.path.join(os.path.dirname(os.path.abspath(path)), "config.json")
