@@ -66,27 +66,31 @@ class Store:
 
     def __init__(self) -> None:
         self.origin: tuple[float, float] | None = None
-        self._parts: list[tuple[np.ndarray, ...]] = []
+        self._cols: list[list[np.ndarray]] = [[] for _ in range(6)]
         self.n = 0
 
     def add(self, b: Batch, x: np.ndarray, y: np.ndarray) -> None:
-        self._parts.append((b.t.astype(np.float64), b.mmsi.astype(np.int32), x.astype(np.float32),
-                            y.astype(np.float32), b.sog.astype(np.float32), b.cog.astype(np.float32)))
+        parts: tuple[np.ndarray, ...] = (b.t.astype(np.float64), b.mmsi.astype(np.int32), x.astype(np.float32), y.astype(np.float32),
+                 b.sog.astype(np.float32), b.cog.astype(np.float32))
+        for col, part in zip(self._cols, parts, strict=True):
+            col.append(part)
         self.n += b.t.size
 
     def columns(self) -> tuple[np.ndarray, ...]:
-        """The kept reports, sorted by vessel then time (the parts are released)."""
-        if not self._parts:
-            empty = np.zeros(0)
-            return (empty, empty.astype(np.int32), *(empty.astype(np.float32) for _ in range(4)))
-        cols = [np.concatenate([p[k] for p in self._parts]) for k in range(6)]
-        self._parts = []
+        """The kept reports, sorted by vessel then time (the parts are released a column at a time)."""
+        dtypes = ("f8", "i4", "f4", "f4", "f4", "f4")
+        cols: list[np.ndarray] = []
+        for k in range(6):
+            cols.append(np.concatenate(self._cols[k]) if self._cols[k] else np.zeros(0, dtype=dtypes[k]))
+            self._cols[k] = []
         order = np.lexsort((cols[0], cols[1]))
-        return tuple(c[order] for c in cols)
+        for k in range(6):
+            cols[k] = cols[k][order]
+        return tuple(cols)
 
     @property
     def nbytes(self) -> int:
-        return sum(sum(a.nbytes for a in p) for p in self._parts)
+        return sum(a.nbytes for col in self._cols for a in col)
 
 
 def clean_batch(b: Batch, store: Store, cfg: CleanConfig, counts: Counter) -> None:

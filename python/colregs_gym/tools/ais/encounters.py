@@ -65,17 +65,22 @@ def sample_segment(seg: Segment, times: np.ndarray) -> tuple[np.ndarray, ...]:
             np.interp(times, seg.t, ve))
 
 
-def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
-    """Every encounter among ``segments`` (those of one vessel never meet each other)."""
+#: Ticks per window of the clock (an hour at the default 10 s).
+WINDOW_TICKS = 360
+
+
+def _window_hits(segments: list[Segment], spans: np.ndarray, mmsi: np.ndarray, t_lo: float, t_hi: float,
+                 cfg: EncounterConfig, min_speed: float, hits: list[np.ndarray]) -> None:
+    """The passing pair-ticks in ``[t_lo, t_hi]``, appended to ``hits`` as rows ``[seg_lo, seg_hi, t,
+    range, d_cpa, t_cpa]``."""
     from scipy.spatial import cKDTree
 
-    cfg.validate()
-    if len(segments) < 2:
-        return []
-    # Ticks of each segment on the common clock.
     t_all, seg_all, x_all, y_all, vn_all, ve_all = [], [], [], [], [], []
-    for k, s in enumerate(segments):
-        ticks = np.arange(np.ceil(s.t[0] / cfg.step_s), np.floor(s.t[-1] / cfg.step_s) + 1) * cfg.step_s
+    for k in np.flatnonzero((spans[:, 0] <= t_hi) & (spans[:, 1] >= t_lo)):
+        s = segments[k]
+        lo = max(np.ceil(s.t[0] / cfg.step_s), np.ceil(t_lo / cfg.step_s - 1e-9))
+        hi = min(np.floor(s.t[-1] / cfg.step_s), np.floor(t_hi / cfg.step_s + 1e-9))
+        ticks = np.arange(lo, hi + 1) * cfg.step_s
         if ticks.size == 0:
             continue
         x, y, vn, ve = sample_segment(s, ticks)
@@ -86,18 +91,15 @@ def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
         vn_all.append(vn)
         ve_all.append(ve)
     if not t_all:
-        return []
+        return
     t: np.ndarray = np.concatenate(t_all)
-    seg: np.ndarray = np.concatenate(seg_all)
-    x, y, vn, ve = (np.concatenate(a) for a in (x_all, y_all, vn_all, ve_all))
-    mmsi = np.array([s.mmsi for s in segments], dtype=np.int64)
     order = np.argsort(t, kind="stable")
-    t, seg, x, y, vn, ve = (a[order] for a in (t, seg, x, y, vn, ve))
+    t = t[order]
+    seg: np.ndarray = np.concatenate(seg_all)[order]
+    x, y, vn, ve = (np.concatenate(a)[order] for a in (x_all, y_all, vn_all, ve_all))
     bounds = np.flatnonzero(np.diff(t)) + 1
     starts = np.concatenate([[0], bounds])
     ends = np.concatenate([bounds, [t.size]])
-    min_speed = cfg.min_speed_kn * KNOT_MPS
-    hits: list[np.ndarray] = []
     for a0, a1 in zip(starts, ends, strict=True):
         if a1 - a0 < 2:
             continue
@@ -117,8 +119,25 @@ def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
         ok = (tc >= 0) & (tc <= cfg.tcpa_s) & (dc <= cfg.cpa_m)
         if ok.any():
             i, j = i[ok], j[ok]
-            lo, hi = np.minimum(seg[i], seg[j]), np.maximum(seg[i], seg[j])
-            hits.append(np.stack([lo, hi, t[i], np.hypot(dx[ok], dy[ok]), dc[ok], tc[ok]], 1))
+            lo_, hi_ = np.minimum(seg[i], seg[j]), np.maximum(seg[i], seg[j])
+            hits.append(np.stack([lo_, hi_, t[i], np.hypot(dx[ok], dy[ok]), dc[ok], tc[ok]], 1))
+
+
+def find(segments: list[Segment], cfg: EncounterConfig) -> list[Encounter]:
+    """Every encounter among ``segments`` (those of one vessel never meet each other)."""
+    cfg.validate()
+    if len(segments) < 2:
+        return []
+    mmsi = np.array([s.mmsi for s in segments], dtype=np.int64)
+    spans = np.array([[s.t[0], s.t[-1]] for s in segments])
+    min_speed = cfg.min_speed_kn * KNOT_MPS
+    hits: list[np.ndarray] = []
+    # The clock in windows of WINDOW_TICKS ticks, so that the samples in memory are an hour's, not a day's.
+    first = np.ceil(spans[:, 0].min() / cfg.step_s)
+    last = np.floor(spans[:, 1].max() / cfg.step_s)
+    for w0 in np.arange(first, last + 1, WINDOW_TICKS):
+        w1 = min(w0 + WINDOW_TICKS - 1, last)
+        _window_hits(segments, spans, mmsi, w0 * cfg.step_s, w1 * cfg.step_s, cfg, min_speed, hits)
     if not hits:
         return []
     h = np.concatenate(hits)
