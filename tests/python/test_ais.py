@@ -17,7 +17,7 @@ pytest.importorskip("scipy")
 
 import colregs_gym as cg  # noqa: E402
 from colregs_gym.tools.ais import layouts, sample  # noqa: E402
-from colregs_gym.tools.ais.clean import CleanConfig, Segment, Store, clean_batch  # noqa: E402
+from colregs_gym.tools.ais.clean import CleanConfig, Segment, Store, clean_batch, tracks  # noqa: E402
 from colregs_gym.tools.ais.encounters import EncounterConfig, find  # noqa: E402
 from colregs_gym.tools.ais.extract import extract  # noqa: E402
 from colregs_gym.tools.ais.read import Batch, read  # noqa: E402
@@ -62,8 +62,9 @@ def _batch(rows):
 
 def test_each_cleaning_rule_counts_what_it_drops_or_blanks():
     # One vessel at 56 N heading north at ~10 kn (0.0000463 deg of latitude per second is 5.15 m/s),
-    # a report every 10 s; row 3 is a duplicate, row 5 jumps 3 km (an outlier), row 6 is at latitude 91,
-    # row 7 says SOG 102.3, heading 511 and COG 360 ("not available"), rows 8-9 are 4 s apart (thinned).
+    # a report every 10 s; row 3 is a duplicate, row 5 jumps 3 km (an outlier, found once the vessel's
+    # track is formed), row 6 is at latitude 91, row 7 says SOG 102.3, heading 511 and COG 360 ("not
+    # available"), rows 8-9 are 4 s apart (thinned).
     lat = lambda t: 56.0 + 0.0000463 * t  # noqa: E731
     rows = [(t, 219000001, lat(t), 11.0, 10.0, 0.0, 0.0) for t in (0, 10, 20)]
     rows += [(20, 219000001, lat(20), 11.0, 10.0, 0.0, 0.0), (30, 219000001, lat(30), 11.0, 10.0, 0.0, 0.0),
@@ -74,10 +75,11 @@ def test_each_cleaning_rule_counts_what_it_drops_or_blanks():
     store = Store()
     clean_batch(_batch(rows), store, CleanConfig(resample_s=10.0), counts)
     assert counts == Counter({"position_out_of_range": 1, "sog_not_available": 1, "cog_not_available": 1,
-                              "heading_not_available": 1, "duplicate": 1, "outlier": 1, "thinned": 1})
-    t, _, _, _, sog, cog = store.columns()
-    assert t.tolist() == [0, 10, 20, 30, 50, 60, 70]
-    assert np.isnan(sog[4]) and np.isnan(cog[4]) and not np.isnan(sog[3])
+                              "heading_not_available": 1, "duplicate": 1, "thinned": 1})
+    (seg,) = tracks(store, CleanConfig(resample_s=10.0), counts)
+    assert counts["outlier"] == 1 and counts["gap"] == 0
+    assert seg.t.tolist() == [0, 10, 20, 30, 50, 60, 70]
+    assert np.isnan(seg.sog[4]) and np.isnan(seg.cog[4]) and not np.isnan(seg.sog[3])
 
 
 def _straight(mmsi, p0, course_deg, speed_mps, t0=0.0, t1=900.0, dt=10.0):
@@ -117,6 +119,14 @@ def test_reading_streams_in_blocks(tmp_path):
     one: Counter = Counter()
     assert sum(len(b) for b in read(day, counts=one)) == sum(sizes)
     assert counts["rows"] == one["rows"] == n
+    # The reports kept do not depend on how the file is cut into batches.
+    kept = []
+    for block in (64 << 10, 16 << 20):
+        store, c = Store(), Counter()
+        for b in read(day, counts=c, block_bytes=block):
+            clean_batch(b, store, CleanConfig(), c)
+        kept.append([(s.mmsi, s.t.tolist()) for s in tracks(store, CleanConfig(), c)])
+    assert kept[0] == kept[1] and sum(len(t) for _, t in kept[0]) > 10_000
 
 
 @pytest.fixture(scope="module")

@@ -8,13 +8,17 @@ Per batch, as it streams (:func:`clean_batch`):
    (COG empty or ≥ 360°) and ``heading_not_available`` (empty or > 359°: 511 is "not available"):
    the value becomes NaN, the report stays (its position is good).
 3. ``duplicate``: a second report of a vessel at the same second: dropped.
-4. ``outlier``: a report whose implied speed from the vessel's previous report *and* to its next
-   is above ``max_speed_kn`` (a position jump, not a fast ship): dropped.
-5. ``thinned``: reports of a vessel within ``resample_s`` of its previous kept one (the first of
-   each ``resample_s`` bucket is kept): dropped, to bound memory.
+4. ``thinned``: every report of a vessel but the first of each ``resample_s`` bucket of time: dropped,
+   to bound memory.
 
-Per vessel, at the end (:func:`tracks`): rules 3 and 4 again across batch boundaries, and
-``gap``: a vessel silent for more than ``gap_s`` has its track split there (two segments).
+Per vessel, at the end (:func:`tracks`), over every kept report in time order: rules 3 and 4 again
+(so the reports kept do not depend on how the file was cut into batches: the first of a bucket over
+all batches is the first of the batches' firsts; only whether a report at a batch's edge is counted a
+duplicate or thinned may differ), then
+
+5. ``outlier``: a report whose implied speed from the vessel's previous report *and* to its next is
+   above ``max_speed_kn`` (a position jump, not a fast ship): dropped;
+6. ``gap``: a vessel silent for more than ``gap_s`` has its track split there (two segments).
 """
 
 from __future__ import annotations
@@ -94,7 +98,7 @@ class Store:
 
 
 def clean_batch(b: Batch, store: Store, cfg: CleanConfig, counts: Counter) -> None:
-    """Applies rules 1-5 to a batch and adds what is kept to ``store``."""
+    """Applies rules 1-4 to a batch and adds what is kept to ``store``."""
     bad_pos = ~(np.abs(b.lat) <= 90.0) | ~(np.abs(b.lon) <= 180.0)
     counts["position_out_of_range"] += int(bad_pos.sum())
     b = b.take(np.flatnonzero(~bad_pos))
@@ -118,20 +122,20 @@ def clean_batch(b: Batch, store: Store, cfg: CleanConfig, counts: Counter) -> No
     dup = same_prev & np.concatenate([[False], b.t[1:] == b.t[:-1]])
     counts["duplicate"] += int(dup.sum())
     b = b.take(np.flatnonzero(~dup))
-    same_prev = same_prev[~dup]
+    thin = _thinned(b.t, b.mmsi, cfg.resample_s)
+    counts["thinned"] += int(thin.sum())
+    b = b.take(np.flatnonzero(~thin))
     x, y = to_local(b.lat, b.lon, *store.origin)
-    out = _outliers(b.t, x, y, same_prev, cfg.max_speed_kn * KNOT_MPS)
-    counts["outlier"] += int(out.sum())
-    keep = ~out
-    b, x, y, same_prev = b.take(np.flatnonzero(keep)), x[keep], y[keep], same_prev[keep]
-    if cfg.resample_s > 0:
-        bucket = np.floor(b.t / cfg.resample_s)
-        thin = np.zeros(len(b), dtype=bool)
-        thin[1:] = (b.mmsi[1:] == b.mmsi[:-1]) & (bucket[1:] == bucket[:-1])
-        counts["thinned"] += int(thin.sum())
-        keep = ~thin
-        b, x, y = b.take(np.flatnonzero(keep)), x[keep], y[keep]
     store.add(b, x, y)
+
+
+def _thinned(t: np.ndarray, mmsi: np.ndarray, resample_s: float) -> np.ndarray:
+    """Reports (sorted by vessel and time) after the first of their vessel's ``resample_s`` bucket."""
+    thin = np.zeros(t.size, dtype=bool)
+    if resample_s > 0 and t.size > 1:
+        bucket = np.floor(t / resample_s)
+        thin[1:] = (mmsi[1:] == mmsi[:-1]) & (bucket[1:] == bucket[:-1])
+    return thin
 
 
 @dataclass
@@ -164,7 +168,8 @@ class Segment:
 
 
 def tracks(store: Store, cfg: CleanConfig, counts: Counter, min_fixes: int = 3) -> list[Segment]:
-    """Every vessel's segments from the store, after rules 3-4 across batches and the gap rule."""
+    """Every vessel's segments from the store, after rules 3-4 across batches, the outlier and the gap
+    rules."""
     t, mmsi, x, y, sog, cog = store.columns()
     n = t.size
     same_prev = np.zeros(n, dtype=bool)
@@ -172,6 +177,10 @@ def tracks(store: Store, cfg: CleanConfig, counts: Counter, min_fixes: int = 3) 
     dup = same_prev & np.concatenate([[False], t[1:] == t[:-1]])
     counts["duplicate"] += int(dup.sum())
     keep = ~dup
+    t, mmsi, x, y, sog, cog, same_prev = (a[keep] for a in (t, mmsi, x, y, sog, cog, same_prev))
+    thin = _thinned(t, mmsi, cfg.resample_s)
+    counts["thinned"] += int(thin.sum())
+    keep = ~thin
     t, mmsi, x, y, sog, cog, same_prev = (a[keep] for a in (t, mmsi, x, y, sog, cog, same_prev))
     out = _outliers(t, x.astype(np.float64), y.astype(np.float64), same_prev, cfg.max_speed_kn * KNOT_MPS)
     counts["outlier"] += int(out.sum())

@@ -25,7 +25,7 @@ from .layouts import DMA_COLUMNS, DMA_TIME, LAYOUTS, NAV_STATUS_CODE, NOAA_COLUM
 __all__ = ["Batch", "Static", "read", "layout_of", "BLOCK_BYTES"]
 
 #: Bytes the CSV reader parses at a time (its memory is a few of these).
-BLOCK_BYTES = 16 << 20
+BLOCK_BYTES = 4 << 20
 
 
 @dataclass

@@ -190,11 +190,8 @@ def spoil(r: Reports, seed: int = 0) -> Reports:
                 r.heading[i] = 511.0
             elif kind == "duplicate":
                 extra.append(r.take(np.array([i])))
-            elif kind == "outlier":
-                bad = r.take(np.array([i]))
-                bad.t = bad.t + 1.0
-                bad.lat = bad.lat + 3000.0 / 111_195.0
-                extra.append(bad)
+            elif kind == "outlier":  # a bad fix: the report 3 km north of where the ship was
+                r.lat[i] += 3000.0 / 111_195.0
         k += n
     return Reports.concat([r, *extra])
 
