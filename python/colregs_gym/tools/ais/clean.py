@@ -8,13 +8,17 @@ Per batch, as it streams (:func:`clean_batch`):
    (COG empty or ≥ 360°) and ``heading_not_available`` (empty or > 359°: 511 is "not available"):
    the value becomes NaN, the report stays (its position is good).
 3. ``duplicate``: a second report of a vessel at the same second: dropped.
-4. ``outlier``: a report whose implied speed from the vessel's previous report *and* to its next
-   is above ``max_speed_kn`` (a position jump, not a fast ship): dropped.
-5. ``thinned``: reports of a vessel within ``resample_s`` of its previous kept one (the first of
-   each ``resample_s`` bucket is kept): dropped, to bound memory.
+4. ``thinned``: every report of a vessel but the first of each ``resample_s`` bucket of time: dropped,
+   to bound memory.
 
-Per vessel, at the end (:func:`tracks`): rules 3 and 4 again across batch boundaries, and
-``gap``: a vessel silent for more than ``gap_s`` has its track split there (two segments).
+Per vessel, at the end (:func:`tracks`), over every kept report in time order: rules 3 and 4 again
+(so the reports kept do not depend on how the file was cut into batches: the first of a bucket over
+all batches is the first of the batches' firsts; only whether a report at a batch's edge is counted a
+duplicate or thinned may differ), then
+
+5. ``outlier``: a report whose implied speed from the vessel's previous report *and* to its next is
+   above ``max_speed_kn`` (a position jump, not a fast ship): dropped;
+6. ``gap``: a vessel silent for more than ``gap_s`` has its track split there (two segments).
 """
 
 from __future__ import annotations
@@ -66,31 +70,35 @@ class Store:
 
     def __init__(self) -> None:
         self.origin: tuple[float, float] | None = None
-        self._parts: list[tuple[np.ndarray, ...]] = []
+        self._cols: list[list[np.ndarray]] = [[] for _ in range(6)]
         self.n = 0
 
     def add(self, b: Batch, x: np.ndarray, y: np.ndarray) -> None:
-        self._parts.append((b.t.astype(np.float64), b.mmsi.astype(np.int32), x.astype(np.float32),
-                            y.astype(np.float32), b.sog.astype(np.float32), b.cog.astype(np.float32)))
+        parts: tuple[np.ndarray, ...] = (b.t.astype(np.float64), b.mmsi.astype(np.int32), x.astype(np.float32), y.astype(np.float32),
+                 b.sog.astype(np.float32), b.cog.astype(np.float32))
+        for col, part in zip(self._cols, parts, strict=True):
+            col.append(part)
         self.n += b.t.size
 
     def columns(self) -> tuple[np.ndarray, ...]:
-        """The kept reports, sorted by vessel then time (the parts are released)."""
-        if not self._parts:
-            empty = np.zeros(0)
-            return (empty, empty.astype(np.int32), *(empty.astype(np.float32) for _ in range(4)))
-        cols = [np.concatenate([p[k] for p in self._parts]) for k in range(6)]
-        self._parts = []
+        """The kept reports, sorted by vessel then time (the parts are released a column at a time)."""
+        dtypes = ("f8", "i4", "f4", "f4", "f4", "f4")
+        cols: list[np.ndarray] = []
+        for k in range(6):
+            cols.append(np.concatenate(self._cols[k]) if self._cols[k] else np.zeros(0, dtype=dtypes[k]))
+            self._cols[k] = []
         order = np.lexsort((cols[0], cols[1]))
-        return tuple(c[order] for c in cols)
+        for k in range(6):
+            cols[k] = cols[k][order]
+        return tuple(cols)
 
     @property
     def nbytes(self) -> int:
-        return sum(sum(a.nbytes for a in p) for p in self._parts)
+        return sum(a.nbytes for col in self._cols for a in col)
 
 
 def clean_batch(b: Batch, store: Store, cfg: CleanConfig, counts: Counter) -> None:
-    """Applies rules 1-5 to a batch and adds what is kept to ``store``."""
+    """Applies rules 1-4 to a batch and adds what is kept to ``store``."""
     bad_pos = ~(np.abs(b.lat) <= 90.0) | ~(np.abs(b.lon) <= 180.0)
     counts["position_out_of_range"] += int(bad_pos.sum())
     b = b.take(np.flatnonzero(~bad_pos))
@@ -114,20 +122,20 @@ def clean_batch(b: Batch, store: Store, cfg: CleanConfig, counts: Counter) -> No
     dup = same_prev & np.concatenate([[False], b.t[1:] == b.t[:-1]])
     counts["duplicate"] += int(dup.sum())
     b = b.take(np.flatnonzero(~dup))
-    same_prev = same_prev[~dup]
+    thin = _thinned(b.t, b.mmsi, cfg.resample_s)
+    counts["thinned"] += int(thin.sum())
+    b = b.take(np.flatnonzero(~thin))
     x, y = to_local(b.lat, b.lon, *store.origin)
-    out = _outliers(b.t, x, y, same_prev, cfg.max_speed_kn * KNOT_MPS)
-    counts["outlier"] += int(out.sum())
-    keep = ~out
-    b, x, y, same_prev = b.take(np.flatnonzero(keep)), x[keep], y[keep], same_prev[keep]
-    if cfg.resample_s > 0:
-        bucket = np.floor(b.t / cfg.resample_s)
-        thin = np.zeros(len(b), dtype=bool)
-        thin[1:] = (b.mmsi[1:] == b.mmsi[:-1]) & (bucket[1:] == bucket[:-1])
-        counts["thinned"] += int(thin.sum())
-        keep = ~thin
-        b, x, y = b.take(np.flatnonzero(keep)), x[keep], y[keep]
     store.add(b, x, y)
+
+
+def _thinned(t: np.ndarray, mmsi: np.ndarray, resample_s: float) -> np.ndarray:
+    """Reports (sorted by vessel and time) after the first of their vessel's ``resample_s`` bucket."""
+    thin = np.zeros(t.size, dtype=bool)
+    if resample_s > 0 and t.size > 1:
+        bucket = np.floor(t / resample_s)
+        thin[1:] = (mmsi[1:] == mmsi[:-1]) & (bucket[1:] == bucket[:-1])
+    return thin
 
 
 @dataclass
@@ -160,7 +168,8 @@ class Segment:
 
 
 def tracks(store: Store, cfg: CleanConfig, counts: Counter, min_fixes: int = 3) -> list[Segment]:
-    """Every vessel's segments from the store, after rules 3-4 across batches and the gap rule."""
+    """Every vessel's segments from the store, after rules 3-4 across batches, the outlier and the gap
+    rules."""
     t, mmsi, x, y, sog, cog = store.columns()
     n = t.size
     same_prev = np.zeros(n, dtype=bool)
@@ -168,6 +177,10 @@ def tracks(store: Store, cfg: CleanConfig, counts: Counter, min_fixes: int = 3) 
     dup = same_prev & np.concatenate([[False], t[1:] == t[:-1]])
     counts["duplicate"] += int(dup.sum())
     keep = ~dup
+    t, mmsi, x, y, sog, cog, same_prev = (a[keep] for a in (t, mmsi, x, y, sog, cog, same_prev))
+    thin = _thinned(t, mmsi, cfg.resample_s)
+    counts["thinned"] += int(thin.sum())
+    keep = ~thin
     t, mmsi, x, y, sog, cog, same_prev = (a[keep] for a in (t, mmsi, x, y, sog, cog, same_prev))
     out = _outliers(t, x.astype(np.float64), y.astype(np.float64), same_prev, cfg.max_speed_kn * KNOT_MPS)
     counts["outlier"] += int(out.sum())
