@@ -583,10 +583,12 @@ impl SetBasedGuidance {
 
     /// Step 1 for an obstacle: the governing situation (for a cluster, the most demanding member:
     /// give-way to starboard before overtaking before stand-on, the nearest first) and its member id.
-    fn situation(&self, input: &PilotInput, ob: &Obstacle) -> (Situation, usize) {
+    /// The obstacle's situation, its anchor (the member that sets it) and whether Rule 18 makes
+    /// the own ship give way where the geometry alone would have it stand on (a crossing from port).
+    fn situation(&self, input: &PilotInput, ob: &Obstacle) -> (Situation, usize, bool) {
         let s = input.state;
         let p = s.position();
-        let mut best: Option<(u8, f64, Situation, usize)> = None;
+        let mut best: Option<(u8, f64, Situation, usize, bool)> = None;
         for j in 0..input.others.len() {
             let o = &input.others[j];
             if self.parent.get(j) != Some(&ob.root) {
@@ -601,15 +603,12 @@ impl SetBasedGuidance {
                 }
                 sit => sit,
             };
-            // Rule 18: a crossing from port that the target's status makes give-way is passed as
-            // a give-way ship passes a vessel in no sector (to starboard), not stood on for.
+            // Rule 18: a crossing from port that the target's status makes give-way is not stood
+            // on for: it ranks with the give-way situations and is passed astern (`plan`).
             let role = colregs_env::status::responsibility(sit, o.status).0;
-            let sit = if role == colregs_env::status::Role::GiveWay && sit.own_stands_on() {
-                Situation::None
-            } else {
-                sit
-            };
+            let r18 = role == colregs_env::status::Role::GiveWay && sit.own_stands_on();
             let rank = match sit {
+                _ if r18 => 0,
                 Situation::HeadOn | Situation::CrossingGiveWay => 0,
                 Situation::OvertakingGiveWay => 1,
                 Situation::None => 2,
@@ -618,20 +617,23 @@ impl SetBasedGuidance {
             let d = (o.position - p).norm();
             let better = match best {
                 None => true,
-                Some((r, dd, _, _)) => rank < r || (rank == r && d < dd),
+                Some((r, dd, _, _, _)) => rank < r || (rank == r && d < dd),
             };
             if better {
-                best = Some((rank, d, sit, o.id));
+                best = Some((rank, d, sit, o.id, r18));
             }
         }
-        best.map_or((Situation::None, usize::MAX), |(_, _, s, id)| (s, id))
+        best.map_or(
+            (Situation::None, usize::MAX, false),
+            |(_, _, s, id, r18)| (s, id, r18),
+        )
     }
 
     /// Steps 1-3 for obstacle `ob`; `net` forces the stand-on net's starboard pass.
     fn plan(&mut self, input: &PilotInput, ob: Obstacle, net: bool) {
         let s = input.state;
         let a = s.position();
-        let (situation, anchor) = self.situation(input, &ob);
+        let (situation, anchor, rule18) = self.situation(input, &ob);
         let path = input.path;
         let wps = path.waypoints();
         let w = wps[(input.los.segment + 1).min(wps.len() - 1)];
@@ -650,6 +652,10 @@ impl SetBasedGuidance {
             } else {
                 Side::Port
             })
+        } else if rule18 {
+            // Give way to a privileged vessel crossing from port: pass astern of her, keeping her
+            // on the own starboard side, round where she is and where she will be at the CPA.
+            Some(Side::Port)
         } else {
             match situation {
                 Situation::CrossingStandOn | Situation::OvertakenStandOn => None,
@@ -666,7 +672,7 @@ impl SetBasedGuidance {
                 _ => Some(Side::Starboard),
             }
         };
-        let (circles, n_circles) = if net || situation == Situation::OvertakingGiveWay {
+        let (circles, n_circles) = if net || rule18 || situation == Situation::OvertakingGiveWay {
             ([ob.centre, at_cpa], 2)
         } else if situation == Situation::HeadOn {
             ([at_cpa, Vec2::zeros()], 1)

@@ -195,6 +195,8 @@ pub struct SbmpcParams {
     /// "Evidently not acting" once the range is this or less `[m]`. Default 300 (chosen here: above
     /// the scoring reference's `L_min` = 200 m, where it stops penalising a stand-on manoeuvre, by
     /// the up to 5 s a decision can lag and the ~3 s a 30° turn takes at 10 m/s closing).
+    /// Like `d_safe_m` and `d_close_m`, it is scaled per target by the pair's hull lengths (the
+    /// scoring ranges' factor, 1 for two Viknes 830).
     pub stand_on_range_m: f64,
     /// ... or once the CPA at present velocities is closer than `d_safe` and this or less ahead
     /// `[s]`. Default 30 (chosen here, with the range: at 10 m/s closing both fire together).
@@ -643,6 +645,7 @@ impl Sbmpc {
     /// Feeds the encounter tracker this step's sample and updates the stand-on state; returns
     /// whether a stand-on target has just been found not acting (a decision is due at once).
     fn track(&mut self, input: &PilotInput) -> bool {
+        let base_r_pref = self.tracker.config().ranges.r_pref_m;
         let n = input.others.len();
         if self.tracked != Some(n) {
             self.tracker.reset(n);
@@ -669,6 +672,7 @@ impl Sbmpc {
         for (i, (pair, o)) in self.tracker.pairs().iter().zip(input.others).enumerate() {
             let role = pair.role();
             self.roles[i] = role;
+            let k = pair.ranges.r_pref_m / base_r_pref;
             let duty = pair.duty();
             self.duties[i] = duty;
             let so = &mut self.stand_on[i];
@@ -678,7 +682,7 @@ impl Sbmpc {
                     let range = (o.position - p_a).norm();
                     let c = cpa(p_a, v_a, o.position, o.velocity);
                     let closing = c.t_cpa >= 0.0 && c.t_cpa <= p.stand_on_tcpa_s;
-                    if range <= p.stand_on_range_m || (closing && c.d_cpa < p.d_safe_m) {
+                    if range <= p.stand_on_range_m * k || (closing && c.d_cpa < p.d_safe_m * k) {
                         so.acting = true;
                         so.stood_on_course = input.state.psi;
                         fired = true;
@@ -690,6 +694,13 @@ impl Sbmpc {
             }
         }
         fired
+    }
+
+    /// Target `i`'s distance scale: the factor by which its hulls scale the scoring ranges
+    /// ([`colregs_env::scoring::RangeConfig::length_scale`], through the tracker's pair ranges),
+    /// applied to `d_safe_m` and `d_close_m`; exactly 1 for two Viknes 830 hulls.
+    fn scale(&self, i: usize) -> f64 {
+        self.tracker.pairs()[i].ranges.r_pref_m / self.tracker.config().ranges.r_pref_m
     }
 
     /// Whether target `i` is one the own ship is standing on for (left out of the hazard).
@@ -766,10 +777,11 @@ impl Sbmpc {
         role: Option<Situation>,
         port_ban: Option<f64>,
         b: Behaviour,
+        scale: f64,
     ) -> f64 {
         let p = &self.params;
         let dt = p.prediction_step_s;
-        let (d_safe, d_close) = (p.d_safe_m, p.d_close_m);
+        let (d_safe, d_close) = (p.d_safe_m * scale, p.d_close_m * scale);
         let (d_close2, d_safe2) = (d_close * d_close, d_safe * d_safe);
         let [cos_ah, cos_ot, cos_ho, cos_cr] = self.cos_phi;
         let q = p.risk_distance_exponent;
@@ -892,7 +904,8 @@ impl Sbmpc {
                 && o.position.y.is_finite()
                 && o.velocity.x.is_finite()
                 && o.velocity.y.is_finite();
-            let near = (o.position - p_a).norm() - (u_own + o.speed) * reach < p.d_close_m;
+            let near =
+                (o.position - p_a).norm() - (u_own + o.speed) * reach < p.d_close_m * self.scale(i);
             let so = self.standing_on(i);
             standing |= so && near;
             self.in_hazard[i] = finite && near && !so;
@@ -972,9 +985,10 @@ impl Sbmpc {
                         let port_ban = (so.acting
                             && self.roles[i] == Some(Situation::CrossingStandOn)
                             && c.t_cpa > 0.0
-                            && c.d_cpa < self.params.d_safe_m)
-                            .then_some(so.stood_on_course);
-                        hazard = hazard.max(self.target_hazard(o, self.roles[i], port_ban, b));
+                            && c.d_cpa < self.params.d_safe_m * self.scale(i))
+                        .then_some(so.stood_on_course);
+                        let k = self.scale(i);
+                        hazard = hazard.max(self.target_hazard(o, self.roles[i], port_ban, b, k));
                     }
                 }
                 if land_near {
@@ -1183,7 +1197,7 @@ mod tests {
             })
             .unwrap();
             mpc.predict(&input, b);
-            mpc.target_hazard(&target(x), None, None, b)
+            mpc.target_hazard(&target(x), None, None, b, 1.0)
         };
         assert_eq!(hazard(true, -60.0), 0.0);
         assert!(hazard(false, -60.0) > 0.5 * 169.0 * (190.0f64 / 70.0).powi(4) / 0.5);

@@ -106,7 +106,7 @@ pub fn vessel_from_ais(
     let known = |field: &str, v: Option<f64>| -> Result<Option<f64>> {
         match v {
             None => Ok(None),
-            Some(x) if x == 0.0 => Ok(None),
+            Some(0.0) => Ok(None),
             Some(x) if x.is_finite() && x > 0.0 => Ok(Some(x)),
             Some(x) => Err(EnvError::invalid(
                 field,

@@ -71,6 +71,20 @@ pub const MODEL_NAMES: [&str; 3] = ["viknes830", "otter", "kvlcc2"];
 /// The default model's name.
 pub const DEFAULT_MODEL: &str = "viknes830";
 
+/// The hull length the scoring reference's ranges are for `[m]` (its "small, fast craft of about
+/// 8-10 m": the Viknes 830); the default of `scoring.ranges.reference_length_m`.
+pub const REFERENCE_LENGTH_M: f64 = 8.5;
+/// The largest factor by which hull lengths scale the ranges `[-]`; the default of
+/// `scoring.ranges.max_length_scale`.
+pub const MAX_LENGTH_SCALE: f64 = 4.0;
+
+/// The factor by which a pair of hulls of lengths `own_m` and `target_m` `[m]` scales the scoring
+/// ranges: `min(max(L_own, L_target) / reference_m, max_scale)` (the scoring reference: the ranges
+/// "scale linearly with hull length"; the longer hull sets the sea room both need).
+pub fn length_scale(own_m: f64, target_m: f64, reference_m: f64, max_scale: f64) -> f64 {
+    (own_m.max(target_m) / reference_m).min(max_scale)
+}
+
 /// A hull and the gains of its low-level controllers.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VesselModel {

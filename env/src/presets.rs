@@ -593,34 +593,57 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
     let v = cfg.own_speed_mps;
     let own_vel = Vec2::new(v, 0.0);
     let n = rng.gen_range(cfg.min_targets..=cfg.max_targets);
-    let goal = v * (cfg.tcpa_s[1] + 90.0);
+    // The traffic mix's own stream (3; 1 is the sea's, 2 the islands'), drawn first.
+    let mut traffic_rng = ChaCha8Rng::seed_from_u64(seed);
+    traffic_rng.set_stream(3);
+    let kinds: Vec<_> = match &cfg.traffic {
+        Some(t) => (0..n).map(|_| Some(t.draw(&mut traffic_rng))).collect(),
+        None => vec![None; n],
+    };
+    // A long hull's encounter is scaled up as its scoring ranges are (TCPA and DCPA times the
+    // length scale, at least 1), so that they have room; the own path is as long as the longest.
+    let geometry_scale =
+        |kind: &Option<(crate::models::VesselSpec, f64, crate::status::NavStatus)>| {
+            kind.as_ref().map_or(1.0, |(spec, _, _)| {
+                let l = match spec {
+                    crate::models::VesselSpec::Sized(m) => m.length.unwrap_or(0.0),
+                    _ => 0.0,
+                };
+                crate::models::length_scale(
+                    vessel.length,
+                    l,
+                    crate::models::REFERENCE_LENGTH_M,
+                    crate::models::MAX_LENGTH_SCALE,
+                )
+                .max(1.0)
+            })
+        };
+    let k_max = kinds.iter().map(geometry_scale).fold(1.0_f64, f64::max);
+    let goal = v * (cfg.tcpa_s[1] * k_max + 90.0);
     let duration = if cfg.duration_s > 0.0 {
         cfg.duration_s
     } else {
         (goal / v + 60.0).ceil()
     };
     let mut targets = Vec::with_capacity(n);
-    // The traffic mix's own stream (3; 1 is the sea's, 2 the islands').
-    let mut traffic_rng = ChaCha8Rng::seed_from_u64(seed);
-    traffic_rng.set_stream(3);
-    for i in 0..n {
-        let kind = cfg.traffic.as_ref().map(|t| t.draw(&mut traffic_rng));
+    for (i, kind) in kinds.into_iter().enumerate() {
+        let k = geometry_scale(&kind);
         let situation = cfg.situations[rng.gen_range(0..cfg.situations.len())];
         let (course_r, speed_r) = situation_ranges(situation);
         let mut placed = None;
         for _ in 0..200 {
             let course = uniform(&mut rng, course_r).to_radians();
             let speed = uniform(&mut rng, speed_r) * v;
-            let tcpa = uniform(&mut rng, cfg.tcpa_s);
+            let tcpa = uniform(&mut rng, cfg.tcpa_s) * k;
             let side = if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
-            let dcpa = side * uniform(&mut rng, cfg.dcpa_m);
+            let dcpa = side * uniform(&mut rng, cfg.dcpa_m) * k;
             let Some(pos) = place_target(Vec2::zeros(), own_vel, course, speed, tcpa, dcpa) else {
                 continue;
             };
             let g = PairGeometry::new(Vec2::zeros(), 0.0, v, pos, course, speed);
             let check = cpa(Vec2::zeros(), own_vel, pos, unit(course) * speed);
             // A long hull starts clear of the own ship: at least its length plus 300 m away.
-            let clear = kind.as_ref().map_or(true, |(spec, _, _)| {
+            let clear = kind.as_ref().is_none_or(|(spec, _, _)| {
                 let l = match spec {
                     crate::models::VesselSpec::Sized(m) => m.length.unwrap_or(0.0),
                     _ => 0.0,

@@ -1,6 +1,7 @@
 //! Navigational status and the own ship's responsibility towards a target: COLREGs Rule 13 first,
 //! then Rules 14/15 between power-driven vessels, then Rule 18. This is the one definition; the
-//! encounter tracker ([`crate::scoring::tracker`]) and the scripted pilots (VO, SBG, SB-MPC) call it.
+//! encounter tracker (`scoring::tracker`, a layer above) and the scripted pilots (VO, SBG, SB-MPC)
+//! call it.
 //!
 //! The own ship is a power-driven vessel underway. With a target's geometric situation
 //! ([`Situation`], from the classifier) and its status:
@@ -82,7 +83,7 @@ impl NavStatus {
 }
 
 /// The hulls and statuses of an episode's ships, as the encounter tracker needs them
-/// ([`crate::scoring::tracker::EncounterTracker::set_vessels`]).
+/// (`scoring::tracker::EncounterTracker::set_vessels`, a layer above).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Vessels {
     /// The own ship's hull length `[m]`.

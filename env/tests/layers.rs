@@ -3,8 +3,11 @@
 //! from the reward, the agent, the envs or the renderer; the renderer imports nothing from the rules,
 //! the reward, the agent or the envs; the agent and the batch, shared by both envs, use neither.
 
-const SIMULATION: [(&str, &str); 20] = [
+const SIMULATION: [(&str, &str); 23] = [
     ("frame.rs", include_str!("../src/frame.rs")),
+    ("models.rs", include_str!("../src/models.rs")),
+    ("status.rs", include_str!("../src/status.rs")),
+    ("ais_types.rs", include_str!("../src/ais_types.rs")),
     ("vessel.rs", include_str!("../src/vessel.rs")),
     ("control.rs", include_str!("../src/control.rs")),
     ("guidance.rs", include_str!("../src/guidance.rs")),

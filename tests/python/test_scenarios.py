@@ -137,3 +137,34 @@ def test_a_json_array_is_not_a_scenario(tmp_path):
     (tmp_path / "s.json").write_text('"head_on"')
     with pytest.raises(cg.InvalidValueError, match="a JSON string"):
         cg.Scenario(tmp_path / "s.json")
+
+
+def test_vessel_models_statuses_and_ais_codes():
+    import colregs_gym as cg
+
+    assert cg.vessel_names()[0] == "viknes830" and {"otter", "kvlcc2"} <= set(cg.vessel_names())
+    assert cg.nav_statuses()[0] == "power_driven" and "constrained_by_draught" in cg.nav_statuses()
+    # MSS otter.m: 2.0 m x 1.08 m; SIMMAN 2008 KVLCC2: 320 m x 58 m.
+    assert (cg.vessel_model("otter")["params"]["length"], cg.vessel_model("otter")["params"]["beam"]) == (2.0, 1.08)
+    assert cg.vessel_model("kvlcc2")["params"]["length"] == 320.0
+    # ITU-R M.1371-5: status 8 = under way sailing; type 30 = fishing (status 15 undefined).
+    assert cg.vessel_from_ais(37, 8)["status"] == "sailing"
+    assert cg.vessel_from_ais(30, 15, 20.0, 6.0) == {
+        "vessel": {"model": "viknes830", "length": 20.0, "beam": 6.0}, "status": "fishing"}
+    with pytest.raises(cg.InvalidValueError, match="nav_status"):
+        cg.vessel_from_ais(30, 16)
+    with pytest.raises(cg.UnknownNameError, match="kvlcc2"):
+        cg.vessel_model("titanic")
+
+
+def test_traffic_mix_is_off_by_default_and_on_its_own_stream():
+    from colregs_gym import scenarios
+
+    plain = scenarios.random(5)
+    assert all("vessel" not in t and "status" not in t for t in plain.data["targets"])
+    mixed = scenarios.random(5, traffic={})
+    assert len(mixed.data["targets"]) == len(plain.data["targets"])
+    assert all("vessel" in t for t in mixed.data["targets"])
+    assert mixed.data == scenarios.random(5, traffic={}).data
+    suite = scenarios.suite("mixed")
+    assert len(suite) == scenarios.MIXED_RANDOM and suite[0].name == "mixed/0"

@@ -66,8 +66,8 @@ impl Default for RangeConfig {
             r_detect_m: 2500.0,
             l_max_m: 1100.0,
             l_min_m: 200.0,
-            reference_length_m: 8.5,
-            max_length_scale: 4.0,
+            reference_length_m: crate::models::REFERENCE_LENGTH_M,
+            max_length_scale: crate::models::MAX_LENGTH_SCALE,
         }
     }
 }
@@ -78,7 +78,12 @@ impl RangeConfig {
     /// the ranges "scale linearly with hull length"; the longer hull of the pair sets the sea room
     /// both need). Two Viknes 830 hulls give exactly 1.
     pub fn length_scale(&self, own_m: f64, target_m: f64) -> f64 {
-        (own_m.max(target_m) / self.reference_length_m).min(self.max_length_scale)
+        crate::models::length_scale(
+            own_m,
+            target_m,
+            self.reference_length_m,
+            self.max_length_scale,
+        )
     }
 
     /// The ranges of a pair of hulls of lengths `own_m` and `target_m` `[m]`: every range times
