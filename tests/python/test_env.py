@@ -655,3 +655,23 @@ def test_the_env_config_sensors_reach_a_scripted_pilot():
     assert np.array_equal(blind.own, cg.evaluate(cg.scenarios.imazu(6), "los", engine="env").own)
     with pytest.raises(cg.ColregsError, match="sonar"):
         gym.make("colregs_gym/Imazu-v2", sensors="sonar")
+
+
+def test_vessel_features_are_opt_in_and_read_the_targets_status_and_length():
+    import colregs_gym as cg
+    from colregs_gym import _core
+
+    base = _core.obs_features({})
+    names = [n for n, *_ in _core.obs_features({"observation": {"vessels": True}})]
+    assert len(names) == len(base) + 3 * 4
+    assert names[-3:] == ["target3.privileged", "target3.status", "target3.length"]
+    sc = {"name": "r18", "duration_s": 100,
+          "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 5,
+                       "waypoints_m": [[0, 0], [1500, 0]], "cruise_speed_mps": 5},
+          "targets": [{"position_m": [500, -500], "heading_deg": 90, "speed_mps": 5,
+                       "status": "sailing", "vessel": "kvlcc2"}]}
+    env = cg.ColregsEnv(source={"type": "fixed", "scenario": sc}, observation={"vessels": True})
+    obs, _ = env.reset(seed=0)
+    i = names.index("target0.privileged")
+    # Sailing: privileged (Rule 18(a)), status code 1 of 5; the KVLCC2's 320 m over 400 m.
+    assert obs[i] == 1.0 and abs(obs[i + 1] - 0.2) < 1e-6 and abs(obs[i + 2] - 0.8) < 1e-6
