@@ -225,3 +225,24 @@ def test_a_fresh_sample_holds_the_same_bad_rows(tmp_path):
     report = extract([paths["noaa"]], tmp_path / "out")
     assert report.encounters == 1
     assert all(report.counts[k] == n for k, n in sample.SPOILED.items())
+
+
+def test_vessel_fields_map_the_ais_codes_onto_the_scenarios_vessel_and_status():
+    """ITU-R M.1371-5: navigational status 7 is "engaged in fishing", 8 "under way sailing", 0 "under
+    way using engine"; type of ship 36 is a sailing vessel, 30 fishing, 70 cargo (Table 53). The
+    vessel is sized by the reported length and beam; a vessel that reported nothing keeps the
+    defaults (no field written)."""
+    from colregs_gym.tools.ais.extract import vessel_fields
+    from colregs_gym.tools.ais.read import Static
+
+    sail = vessel_fields(Static(ship_type=36, status=8, length_m=12.0, width_m=4.0, ais="B"))
+    assert sail["ais"] == "b" and sail["status"] == "sailing"
+    assert sail["vessel"]["length"] == 12.0 and sail["vessel"]["beam"] == 4.0
+    assert vessel_fields(Static(ship_type=30, status=7, length_m=20.0, width_m=6.0))["status"] == "fishing"
+    cargo = vessel_fields(Static(ship_type=70, status=0, length_m=180.0, width_m=30.0, ais="A"))
+    assert "status" not in cargo and cargo["vessel"]["length"] == 180.0
+    assert vessel_fields(Static()) == {}
+    sc = cg.Scenario({"name": "t", "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 5,
+                                               "waypoints_m": [[0, 0], [1000, 0]], "cruise_speed_mps": 5},
+                      "targets": [{"position_m": [500, 500], "heading_deg": 270, "speed_mps": 3, **sail}]})
+    assert sc.data["targets"][0]["status"] == "sailing"  # the core takes what the mapping writes

@@ -103,10 +103,22 @@ INDEX_COLUMNS = (
 
 
 def vessel_fields(static: Static) -> dict[str, Any]:
-    """A target's scenario fields from its AIS static data: its AIS class (``"a"``/``"b"``). The seam
-    for the vessel-types issue: its mapping of the AIS ship type and navigational status onto a
-    target's ``vessel`` and ``status`` goes here."""
-    return {"ais": "b"} if static.ais == "B" else {}
+    """A target's scenario fields from its AIS static data: its AIS class (``"b"`` for Class B; Class
+    A is the default), and its ``vessel`` and ``status`` by :func:`colregs_gym.vessel_from_ais` (the
+    ITU-R M.1371 type of ship and navigational status onto the built-in models and statuses, sized by
+    the reported length and beam; docs/scenarios.md, "AIS codes"). A vessel that reported neither
+    type, status nor size keeps the defaults (a power-driven Viknes 830)."""
+    out: dict[str, Any] = {"ais": "b"} if static.ais == "B" else {}
+    if static.ship_type is None and static.status is None and not static.length_m:
+        return out
+    mapped = _core.vessel_from_ais(
+        int(static.ship_type or 0), 15 if static.status is None else int(static.status),
+        static.length_m or None, static.width_m or None)
+    if mapped.get("vessel") != "viknes830":
+        out["vessel"] = mapped["vessel"]
+    if mapped.get("status") != "power_driven":
+        out["status"] = mapped["status"]
+    return out
 
 
 def _utc(t: float) -> str:
