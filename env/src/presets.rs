@@ -13,7 +13,7 @@ use crate::error::{check, EnvError, Result};
 use crate::frame::{unit, Vec2};
 use crate::guidance::LosParams;
 use crate::scenario::{Behaviour, OwnShip, Scenario, Target};
-use crate::sensing::{AisClass, SensorsConfig};
+use crate::sensing::{AisClass, SensorRanges, SensorsConfig};
 use crate::vessel::VesselParams;
 
 /// Places a target with course `course` `[rad]` and speed `speed` `[m/s]` so that, if both vessels
@@ -289,6 +289,12 @@ pub struct RandomConfig {
     /// Default: the thesis's.
     #[serde(skip_serializing_if = "is_default")]
     pub controller: ControllerParams,
+    /// Draw each scenario's sensors (AIS and radar) from these ranges, and each target's AIS
+    /// class, and a `sensors_seed` ([`SensorRanges`]: domain randomisation), on a stream of the
+    /// seed of their own, so the encounter is the same with or without them. Default none: the
+    /// scenarios sense perfectly (left out when written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensor_ranges: Option<SensorRanges>,
 }
 
 fn is_default<T: Default + PartialEq>(x: &T) -> bool {
@@ -321,6 +327,7 @@ impl Default for RandomConfig {
             island_clearance_m: 60.0,
             los: LosParams::default(),
             controller: ControllerParams::default(),
+            sensor_ranges: None,
         }
     }
 }
@@ -378,6 +385,9 @@ impl RandomConfig {
         self.island_spec().validate()?;
         self.los.validate("los")?;
         self.controller.validate("controller")?;
+        if let Some(r) = &self.sensor_ranges {
+            r.validate("sensor_ranges")?;
+        }
         Ok(())
     }
 
@@ -534,5 +544,13 @@ pub fn random(seed: u64, cfg: &RandomConfig) -> Result<Scenario> {
         target_sensors: SensorsConfig::default(),
     };
     crate::coastal::add_islands(&mut s, seed, &cfg.island_spec())?;
+    if let Some(r) = &cfg.sensor_ranges {
+        let (sensors, classes, sensors_seed) = r.draw(seed, s.targets.len());
+        s.sensors = sensors;
+        s.sensors_seed = sensors_seed;
+        for (t, c) in s.targets.iter_mut().zip(classes) {
+            t.ais = c;
+        }
+    }
     Ok(s)
 }

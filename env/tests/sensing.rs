@@ -876,3 +876,89 @@ mod wired {
         assert!(radar.expect("a radar track").id >= RADAR_TRACK_ID_BASE);
     }
 }
+
+/// Sensor domain randomisation in the random generator (issue 24): the encounters are the same
+/// with or without it, the drawn settings lie in their ranges and vary from seed to seed, and a bad
+/// range is refused by name.
+mod randomised {
+    use colregs_env::presets::{random, RandomConfig};
+    use colregs_env::sensing::{AisClass, RadarConfig, SensorRanges, SensorsConfig};
+
+    #[test]
+    fn the_same_seed_gives_the_same_encounters_with_and_without_it() {
+        let plain = RandomConfig {
+            islands: 2,
+            current_speed_mps: [0.0, 1.0],
+            ..RandomConfig::default()
+        };
+        let ranged = RandomConfig {
+            sensor_ranges: Some(SensorRanges {
+                class_b_share: 0.3,
+                no_ais_share: 0.2,
+                ..SensorRanges::default()
+            }),
+            ..plain.clone()
+        };
+        let r0 = RadarConfig::default();
+        let mut dropouts = Vec::new();
+        let mut classes = Vec::new();
+        for seed in 0..200 {
+            let a = random(seed, &plain).unwrap();
+            let mut b = random(seed, &ranged).unwrap();
+            assert!(a.sensors.is_perfect() && a.sensors_seed == 0);
+            let (ais, radar) = (b.sensors.ais.unwrap(), b.sensors.radar.unwrap());
+            assert!((0.0..=0.3).contains(&ais.dropout_probability));
+            assert!((0.0..=2.0).contains(&ais.latency_s));
+            let k = radar.range_std_m / r0.range_std_m;
+            assert!((1.0..=2.0).contains(&k), "noise scale {k}");
+            assert!((radar.bearing_std_deg / r0.bearing_std_deg - k).abs() < 1e-12);
+            assert!((0.6..=0.9).contains(&radar.detection_probability));
+            assert!((0.0..=2.0).contains(&radar.false_alarms_per_scan));
+            dropouts.push(ais.dropout_probability);
+            classes.extend(b.targets.iter().map(|t| t.ais));
+            // Everything but the sensors is the plain scenario's.
+            b.sensors = SensorsConfig::default();
+            b.sensors_seed = 0;
+            for t in &mut b.targets {
+                t.ais = AisClass::A;
+            }
+            assert_eq!(a, b, "seed {seed}");
+        }
+        // The draws vary: over 200 seeds the dropout spans most of its range, and the classes
+        // come in about their shares (binomial, > 4 σ margins).
+        let lo = dropouts.iter().cloned().fold(1.0, f64::min);
+        let hi = dropouts.iter().cloned().fold(0.0, f64::max);
+        assert!(lo < 0.03 && hi > 0.27, "{lo} {hi}");
+        let share = |c| classes.iter().filter(|&&x| x == c).count() as f64 / classes.len() as f64;
+        assert!(
+            (share(AisClass::B) - 0.3).abs() < 0.1,
+            "{}",
+            share(AisClass::B)
+        );
+        assert!((share(AisClass::None) - 0.2).abs() < 0.1);
+    }
+
+    #[test]
+    fn a_bad_range_is_refused_by_name() {
+        let c = RandomConfig {
+            sensor_ranges: Some(SensorRanges {
+                detection_probability: [0.9, 0.6],
+                ..SensorRanges::default()
+            }),
+            ..RandomConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("sensor_ranges.detection_probability") && e.contains("[0.9, 0.6]"),
+            "{e}"
+        );
+        let text = r#"{"source": {"type": "random", "sensor_ranges": {}}, "sensors": "ais"}"#;
+        let e = colregs_env::gym::EnvConfig::from_json(text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sensors") && e.contains("sensor_ranges"), "{e}");
+        // Without ranges nothing is written: documents keep their keys.
+        let doc = serde_json::to_string(&RandomConfig::default()).unwrap();
+        assert!(!doc.contains("sensor_ranges"));
+    }
+}

@@ -187,6 +187,14 @@ impl EnvConfig {
         self.agent_sections().validate()?;
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
+            if matches!(&self.source, SourceConfig::Random(r) if r.sensor_ranges.is_some()) {
+                return Err(EnvError::invalid(
+                    "sensors",
+                    "given with source.sensor_ranges",
+                    "one of them: `sensors` senses every episode alike, `source.sensor_ranges` \
+                     draws each episode's sensors",
+                ));
+            }
         }
         if self.record_every < 1 || self.record_every > 10_000 {
             return Err(EnvError::invalid(

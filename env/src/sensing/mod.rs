@@ -9,12 +9,15 @@
 //!   hiding what lies behind it, Poisson false alarms; detections converted to NED with covariance.
 //! * [`tracker`]: a Kalman filter per track on the constant-velocity model, AIS by identity, radar by
 //!   global nearest neighbour ([`assign`]), M-of-N confirmation, deletion.
+//! * [`randomise`]: sensor settings drawn per episode by the random generator ([`SensorRanges`]).
 //!
 //! [`Sensing`] owns all of it for one observing ship: a caller gives it the time, the own ship's
 //! state, the targets' true states with their AIS classes, and the land, at every simulation step, and
 //! reads [`Observed`]s back. The [`crate::world::World`] owns one for its own ship (the scenario's
-//! `sensors` and `sensors_seed`, observer 0) and hands its tracks to the own ship's pilot; the
-//! learning agent's observation, the episode record and the fleets do not read it yet.
+//! `sensors` and `sensors_seed`, observer 0), whose tracks the own ship's pilot, the learning
+//! agent's observation and the episode record read, and one for each reactive target under the
+//! scenario's `target_sensors` (observer `i + 1`); a [`crate::multi::Fleet`] one for every ship
+//! (observer = its fleet index).
 //!
 //! **Determinism.** Every draw comes from two `ChaCha8Rng` streams of the episode seed that nothing
 //! else draws from, [`stream`]: `ChaCha8Rng::seed_from_u64(seed)` set to the stream
@@ -26,6 +29,7 @@ pub mod ais;
 pub mod assign;
 pub mod config;
 pub mod radar;
+pub mod randomise;
 pub mod tracker;
 
 use rand::SeedableRng;
@@ -34,6 +38,7 @@ use rand_chacha::ChaCha8Rng;
 pub use ais::{reporting_interval, AisClass, AisReport, AisTransmitter};
 pub use config::{AisConfig, RadarConfig, SensorsConfig, TrackerConfig};
 pub use radar::{Detection, Radar};
+pub use randomise::SensorRanges;
 pub use tracker::{Track, Tracker, RADAR_TRACK_ID_BASE};
 
 use crate::error::Result;
