@@ -19,6 +19,13 @@ ENV_IDS: dict[str, dict] = {
     "colregs_gym/Encounter-v2": {"source": {"type": "random"}},
     "colregs_gym/Imazu-v2": {"source": {"type": "imazu"}},
     **{f"colregs_gym/{k}-v2": {"source": {"type": "thesis", "name": v}} for k, v in _THESIS.items()},
+    # Encounter-v2's episodes sensed by AIS and radar at their defaults (docs/environment.md,
+    # "Sensing"): the observation holds the own ship's confirmed tracks and their quality.
+    "colregs_gym/SensedEncounter-v2": {
+        "source": {"type": "random"},
+        "sensors": "ais+radar",
+        "observation": {"track_quality": True},
+    },
 }
 
 

@@ -117,7 +117,7 @@ def test_the_checkers_also_pass_with_a_render_mode():
 
 
 def test_every_id_is_registered_namespaced_and_versioned():
-    assert len(IDS) == 7
+    assert len(IDS) == 8
     for env_id in IDS:
         spec = gym.spec(env_id)
         assert spec.namespace == "colregs_gym" and spec.version == 2
@@ -655,3 +655,32 @@ def test_the_env_config_sensors_reach_a_scripted_pilot():
     assert np.array_equal(blind.own, cg.evaluate(cg.scenarios.imazu(6), "los", engine="env").own)
     with pytest.raises(cg.ColregsError, match="sonar"):
         gym.make("colregs_gym/Imazu-v2", sensors="sonar")
+
+
+def test_the_sensed_id_observes_tracks_and_their_quality():
+    # One line: AIS and radar at their defaults, the observation from the tracks (issue 24).
+    env = gym.make("colregs_gym/SensedEncounter-v2")
+    obs, _ = env.reset(seed=3)
+    core = env.unwrapped
+    assert core.config["sensors"] == "ais+radar"
+    names = core.core.obs_names()
+    k = core.config["observation"]["max_targets"]
+    assert names[-2 * k:] == [f"target{i}.{f}" for i in range(k)
+                              for f in ("track_age", "track_position_std")]
+    assert obs.shape == env.observation_space.shape == (12 + 19 * k + 2 * k,)
+    # After 20 s the own ship has a track of some target (Class A AIS reports every 10 s at these
+    # speeds, ITU-R M.1371-5; radar confirms on 2 of 3 scans, 2.5 s apart).
+    truth = gym.make("colregs_gym/Encounter-v2")
+    t_obs, _ = truth.reset(seed=3)
+    present = [names.index(f"target{i}.present") for i in range(k)]
+    for _ in range(40):  # 20 s
+        obs, *_ = env.step(np.zeros(2, np.float32))
+    assert obs[present].sum() >= 1
+    # A seen slot's quality is finite, inside its bounds, and its uncertainty positive.
+    seen = [i for i in range(k) if obs[present[i]] == 1.0]
+    std = [obs[names.index(f"target{i}.track_position_std")] for i in seen]
+    assert all(0.0 < s <= 1.0 for s in std), std
+    # The episodes are Encounter-v2's: the same targets for the same seed.
+    assert core.scenario.data["targets"][0]["position_m"] == \
+        truth.unwrapped.scenario.data["targets"][0]["position_m"]
+    assert t_obs[present].sum() >= 1
