@@ -8,6 +8,9 @@ Measures, each as the median of a few rounds (episodes that end are reset inside
   (with its OrderEnforcing and PassiveEnvChecker wrappers) and unwrapped;
 * the native vector env (``colregs_gym.make_vec``, ``copy=False``) at 1, 16, 256 and 1024 envs, in
   env-steps per second (N per ``step`` call);
+* the same single env and a 16-env vector env sensing with AIS and radar (``sensors="ais+radar"``:
+  the observation from the tracks), against the same with the truth (issue 24's cost target: at most
+  twice a perfect-sensing step);
 * the time to render one frame (600 × 600 and 320 × 240);
 * Gymnasium's ``CartPole-v1``, pure Python, as a yardstick, through ``make`` and unwrapped.
 
@@ -53,8 +56,8 @@ def single_env_runner(env: gym.Env, seed: int = 0) -> Callable[[int], None]:
     return run
 
 
-def vector_runner(num_envs: int, seed: int = 0) -> Callable[[int], None]:
-    venv = cg.make_vec("colregs_gym/Encounter-v2", num_envs, copy=False, **THREE_TARGETS)
+def vector_runner(num_envs: int, seed: int = 0, **config) -> Callable[[int], None]:
+    venv = cg.make_vec("colregs_gym/Encounter-v2", num_envs, copy=False, **{**THREE_TARGETS, **config})
     venv.reset(seed=seed)
     actions = np.random.default_rng(seed).uniform(-1, 1, (8, num_envs, 2)).astype(np.float32)
 
@@ -100,6 +103,12 @@ def main(argv: list[str] | None = None) -> None:
     made = gym.make("colregs_gym/Encounter-v2", **THREE_TARGETS)
     cases.append(("ColregsEnv, 3 targets, gymnasium.make", "steps/s", single_env_runner(made), n, n))
     cases.append(("ColregsEnv, 3 targets, unwrapped", "steps/s", single_env_runner(made.unwrapped), n, n))
+    sensed = gym.make("colregs_gym/Encounter-v2", sensors="ais+radar", **THREE_TARGETS)
+    cases.append(("ColregsEnv, 3 targets, unwrapped, sensors ais+radar", "steps/s",
+                  single_env_runner(sensed.unwrapped), n, n))
+    calls16 = max(3, int(scale * 40_000 / 16 ** 0.75))
+    cases.append(("native vector env, 16 envs, copy=False, sensors ais+radar", "env-steps/s",
+                  vector_runner(16, sensors="ais+radar"), calls16, calls16 * 16))
     for num_envs in (1, 16, 256, 1024):
         calls = max(3, int(scale * 40_000 / num_envs ** 0.75))
         cases.append((f"native vector env, {num_envs} envs, copy=False", "env-steps/s",

@@ -138,12 +138,15 @@ class ColregsEnv(gym.Env):
     action is held for ``decision_steps`` simulation steps (default 5, i.e. 0.5 s).
 
     ## Observation Space
-    ``Box(low, high, (12 + 19·K + S + 4·D,), float32)`` with K = ``observation.max_targets`` (default
-    4) target slots, ranked by collision risk, S = ``observation.sectors`` range-finder sectors
-    (default 0), and D = 1 with ``observation={"disturbances": True}`` (default off): the scenario's
-    current and wind in the own body frame, ``current_x``, ``current_y`` (/ 2 m/s), ``wind_x``,
-    ``wind_y`` (/ 20 m/s), last. Every value is clipped into its bounds; empty slots are zero; never
-    NaN.
+    ``Box(low, high, (12 + 19·K + S + 4·D + 2·K·Q,), float32)`` with K = ``observation.max_targets``
+    (default 4) target slots, ranked by collision risk, S = ``observation.sectors`` range-finder
+    sectors (default 0), D = 1 with ``observation={"disturbances": True}`` (default off): the
+    scenario's current and wind in the own body frame, ``current_x``, ``current_y`` (/ 2 m/s),
+    ``wind_x``, ``wind_y`` (/ 20 m/s), and Q = 1 with ``observation={"track_quality": True}``
+    (default off): per slot ``target{k}.track_age`` (time since the track's last update / 60 s) and
+    ``target{k}.track_position_std`` (√ trace of its position covariance / 120 m), last. Every value
+    is clipped into its bounds; empty slots are zero; never NaN. When the own ship senses
+    (``sensors``), the slots hold its confirmed tracks: a ship without one is absent.
 
     {observation_table}
 
@@ -184,7 +187,9 @@ class ColregsEnv(gym.Env):
 
     ## Version History
     * v2, later additions that change nothing by default: ``sensors`` (AIS, radar and a tracker for
-      the own ship's pilot; a scenario's ``sensors`` and its targets' ``ais``); disturbances (a scenario's
+      the own ship's pilot and the observation, which then holds the tracks; a scenario's
+      ``sensors`` and its targets' ``ais``; ``observation.track_quality``; the
+      ``colregs_gym/SensedEncounter-v2`` id); disturbances (a scenario's
       ``environment`` current and wind, ``source={"type": "random", "current_speed_mps": ...}``,
       ``los.compensation``; docs/environment.md) and the ``observation.disturbances`` features.
     * v2: a task that rewards seamanship (docs/results.md): the ``goal`` term pays for *arriving*
