@@ -231,6 +231,14 @@ impl EnvConfig {
         self.agent_sections().validate()?;
         if let Some(s) = &self.sensors {
             s.validate("sensors")?;
+            if matches!(&self.source, SourceConfig::Random(r) if r.sensor_ranges.is_some()) {
+                return Err(EnvError::invalid(
+                    "sensors",
+                    "given with source.sensor_ranges",
+                    "one of them: `sensors` senses every episode alike, `source.sensor_ranges` \
+                     draws each episode's sensors",
+                ));
+            }
         }
         crate::agent::residual::validate_sections(
             self.residual.as_ref(),
