@@ -125,8 +125,12 @@ fn soak(config: EnvConfig, steps: u64, deadline: Instant, rng: &mut ChaCha8Rng) 
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let total: u64 = args.next().map_or(100_000_000, |s| s.parse().expect("STEPS"));
-    let max_s: f64 = args.next().map_or(f64::INFINITY, |s| s.parse().expect("MAX_SECONDS"));
+    let total: u64 = args
+        .next()
+        .map_or(100_000_000, |s| s.parse().expect("STEPS"));
+    let max_s: f64 = args
+        .next()
+        .map_or(f64::INFINITY, |s| s.parse().expect("MAX_SECONDS"));
     let start = Instant::now();
     let cfgs = configs();
     let share = total / cfgs.len() as u64;

@@ -643,6 +643,7 @@ impl World {
 
 /// An error naming the ship (`name()`, built only on an error) when its `state` is not finite (see
 /// [`World::check_finite`]), with the time `t` `[s]`, the step and the step length `dt` `[s]`.
+#[inline]
 pub(crate) fn check_state_finite(
     state: &VesselState,
     name: impl FnOnce() -> String,
@@ -651,17 +652,25 @@ pub(crate) fn check_state_finite(
     dt: f64,
 ) -> Result<()> {
     let x = state.as_array();
-    if x.iter().all(|v| v.is_finite()) {
-        return Ok(());
+    // v·0 is 0 for a finite v and NaN for ±inf or NaN: one branch for the six values.
+    if x.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0 {
+        Ok(())
+    } else {
+        Err(diverged(&name(), &x, t, step, dt))
     }
-    Err(EnvError::invalid(
-        format!("state of the {}", name()),
+}
+
+#[cold]
+#[inline(never)]
+fn diverged(name: &str, x: &[f64; 6], t: f64, step: usize, dt: f64) -> EnvError {
+    EnvError::invalid(
+        format!("state of the {name}"),
         format!("{x:?} at t = {t} s (step {step})"),
         format!(
             "finite values [x, y, psi, u, v, r]: the integration diverged; a shorter dt_s \
              (now {dt} s) or milder vessel parameters keep it stable"
         ),
-    ))
+    )
 }
 
 pub(crate) fn sanitize(sp: SetPoint, u: f64, psi: f64) -> SetPoint {
@@ -693,4 +702,31 @@ pub(crate) fn advance(cfg: &WorldConfig, sea: &Sea, ship: &mut Ship) {
             sea.flow(),
         )
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_state_is_finite_unless_one_of_its_six_values_is_nan_or_infinite() {
+        let name = || "own ship".to_string();
+        for v in [0.0, -0.0, 1e-300, -5.5, f64::MAX, -f64::MAX] {
+            let s = VesselState::from_array([v; 6]);
+            assert!(check_state_finite(&s, name, 1.0, 10, 0.1).is_ok(), "{v}");
+        }
+        for k in 0..6 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut x = [1.0; 6];
+                x[k] = bad;
+                let e = check_state_finite(&VesselState::from_array(x), name, 1.0, 10, 0.1)
+                    .unwrap_err()
+                    .to_string();
+                assert!(
+                    e.contains("state of the own ship") && e.contains("0.1 s"),
+                    "{e}"
+                );
+            }
+        }
+    }
 }
