@@ -16,7 +16,7 @@
 //! reads [`Observed`]s back. The [`crate::world::World`] owns one for its own ship (the scenario's
 //! `sensors` and `sensors_seed`, observer 0), whose tracks the own ship's pilot, the learning
 //! agent's observation and the episode record read, and one for each reactive target under the
-//! scenario's `target_sensors` (observer `i + 1`); a [`crate::multi::Fleet`] one for every ship
+//! scenario's `target_sensors` (observer `i + 1`); the multi-agent fleet (`multi::Fleet`) one for every ship
 //! (observer = its fleet index).
 //!
 //! **Determinism.** Every draw comes from two `ChaCha8Rng` streams of the episode seed that nothing
