@@ -103,7 +103,7 @@ SHELL_PAGES = ["README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "d
 NOT_RUN: list[tuple[str, str]] = [
     (r"^pip install|^rustup toolchain install|cargo install|&& pip install", "installs packages"),
     (r"^bash scripts/(run|test|fuzz)\.sh", "a whole gate script (minutes; CI runs it)"),
-    (r"^python training/train\.py|train_seeds\.sh|^for k in", "trains models (minutes to hours)"),
+    (r"^(timeout \d+ )?(nice -n \d+ )?python training/train\.py|train_seeds\.sh|^for k in", "trains models (minutes to hours)"),
     (r"^python training/(evaluate_seeds|make_ensemble)\.py", "needs the trained runs of the commands above"),
     (r"^python training/examples/", "trains with an RL library (minutes; its smoke test is in test_cleanrl, test_rllib, test_d3rlpy)"),
     (r"^P=|^S=|^#|^python -c", "a shell variable, comment or one-liner the page's Python examples cover"),
