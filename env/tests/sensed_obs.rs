@@ -210,3 +210,31 @@ fn each_fleet_agent_observes_its_own_tracks() {
     assert_eq!(blind[OWN_DIM], 0.0);
     assert_eq!(blind[d + OWN_DIM], 0.0);
 }
+
+/// Under sensing, a slot's vessel features are those of the ship its track follows: a sailing
+/// vessel is privileged (Rule 18(a)), status code 1 of 5, and a KVLCC2's 320 m hull (SIMMAN 2008)
+/// reads 320 / 400 m; with no track the slot is empty, as under perfect sensing it reads the truth.
+#[test]
+fn the_vessel_features_follow_the_ship_a_track_follows() {
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&imazu(1, 8.0, 150.0).unwrap().to_json()).unwrap();
+    doc["targets"][0]["status"] = "sailing".into();
+    doc["targets"][0]["vessel"] = "kvlcc2".into();
+    for sensors in ["ais", "perfect"] {
+        doc["sensors"] = sensors.into();
+        let s = Scenario::from_json(&doc.to_string()).unwrap();
+        let mut c = EnvConfig {
+            source: SourceConfig::Fixed(FixedSource { scenario: s }),
+            ..Default::default()
+        };
+        c.observation.vessels = true;
+        let names = colregs_env::gym::obs::names(&c.observation);
+        let at = names.iter().position(|n| n == "target0.privileged").unwrap();
+        let mut env = GymEnv::new(c).unwrap();
+        let obs = run(&mut env, 60); // 30 s: Class A reports every 10 s at this speed
+        assert_eq!(obs[OWN_DIM], 1.0, "{sensors}: slot 0 present");
+        assert_eq!(obs[at], 1.0, "{sensors}: privileged");
+        assert!((obs[at + 1] - 0.2).abs() < 1e-6, "{sensors}: status");
+        assert!((obs[at + 2] - 0.8).abs() < 1e-6, "{sensors}: length");
+    }
+}
