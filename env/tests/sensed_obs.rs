@@ -229,7 +229,10 @@ fn the_vessel_features_follow_the_ship_a_track_follows() {
         };
         c.observation.vessels = true;
         let names = colregs_env::gym::obs::names(&c.observation);
-        let at = names.iter().position(|n| n == "target0.privileged").unwrap();
+        let at = names
+            .iter()
+            .position(|n| n == "target0.privileged")
+            .unwrap();
         let mut env = GymEnv::new(c).unwrap();
         let obs = run(&mut env, 60); // 30 s: Class A reports every 10 s at this speed
         assert_eq!(obs[OWN_DIM], 1.0, "{sensors}: slot 0 present");
