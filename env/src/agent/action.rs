@@ -98,6 +98,15 @@ impl Default for ActionConfig {
     }
 }
 
+/// A largest course offset `[deg]`: a number in (0, 180] (the action's and the residual's).
+pub(crate) fn check_course_offset(field: &str, m: f64) -> Result<()> {
+    if m.is_finite() && m > 0.0 && m <= 180.0 {
+        Ok(())
+    } else {
+        Err(EnvError::invalid(field, m, "a number in (0, 180]"))
+    }
+}
+
 fn check_odd(field: &str, n: usize, max: usize) -> Result<()> {
     if n >= 1 && n <= max && n % 2 == 1 {
         Ok(())
@@ -113,14 +122,7 @@ fn check_odd(field: &str, n: usize, max: usize) -> Result<()> {
 impl ActionConfig {
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
-        let m = self.max_course_offset_deg;
-        if !(m.is_finite() && m > 0.0 && m <= 180.0) {
-            return Err(EnvError::invalid(
-                f("max_course_offset_deg"),
-                m,
-                "a number in (0, 180]",
-            ));
-        }
+        check_course_offset(&f("max_course_offset_deg"), self.max_course_offset_deg)?;
         check::non_negative(&f("min_speed_mps"), self.min_speed_mps)?;
         if let Some(v) = self.max_speed_mps {
             check::in_range(&f("max_speed_mps"), v, self.min_speed_mps, 1e3)?;

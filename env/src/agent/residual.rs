@@ -27,6 +27,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::agent::action::check_course_offset;
 use crate::agent::{ActionConfig, ActionKind, ObsConfig};
 use crate::control::SetPoint;
 use crate::error::{check, EnvError, Result};
@@ -68,14 +69,7 @@ impl ResidualConfig {
     /// Checks the bounds (the base's name and parameters are checked by [`ResidualConfig::build`]).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
-        let m = self.max_course_offset_deg;
-        if !(m.is_finite() && m > 0.0 && m <= 180.0) {
-            return Err(EnvError::invalid(
-                f("max_course_offset_deg"),
-                m,
-                "a number in (0, 180]",
-            ));
-        }
+        check_course_offset(&f("max_course_offset_deg"), self.max_course_offset_deg)?;
         check::in_range(&f("max_speed_factor"), self.max_speed_factor, 0.0, 1.0)?;
         if !(self.params.is_null() || self.params.is_object()) {
             return Err(EnvError::invalid(
