@@ -189,13 +189,93 @@ def test_the_near_miss_strategy_draws_uniformly_then_descends_from_near_misses()
     assert st.stress("vo:thesis", 30, seed=4, compare=False)["strategy"] == "cma-es"
 
 
+def _feasible(space, rng, n_targets):
+    while True:
+        x = rng.random(space.dim)
+        x[0] = (n_targets - 0.5) / space.max_targets
+        sc, _ = space.decode(x)
+        if sc is not None and sc.n_targets == n_targets:
+            return x, sc
+
+
+def test_the_shrink_neighbours_keep_the_failing_pair_with_fewer_targets():
+    # The same failing target placed in an encounter with each smaller number of targets: its course,
+    # speed, TCPA and DCPA relative to the own ship (target_params, from the placed positions) and its
+    # situation are unchanged, since a target's placement depends on its own four numbers alone.
+    space = st.SearchSpace.from_params()
+    x, sc = _feasible(space, np.random.default_rng(7), 3)
+    for target in (0, 2):
+        probes = st._Probes(space, shrink=True)
+        probes.around(x, target)
+        plain = st._Probes(space)
+        plain.around(x, target)
+        extra = probes.queue[len(plain.queue):]
+        assert [(y.tolist(), t) for y, t in probes.queue[: len(plain.queue)]] == [(y.tolist(), t) for y, t in plain.queue]
+        assert len(extra) == 2  # one and two targets
+        want = st.target_params(sc.data["own_ship"], sc.data["targets"][target])
+        for (y, t), n in zip(extra, (1, 2), strict=True):
+            small, _ = space.decode(y)
+            assert small is not None and small.n_targets == n
+            got = st.target_params(small.data["own_ship"], small.data["targets"][t])
+            assert all(math.isclose(got[k], want[k], rel_tol=1e-9, abs_tol=1e-6) for k in want)
+            assert small.data["targets"][t]["label"] == sc.data["targets"][target]["label"]
+    # The default's neighbours are unchanged: no fewer-target encounter.
+    assert len(plain.queue) <= 8
+
+
+def test_the_shrink_strategy_does_not_run_points_near_a_failure_found(monkeypatch):
+    # A stand-in optimiser proposes a failure of the default search, then (every later generation) a
+    # point that moves that failing target's DCPA by a twentieth of DISTINCT, beside a far point: the
+    # near point is told the penalty and never run; the far point is run.
+    r = st.stress("vo:thesis", 150, seed=25, compare=False)
+    fail = next(f for f in r["runs"]["search"]["failures"] if f["distinct"])
+    x_fail = np.array(fail["x"])
+    x_near = x_fail.copy()
+    x_near[4 + 4 * fail["target"]] += 0.05 * st.DISTINCT * (1 if x_near[4 + 4 * fail["target"]] < 0.5 else -1)
+    space = st.SearchSpace.from_params(None, 25)
+    x_far, _ = _feasible(space, np.random.default_rng(3), 1)
+    told: list[tuple[list[float], float]] = []
+
+    class Stand:
+        popsize, restarts = 2, 0
+
+        def __init__(self, *a, **k):
+            self.n = 0
+
+        def ask(self):
+            self.n += 1
+            return [x_fail] if self.n == 1 else [x_near, x_far]
+
+        def tell(self, xs, values, near=None):
+            told.extend((x.tolist(), v) for x, v in zip(xs, values, strict=True))
+
+    ran: list[list[list[float]]] = []
+    real = st.evaluate_many
+
+    def record(scs, r, **k):
+        ran.extend([t["position_m"] for t in sc.data["targets"]] for sc in scs)
+        return real(scs, r, **k)
+
+    monkeypatch.setattr(st, "Optimiser", Stand)
+    monkeypatch.setattr(st, "evaluate_many", record)
+    out = st.stress("vo:thesis", 40, seed=25, compare=False, strategy="shrink")
+    assert out["runs"]["search"]["episodes"] == 40 and out["runs"]["search"]["failures"][0]["x"] == fail["x"]
+    near_sc, _ = space.decode(x_near)
+    assert near_sc is not None and [t["position_m"] for t in near_sc.data["targets"]] not in ran
+    far_sc, _ = space.decode(x_far)
+    assert [t["position_m"] for t in far_sc.data["targets"]] in ran
+    assert told and all(v == st._TABU["collision"] for x, v in told if x == x_near.tolist())
+    assert any(x == x_far.tolist() and v < st._TABU["collision"] for x, v in told)
+
+
 @pytest.mark.parametrize("kwargs, field, allowed", [
     (dict(budget=0), "budget", "an integer > 0"),
     (dict(budget=10, objective="nearest"), "objective", "collision, closest-approach, colregs"),
     (dict(budget=10, seed=-1), "seed", "an integer in [0, 2**31)"),
     (dict(budget=10, threshold=1.5), "threshold", "(0, 1]"),
     (dict(budget=10, backend="dask"), "backend", "local, ray"),
-    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss"),
+    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss, shrink"),
+    (dict(budget=10, strategy="shrink", objective="closest-approach"), "strategy", "objective collision or colregs"),
     (dict(budget=10, strategy="near-miss", objective="colregs"), "strategy", "objective collision"),
     (dict(budget=10, suite_params={"speed_ratio": [1.2, 0.4]}), "suite_params.speed_ratio", "low <= high"),
     (dict(budget=10, suite_params={"islands": 2}), "suite_params.islands", "speed_ratio"),
@@ -220,7 +300,7 @@ def test_the_cli_writes_a_suite_and_refuses_bad_arguments(tmp_path, capsys):
         (["--policy", "vo:nope", "--budget", "5", "--out", str(out)], ["policy", "vo:nope", "vo:thesis"]),
         (["--model", str(tmp_path / "none.zip"), "--budget", "5", "--out", str(out)], ["none.zip", "no such model file"]),
         (["--policy", "los", "--budget", "5", "--suite-params", "[1]", "--out", str(out)], ["--suite-params", "a JSON object"]),
-        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss"]),
+        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss, shrink"]),
         (["--policy", "los", "--budget", "5", "--out", str(out / "summary.md" / "x")], ["summary.md", "not a directory"]),
     ]:
         assert cli.main(["stress", *argv, "--no-progress"]) == 2

@@ -428,7 +428,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--threshold", type=float, default=0.5, help="--objective colregs: a failure scores below it (default 0.5)")
     t.add_argument("--strategy", default="cma-es",
                    help="cma-es (default: the most distinct failures) or near-miss (--objective collision: uniform "
-                        "draws first, then a descent from each near miss; more clusters and situation kinds)")
+                        "draws first, then a descent from each near miss; more clusters and situation kinds) or "
+                        "shrink (cma-es that skips points near failures found and reruns each failure with fewer "
+                        "targets; not with closest-approach)")
     t.add_argument("--suite-params", help="JSON object: the search space's settings, the random generator's "
                                           '(e.g. \'{"min_targets": 2, "situations": ["HO", "CR-GW"]}\') and '
                                           "speed_ratio (default [0.3, 1.6])")

@@ -44,6 +44,16 @@ Near misses are more common than collisions in uniform draws, so each converted 
 cluster of its own: more clusters and situation kinds than the default, fewer distinct failures for a
 method whose failures lie in a few large regions (``vo:thesis``; docs/benchmark.md has the figures).
 
+``strategy="shrink"`` (``collision`` and ``colregs``) is ``cma-es`` with two changes. (1) A point
+CMA-ES proposes is not run when one of its targets is within :data:`DISTINCT` of a failure already
+found (same situation and number of targets): it is told the penalty as if it had failed again there
+(about a tenth of the default's CMA-ES episodes are such points). (2) The neighbours of a new failure
+with more than one target also include the same encounter with fewer targets, its failing target kept
+(moved to the first slot when it would be dropped, the others in order): whether the failure needs
+the other ships. Such a failure counts as distinct (its number of targets differs), but its failing
+pair's four numbers are the same, so docs/benchmark.md reports the count with the number of targets
+left out of the key beside it.
+
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
 failures, situation kinds and clusters are counted the same way for all three (:func:`diversity`).
@@ -84,11 +94,14 @@ BACKENDS = ("local", "ray")
 #: How the search spends its budget (``--strategy``): ``cma-es`` (the default, tuned for the distinct
 #: count) or ``near-miss`` (first uniform draws, then a local descent from each near miss, for breadth;
 #: ``collision`` objective only). docs/benchmark.md has the figures of both.
-STRATEGIES = ("cma-es", "near-miss")
+STRATEGIES = ("cma-es", "near-miss", "shrink")
 #: ``near-miss``: the share of the budget spent on uniform draws first, the closest approach [m] below
 #: which a draw that did not collide is a near miss, the step of the descent from it (a share of each
 #: of its closest target's four ranges, halved when no neighbour comes closer) and its most rounds
 #: (8 neighbours a round). Chosen on tuning seeds 100-119 (docs/benchmark.md).
+#: ``shrink`` (``collision`` and ``colregs``): ``cma-es`` with two changes (module doc): a CMA-ES point
+#: one of whose targets is within :data:`DISTINCT` of a failure found is told the penalty unrun, and a
+#: new failure's neighbours include the same encounter with fewer targets.
 NEAR_MISS_SHARE = 0.25
 NEAR_MISS_M = 25.0
 NEAR_MISS_STEP = 0.05
@@ -254,6 +267,11 @@ class SearchSpace:
             [(p[k] - lo) / (hi - lo) if hi > lo else 0.0 for k, (lo, hi) in r.items()])
 
 
+def _near(sig: tuple[tuple[str, int], np.ndarray], known: Sequence[tuple[tuple[str, int], np.ndarray]], within: float) -> bool:
+    """Whether a pair's signature is within ``within`` of one of ``known`` (the same situation and number of targets)."""
+    return any(k[0] == sig[0] and _distance(k[1], sig[1]) < within for k in known)
+
+
 def _distance(a: np.ndarray, b: np.ndarray) -> float:
     """Chebyshev distance of two signatures; the course (the first number) wraps round the circle."""
     d = np.abs(a - b)
@@ -392,12 +410,13 @@ class _Probes:
     the 8 points that move one of its four numbers (course, speed ratio, TCPA, DCPA) by
     :data:`PROBE_STEP` of its range either way (the course round the circle), the rest of the
     encounter as it was; a neighbour that fails has its own neighbours tried (so a failing region is
-    covered at the resolution of :data:`DISTINCT`). A neighbour that is infeasible, whose pair would be
+    covered at the resolution of :data:`DISTINCT`); with ``shrink``, also the same encounter with each
+    smaller number of targets (the failing target kept). A neighbour that is infeasible, whose pair would be
     within :data:`DISTINCT` of a failure already found, or within :data:`TRIED` of a neighbour already
     tried, is dropped unrun."""
 
-    def __init__(self, space: SearchSpace):
-        self.space = space
+    def __init__(self, space: SearchSpace, shrink: bool = False):
+        self.space, self.shrink = space, shrink
         self.queue: list[tuple[np.ndarray, int]] = []
         self.tried: list[tuple[tuple[str, int], np.ndarray]] = []
 
@@ -413,6 +432,17 @@ class _Probes:
                 elif not 0.0 <= y[c] <= 1.0:
                     continue
                 self.queue.append((y, target))
+        if self.shrink:
+            lo = int(self.space.generator["min_targets"])
+            n = lo + min(int(x[0] * (self.space.max_targets - lo + 1)), self.space.max_targets - lo)
+            for m in range(lo, n):
+                y, t = np.array(x, float), target
+                if target >= m:  # the failing target would be dropped: into the first slot, the others after it
+                    for i, slot in enumerate([target] + [k for k in range(n) if k != target]):
+                        y[1 + 4 * i : 5 + 4 * i] = x[1 + 4 * slot : 5 + 4 * slot]
+                    t = 0
+                y[0] = (m - lo + 0.5) / (self.space.max_targets - lo + 1)
+                self.queue.append((y, t))
 
     def take(self, n: int, known: Sequence[tuple[tuple[str, int], np.ndarray]]) -> list[np.ndarray]:
         """Up to ``n`` queued neighbours worth running (first in, first out)."""
@@ -471,6 +501,9 @@ def _check(policy: Any, budget: Any, seed: Any, objective: Any, threshold: Any, 
         raise _core.invalid_value("threads", repr(threads), "an integer >= 0")
     if strategy not in STRATEGIES:
         raise _core.unknown_name("strategy", str(strategy), ", ".join(STRATEGIES))
+    if strategy == "shrink" and objective == "closest-approach":
+        raise _core.invalid_value("strategy", repr(strategy), "cma-es with objective 'closest-approach' (shrink screens "
+                                  "points near failures found and shrinks them: objective collision or colregs)")
     if strategy == "near-miss" and objective != "collision":
         raise _core.invalid_value("strategy", repr(strategy), f"cma-es with objective {objective!r} "
                                   "(near-miss descends on the closest approach toward a collision: objective collision)")
@@ -613,7 +646,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
     search = _Run("search")
     opt = Optimiser(space.dim, seed)
     known: list[tuple[tuple[str, int], np.ndarray]] = []
-    probes = _Probes(space) if _TABU[objective] else None
+    probes = _Probes(space, shrink=strategy == "shrink") if _TABU[objective] else None
     proposals = 0
 
     def run_points(xs: list[np.ndarray]) -> list[tuple[np.ndarray, float, bool, int, Any]]:
@@ -644,9 +677,15 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
                 raise _core.invalid_value("suite_params", json.dumps(dict(suite_params or {})),
                                           "settings with feasible encounters (the search found almost none)")
             decoded = [space.decode(x, f"stress/{search.episodes}") for x in xs]
-            runs = [i for i, (sc, _) in enumerate(decoded) if sc is not None][: budget - search.episodes]
-            eps = run_batch([decoded[i][0] for i in runs]) if runs else []  # type: ignore[misc]
             told = [_INFEASIBLE + short for _, short in decoded]
+            screened = set()
+            if strategy == "shrink" and not from_probes:  # a target near a failure found: told the penalty unrun
+                for i, (sc, _) in enumerate(decoded):
+                    if sc is not None and any(_near(space.signature(sc, t), known, DISTINCT) for t in range(sc.n_targets)):
+                        screened.add(i)
+                        told[i] = _TABU[objective]
+            runs = [i for i, (sc, _) in enumerate(decoded) if sc is not None and i not in screened][: budget - search.episodes]
+            eps = run_batch([decoded[i][0] for i in runs]) if runs else []  # type: ignore[misc]
             new = None
             for i, ep in zip(runs, eps, strict=True):
                 value, failure, sig = _record(search, ep, objective, threshold, space, xs[i])
