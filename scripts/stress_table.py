@@ -12,7 +12,10 @@ run and the mean of the per-seed ratios (over the seeds where the generator foun
 percentile bootstrap interval over seeds (10 000 resamples, numpy's generator seeded
 0, so the same runs print the same intervals), and the smallest run and the smallest per-seed ratio;
 then the breadth: clusters and situation kinds per run of each way of drawing, and the search's
-paired difference from the generator and from uniform draws (seed by seed), with the same intervals.
+paired difference from the generator and from uniform draws (seed by seed), with the same intervals;
+then the search's runs against the mean generator count over the seeds (the expected number in
+``budget`` random encounters: runs below max(10, 3x that mean)), and, when the summaries have it, the
+distinct count with the number of targets left out of the key (``n_distinct_pairs``) per run.
 """
 
 from __future__ import annotations
@@ -70,6 +73,8 @@ def main(argv: list[str] | None = None) -> None:
               f"{int((search < 3 * gen).sum())}; per-seed ratio (seeds where the generator found any) mean "
               f"{per_seed.mean():.2f} ({plo:.2f}-{phi:.2f}), smallest {per_seed.min():.2f}")
         _breadth(runs, labels, rng)
+        _against_mean(search, gen)
+        _pairs(runs, rng)
 
 
 def _breadth(runs: list[dict], labels: list[str], rng: np.random.Generator) -> None:
@@ -88,6 +93,30 @@ def _breadth(runs: list[dict], labels: list[str], rng: np.random.Generator) -> N
             lo, hi = _interval(diff, np.mean, rng)
             cells.append(f"{diff.mean():+.1f} ({lo:+.1f} to {hi:+.1f})")
         print(f"| {name} | " + " | ".join(cells) + " |")
+
+
+def _against_mean(search: np.ndarray, gen: np.ndarray) -> None:
+    """The search's runs against the mean generator count over the seeds (the expected number in
+    ``budget`` random encounters), beside the per-seed comparison above."""
+    need = max(10.0, 3 * gen.mean())
+    print(f"\nagainst the mean generator count {gen.mean():.2f} (3x = {3 * gen.mean():.1f}): runs below max(10, 3x mean) "
+          f"{int((search < need).sum())} of {len(search)}; smallest run / mean generator {search.min() / max(gen.mean(), 1e-9):.2f}")
+
+
+def _pairs(runs: list[dict], rng: np.random.Generator) -> None:
+    """Distinct failing pairs with the number of targets left out of the key (``n_distinct_pairs``, when
+    the summaries have it): per run of each way of drawing, with bootstrap intervals, and the search's
+    runs below 3x the same seed's generator on that count."""
+    if not all("n_distinct_pairs" in r for s in runs for r in s["runs"].values()):
+        return
+    per = {lb: np.array([s["runs"][lb]["n_distinct_pairs"] for s in runs], float) for lb in runs[0]["runs"]}
+    cells = []
+    for lb, v in per.items():
+        lo, hi = _interval(v, np.mean, rng)
+        cells.append(f"{lb} {v.mean():.1f} ({lo:.1f}-{hi:.1f})")
+    below = int((per["search"] < np.maximum(10, 3 * per["generator"])).sum()) if "generator" in per else 0
+    print(f"\ndistinct pairs, number of targets left out of the key, per run: {'; '.join(cells)}; "
+          f"search runs below max(10, 3x the generator's) on it: {below}")
 
 
 if __name__ == "__main__":

@@ -152,7 +152,7 @@ def test_the_objectives_set_what_a_failure_is():
     assert hit["n_failures"] > 0 and all(f["collision"] and f["outcome"] == "collision" for f in hit["failures"])
 
 
-def test_diversity_counts_distinct_failures_and_clusters():
+def test_diversity_counts_distinct_failures_and_clusters(found):
     a = (("HO", 1), np.array([0.5, 0.5, 0.5, 0.5]))
     near = (("HO", 1), np.array([0.55, 0.5, 0.5, 0.5]))  # within DISTINCT of a
     apart = (("HO", 1), np.array([0.5, 0.5, 0.5, 0.7]))  # DISTINCT away, same cluster
@@ -162,6 +162,12 @@ def test_diversity_counts_distinct_failures_and_clusters():
     d = st.diversity([a, near, apart, wrapped, wrapped2, other])
     assert d["distinct"] == [True, False, True, True, False, True]
     assert d["kinds"] == {"CR-GW": 1, "HO": 3} and d["clusters"] == 3
+    # The same failing pair with another number of targets: distinct, but one pair once the number of
+    # targets is left out of the key (the search's n_distinct_pairs, what --strategy shrink is read by).
+    v = np.array([0.5, 0.2, 0.3, 0.4])
+    assert st.diversity([(("CR-SO", 3), v), (("CR-SO", 1), v)])["distinct"] == [True, True]
+    assert st.diversity([(("CR-SO", 0), v), (("CR-SO", 0), v)])["distinct"] == [True, False]
+    assert 0 < found[0]["runs"]["search"]["n_distinct_pairs"] <= found[0]["runs"]["search"]["n_distinct"]
 
 
 def test_the_near_miss_strategy_draws_uniformly_then_descends_from_near_misses():
@@ -372,3 +378,8 @@ def test_the_docs_table_script_reads_the_summaries(found, capsys):
     diff = c["search"] - c["uniform"]
     assert f"{diff:+.1f} ({diff:+.1f} to {diff:+.1f}) |\n" in text
     assert f"| situation kinds | {k['search']:.1f} ({k['search']:.1f}-{k['search']:.1f}) |" in text
+    # The pair count (number of targets left out of the key) and the count against the mean generator.
+    p = runs["search"]["n_distinct_pairs"]
+    assert f"search {p:.1f} ({p:.1f}-{p:.1f})" in text
+    g = runs["generator"]["n_distinct"]
+    assert f"against the mean generator count {g:.2f}" in text

@@ -634,7 +634,9 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
 
     Returns ``{"policy", "objective", "seed", "budget", "space", "runs": {label: {...}}, "seconds"}``
     where the runs are ``search`` and, with ``compare``, ``uniform`` and ``generator``, each with its
-    episodes, failures (scenario, value, outcome, targets' numbers, ...), distinct flags, kinds,
+    episodes, failures (scenario, value, outcome, targets' numbers, ...), distinct flags, the distinct
+    count with the number of targets left out of the key (``n_distinct_pairs``: failing pairs of the
+    same situation within :data:`DISTINCT` count once, whatever the number of targets), kinds,
     clusters and its best (lowest) value. Every argument is checked before any episode runs.
     """
     r = _check(policy, budget, seed, objective, threshold, backend, address, threads, strategy)
@@ -729,10 +731,12 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
                            "strategy": strategy, "restarts": opt.restarts, "runs": {}}
     for label, run in runs_out.items():
         div = diversity([f["signature"] for f in run.failures])
+        pairs = diversity([((key[0], 0), v) for key, v in (f["signature"] for f in run.failures)])
         for f, flag in zip(run.failures, div["distinct"], strict=True):
             f["distinct"] = flag
         out["runs"][label] = {"episodes": run.episodes, "failures": run.failures,
                               "n_failures": len(run.failures), "n_distinct": sum(div["distinct"]),
+                              "n_distinct_pairs": sum(pairs["distinct"]),
                               "kinds": div["kinds"], "clusters": div["clusters"],
                               "best": run.best_value, "best_scenario": run.best}
     out["seconds"] = time.monotonic() - t0
