@@ -89,6 +89,15 @@
 //!   keep out of the way of inside the pair's `R_min` costs `κ`, like a COLREGs violation
 //!   (`rule18_keep_clear`).
 //!
+//! * **Preferences** ([`Pilot::set_preference`], issue 30). Two factors, both 1 unless a caller
+//!   sets them, multiply the weights of the control cost `f + g` (eqs. (10) and (11)) for the
+//!   decisions that follow: factor 0 multiplies the course weights `K_χ` and `K_Δχ` (starboard and
+//!   port alike), factor 1 the speed weight `K_P` ([`PREFERENCE_GROUPS`]). The hazard, the
+//!   COLREGs terms and the stand-on cost are untouched, so every candidate is still assessed for
+//!   collision risk: a preference only moves the choice among behaviours the hazard allows, e.g.
+//!   from a wide turn to a smaller one or to a slow-down. Factors of exactly 1 leave the cost
+//!   bit for bit as without them (`x · 1.0 = x` in IEEE arithmetic); the presets never set them.
+//!
 //! The pilot allocates nothing per decision once built: trajectory buffers are sized from the
 //! parameters (and grow once when a longer pair's horizon first needs it), and a pair is added
 //! when a new target id is seen.
@@ -109,6 +118,13 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::land::LandView;
+
+/// The weight groups of the control cost that [`Pilot::set_preference`]'s factors multiply, in
+/// order (module doc, "Preferences").
+pub const PREFERENCE_GROUPS: [&str; 2] = [
+    "course: k_chi_starboard, k_chi_port, k_dchi_starboard, k_dchi_port",
+    "speed: k_p",
+];
 
 /// SB-MPC parameters. `Default` is the `johansen2016` preset.
 ///
@@ -670,6 +686,9 @@ pub struct Sbmpc {
     choice: Choice,
     /// Whether the tracker has been started this episode.
     tracking: bool,
+    /// The preference factors of the course and the speed weights ([`PREFERENCE_GROUPS`]; 1, 1
+    /// unless [`Pilot::set_preference`] set them).
+    preference: [f64; 2],
 }
 
 impl Sbmpc {
@@ -719,6 +738,7 @@ impl Sbmpc {
             decided: false,
             choice: Choice::default(),
             tracking: false,
+            preference: [1.0, 1.0],
             params,
         })
     }
@@ -1025,19 +1045,24 @@ impl Sbmpc {
             }
         };
         let chi = offset(b);
-        let k_chi = if chi >= 0.0 {
-            p.k_chi_starboard
-        } else {
-            p.k_chi_port
-        };
-        let f = p.k_p * (1.0 - b.p) + k_chi * chi * chi; // Johansen eq. (10)
+        // The preference factors (module doc, "Preferences"); 1 leaves each weight as it is.
+        let [w_chi, w_p] = self.preference;
+        let k_chi = w_chi
+            * if chi >= 0.0 {
+                p.k_chi_starboard
+            } else {
+                p.k_chi_port
+            };
+        let k_p = w_p * p.k_p;
+        let f = k_p * (1.0 - b.p) + k_chi * chi * chi; // Johansen eq. (10)
         let last = self.held;
         let dchi = chi - offset(last);
-        let k_dchi = if dchi >= 0.0 {
-            p.k_dchi_starboard
-        } else {
-            p.k_dchi_port
-        };
+        let k_dchi = w_chi
+            * if dchi >= 0.0 {
+                p.k_dchi_starboard
+            } else {
+                p.k_dchi_port
+            };
         let g = p.k_dp * (b.p - last.p).abs() + k_dchi * dchi * dchi; // Johansen eq. (11)
         f + g
     }
@@ -1240,6 +1265,28 @@ impl Pilot for Sbmpc {
         serde_json::to_value(&self.params).expect("parameters always serialise")
     }
 
+    /// Factor 0 multiplies the course weights, factor 1 the speed weight ([`PREFERENCE_GROUPS`]),
+    /// from the next decision on; they stay until set again (a reset keeps them).
+    fn set_preference(&mut self, factors: &[f64]) -> Result<()> {
+        if factors.len() != PREFERENCE_GROUPS.len() {
+            return Err(EnvError::invalid(
+                "preference",
+                format!("{} factor(s)", factors.len()),
+                format!(
+                    "{} factors for `{}`: {}",
+                    PREFERENCE_GROUPS.len(),
+                    self.name,
+                    PREFERENCE_GROUPS.join("; ")
+                ),
+            ));
+        }
+        for (j, &f) in factors.iter().enumerate() {
+            check::positive(&format!("preference[{j}]"), f)?;
+        }
+        self.preference = [factors[0], factors[1]];
+        Ok(())
+    }
+
     fn debug_state(&self) -> serde_json::Value {
         let c = &self.choice;
         let b = c.behaviour;
@@ -1416,6 +1463,42 @@ mod tests {
         let e = prediction_error(&stiff, &stiff);
         assert!(e < 2.0, "stiff gains: prediction off by {e:.2} m");
         println!("prediction error: {own:.3} m with the scenario's gains, {default:.1} m with the defaults, {e:.3} m stiff");
+    }
+
+    #[test]
+    fn preferences_take_two_positive_factors() {
+        let mut s = Sbmpc::new(SbmpcParams::improved()).unwrap();
+        let e = s.set_preference(&[1.0]).unwrap_err().to_string();
+        assert!(e.contains("preference") && e.contains("2 factors"), "{e}");
+        let e = s.set_preference(&[1.0, 0.0]).unwrap_err().to_string();
+        assert!(e.contains("preference[1]"), "{e}");
+        let e = s.set_preference(&[f64::NAN, 1.0]).unwrap_err().to_string();
+        assert!(e.contains("preference[0]"), "{e}");
+        assert_eq!(s.preference, [1.0, 1.0]);
+        s.set_preference(&[4.0, 0.25]).unwrap();
+        assert_eq!(s.preference, [4.0, 0.25]);
+        // The control cost of a half-speed nominal behaviour and of a 30° turn at full speed (no
+        // change from the behaviour in force): Johansen eq. (10)-(11) with the scaled weights.
+        let p = SbmpcParams::improved();
+        let nominal = Behaviour {
+            nominal: true,
+            course: 0.0,
+            offset_deg: 0.0,
+            p: 1.0,
+        };
+        s.held = nominal;
+        let slow = Behaviour { p: 0.5, ..nominal };
+        let k_dp = p.k_dp * 0.5;
+        assert!((s.control_cost(slow, 0.0) - (0.25 * p.k_p * 0.5 + k_dp)).abs() < 1e-12);
+        let chi = 30f64.to_radians();
+        let turn = Behaviour {
+            nominal: false,
+            course: chi,
+            offset_deg: 30.0,
+            p: 1.0,
+        };
+        let want = 4.0 * (p.k_chi_starboard + p.k_dchi_starboard) * chi * chi;
+        assert!((s.control_cost(turn, 0.0) - want).abs() < 1e-12);
     }
 
     #[test]

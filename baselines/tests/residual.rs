@@ -5,8 +5,10 @@ mod common;
 
 use std::sync::Arc;
 
+use colregs_env::pilot::PilotFactory;
+
 use colregs_baselines::BaselineFactory;
-use colregs_env::agent::{ActionConfig, ActionKind, ObsConfig, ResidualConfig};
+use colregs_env::agent::{ActionConfig, ActionKind, ObsConfig, ResidualConfig, ResidualMode};
 use colregs_env::gym::{EnvConfig, FixedSource, GymEnv, SourceConfig};
 use colregs_env::presets::{imazu, random, RandomConfig};
 use colregs_env::scenario::Scenario;
@@ -168,11 +170,152 @@ fn bad_residual_configs_are_refused_by_name() {
     assert!(err(c).contains("residual.max_speed_factor"));
 }
 
+/// An env over SB-MPC in the `"preference"` mode ([`colregs_env::agent::residual`]).
+fn preference_env(s: &Scenario, kind: ActionKind) -> GymEnv {
+    let config = EnvConfig {
+        source: SourceConfig::Fixed(FixedSource {
+            scenario: s.clone(),
+        }),
+        action: ActionConfig {
+            kind,
+            ..Default::default()
+        },
+        residual: Some(ResidualConfig {
+            base: "sbmpc:improved".into(),
+            mode: ResidualMode::Preference,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    GymEnv::with_factory(config, Arc::new(BaselineFactory)).unwrap()
+}
+
+/// The zero preference (`ρ⁰ = 1` on every weight) is SB-MPC's own episode, bit for bit, continuous
+/// and discrete, over Imazu cases with three and two targets and a random encounter.
+#[test]
+fn a_zero_preference_is_sbmpc_bit_for_bit() {
+    let zero_cell = ActionConfig {
+        kind: ActionKind::Discrete,
+        ..Default::default()
+    }
+    .zero_cell() as f64;
+    for (k, s) in [
+        imazu(13, 8.0, 150.0).unwrap(),
+        imazu(6, 8.0, 150.0).unwrap(),
+        random(3, &RandomConfig::default()).unwrap(),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let native = run(s, "sbmpc:improved");
+        let mut e = preference_env(s, ActionKind::Continuous);
+        assert_same(&run_env(&mut e, |_| vec![0.0, 0.0]), &native, "continuous");
+        if k == 0 {
+            let mut d = preference_env(s, ActionKind::Discrete);
+            assert_same(&run_env(&mut d, |_| vec![zero_cell]), &native, "discrete");
+        }
+    }
+}
+
+/// A constant preference `[a₀, a₁]` is SB-MPC with its course weights (`K_χ`, `K_Δχ`, both sides)
+/// times `ρ^a₀` and its speed weight `K_P` times `ρ^a₁` (the documented mapping), checked against
+/// the planner built with those weights as parameter overrides: bit for bit, over Imazu cases met
+/// 300 s ahead (so the first decision, taken at the reset before any action, is path following
+/// whatever the weights: the targets are 4.8 km off, out of SB-MPC's reach). With ρ = 4 the factors
+/// 4 and ¼ are exact, so the overrides' products are too. And the preference changes the episode.
+#[test]
+fn a_constant_preference_is_sbmpc_with_its_weights_scaled() {
+    let p = colregs_baselines::SbmpcParams::improved();
+    let mut changed = Vec::new();
+    for case in [1, 5, 13] {
+        let s = imazu(case, 8.0, 300.0).unwrap();
+        for (a, f) in [([1.0, -1.0], [4.0, 0.25]), ([-1.0, 1.0], [0.25, 4.0])] {
+            let overrides = serde_json::json!({
+                "k_chi_starboard": p.k_chi_starboard * f[0],
+                "k_chi_port": p.k_chi_port * f[0],
+                "k_dchi_starboard": p.k_dchi_starboard * f[0],
+                "k_dchi_port": p.k_dchi_port * f[0],
+                "k_p": p.k_p * f[1],
+            });
+            let factory = BaselineFactory;
+            let mut peer = factory.make("sbmpc:improved", &overrides).unwrap();
+            let native = colregs_env::sim::simulate(&s, peer.as_mut(), &factory).unwrap();
+            let mut e = preference_env(&s, ActionKind::Continuous);
+            let ep = run_env(&mut e, |_| a.to_vec());
+            assert_same(&ep, &native, &format!("case {case}, a = {a:?}"));
+            let zero = run(&s, "sbmpc:improved");
+            changed.push(ep.own != zero.own);
+        }
+    }
+    // Dearer turns and a cheaper slow-down change every case (SB-MPC turns in each of them), so the
+    // comparison above is not of episodes the weights cannot reach.
+    assert!(changed.iter().step_by(2).all(|&c| c), "{changed:?}");
+}
+
+/// A base without preferences is refused in the `"preference"` mode when the env is built, naming
+/// the field, the base and what is allowed; so are a bad `preference_ratio` and a set-point inverse.
+#[test]
+fn a_base_without_preferences_is_refused() {
+    let s = imazu(1, 8.0, 150.0).unwrap();
+    for base in ["vo:improved", "sbg:improved", "los"] {
+        let config = EnvConfig {
+            source: SourceConfig::Fixed(FixedSource {
+                scenario: s.clone(),
+            }),
+            residual: Some(ResidualConfig {
+                base: base.into(),
+                mode: ResidualMode::Preference,
+                ..Default::default()
+            }),
+            ..Default::default()
+        };
+        let e = GymEnv::with_factory(config, Arc::new(BaselineFactory))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains("residual.base") && e.contains(base) && e.contains("sbmpc"),
+            "{e}"
+        );
+    }
+    let config = EnvConfig {
+        source: SourceConfig::Fixed(FixedSource { scenario: s }),
+        residual: Some(ResidualConfig {
+            mode: ResidualMode::Preference,
+            preference_ratio: 0.5,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let e = GymEnv::with_factory(config.clone(), Arc::new(BaselineFactory))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("residual.preference_ratio") && e.contains("0.5"), "{e}");
+    let mut good = config;
+    good.residual.as_mut().unwrap().preference_ratio = 4.0;
+    let mut env = GymEnv::with_factory(good, Arc::new(BaselineFactory)).unwrap();
+    let mut obs = vec![0.0; env.obs_dim()];
+    env.reset(Some(0), None, &mut obs).unwrap();
+    let mut a = [0.0; 2];
+    let e = env
+        .action_from_setpoint(colregs_env::SetPoint::new(4.0, 0.0), &mut a)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("residual.mode"), "{e}");
+}
+
 /// In the fleet env, agent ships with a zero residual over SB-MPC sail exactly as SB-MPC-driven
 /// ships do: a ring of four with two agents against the same ring with four pilots, ship for ship,
-/// at every decision step.
+/// at every decision step; in both residual modes.
 #[test]
 fn a_zero_residual_fleet_agent_is_the_fleet_pilot_bit_for_bit() {
+    for mode in [ResidualMode::Setpoint, ResidualMode::Preference] {
+        zero_fleet_agents_are_pilots(mode);
+    }
+}
+
+fn zero_fleet_agents_are_pilots(mode: ResidualMode) {
     use colregs_env::multi::{FleetSource, MultiBuffers, MultiConfig, MultiEnv, RingSource};
     use colregs_env::reward::N_TERMS;
 
@@ -187,6 +330,7 @@ fn a_zero_residual_fleet_agent_is_the_fleet_pilot_bit_for_bit() {
             drivers: drivers.into_iter().map(String::from).collect(),
             residual: residual.then(|| ResidualConfig {
                 base: base.into(),
+                mode,
                 ..Default::default()
             }),
             observation: ObsConfig {

@@ -26,7 +26,7 @@ pub use action::{ActionConfig, ActionKind, ActionMap};
 pub(crate) use config::agent_sections;
 pub use config::{AgentSections, HasAgentSections};
 pub use obs::ObsConfig;
-pub use residual::{Residual, ResidualConfig, ResidualCourse};
+pub use residual::{Residual, ResidualConfig, ResidualCourse, ResidualMode};
 
 use crate::control::SetPoint;
 use crate::error::Result;
@@ -160,9 +160,13 @@ impl Agent {
 
     /// The set-point of the held action as a correction of the base planner's next set-point
     /// ([`residual`]), its course offset rate-limited over `dt` `[s]` in the `"offset"` course
-    /// mode (applied as commanded in `"scale"`).
+    /// mode (applied as commanded in `"scale"`). In the `"preference"` mode the action has set the
+    /// planner's preferences ([`Residual::prefer`]) and the base set-point is applied as it is.
     #[inline]
     pub fn residual_setpoint(&mut self, r: &Residual, dt: f64) -> SetPoint {
+        if r.prefers() {
+            return r.base();
+        }
         let target = r.course_offset(self.a[0]);
         if r.rate_limited() {
             self.map.limit_offset(target, &mut self.offset, dt);

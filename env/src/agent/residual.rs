@@ -23,7 +23,21 @@
 //! * speed: `u_d = u_b (1 + a₁ σ)`, `σ = residual.max_speed_factor` (a speed factor in
 //!   `[1 − σ, 1 + σ]`; the surge controller's actuator limits bound what the hull does).
 //!
-//! So `a = 0` (with the offset at 0) passes the base set-point through bit for bit, and an episode
+//!
+//! With `residual.mode = "preference"` the action does not touch the set-point at all: the base
+//! planner's set-point is applied as it gives it, and the action sets the planner's preferences
+//! for its next decisions instead ([`Pilot::set_preference`]): `[a₀, a₁]` becomes the factors
+//! `[ρ^a₀, ρ^a₁]`, `ρ = residual.preference_ratio`, each in `[1/ρ, ρ]`, that multiply the weights
+//! of the planner's own cost which it documents (SB-MPC: `a₀` its course-change weights `K_χ`,
+//! `K_Δχ`, `a₁` its slow-down weight `K_P`; `colregs_baselines::sbmpc`). The planner still
+//! assesses the collision risk of every candidate, so the agent chooses among what the planner
+//! deems safe: a smaller turn (`a₀ > 0` makes turning dearer), or a slow-down instead of a turn
+//! (`a₁ < 0` makes slowing down cheaper). A factor applies from the planner's next decision on
+//! (SB-MPC decides every 5 s). At a reset the factors are 1 again. A base without preferences is
+//! refused when the env is built.
+//!
+//! So `a = 0` (with the offset at 0) passes the base set-point through bit for bit (in the
+//! `"preference"` mode `ρ⁰ = 1` exactly, and a weight times 1 is that weight), and an episode
 //! of zero actions is the base planner's own episode (`simulate(scenario, base)`). The planner
 //! keeps its own decision period (SB-MPC decides every 5 s and holds its choice between; between
 //! decisions a call costs only its encounter bookkeeping).
@@ -57,8 +71,20 @@ pub enum ResidualCourse {
     Scale,
 }
 
-/// `{"base": "sbmpc:improved", "params": null, "course": "offset", "max_course_offset_deg": 30,
-/// "max_scale": 2, "max_speed_factor": 0.5}`.
+/// What the residual's action acts on (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ResidualMode {
+    /// The action corrects the base's set-point (`course`, `max_*` apply).
+    #[default]
+    Setpoint,
+    /// The action sets the base planner's cost preferences `ρ^a` and its set-point is applied as
+    /// it gives it (`preference_ratio` applies).
+    Preference,
+}
+
+/// `{"base": "sbmpc:improved", "params": null, "mode": "setpoint", "course": "offset",
+/// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5, "preference_ratio": 4}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResidualConfig {
@@ -68,6 +94,10 @@ pub struct ResidualConfig {
     /// Parameter overrides of the base planner (as a scenario's policy target takes them), or null.
     /// Default null.
     pub params: Value,
+    /// What the action acts on: `"setpoint"` (a correction of the base's set-point) or
+    /// `"preference"` (the base planner's cost preferences; the base must have them, e.g.
+    /// `sbmpc`). Default `"setpoint"`.
+    pub mode: ResidualMode,
     /// How `a₀` corrects the course: `"offset"` (by `a₀ θ_r`) or `"scale"` (by `a₀` times the
     /// planner's alteration from the LOS course; `max_course_offset_deg` then does not apply).
     /// Default `"offset"`.
@@ -82,6 +112,12 @@ pub struct ResidualConfig {
     /// `σ`, the speed correction of `a₁ = ±1` as a fraction of the base speed, in [0, 1]. Default 0.5
     /// (half to one and a half times the planner's speed).
     pub max_speed_factor: f64,
+    /// `ρ`, the largest factor by which the `"preference"` mode's action multiplies a weight
+    /// group of the planner's cost (`ρ^a`, `a ∈ [−1, 1]`), in [1, 100]. Default 4 (chosen here:
+    /// with SB-MPC's `K_χ` of 1.3, a factor of 4 makes a 30° turn cost 1.4 instead of 0.36, above
+    /// `K_P = 2.5`'s half-speed cost of 1.25, and a factor of ¼ makes the half-speed cost 0.31;
+    /// so the range spans both orders of a turn and a slow-down).
+    pub preference_ratio: f64,
 }
 
 impl Default for ResidualConfig {
@@ -89,10 +125,12 @@ impl Default for ResidualConfig {
         ResidualConfig {
             base: "sbmpc:improved".into(),
             params: Value::Null,
+            mode: ResidualMode::Setpoint,
             course: ResidualCourse::Offset,
             max_course_offset_deg: 30.0,
             max_scale: 2.0,
             max_speed_factor: 0.5,
+            preference_ratio: 4.0,
         }
     }
 }
@@ -104,6 +142,7 @@ impl ResidualConfig {
         check_course_offset(&f("max_course_offset_deg"), self.max_course_offset_deg)?;
         check::in_range(&f("max_speed_factor"), self.max_speed_factor, 0.0, 1.0)?;
         check::in_range(&f("max_scale"), self.max_scale, 1.0, 2.0)?;
+        check::in_range(&f("preference_ratio"), self.preference_ratio, 1.0, 100.0)?;
         if !(self.params.is_null() || self.params.is_object()) {
             return Err(EnvError::invalid(
                 f("params"),
@@ -116,17 +155,36 @@ impl ResidualConfig {
 
     /// The base planner, built by `factory`; an unknown name or parameter is an error that says it
     /// is the residual's.
+    /// In the `"preference"` mode a base that has no preferences is refused here, by its name.
     pub fn build(&self, factory: &dyn PilotFactory, prefix: &str) -> Result<Box<dyn Pilot>> {
-        factory.make(&self.base, &self.params).map_err(|e| match e {
+        let mut pilot = factory.make(&self.base, &self.params).map_err(|e| match e {
             EnvError::Unknown { kind, name, known } => EnvError::Unknown {
                 kind: format!("{kind} ({prefix}.base / {prefix}.params)"),
                 name,
                 known,
             },
             other => other.within(prefix),
-        })
+        })?;
+        if self.mode == ResidualMode::Preference {
+            pilot
+                .set_preference(&[1.0; PREFERENCES])
+                .map_err(|e| {
+                    EnvError::invalid(
+                        format!("{prefix}.base"),
+                        format!("`{}` with {prefix}.mode = \"preference\"", self.base),
+                        format!(
+                            "a base planner whose cost has {PREFERENCES} preference weight groups \
+                             (`sbmpc` and its presets), or {prefix}.mode = \"setpoint\" ({e})"
+                        ),
+                    )
+                })?;
+        }
+        Ok(pilot)
     }
 }
+
+/// The number of preference factors the `"preference"` mode sets: one per action component.
+pub const PREFERENCES: usize = 2;
 
 /// Checks an env config's `residual` against its action and observation sections (the single-agent
 /// and the fleet env's alike): its bounds, no set-point action kind with it, no base features
@@ -171,6 +229,10 @@ pub struct Residual {
     scale_up: f64,
     /// The course mode.
     course: ResidualCourse,
+    /// What the action acts on.
+    mode: ResidualMode,
+    /// `ρ` of the `"preference"` mode.
+    ratio: f64,
     /// `Γ(ψ_b − ψ_LOS)` of the last decision: the planner's alteration from the LOS course `[rad]`.
     base_alteration: f64,
     pilot: Box<dyn Pilot>,
@@ -187,6 +249,8 @@ impl Residual {
             speed_factor: cfg.max_speed_factor,
             scale_up: cfg.max_scale - 1.0,
             course: cfg.course,
+            mode: cfg.mode,
+            ratio: cfg.preference_ratio,
             base_alteration: 0.0,
             pilot,
             next: SetPoint::new(0.0, 0.0),
@@ -198,6 +262,34 @@ impl Residual {
     /// state).
     pub fn reset(&mut self) {
         self.pilot.reset();
+        if self.mode == ResidualMode::Preference {
+            // The zero action's factors; the base accepted them when it was built.
+            let _ = self.pilot.set_preference(&[1.0; PREFERENCES]);
+        }
+    }
+
+    /// Whether the action sets the base planner's preferences (`mode = "preference"`) rather than
+    /// correcting its set-point.
+    #[inline]
+    pub fn prefers(&self) -> bool {
+        self.mode == ResidualMode::Preference
+    }
+
+    /// The preference factors `[ρ^a₀, ρ^a₁]` of the decoded action `a` (exactly 1 for a zero
+    /// component).
+    #[inline]
+    pub fn preference_factors(&self, a: [f64; 2]) -> [f64; PREFERENCES] {
+        [self.ratio.powf(a[0]), self.ratio.powf(a[1])]
+    }
+
+    /// Starts a decision step with the decoded action `a`: in the `"preference"` mode the base
+    /// planner's preferences for its next decisions (module doc); nothing otherwise.
+    pub fn prefer(&mut self, a: [f64; 2]) -> Result<()> {
+        if self.prefers() {
+            let f = self.preference_factors(a);
+            self.pilot.set_preference(&f).map_err(|e| e.within("residual"))?;
+        }
+        Ok(())
     }
 
     /// The planner decides at the present state of `world`, for its own ship (at the reset and
@@ -348,6 +440,37 @@ mod tests {
             e.contains("residual.base") && e.contains("sbmpc:improved"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_preference_factors_are_rho_to_the_action_and_one_at_zero() {
+        let cfg = ResidualConfig {
+            base: "los".into(),
+            mode: ResidualMode::Preference,
+            ..Default::default()
+        };
+        // The core's `los` has no preferences: refused by the residual's field, naming the base.
+        let e = cfg.build(&CoreFactory, "residual").err().unwrap().to_string();
+        assert!(
+            e.contains("residual.base") && e.contains("`los`") && e.contains("preference"),
+            "{e}"
+        );
+        let r = Residual::new(&cfg, CoreFactory.make("los", &Value::Null).unwrap());
+        assert!(r.prefers());
+        // ρ⁰ = 1 exactly (also for −0), ρ^±1 = ρ, 1/ρ, ρ^½ = 2 for the default ρ = 4.
+        for z in [0.0, -0.0] {
+            let f = r.preference_factors([z, z]);
+            assert_eq!(f[0].to_bits(), 1f64.to_bits());
+            assert_eq!(f[1].to_bits(), 1f64.to_bits());
+        }
+        assert_eq!(r.preference_factors([1.0, -1.0]), [4.0, 0.25]);
+        assert!((r.preference_factors([0.5, 0.0])[0] - 2.0).abs() < 1e-15);
+        let bad = ResidualConfig {
+            preference_ratio: 101.0,
+            ..cfg
+        };
+        let e = bad.validate("residual").unwrap_err().to_string();
+        assert!(e.contains("residual.preference_ratio"), "{e}");
     }
 
     #[test]

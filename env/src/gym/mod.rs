@@ -355,6 +355,10 @@ impl GymEnv {
         let had_contact = self.run.world().contact.is_some();
         let had_grounding = self.run.world().grounding.is_some();
         let had_goal = self.run.world().goal_reached();
+        if let Some(r) = &mut self.residual {
+            // With `residual.mode = "preference"`, the planner's preferences for its next decisions.
+            r.prefer(a)?;
+        }
         self.agent.begin(a);
 
         // 2-4. Simulation steps with the command held.
@@ -460,10 +464,19 @@ impl GymEnv {
 
     /// The env action nearest to set-point `sp` in the present state (see
     /// [`ActionMap::action_from_setpoint`]), written into `action` (length [`GymEnv::action_dim`]).
-    /// With `residual`, the command is the correction of the base's next set-point toward `sp`.
+    /// With `residual`, the command is the correction of the base's next set-point toward `sp`;
+    /// in the `"preference"` mode there is none (the action sets the planner's preferences, not a
+    /// set-point), and this is an error.
     pub fn action_from_setpoint(&self, sp: SetPoint, action: &mut [f64]) -> Result<()> {
         let map = self.agent.map();
         match &self.residual {
+            Some(r) if r.prefers() => Err(EnvError::invalid(
+                "residual.mode",
+                "\"preference\"",
+                "\"setpoint\" to turn a set-point (a pilot's or a demonstration's) into an action: \
+                 a preference action sets the base planner's cost weights, and no set-point has \
+                 one inverse",
+            )),
             Some(r) => map.write_continuous(r.continuous_from_setpoint(sp), action),
             None => map.action_from_setpoint(sp, self.run.world().own_guide.los_out.psi_d, action),
         }

@@ -392,6 +392,13 @@ impl MultiEnv {
                     .map_err(|e| e.within(&format!("actions[{k}]")))?;
             }
         }
+        // With `residual.mode = "preference"`, each agent's planner preferences for its next
+        // decisions (all set before any agent's step begins, so a refusal changes no step).
+        for (k, a) in self.agents.iter_mut().enumerate() {
+            if let (true, Some(r)) = (a.active, &mut a.residual) {
+                r.prefer(decoded[k])?;
+            }
+        }
         let mut acting = [false; MAX_SHIPS];
         for (k, a) in self.agents.iter_mut().enumerate() {
             acting[k] = a.active;
