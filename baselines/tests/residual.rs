@@ -218,18 +218,19 @@ fn a_zero_preference_is_sbmpc_bit_for_bit() {
 }
 
 /// A constant preference `[a₀, a₁]` is SB-MPC with its course weights (`K_χ`, `K_Δχ`, both sides)
-/// times `ρ^a₀` and its speed weight `K_P` times `ρ^a₁` (the documented mapping), checked against
+/// and its speed weight `K_P` times the factors of `a₀` and `a₁` (the documented mapping), checked against
 /// the planner built with those weights as parameter overrides: bit for bit, over Imazu cases met
 /// 300 s ahead (so the first decision, taken at the reset before any action, is path following
-/// whatever the weights: the targets are 4.8 km off, out of SB-MPC's reach). With ρ = 4 the factors
-/// 4 and ¼ are exact, so the overrides' products are too. And the preference changes the episode.
+/// whatever the weights: the targets are 4.8 km off, out of SB-MPC's reach). The default ranges'
+/// ends (16, ¼ and 4) are powers of two, so the overrides' products are exact too. And the
+/// preference changes the episode.
 #[test]
 fn a_constant_preference_is_sbmpc_with_its_weights_scaled() {
     let p = colregs_baselines::SbmpcParams::improved();
     let mut changed = Vec::new();
     for case in [1, 5, 13] {
         let s = imazu(case, 8.0, 300.0).unwrap();
-        for (a, f) in [([1.0, -1.0], [4.0, 0.25]), ([-1.0, 1.0], [0.25, 4.0])] {
+        for (a, f) in [([1.0, -1.0], [16.0, 0.25]), ([-1.0, 1.0], [0.25, 4.0])] {
             let overrides = serde_json::json!({
                 "k_chi_starboard": p.k_chi_starboard * f[0],
                 "k_chi_port": p.k_chi_port * f[0],
@@ -253,7 +254,7 @@ fn a_constant_preference_is_sbmpc_with_its_weights_scaled() {
 }
 
 /// A base without preferences is refused in the `"preference"` mode when the env is built, naming
-/// the field, the base and what is allowed; so are a bad `preference_ratio` and a set-point inverse.
+/// the field, the base and what is allowed; so are a bad preference range and a set-point inverse.
 #[test]
 fn a_base_without_preferences_is_refused() {
     let s = imazu(1, 8.0, 150.0).unwrap();
@@ -282,7 +283,7 @@ fn a_base_without_preferences_is_refused() {
         source: SourceConfig::Fixed(FixedSource { scenario: s }),
         residual: Some(ResidualConfig {
             mode: ResidualMode::Preference,
-            preference_ratio: 0.5,
+            course_preference: [0.5, 0.5],
             ..Default::default()
         }),
         ..Default::default()
@@ -291,9 +292,12 @@ fn a_base_without_preferences_is_refused() {
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("residual.preference_ratio") && e.contains("0.5"), "{e}");
+    assert!(
+        e.contains("residual.course_preference[1]") && e.contains("0.5"),
+        "{e}"
+    );
     let mut good = config;
-    good.residual.as_mut().unwrap().preference_ratio = 4.0;
+    good.residual.as_mut().unwrap().course_preference = [0.5, 2.0];
     let mut env = GymEnv::with_factory(good, Arc::new(BaselineFactory)).unwrap();
     let mut obs = vec![0.0; env.obs_dim()];
     env.reset(Some(0), None, &mut obs).unwrap();

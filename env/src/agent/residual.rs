@@ -26,10 +26,13 @@
 //!
 //! With `residual.mode = "preference"` the action does not touch the set-point at all: the base
 //! planner's set-point is applied as it gives it, and the action sets the planner's preferences
-//! for its next decisions instead ([`Pilot::set_preference`]): `[a₀, a₁]` becomes the factors
-//! `[ρ^a₀, ρ^a₁]`, `ρ = residual.preference_ratio`, each in `[1/ρ, ρ]`, that multiply the weights
-//! of the planner's own cost which it documents (SB-MPC: `a₀` its course-change weights `K_χ`,
-//! `K_Δχ`, `a₁` its slow-down weight `K_P`; `colregs_baselines::sbmpc`). The planner still
+//! for its next decisions instead ([`Pilot::set_preference`]): each component `a_j` becomes a
+//! factor `w_j = hi_j^{a_j}` for `a_j ≥ 0` and `lo_j^{−a_j}` below, so `w_j ∈ [lo_j, hi_j]` and
+//! `w_j = 1` at `a_j = 0` (`[lo₀, hi₀] = residual.course_preference`, default `[1/4, 16]`;
+//! `[lo₁, hi₁] = residual.speed_preference`, default `[1/4, 4]`), which multiplies the weights of
+//! the planner's own cost that it documents as its first and second group (SB-MPC: `w₀` its
+//! course weights `K_χ`, `K_Δχ`, `w₁` its slow-down weight `K_P`; `colregs_baselines::sbmpc`).
+//! The planner still
 //! assesses the collision risk of every candidate, so the agent chooses among what the planner
 //! deems safe: a smaller turn (`a₀ > 0` makes turning dearer), or a slow-down instead of a turn
 //! (`a₁ < 0` makes slowing down cheaper). A factor applies from the planner's next decision on
@@ -37,7 +40,7 @@
 //! refused when the env is built.
 //!
 //! So `a = 0` (with the offset at 0) passes the base set-point through bit for bit (in the
-//! `"preference"` mode `ρ⁰ = 1` exactly, and a weight times 1 is that weight), and an episode
+//! `"preference"` mode a zero component is the factor 1, and a weight times 1 is that weight), and an episode
 //! of zero actions is the base planner's own episode (`simulate(scenario, base)`). The planner
 //! keeps its own decision period (SB-MPC decides every 5 s and holds its choice between; between
 //! decisions a call costs only its encounter bookkeeping).
@@ -79,12 +82,13 @@ pub enum ResidualMode {
     #[default]
     Setpoint,
     /// The action sets the base planner's cost preferences `ρ^a` and its set-point is applied as
-    /// it gives it (`preference_ratio` applies).
+    /// it gives it (`course_preference`, `speed_preference` apply).
     Preference,
 }
 
 /// `{"base": "sbmpc:improved", "params": null, "mode": "setpoint", "course": "offset",
-/// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5, "preference_ratio": 4}`.
+/// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5,
+/// "course_preference": [0.25, 16], "speed_preference": [0.25, 4]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResidualConfig {
@@ -112,12 +116,15 @@ pub struct ResidualConfig {
     /// `σ`, the speed correction of `a₁ = ±1` as a fraction of the base speed, in [0, 1]. Default 0.5
     /// (half to one and a half times the planner's speed).
     pub max_speed_factor: f64,
-    /// `ρ`, the largest factor by which the `"preference"` mode's action multiplies a weight
-    /// group of the planner's cost (`ρ^a`, `a ∈ [−1, 1]`), in [1, 100]. Default 4 (chosen here:
-    /// with SB-MPC's `K_χ` of 1.3, a factor of 4 makes a 30° turn cost 1.4 instead of 0.36, above
-    /// `K_P = 2.5`'s half-speed cost of 1.25, and a factor of ¼ makes the half-speed cost 0.31;
-    /// so the range spans both orders of a turn and a slow-down).
-    pub preference_ratio: f64,
+    /// `[lo₀, hi₀]`, the factors on the planner's first weight group (SB-MPC: its course weights)
+    /// at `a₀ = −1` and `+1` in the `"preference"` mode: `lo₀` in [0.01, 1], `hi₀` in [1, 100].
+    /// Default `[0.25, 16]`: the range of SB-MPC's course-weight scales whose per-episode best
+    /// choice on random 200 met the cross-track and arrival targets with the COLREGs score above
+    /// SB-MPC's (a hindsight oracle over constant settings, docs/results.md "Session 13").
+    pub course_preference: [f64; 2],
+    /// `[lo₁, hi₁]`, the same for the second group (SB-MPC: its slow-down weight `K_P`) and `a₁`.
+    /// Default `[0.25, 4]` (the same oracle's range).
+    pub speed_preference: [f64; 2],
 }
 
 impl Default for ResidualConfig {
@@ -130,7 +137,8 @@ impl Default for ResidualConfig {
             max_course_offset_deg: 30.0,
             max_scale: 2.0,
             max_speed_factor: 0.5,
-            preference_ratio: 4.0,
+            course_preference: [0.25, 16.0],
+            speed_preference: [0.25, 4.0],
         }
     }
 }
@@ -142,7 +150,13 @@ impl ResidualConfig {
         check_course_offset(&f("max_course_offset_deg"), self.max_course_offset_deg)?;
         check::in_range(&f("max_speed_factor"), self.max_speed_factor, 0.0, 1.0)?;
         check::in_range(&f("max_scale"), self.max_scale, 1.0, 2.0)?;
-        check::in_range(&f("preference_ratio"), self.preference_ratio, 1.0, 100.0)?;
+        for (name, [lo, hi]) in [
+            ("course_preference", self.course_preference),
+            ("speed_preference", self.speed_preference),
+        ] {
+            check::in_range(&format!("{prefix}.{name}[0]"), lo, 0.01, 1.0)?;
+            check::in_range(&format!("{prefix}.{name}[1]"), hi, 1.0, 100.0)?;
+        }
         if !(self.params.is_null() || self.params.is_object()) {
             return Err(EnvError::invalid(
                 f("params"),
@@ -231,8 +245,8 @@ pub struct Residual {
     course: ResidualCourse,
     /// What the action acts on.
     mode: ResidualMode,
-    /// `ρ` of the `"preference"` mode.
-    ratio: f64,
+    /// `[lo, hi]` per action component of the `"preference"` mode.
+    preference: [[f64; 2]; PREFERENCES],
     /// `Γ(ψ_b − ψ_LOS)` of the last decision: the planner's alteration from the LOS course `[rad]`.
     base_alteration: f64,
     pilot: Box<dyn Pilot>,
@@ -250,7 +264,7 @@ impl Residual {
             scale_up: cfg.max_scale - 1.0,
             course: cfg.course,
             mode: cfg.mode,
-            ratio: cfg.preference_ratio,
+            preference: [cfg.course_preference, cfg.speed_preference],
             base_alteration: 0.0,
             pilot,
             next: SetPoint::new(0.0, 0.0),
@@ -275,11 +289,20 @@ impl Residual {
         self.mode == ResidualMode::Preference
     }
 
-    /// The preference factors `[ρ^a₀, ρ^a₁]` of the decoded action `a` (exactly 1 for a zero
-    /// component).
+    /// The preference factors of the decoded action `a`: `hi^a` for `a > 0`, `lo^(−a)` for
+    /// `a < 0`, exactly 1 for a zero component (module doc).
     #[inline]
     pub fn preference_factors(&self, a: [f64; 2]) -> [f64; PREFERENCES] {
-        [self.ratio.powf(a[0]), self.ratio.powf(a[1])]
+        let w = |a: f64, [lo, hi]: [f64; 2]| {
+            if a > 0.0 {
+                hi.powf(a)
+            } else if a < 0.0 {
+                lo.powf(-a)
+            } else {
+                1.0
+            }
+        };
+        [w(a[0], self.preference[0]), w(a[1], self.preference[1])]
     }
 
     /// Starts a decision step with the decoded action `a`: in the `"preference"` mode the base
@@ -443,7 +466,7 @@ mod tests {
     }
 
     #[test]
-    fn the_preference_factors_are_rho_to_the_action_and_one_at_zero() {
+    fn the_preference_factors_span_the_ranges_and_are_one_at_zero() {
         let cfg = ResidualConfig {
             base: "los".into(),
             mode: ResidualMode::Preference,
@@ -457,20 +480,36 @@ mod tests {
         );
         let r = Residual::new(&cfg, CoreFactory.make("los", &Value::Null).unwrap());
         assert!(r.prefers());
-        // ρ⁰ = 1 exactly (also for −0), ρ^±1 = ρ, 1/ρ, ρ^½ = 2 for the default ρ = 4.
+        // Zero is 1 exactly (also −0); ±1 the range's ends; ½ the square root of the upper end,
+        // −½ of the lower (defaults: course [1/4, 16], speed [1/4, 4]).
         for z in [0.0, -0.0] {
             let f = r.preference_factors([z, z]);
             assert_eq!(f[0].to_bits(), 1f64.to_bits());
             assert_eq!(f[1].to_bits(), 1f64.to_bits());
         }
-        assert_eq!(r.preference_factors([1.0, -1.0]), [4.0, 0.25]);
-        assert!((r.preference_factors([0.5, 0.0])[0] - 2.0).abs() < 1e-15);
-        let bad = ResidualConfig {
-            preference_ratio: 101.0,
-            ..cfg
-        };
-        let e = bad.validate("residual").unwrap_err().to_string();
-        assert!(e.contains("residual.preference_ratio"), "{e}");
+        assert_eq!(r.preference_factors([1.0, -1.0]), [16.0, 0.25]);
+        assert_eq!(r.preference_factors([-1.0, 1.0]), [0.25, 4.0]);
+        let h = r.preference_factors([0.5, -0.5]);
+        assert!((h[0] - 4.0).abs() < 1e-15 && (h[1] - 0.5).abs() < 1e-15, "{h:?}");
+        for (bad, field) in [
+            (
+                ResidualConfig {
+                    course_preference: [0.25, 101.0],
+                    ..cfg.clone()
+                },
+                "residual.course_preference[1]",
+            ),
+            (
+                ResidualConfig {
+                    speed_preference: [2.0, 4.0],
+                    ..cfg.clone()
+                },
+                "residual.speed_preference[0]",
+            ),
+        ] {
+            let e = bad.validate("residual").unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
+        }
     }
 
     #[test]
