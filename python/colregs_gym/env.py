@@ -142,7 +142,11 @@ class ColregsEnv(gym.Env):
     instead (``a[0] · residual.max_course_offset_deg`` on its course, default ±30°, or with
     ``residual.course = "scale"`` the fraction ``1 + a[0]`` of the planner's own alteration from the
     LOS course; its speed times ``1 + a[1] · residual.max_speed_factor``, default 0.5), and the zero
-    action is that planner (``docs/environment.md``, residual actions).
+    action is that planner (``docs/environment.md``, residual actions). With ``residual.mode =
+    "preference"`` the action leaves the planner's set-point alone and scales the weights of its cost
+    for its next decisions instead (SB-MPC: ``a[0]`` its course weights by a factor in
+    ``residual.course_preference``, default [1/4, 16], ``a[1]`` its slow-down weight in
+    ``residual.speed_preference``, default [1/4, 4]; factor 1 at 0).
 
     ## Observation Space
     ``Box(low, high, (12 + 19·K + S + 4·D + 2·K·Q,), float32)`` with K = ``observation.max_targets``
@@ -199,7 +203,8 @@ class ColregsEnv(gym.Env):
       ``colregs_gym/SensedEncounter-v2`` id); disturbances (a scenario's
       ``environment`` current and wind, ``source={"type": "random", "current_speed_mps": ...}``,
       ``los.compensation``; docs/environment.md) and the ``observation.disturbances`` features;
-      ``residual`` (the action corrects a base planner's set-point; its ``course`` mode ``"scale"``) and the
+      ``residual`` (the action corrects a base planner's set-point; its ``course`` mode ``"scale"``;
+      its ``mode`` ``"preference"``: the action sets the planner's cost preferences) and the
       ``observation.base_setpoint`` features.
     * v2: a task that rewards seamanship (docs/results.md): the ``goal`` term pays for *arriving*
       (inside the acceptance radius, fading over ``reward.goal_fade_m``), not for passing the last

@@ -48,6 +48,28 @@ def test_a_zero_scale_residual_is_the_planner_and_cannot_steer_a_path_follower()
         _same(ep, cg.evaluate(sc, "los"))
 
 
+PREFERENCE = {"residual": {"base": "sbmpc:improved", "mode": "preference"}, "observation": {"base_setpoint": True}}
+
+
+def test_a_zero_preference_is_sbmpc_and_a_constant_one_is_sbmpc_with_scaled_weights():
+    # The "preference" mode: the action scales SB-MPC's cost weights (a₀ its course weights by
+    # 16^a₀ above 0 and (1/4)^-a₀ below, a₁ its slow-down weight K_P the same with [1/4, 4]) and
+    # its set-point is applied as it is. Zero (every factor 1) is SB-MPC.
+    for sc in [imazu(1), imazu(13), *suite("random")[:2]]:
+        _same(cg.evaluate(sc, _zero, env_config=PREFERENCE), cg.evaluate(sc, "sbmpc:improved"))
+    # A constant [1, -1] is SB-MPC with its course weights x16 and K_P x1/4, built as parameter
+    # overrides of the weights of the SB-MPC implementations the preset cites (K_χ 1.3 starboard,
+    # 2.6 port, K_Δχ 0.9 / 1.2, K_P 2.5). Met 300 s ahead, the decision at the reset (before any
+    # action) is path following whatever the weights.
+    peer = cg.baselines.ScenarioBasedMpc(
+        "improved", k_chi_starboard=1.3 * 16, k_chi_port=2.6 * 16, k_dchi_starboard=0.9 * 16,
+        k_dchi_port=1.2 * 16, k_p=2.5 / 4)
+    sc = imazu(5, meeting_time=300.0)
+    ep = cg.evaluate(sc, lambda obs: np.array([1.0, -1.0], np.float32), env_config=PREFERENCE)
+    _same(ep, cg.evaluate(sc, peer))
+    assert not np.array_equal(ep.own, cg.evaluate(sc, "sbmpc:improved").own)
+
+
 def test_the_observation_shows_the_base_set_point_within_its_bounds():
     env = cg.ColregsEnv(**RESIDUAL)
     names = [f[0] for f in cg._core.obs_features(env.config)]
@@ -74,6 +96,11 @@ def test_the_observation_shows_the_base_set_point_within_its_bounds():
         ({"residual": {"course": "scale", "max_scale": 3}}, "residual.max_scale"),
         ({"residual": {}, "action": {"kind": "setpoint"}}, "action.kind"),
         ({"observation": {"base_setpoint": True}}, "observation.base_setpoint"),
+        ({"residual": {"mode": "prefer"}}, "residual.mode"),
+        ({"residual": {"base": "vo:improved", "mode": "preference"}}, "residual.base"),
+        ({"residual": {"base": "los", "mode": "preference"}}, "residual.base"),
+        ({"residual": {"mode": "preference", "course_preference": [0.25, 200]}}, r"residual.course_preference\[1\]"),
+        ({"residual": {"mode": "preference", "speed_preference": [0.25, 4, 1]}}, "residual.speed_preference"),
     ],
 )
 def test_bad_residual_fields_are_refused_by_name(config, match):
@@ -81,24 +108,30 @@ def test_bad_residual_fields_are_refused_by_name(config, match):
         cg.ColregsEnv(**config)
 
 
-def _zero_model(tmp_path):
+def _zero_model(tmp_path, config=RESIDUAL):
     """A PPO model whose action head is zero (its action is 0 exactly), saved in the safe format
-    with the residual env config: SB-MPC itself, as a saved model."""
+    with the residual env config ``config``: SB-MPC itself, as a saved model."""
     sb3 = pytest.importorskip("stable_baselines3")
     torch = pytest.importorskip("torch")
     pytest.importorskip("safetensors")
     from colregs_gym.agents.models import save_model
 
-    model = sb3.PPO("MlpPolicy", cg.ColregsEnv(**RESIDUAL), n_steps=16, batch_size=16, device="cpu", seed=0,
+    model = sb3.PPO("MlpPolicy", cg.ColregsEnv(**config), n_steps=16, batch_size=16, device="cpu", seed=0,
                     policy_kwargs={"net_arch": [16]})
     with torch.no_grad():
         model.policy.action_net.weight.zero_()
         model.policy.action_net.bias.zero_()
     path = tmp_path / "zero.json"
-    save_model(path, model, None, {"env_config": RESIDUAL})
+    save_model(path, model, None, {"env_config": config})
     # The residual config travels in the model's JSON: loading needs nothing else.
-    assert json.loads(path.read_text())["env_config"]["residual"]["base"] == "sbmpc:improved"
+    assert json.loads(path.read_text())["env_config"]["residual"] == config["residual"]
     return str(path)
+
+
+def test_a_saved_preference_model_is_sbmpc_through_evaluate(tmp_path):
+    path = _zero_model(tmp_path, PREFERENCE)
+    for sc in [imazu(6), suite("random")[4]]:
+        _same(cg.evaluate(sc, path), cg.evaluate(sc, "sbmpc:improved"))
 
 
 def test_a_saved_residual_model_runs_through_every_driver(tmp_path, capsys):

@@ -171,27 +171,27 @@ impl ResidualConfig {
     /// is the residual's.
     /// In the `"preference"` mode a base that has no preferences is refused here, by its name.
     pub fn build(&self, factory: &dyn PilotFactory, prefix: &str) -> Result<Box<dyn Pilot>> {
-        let mut pilot = factory.make(&self.base, &self.params).map_err(|e| match e {
-            EnvError::Unknown { kind, name, known } => EnvError::Unknown {
-                kind: format!("{kind} ({prefix}.base / {prefix}.params)"),
-                name,
-                known,
-            },
-            other => other.within(prefix),
-        })?;
+        let mut pilot = factory
+            .make(&self.base, &self.params)
+            .map_err(|e| match e {
+                EnvError::Unknown { kind, name, known } => EnvError::Unknown {
+                    kind: format!("{kind} ({prefix}.base / {prefix}.params)"),
+                    name,
+                    known,
+                },
+                other => other.within(prefix),
+            })?;
         if self.mode == ResidualMode::Preference {
-            pilot
-                .set_preference(&[1.0; PREFERENCES])
-                .map_err(|e| {
-                    EnvError::invalid(
-                        format!("{prefix}.base"),
-                        format!("`{}` with {prefix}.mode = \"preference\"", self.base),
-                        format!(
-                            "a base planner whose cost has {PREFERENCES} preference weight groups \
-                             (`sbmpc` and its presets), or {prefix}.mode = \"setpoint\" ({e})"
-                        ),
-                    )
-                })?;
+            pilot.set_preference(&[1.0; PREFERENCES]).map_err(|_| {
+                EnvError::invalid(
+                    format!("{prefix}.base"),
+                    format!("`{}` with {prefix}.mode = \"preference\"", self.base),
+                    format!(
+                        "a base planner whose cost has {PREFERENCES} preference weight groups \
+                             (`sbmpc` and its presets), or {prefix}.mode = \"setpoint\""
+                    ),
+                )
+            })?;
         }
         Ok(pilot)
     }
@@ -310,7 +310,9 @@ impl Residual {
     pub fn prefer(&mut self, a: [f64; 2]) -> Result<()> {
         if self.prefers() {
             let f = self.preference_factors(a);
-            self.pilot.set_preference(&f).map_err(|e| e.within("residual"))?;
+            self.pilot
+                .set_preference(&f)
+                .map_err(|e| e.within("residual"))?;
         }
         Ok(())
     }
@@ -473,7 +475,11 @@ mod tests {
             ..Default::default()
         };
         // The core's `los` has no preferences: refused by the residual's field, naming the base.
-        let e = cfg.build(&CoreFactory, "residual").err().unwrap().to_string();
+        let e = cfg
+            .build(&CoreFactory, "residual")
+            .err()
+            .unwrap()
+            .to_string();
         assert!(
             e.contains("residual.base") && e.contains("`los`") && e.contains("preference"),
             "{e}"
@@ -490,7 +496,10 @@ mod tests {
         assert_eq!(r.preference_factors([1.0, -1.0]), [16.0, 0.25]);
         assert_eq!(r.preference_factors([-1.0, 1.0]), [0.25, 4.0]);
         let h = r.preference_factors([0.5, -0.5]);
-        assert!((h[0] - 4.0).abs() < 1e-15 && (h[1] - 0.5).abs() < 1e-15, "{h:?}");
+        assert!(
+            (h[0] - 4.0).abs() < 1e-15 && (h[1] - 0.5).abs() < 1e-15,
+            "{h:?}"
+        );
         for (bad, field) in [
             (
                 ResidualConfig {

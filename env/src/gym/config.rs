@@ -195,9 +195,11 @@ pub struct EnvConfig {
     /// otherwise; written as `null`).
     pub sensors: Option<SensorsConfig>,
     /// The residual action mode ([`crate::agent::residual`]): the action (continuous or discrete)
-    /// is a bounded correction of this base planner's set-point, so the zero action is the planner
-    /// itself; `{"base": "sbmpc:improved", "params": null, "course": "offset",
-    /// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5}`. The plain action's
+    /// is a bounded correction of this base planner's set-point (or, with `mode` `"preference"`,
+    /// sets the planner's cost preferences), so the zero action is the planner itself;
+    /// `{"base": "sbmpc:improved", "params": null, "mode": "setpoint", "course": "offset",
+    /// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5,
+    /// "course_preference": [0.25, 16], "speed_preference": [0.25, 4]}`. The plain action's
     /// `max_course_offset_deg`, `min_speed_mps` and `max_speed_mps` then go unused; its `kind`,
     /// cells and `max_offset_rate_deg_s` apply (the rate limit only in the `"offset"` course
     /// mode). Default none (null): the action corrects the LOS course at the cruise speed.
