@@ -114,11 +114,11 @@ pub trait Pilot: Send + Sync {
     }
     /// Sets the pilot's preferences for its next decisions: `factors[j]` (finite, > 0) multiplies
     /// the `j`-th group of weights of the pilot's own cost, which the pilot documents; all factors
-    /// 1 is its own cost, bit for bit. The residual's `"preference"` mode
-    /// ([`crate::agent::residual`]) sets them from the agent's action, so the pilot keeps its own
-    /// safety assessment and the agent only moves what it prefers among its candidates. A pilot
-    /// without such weights refuses (the default), naming itself; so does one given the wrong
-    /// number of factors or a factor that is not finite and positive.
+    /// 1 is its own cost, bit for bit. The residual's `"preference"` mode (the env's
+    /// `agent/residual.rs`, a layer above this one) sets them from the agent's action, so the
+    /// pilot keeps its own safety assessment and the agent only moves what it prefers among its
+    /// candidates. A pilot without such weights refuses (the default), naming itself; so does one
+    /// given the wrong number of factors or a factor that is not finite and positive.
     fn set_preference(&mut self, factors: &[f64]) -> Result<()> {
         let _ = factors;
         Err(EnvError::invalid(
