@@ -23,7 +23,24 @@
 //! * speed: `u_d = u_b (1 + a₁ σ)`, `σ = residual.max_speed_factor` (a speed factor in
 //!   `[1 − σ, 1 + σ]`; the surge controller's actuator limits bound what the hull does).
 //!
-//! So `a = 0` (with the offset at 0) passes the base set-point through bit for bit, and an episode
+//!
+//! With `residual.mode = "preference"` the action does not touch the set-point at all: the base
+//! planner's set-point is applied as it gives it, and the action sets the planner's preferences
+//! for its next decisions instead ([`Pilot::set_preference`]): each component `a_j` becomes a
+//! factor `w_j = hi_j^{a_j}` for `a_j ≥ 0` and `lo_j^{−a_j}` below, so `w_j ∈ [lo_j, hi_j]` and
+//! `w_j = 1` at `a_j = 0` (`[lo₀, hi₀] = residual.course_preference`, default `[1/4, 16]`;
+//! `[lo₁, hi₁] = residual.speed_preference`, default `[1/4, 4]`), which multiplies the weights of
+//! the planner's own cost that it documents as its first and second group (SB-MPC: `w₀` its
+//! course weights `K_χ`, `K_Δχ`, `w₁` its slow-down weight `K_P`; `colregs_baselines::sbmpc`).
+//! The planner still
+//! assesses the collision risk of every candidate, so the agent chooses among what the planner
+//! deems safe: a smaller turn (`a₀ > 0` makes turning dearer), or a slow-down instead of a turn
+//! (`a₁ < 0` makes slowing down cheaper). A factor applies from the planner's next decision on
+//! (SB-MPC decides every 5 s). At a reset the factors are 1 again. A base without preferences is
+//! refused when the env is built.
+//!
+//! So `a = 0` (with the offset at 0) passes the base set-point through bit for bit (in the
+//! `"preference"` mode a zero component is the factor 1, and a weight times 1 is that weight), and an episode
 //! of zero actions is the base planner's own episode (`simulate(scenario, base)`). The planner
 //! keeps its own decision period (SB-MPC decides every 5 s and holds its choice between; between
 //! decisions a call costs only its encounter bookkeeping).
@@ -57,8 +74,21 @@ pub enum ResidualCourse {
     Scale,
 }
 
-/// `{"base": "sbmpc:improved", "params": null, "course": "offset", "max_course_offset_deg": 30,
-/// "max_scale": 2, "max_speed_factor": 0.5}`.
+/// What the residual's action acts on (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ResidualMode {
+    /// The action corrects the base's set-point (`course`, `max_*` apply).
+    #[default]
+    Setpoint,
+    /// The action sets the base planner's cost preferences `ρ^a` and its set-point is applied as
+    /// it gives it (`course_preference`, `speed_preference` apply).
+    Preference,
+}
+
+/// `{"base": "sbmpc:improved", "params": null, "mode": "setpoint", "course": "offset",
+/// "max_course_offset_deg": 30, "max_scale": 2, "max_speed_factor": 0.5,
+/// "course_preference": [0.25, 16], "speed_preference": [0.25, 4]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResidualConfig {
@@ -68,6 +98,10 @@ pub struct ResidualConfig {
     /// Parameter overrides of the base planner (as a scenario's policy target takes them), or null.
     /// Default null.
     pub params: Value,
+    /// What the action acts on: `"setpoint"` (a correction of the base's set-point) or
+    /// `"preference"` (the base planner's cost preferences; the base must have them, e.g.
+    /// `sbmpc`). Default `"setpoint"`.
+    pub mode: ResidualMode,
     /// How `a₀` corrects the course: `"offset"` (by `a₀ θ_r`) or `"scale"` (by `a₀` times the
     /// planner's alteration from the LOS course; `max_course_offset_deg` then does not apply).
     /// Default `"offset"`.
@@ -82,6 +116,15 @@ pub struct ResidualConfig {
     /// `σ`, the speed correction of `a₁ = ±1` as a fraction of the base speed, in [0, 1]. Default 0.5
     /// (half to one and a half times the planner's speed).
     pub max_speed_factor: f64,
+    /// `[lo₀, hi₀]`, the factors on the planner's first weight group (SB-MPC: its course weights)
+    /// at `a₀ = −1` and `+1` in the `"preference"` mode: `lo₀` in [0.01, 1], `hi₀` in [1, 100].
+    /// Default `[0.25, 16]`: the range of SB-MPC's course-weight scales whose per-episode best
+    /// choice on random 200 met the cross-track and arrival targets with the COLREGs score above
+    /// SB-MPC's (a hindsight oracle over constant settings, docs/results.md "Session 13").
+    pub course_preference: [f64; 2],
+    /// `[lo₁, hi₁]`, the same for the second group (SB-MPC: its slow-down weight `K_P`) and `a₁`.
+    /// Default `[0.25, 4]` (the same oracle's range).
+    pub speed_preference: [f64; 2],
 }
 
 impl Default for ResidualConfig {
@@ -89,10 +132,13 @@ impl Default for ResidualConfig {
         ResidualConfig {
             base: "sbmpc:improved".into(),
             params: Value::Null,
+            mode: ResidualMode::Setpoint,
             course: ResidualCourse::Offset,
             max_course_offset_deg: 30.0,
             max_scale: 2.0,
             max_speed_factor: 0.5,
+            course_preference: [0.25, 16.0],
+            speed_preference: [0.25, 4.0],
         }
     }
 }
@@ -104,6 +150,13 @@ impl ResidualConfig {
         check_course_offset(&f("max_course_offset_deg"), self.max_course_offset_deg)?;
         check::in_range(&f("max_speed_factor"), self.max_speed_factor, 0.0, 1.0)?;
         check::in_range(&f("max_scale"), self.max_scale, 1.0, 2.0)?;
+        for (name, [lo, hi]) in [
+            ("course_preference", self.course_preference),
+            ("speed_preference", self.speed_preference),
+        ] {
+            check::in_range(&format!("{prefix}.{name}[0]"), lo, 0.01, 1.0)?;
+            check::in_range(&format!("{prefix}.{name}[1]"), hi, 1.0, 100.0)?;
+        }
         if !(self.params.is_null() || self.params.is_object()) {
             return Err(EnvError::invalid(
                 f("params"),
@@ -116,17 +169,36 @@ impl ResidualConfig {
 
     /// The base planner, built by `factory`; an unknown name or parameter is an error that says it
     /// is the residual's.
+    /// In the `"preference"` mode a base that has no preferences is refused here, by its name.
     pub fn build(&self, factory: &dyn PilotFactory, prefix: &str) -> Result<Box<dyn Pilot>> {
-        factory.make(&self.base, &self.params).map_err(|e| match e {
-            EnvError::Unknown { kind, name, known } => EnvError::Unknown {
-                kind: format!("{kind} ({prefix}.base / {prefix}.params)"),
-                name,
-                known,
-            },
-            other => other.within(prefix),
-        })
+        let mut pilot = factory
+            .make(&self.base, &self.params)
+            .map_err(|e| match e {
+                EnvError::Unknown { kind, name, known } => EnvError::Unknown {
+                    kind: format!("{kind} ({prefix}.base / {prefix}.params)"),
+                    name,
+                    known,
+                },
+                other => other.within(prefix),
+            })?;
+        if self.mode == ResidualMode::Preference {
+            pilot.set_preference(&[1.0; PREFERENCES]).map_err(|_| {
+                EnvError::invalid(
+                    format!("{prefix}.base"),
+                    format!("`{}` with {prefix}.mode = \"preference\"", self.base),
+                    format!(
+                        "a base planner whose cost has {PREFERENCES} preference weight groups \
+                             (`sbmpc` and its presets), or {prefix}.mode = \"setpoint\""
+                    ),
+                )
+            })?;
+        }
+        Ok(pilot)
     }
 }
+
+/// The number of preference factors the `"preference"` mode sets: one per action component.
+pub const PREFERENCES: usize = 2;
 
 /// Checks an env config's `residual` against its action and observation sections (the single-agent
 /// and the fleet env's alike): its bounds, no set-point action kind with it, no base features
@@ -171,6 +243,10 @@ pub struct Residual {
     scale_up: f64,
     /// The course mode.
     course: ResidualCourse,
+    /// What the action acts on.
+    mode: ResidualMode,
+    /// `[lo, hi]` per action component of the `"preference"` mode.
+    preference: [[f64; 2]; PREFERENCES],
     /// `Γ(ψ_b − ψ_LOS)` of the last decision: the planner's alteration from the LOS course `[rad]`.
     base_alteration: f64,
     pilot: Box<dyn Pilot>,
@@ -187,6 +263,8 @@ impl Residual {
             speed_factor: cfg.max_speed_factor,
             scale_up: cfg.max_scale - 1.0,
             course: cfg.course,
+            mode: cfg.mode,
+            preference: [cfg.course_preference, cfg.speed_preference],
             base_alteration: 0.0,
             pilot,
             next: SetPoint::new(0.0, 0.0),
@@ -198,6 +276,45 @@ impl Residual {
     /// state).
     pub fn reset(&mut self) {
         self.pilot.reset();
+        if self.mode == ResidualMode::Preference {
+            // The zero action's factors; the base accepted them when it was built.
+            let _ = self.pilot.set_preference(&[1.0; PREFERENCES]);
+        }
+    }
+
+    /// Whether the action sets the base planner's preferences (`mode = "preference"`) rather than
+    /// correcting its set-point.
+    #[inline]
+    pub fn prefers(&self) -> bool {
+        self.mode == ResidualMode::Preference
+    }
+
+    /// The preference factors of the decoded action `a`: `hi^a` for `a > 0`, `lo^(−a)` for
+    /// `a < 0`, exactly 1 for a zero component (module doc).
+    #[inline]
+    pub fn preference_factors(&self, a: [f64; 2]) -> [f64; PREFERENCES] {
+        let w = |a: f64, [lo, hi]: [f64; 2]| {
+            if a > 0.0 {
+                hi.powf(a)
+            } else if a < 0.0 {
+                lo.powf(-a)
+            } else {
+                1.0
+            }
+        };
+        [w(a[0], self.preference[0]), w(a[1], self.preference[1])]
+    }
+
+    /// Starts a decision step with the decoded action `a`: in the `"preference"` mode the base
+    /// planner's preferences for its next decisions (module doc); nothing otherwise.
+    pub fn prefer(&mut self, a: [f64; 2]) -> Result<()> {
+        if self.prefers() {
+            let f = self.preference_factors(a);
+            self.pilot
+                .set_preference(&f)
+                .map_err(|e| e.within("residual"))?;
+        }
+        Ok(())
     }
 
     /// The planner decides at the present state of `world`, for its own ship (at the reset and
@@ -348,6 +465,60 @@ mod tests {
             e.contains("residual.base") && e.contains("sbmpc:improved"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_preference_factors_span_the_ranges_and_are_one_at_zero() {
+        let cfg = ResidualConfig {
+            base: "los".into(),
+            mode: ResidualMode::Preference,
+            ..Default::default()
+        };
+        // The core's `los` has no preferences: refused by the residual's field, naming the base.
+        let e = cfg
+            .build(&CoreFactory, "residual")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains("residual.base") && e.contains("`los`") && e.contains("preference"),
+            "{e}"
+        );
+        let r = Residual::new(&cfg, CoreFactory.make("los", &Value::Null).unwrap());
+        assert!(r.prefers());
+        // Zero is 1 exactly (also −0); ±1 the range's ends; ½ the square root of the upper end,
+        // −½ of the lower (defaults: course [1/4, 16], speed [1/4, 4]).
+        for z in [0.0, -0.0] {
+            let f = r.preference_factors([z, z]);
+            assert_eq!(f[0].to_bits(), 1f64.to_bits());
+            assert_eq!(f[1].to_bits(), 1f64.to_bits());
+        }
+        assert_eq!(r.preference_factors([1.0, -1.0]), [16.0, 0.25]);
+        assert_eq!(r.preference_factors([-1.0, 1.0]), [0.25, 4.0]);
+        let h = r.preference_factors([0.5, -0.5]);
+        assert!(
+            (h[0] - 4.0).abs() < 1e-15 && (h[1] - 0.5).abs() < 1e-15,
+            "{h:?}"
+        );
+        for (bad, field) in [
+            (
+                ResidualConfig {
+                    course_preference: [0.25, 101.0],
+                    ..cfg.clone()
+                },
+                "residual.course_preference[1]",
+            ),
+            (
+                ResidualConfig {
+                    speed_preference: [2.0, 4.0],
+                    ..cfg.clone()
+                },
+                "residual.speed_preference[0]",
+            ),
+        ] {
+            let e = bad.validate("residual").unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
+        }
     }
 
     #[test]
