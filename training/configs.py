@@ -88,7 +88,7 @@ def deep_update(base: dict, upd: dict, path: str = "") -> dict:
         key = f"{path}{k}"
         if k not in base:
             raise SystemExit(f"train.py: unknown config key `{key}` (known: {', '.join(sorted(base))})")
-        if isinstance(base[k], dict) and k not in ("env", "multi", "expert_params"):
+        if isinstance(base[k], dict) and k not in FREE_TABLES:
             if not isinstance(v, dict):
                 raise SystemExit(f"train.py: `{key}` must be a table")
             deep_update(base[k], v, key + ".")
@@ -126,10 +126,42 @@ def apply_config_file(cfg: dict, path: str) -> None:
     deep_update(cfg, data)
 
 
+#: The tables whose keys the env (or the expert) checks, not :data:`DEFAULTS`: a config file's table
+#: replaces them whole, and a dotted ``--set`` key below one sets that key alone.
+FREE_TABLES = ("env", "multi", "expert_params")
+
+
+def _set_free_keys(cfg: dict, sets: list[str]) -> list[str]:
+    """Applies the ``--set`` items whose dotted key goes below a :data:`FREE_TABLES` table (e.g.
+    ``env.reward.weights.collision=30``) by setting that key alone in the table the config files
+    built, and returns the other items. ``--set env={...}`` (the table itself) still replaces it."""
+    rest = []
+    for item in sets:
+        key = item.split("=", 1)[0]
+        parts = key.split(".")
+        if "=" in item and len(parts) > 1 and parts[0] in FREE_TABLES:
+            node = cfg
+            for p in parts[:-1]:
+                if not isinstance(node.get(p, {}), dict):
+                    raise SystemExit(f"train.py: --set {key}: `{p}` is {node[p]!r}, not a table")
+                node = node.setdefault(p, {})
+            node[parts[-1]] = _leaf(parse_set([item]), parts)
+        else:
+            rest.append(item)
+    return rest
+
+
+def _leaf(tree: dict, parts: list[str]) -> Any:
+    for p in parts:
+        tree = tree[p]
+    return tree
+
+
 def load_config(path: str | None, sets: list[str]) -> dict:
     cfg = copy.deepcopy(DEFAULTS)
     if path:
         apply_config_file(cfg, path)
+    sets = _set_free_keys(cfg, sets)
     deep_update(cfg, parse_set(sets))
     if cfg["algo"] not in ("ppo", "sac"):
         raise SystemExit(f"train.py: invalid value for `algo`: {cfg['algo']!r} (allowed: ppo, sac)")

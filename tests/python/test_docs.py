@@ -107,6 +107,8 @@ NOT_RUN: list[tuple[str, str]] = [
     (r"^python training/(evaluate_seeds|make_ensemble)\.py", "needs the trained runs of the commands above"),
     (r"^python training/diagnose_planner\.py", "runs a baseline over the benchmark's suites (a minute; test_residual "
      "tests the scale residual its --keep uses)"),
+    (r"^python training/preference_oracle\.py", "runs SB-MPC in 36 settings over 2,000 encounters (40 core-minutes; "
+     "test_preference_oracle tests its oracle, chooser rule and arguments)"),
     (r"^python training/examples/", "trains with an RL library (minutes; its smoke test is in test_cleanrl, test_rllib, test_d3rlpy)"),
     (r"^P=|^S=|^#|^python -c", "a shell variable, comment or one-liner the page's Python examples cover"),
     (r"--backend ray", "needs a Ray cluster (test_ray runs the backend)"),

@@ -198,3 +198,18 @@ def test_scenarios_from_a_folder_become_the_envs_list_source():
     cfg["env"] = {"source": {"type": "imazu"}}
     with pytest.raises(SystemExit, match="random_share"):
         train.hard_cases_source(cfg)
+
+
+def test_a_dotted_set_below_env_sets_that_key_alone():
+    # A config file's [env.*] tables stay; only the dotted key changes (the whole table still
+    # replaces with --set env={...}).
+    train = _train_module()
+    path = os.path.join(ROOT, "training", "configs", "ppo-residual-scale.toml")
+    base = train.load_config(path, [])["env"]
+    cfg = train.load_config(path, ["env.reward.weights.collision=30", "seed=3"])
+    assert cfg["seed"] == 3
+    assert cfg["env"]["residual"] == base["residual"] and cfg["env"]["observation"] == base["observation"]
+    assert cfg["env"]["reward"] == base["reward"] | {"weights": {"collision": 30}}
+    assert train.load_config(path, ['env={"reward": {"progress": 1}}'])["env"] == {"reward": {"progress": 1}}
+    with pytest.raises(SystemExit, match="env.residual.base.x"):
+        train.load_config(path, ["env.residual.base.x=1"])
