@@ -16,6 +16,17 @@ use colregs_env::sim::Episode;
 use common::run;
 
 fn env(s: &Scenario, base: &str, kind: ActionKind, base_obs: bool) -> GymEnv {
+    env_in_mode(s, base, kind, base_obs, ResidualMode::default())
+}
+
+/// An env over `base` with the residual in `mode`.
+fn env_in_mode(
+    s: &Scenario,
+    base: &str,
+    kind: ActionKind,
+    base_obs: bool,
+    mode: ResidualMode,
+) -> GymEnv {
     let config = EnvConfig {
         source: SourceConfig::Fixed(FixedSource {
             scenario: s.clone(),
@@ -30,6 +41,7 @@ fn env(s: &Scenario, base: &str, kind: ActionKind, base_obs: bool) -> GymEnv {
         },
         residual: Some(ResidualConfig {
             base: base.into(),
+            mode,
             ..Default::default()
         }),
         ..Default::default()
@@ -172,22 +184,7 @@ fn bad_residual_configs_are_refused_by_name() {
 
 /// An env over SB-MPC in the `"preference"` mode ([`colregs_env::agent::residual`]).
 fn preference_env(s: &Scenario, kind: ActionKind) -> GymEnv {
-    let config = EnvConfig {
-        source: SourceConfig::Fixed(FixedSource {
-            scenario: s.clone(),
-        }),
-        action: ActionConfig {
-            kind,
-            ..Default::default()
-        },
-        residual: Some(ResidualConfig {
-            base: "sbmpc:improved".into(),
-            mode: ResidualMode::Preference,
-            ..Default::default()
-        }),
-        ..Default::default()
-    };
-    GymEnv::with_factory(config, Arc::new(BaselineFactory)).unwrap()
+    env_in_mode(s, "sbmpc:improved", kind, false, ResidualMode::Preference)
 }
 
 /// The zero preference (`ρ⁰ = 1` on every weight) is SB-MPC's own episode, bit for bit, continuous
