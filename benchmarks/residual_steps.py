@@ -7,7 +7,9 @@ Measures env-steps per second of the native vector env (``colregs_gym.make_vec``
 16 envs, 3 target ships: the training setting of ``training/configs/ppo-residual.toml``) with random
 actions, without ``residual`` and with each base planner (``sbmpc:improved``: SB-MPC decides every 5 s
 and keeps its encounter tracker at every simulation step; ``vo:improved`` decides at every
-simulation step), and the time the base adds to one env step (5 simulation steps). Rounds are
+simulation step), SB-MPC in the ``"preference"`` mode (the action sets its cost weights for its next
+decisions instead of correcting its set-point), and the time each adds to one env step (5 simulation
+steps). Rounds are
 interleaved (each round times every case once) and the figures are medians of the rounds.
 Print-only: no figure here is asserted anywhere. ``RAYON_NUM_THREADS`` sets the batch's threads.
 """
@@ -26,11 +28,17 @@ import numpy as np
 import colregs_gym as cg
 
 THREE_TARGETS = {"source": {"type": "random", "min_targets": 3, "max_targets": 3}}
-BASES = (None, "sbmpc:improved", "vo:improved")
+#: The cases: a label and the env's ``residual`` config (None: the plain env).
+CASES: tuple[tuple[str, dict | None], ...] = (
+    ("none (plain env)", None),
+    ("sbmpc:improved", {"base": "sbmpc:improved"}),
+    ("sbmpc:improved, preference mode", {"base": "sbmpc:improved", "mode": "preference"}),
+    ("vo:improved", {"base": "vo:improved"}),
+)
 
 
-def runner(num_envs: int, base: str | None, seed: int = 0) -> Callable[[int], None]:
-    extra = {} if base is None else {"residual": {"base": base}}
+def runner(num_envs: int, residual: dict | None, seed: int = 0) -> Callable[[int], None]:
+    extra = {} if residual is None else {"residual": residual}
     venv = cg.make_vec("colregs_gym/Encounter-v2", num_envs, copy=False, **THREE_TARGETS, **extra)
     venv.reset(seed=seed)
     actions = np.random.default_rng(seed).uniform(-1, 1, (8, num_envs, 2)).astype(np.float32)
@@ -55,10 +63,10 @@ def main(argv: list[str] | None = None) -> None:
     print(f"colregs-gym {cg.__version__}, {os.cpu_count()} cores, RAYON_NUM_THREADS="
           f"{os.environ.get('RAYON_NUM_THREADS', 'unset')}, {datetime.date.today().isoformat()}, "
           f"{repeats} rounds of {calls} calls x {args.num_envs} envs, load average {load}\n")
-    runs = [runner(args.num_envs, b) for b in BASES]
+    runs = [runner(args.num_envs, r) for _, r in CASES]
     for run in runs:
         run(max(1, calls // 10))  # warm-up
-    rates: list[list[float]] = [[] for _ in BASES]
+    rates: list[list[float]] = [[] for _ in CASES]
     for _ in range(repeats):
         for k, run in enumerate(runs):
             t0 = time.perf_counter()
@@ -67,10 +75,10 @@ def main(argv: list[str] | None = None) -> None:
     plain = statistics.median(rates[0])
     print("| residual base | env-steps/s (median) | slowest | fastest | added per env step (µs, median) | × plain |")
     print("|---|---:|---:|---:|---:|---:|")
-    for base, rs in zip(BASES, rates, strict=True):
+    for (label, _), rs in zip(CASES, rates, strict=True):
         med = statistics.median(rs)
         added = 1e6 * (1.0 / med - 1.0 / plain)
-        print(f"| {base or 'none (plain env)'} | {med:,.0f} | {min(rs):,.0f} | {max(rs):,.0f} | "
+        print(f"| {label} | {med:,.0f} | {min(rs):,.0f} | {max(rs):,.0f} | "
               f"{added:,.1f} | {med / plain:.2f} |")
 
 
