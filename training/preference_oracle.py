@@ -57,7 +57,8 @@ from colregs_gym.rules import R_COL_M  # noqa: E402
 #: values as the preset scales them), which ``c`` and ``p`` multiply.
 COURSE_WEIGHTS = {"k_chi_starboard": 1.3, "k_chi_port": 2.6, "k_dchi_starboard": 0.9, "k_dchi_port": 1.2}
 SPEED_WEIGHT = {"k_p": 2.5}
-#: The preset's own setting.
+#: The planner and its own setting.
+PRESET_NAME = "sbmpc:improved"
 PRESET = (1.0, 1.0, 190.0)
 #: The cross-track limit of issue 30's targets [m].
 XT_LIMIT_M = 150.0
@@ -81,9 +82,6 @@ def run_settings(n: int, start: int, course: list[float], speed: list[float], d_
         rows[key(c, p, d)] = [[float(m[f]) for f in FIELDS] for m in ms]
         print(f"ran {key(c, p, d)}", file=sys.stderr, flush=True)
     return {"n": n, "start": start, "rows": rows}
-
-
-PRESET_NAME = "sbmpc:improved"
 
 
 def key(c: float, p: float, d: float) -> str:
@@ -237,7 +235,13 @@ def main(argv: list[str] | None = None) -> int:
         if a.out:
             with open(a.out, "w", encoding="utf-8") as fh:
                 json.dump(data, fh)
-    t = Table(data)
+    try:
+        t = Table(data)
+        if t.n < 5 or t.colregs.ndim != 2:
+            raise ValueError
+    except (ValueError, TypeError, IndexError):
+        ap.error(f"--from {a.load!r}: each setting's rows must be the same {len(FIELDS)} numbers ({', '.join(FIELDS)}) "
+                 "for the same 5 or more episodes; make the file with --out")
     print(f"random encounters {data['start']} .. {data['start'] + data['n'] - 1}: {t.n} episodes, "
           f"{len(t.keys)} settings (c, p, d)\n")
     print("| setting (c, p, d) | collisions | inside R_col | COLREGs | median largest \\|xt\\| | arrival |")

@@ -80,3 +80,12 @@ def test_a_saved_file_without_the_presets_row_is_refused(tmp_path):
     r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from", str(bad)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "1,1,190" in r.stderr, r.stderr
+
+
+def test_a_saved_file_with_ragged_rows_is_refused(tmp_path):
+    bad = tmp_path / "ragged.json"
+    bad.write_text(json.dumps({"n": 5, "start": 0, "rows": {"1,1,190": [[0, 200, 0.5, 10, 1]] * 5,
+                                                            "4,1,190": [[0, 200, 0.5]] * 5}}))
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from", str(bad)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "same 5 numbers" in r.stderr, r.stderr
