@@ -103,16 +103,20 @@ def parse_set(items: list[str]) -> dict:
         if "=" not in item:
             raise SystemExit(f"train.py: --set expects key=value, got `{item}`")
         key, raw = item.split("=", 1)
-        try:
-            value = json.loads(raw)
-        except json.JSONDecodeError:
-            value = raw
         node = out
         parts = key.split(".")
         for p in parts[:-1]:
             node = node.setdefault(p, {})
-        node[parts[-1]] = value
+        node[parts[-1]] = _value(raw)
     return out
+
+
+def _value(raw: str) -> Any:
+    """A ``--set`` value: JSON if it parses, else the text itself."""
+    try:
+        return json.loads(raw)
+    except json.JSONDecodeError:
+        return raw
 
 
 def apply_config_file(cfg: dict, path: str) -> None:
@@ -137,24 +141,18 @@ def _set_free_keys(cfg: dict, sets: list[str]) -> list[str]:
     built, and returns the other items. ``--set env={...}`` (the table itself) still replaces it."""
     rest = []
     for item in sets:
-        key = item.split("=", 1)[0]
+        key, _, raw = item.partition("=")
         parts = key.split(".")
-        if "=" in item and len(parts) > 1 and parts[0] in FREE_TABLES:
-            node = cfg
-            for p in parts[:-1]:
-                if not isinstance(node.get(p, {}), dict):
-                    raise SystemExit(f"train.py: --set {key}: `{p}` is {node[p]!r}, not a table")
-                node = node.setdefault(p, {})
-            node[parts[-1]] = _leaf(parse_set([item]), parts)
-        else:
+        if "=" not in item or len(parts) == 1 or parts[0] not in FREE_TABLES:
             rest.append(item)
+            continue
+        node = cfg
+        for p in parts[:-1]:
+            if not isinstance(node.get(p, {}), dict):
+                raise SystemExit(f"train.py: --set {key}: `{p}` is {node[p]!r}, not a table")
+            node = node.setdefault(p, {})
+        node[parts[-1]] = _value(raw)
     return rest
-
-
-def _leaf(tree: dict, parts: list[str]) -> Any:
-    for p in parts:
-        tree = tree[p]
-    return tree
 
 
 def load_config(path: str | None, sets: list[str]) -> dict:

@@ -453,9 +453,9 @@ class _Probes:
             if sc is None:
                 continue
             sig = self.space.signature(sc, target)
-            if any(k[0] == sig[0] and _distance(k[1], sig[1]) < DISTINCT for k in known):
+            if _near(sig, known, DISTINCT):
                 continue
-            if any(k[0] == sig[0] and _distance(k[1], sig[1]) < TRIED for k in self.tried):
+            if _near(sig, self.tried, TRIED):
                 continue
             self.tried.append(sig)
             out.append(y)
@@ -589,7 +589,7 @@ def _near_miss(space: SearchSpace, seed: int, budget: int, search: _Run,
     for value, _, x, target, sig in sorted(misses, key=lambda m: (m[0], m[1])):
         if search.episodes >= budget:
             break
-        if any(k[0] == sig[0] and _distance(k[1], sig[1]) < CLUSTER for k in known):
+        if _near(sig, known, CLUSTER):
             continue  # its cluster holds a failure already
         step = NEAR_MISS_STEP
         for _ in range(NEAR_MISS_ROUNDS):
@@ -658,7 +658,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
         out = []
         for i, ep in zip(ok, run_batch([decoded[i][0] for i in ok]) if ok else [], strict=True):  # type: ignore[misc]
             value, failure, sig = _record(search, ep, objective, threshold, space, xs[i])
-            if failure and not any(k[0] == sig[0] and _distance(k[1], sig[1]) < DISTINCT for k in known):
+            if failure and not _near(sig, known, DISTINCT):
                 known.append(sig)
                 probes.around(xs[i], int(search.failures[-1]["target"]))  # type: ignore[union-attr]
             out.append((xs[i], value, failure, int(search.failures[-1]["target"]) if failure else
@@ -691,7 +691,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
             new = None
             for i, ep in zip(runs, eps, strict=True):
                 value, failure, sig = _record(search, ep, objective, threshold, space, xs[i])
-                near = any(k[0] == sig[0] and _distance(k[1], sig[1]) < DISTINCT for k in known)
+                near = _near(sig, known, DISTINCT)
                 told[i] = value + (_TABU[objective] if near else 0.0)
                 if failure and not near:
                     known.append(sig)
