@@ -49,7 +49,10 @@ DEFAULTS: dict[str, Any] = {
         "net_arch": [256, 256],
     },
     "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
-    "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000},
+    # Checkpoint selection (train.py): fewest collisions, then COLREGs + arrival on this suite. With
+    # `cross_track_limit_m` > 0 the share of its episodes whose largest |cross-track| exceeds that
+    # limit is subtracted too (issue 30's route target is 150 m); 0 leaves it out.
+    "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000, "cross_track_limit_m": 0.0},
     "checkpoint_every_steps": 500_000,
     # Hard cases to train on (single-agent): `from` a folder of scenario files (a stress run's
     # `distinct/`, a folder of extracted encounters); each reset draws one of them, or with

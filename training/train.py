@@ -54,6 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
     cfg = load_config(args.config, args.set)
+    xt_limit = cfg["eval"]["cross_track_limit_m"]
+    if isinstance(xt_limit, bool) or not isinstance(xt_limit, (int, float)) or not math.isfinite(xt_limit) or xt_limit < 0:
+        raise SystemExit(f"train.py: eval.cross_track_limit_m = {xt_limit!r}: a distance in metres >= 0, e.g. 150 "
+                         "(0 leaves the route out of the checkpoint selection)")
     if cfg["scenarios"]["from"]:
         cfg["env"] = dict(cfg["env"], source=hard_cases_source(cfg))
 
@@ -179,7 +183,10 @@ def main(argv: list[str] | None = None) -> int:
                 self._record(row, vnorm)
                 return
             ms = [episode_metrics(run_episode(act, s, env_config)) for s in scenarios]
-            row = {"timesteps": self.num_timesteps, **validation_row(ms), "seconds": time.monotonic() - t0}
+            row = {"timesteps": self.num_timesteps, **validation_row(ms)}
+            if xt_limit > 0:
+                row["cross_track_over_limit_share"] = float(np.mean([m["max_cross_track_m"] > xt_limit for m in ms]))
+            row["seconds"] = time.monotonic() - t0
             self._record(row, vnorm)
 
         def _record(self, row: dict, vnorm: VecNormalize) -> None:
@@ -193,8 +200,10 @@ def main(argv: list[str] | None = None) -> int:
                 w.writeheader()
                 w.writerows(self.rows)
             # Selection: fewest collisions, then the COLREGs score and the arrival rate together (a
-            # model that scores by leaving its route does not arrive).
-            key = (-row["collision_rate"], row["colregs_overall"] + row["arrival_rate"])
+            # model that scores by leaving its route does not arrive), less, with
+            # `eval.cross_track_limit_m`, the share of episodes that left the route by more.
+            key = (-row["collision_rate"],
+                   row["colregs_overall"] + row["arrival_rate"] - row.get("cross_track_over_limit_share", 0.0))
             if key > self.best:
                 self.best = key
                 save(self.model, vnorm, "best_model")

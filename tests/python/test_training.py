@@ -67,6 +67,32 @@ def test_bad_config_keys_are_refused(tmp_path):
     assert r.returncode != 0 and "learning_rat" in r.stderr
 
 
+def test_the_route_enters_the_checkpoint_selection_only_when_asked(tmp_path):
+    """``eval.cross_track_limit_m`` > 0: eval.csv gets the share of the suite's episodes whose largest
+    |cross-track| exceeds the limit (recomputed here from the saved final model), and the selection
+    subtracts it; a limit that is not a distance >= 0 is refused by name before training."""
+    from colregs_gym.metrics import episode_metrics
+    from colregs_gym.tools import benchmark
+
+    train = os.path.join(ROOT, "training", "train.py")
+    smoke = os.path.join(ROOT, "training", "configs", "smoke.toml")
+    out = tmp_path / "run"
+    limit = 0.5  # the smoke model hardly leaves its route on the thesis suite: a limit some episodes exceed
+    r = subprocess.run([sys.executable, train, "--config", smoke, "--out", str(out), "--quiet",
+                        "--set", f"eval.cross_track_limit_m={limit}"], capture_output=True, text=True, check=False, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    with open(out / "eval.csv", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    final = ModelPolicy.load(out / "final_model.json")
+    xts = [episode_metrics(cg.evaluate(s, final))["max_cross_track_m"] for s in benchmark.suite_scenarios("thesis")]
+    assert float(rows[-1]["cross_track_over_limit_share"]) == np.mean([x > limit for x in xts])
+    for bad in ("-1", '"150"', "nan"):
+        r = subprocess.run([sys.executable, train, "--config", smoke, "--out", str(tmp_path / "bad"), "--quiet",
+                            "--set", f"eval.cross_track_limit_m={bad}"], capture_output=True, text=True, check=False, timeout=120)
+        assert r.returncode != 0 and "eval.cross_track_limit_m" in r.stderr and "metres >= 0" in r.stderr, (bad, r.stderr)
+        assert not (tmp_path / "bad" / "config.json").exists()
+
+
 def test_smoke_training_with_a_warm_start_clones_then_freezes_the_actor(tmp_path):
     """`[pretrain]`: behaviour cloning and a DAgger round before PPO, then the actor frozen while the
     critic warms up (PPO's KL to the old policy is exactly 0 while nothing of the actor moves)."""
