@@ -27,7 +27,14 @@ capacity with constant settings, no learning:
   to arrive with probability at least ``--arrive``: what a learner could get from the encounter's
   first sight, without hindsight.
 
-The figures of session 13 are in docs/results.md ("Choosing SB-MPC's preferences").
+``--at detection`` shows the chooser the observation at the first detection of a target instead of
+the one at the reset (an encounter that starts beyond the observation's 2,500 m shows nothing at the
+reset); ``--ensemble N`` averages N fits; ``--seeds S`` reports S such choosers (seeds 0..).
+``--random-config`` runs other encounter families of the generator (e.g. another own speed), and
+``--from a.json,b.json`` merges runs of the same settings on different encounters, to fit the chooser
+on more than one family.
+
+The figures of sessions 13 and 14 are in docs/results.md ("Choosing SB-MPC's preferences").
 Use training seeds (the default start 2 000 000 is neither the benchmark's 0-199 nor the training
 configs' validation seeds); the benchmark's seeds only for an upper bound.
 """
@@ -72,16 +79,18 @@ def overrides(c: float, p: float, d: float) -> dict[str, float]:
 
 
 def run_settings(n: int, start: int, course: list[float], speed: list[float], d_safe: list[float],
-                 threads: int = 1, scs: list[Any] | None = None) -> dict[str, Any]:
-    """Every setting's per-episode figures on random encounters ``start .. start+n-1`` (or ``scs``)."""
-    scs = scenarios.suite("random", n, start) if scs is None else scs
+                 threads: int = 1, scs: list[Any] | None = None,
+                 random_config: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Every setting's per-episode figures on random encounters ``start .. start+n-1`` with the
+    generator settings ``random_config`` over its defaults (or on ``scs``)."""
+    scs = scenarios.suite("random", n, start, random_config) if scs is None else scs
     rows: dict[str, list[list[float]]] = {}
     for c, p, d in itertools.product(course, speed, d_safe):
         policy = PRESET_NAME if (c, p, d) == PRESET else baseline(PRESET_NAME, **overrides(c, p, d))
         ms = [episode_metrics(e) for e in evaluate_many(scs, policy, threads=threads)]
         rows[key(c, p, d)] = [[float(m[f]) for f in FIELDS] for m in ms]
         print(f"ran {key(c, p, d)}", file=sys.stderr, flush=True)
-    return {"n": n, "start": start, "rows": rows}
+    return {"n": n, "start": start, "random_config": dict(random_config or {}), "rows": rows}
 
 
 def key(c: float, p: float, d: float) -> str:
@@ -110,20 +119,55 @@ class Table:
                 "arrival": float(self.arrived[choice, e].mean())}
 
 
-def first_observations(scs: list[Any]) -> np.ndarray:
-    """The Encounter-v2 observation at the reset of each scenario."""
+#: When the chooser looks (``--at``): at the reset, or at the first step whose observation shows a
+#: target (some slot's ``targetN.present`` is 1; until then the own ship follows its route at the
+#: zero action).
+AT = ("first", "detection")
+
+
+def first_observations(scs: list[Any], at: str = "first") -> np.ndarray:
+    """The Encounter-v2 observation of each scenario at the reset (``at="first"``) or at its first
+    detection (:data:`AT`; a scenario whose targets never enter the observation: its last one)."""
     import gymnasium as gym
 
     import colregs_gym  # noqa: F401  (registers the envs)
+    from colregs_gym import _core
     from colregs_gym.env import ColregsEnv
 
     kwargs: dict[str, Any] = dict(gym.spec("colregs_gym/Encounter-v2").kwargs)
+    present = [i for i, (name, *_) in enumerate(_core.obs_features(kwargs)) if name.endswith(".present")]
     out = []
     for sc in scs:
         cfg: dict[str, Any] = kwargs | {"source": {"type": "fixed", "scenario": sc.data}}
-        obs, _ = ColregsEnv(**cfg).reset(seed=0)
+        env = ColregsEnv(**cfg)
+        obs, _ = env.reset(seed=0)
+        zero = np.zeros(env.action_space.shape, dtype=np.float32)
+        done = False
+        while at == "detection" and not done and not np.any(obs[present] == 1.0):
+            obs, _, term, trunc, _ = env.step(zero)
+            done = term or trunc
         out.append(obs)
     return np.asarray(out, dtype=np.float64)
+
+
+def observations(data: dict[str, Any], at: str) -> np.ndarray:
+    """:func:`first_observations` of a run's encounters (its ``start``, ``n`` and ``random_config``;
+    a merged run, :func:`merge`: each part's in turn)."""
+    parts = data.get("parts", [data])
+    return np.concatenate([first_observations(scenarios.suite("random", d["n"], d["start"], d.get("random_config") or None), at)
+                           for d in parts])
+
+
+def merge(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """Runs of the same settings on different encounters as one (their episodes in turn)."""
+    keys = list(runs[0]["rows"])
+    for r in runs[1:]:
+        if sorted(r["rows"]) != sorted(keys):
+            raise ValueError("the files ran different settings")
+    if len(runs) == 1:
+        return runs[0]
+    return {"n": sum(r["n"] for r in runs), "start": runs[0]["start"], "parts": runs,
+            "rows": {k: [row for r in runs for row in r["rows"][k]] for k in keys}}
 
 
 def fit(x: np.ndarray, t: Table, epochs: int = 400, seed: int = 0) -> Callable[[np.ndarray], np.ndarray]:
@@ -155,14 +199,20 @@ def fit(x: np.ndarray, t: Table, epochs: int = 400, seed: int = 0) -> Callable[[
     return predict
 
 
-def cross_validated_predictions(x: np.ndarray, t: Table, folds: int = 5, seed: int = 0) -> np.ndarray:
-    """Out-of-fold predictions ``[4, setting, episode]`` (:func:`fit` on the other folds)."""
+def fit_ensemble(x: np.ndarray, t: Table, size: int = 1, seed: int = 0) -> Callable[[np.ndarray], np.ndarray]:
+    """The mean prediction of ``size`` fits (:func:`fit`) with seeds ``seed .. seed+size-1``."""
+    fns = [fit(x, t, seed=seed + i) for i in range(size)]
+    return lambda z: np.mean([f(z) for f in fns], axis=0)
+
+
+def cross_validated_predictions(x: np.ndarray, t: Table, folds: int = 5, seed: int = 0, size: int = 1) -> np.ndarray:
+    """Out-of-fold predictions ``[4, setting, episode]`` (:func:`fit_ensemble` on the other folds)."""
     pred = np.zeros((4, len(t.keys), t.n))
     fold = np.arange(t.n) % folds
     for f in range(folds):
         tr, te = fold != f, fold == f
         sub = Table({"rows": {k: [r for r, m in zip(v, tr, strict=True) if m] for k, v in zip(t.keys, t.raw, strict=True)}})
-        pred[:, :, te] = fit(x[tr], sub, seed=seed)(x[te])
+        pred[:, :, te] = fit_ensemble(x[tr], sub, size, seed)(x[te])
     return pred
 
 
@@ -186,6 +236,19 @@ def _row(label: str, f: dict[str, float]) -> str:
             f"{100 * f['arrival']:.1f} % |")
 
 
+def _summary(label: str, fs: list[dict[str, float]]) -> str:
+    """The IQM over choosers of each figure with rliable's 95 % stratified-bootstrap interval; the
+    collisions and passes inside R_col summed."""
+    from training.stats import iqm_ci
+
+    def cell(field: str, scale: float, fmt: str) -> str:
+        m, lo, hi = (scale * v for v in iqm_ci([f[field] for f in fs], reps=2000))
+        return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+
+    return (f"| {label} | {sum(f['collisions'] for f in fs)} | {sum(f['inside_rcol'] for f in fs)} | "
+            f"{cell('colregs', 1, '.3f')} | {cell('xt_median_m', 1, '.0f')} m | {cell('arrival', 100, '.1f')} % |")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=1000)
@@ -193,8 +256,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--course", default="0.25,1,4,16", help="course-weight factors c")
     ap.add_argument("--speed", default="0.25,1,4", help="speed-weight factors p")
     ap.add_argument("--d-safe", default="130,160,190", help="d_safe_m values [m]")
+    ap.add_argument("--random-config", default="{}", help="the generator's settings over its defaults for the "
+                    "run, a JSON object, e.g. '{\"own_speed_mps\": 5}' (docs/scenarios.md)")
     ap.add_argument("--out", help="save the runs as JSON")
-    ap.add_argument("--from", dest="load", help="read the runs from this JSON instead of running")
+    ap.add_argument("--from", dest="load", help="read the runs from this JSON instead of running (a comma list: "
+                    "runs of the same settings on other encounters, merged)")
+    ap.add_argument("--at", default="first", choices=AT, help="the chooser's observation: at the reset or at "
+                    "the first detection of a target")
+    ap.add_argument("--ensemble", type=int, default=1, help="the chooser's prediction: the mean of this many fits")
+    ap.add_argument("--seeds", type=int, default=1, help="choosers fitted with seeds 0.., each an ensemble "
+                    "(seeds s*ensemble ..): each one's row on the test suites")
     ap.add_argument("--lam", type=float, default=0.3, help="the oracle's price of a largest |xt| over 150 m")
     ap.add_argument("--mu", type=float, default=1.0, help="the oracle's price of not arriving")
     ap.add_argument("--cv", action="store_true", help="also the chooser learned from the first observation")
@@ -220,18 +291,36 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"--{field} {s!r}: a comma list of positive numbers, e.g. 0.25,1,4")
         return v
 
+    for name, v in (("ensemble", a.ensemble), ("seeds", a.seeds)):
+        if v < 1:
+            ap.error(f"--{name} {v}: an integer >= 1")
+    try:
+        random_config = json.loads(a.random_config)
+        if not isinstance(random_config, dict):
+            raise ValueError
+        scenarios.random(a.start, **random_config)  # the generator checks every setting, by name
+    except ValueError as e:
+        ap.error(f"--random-config {a.random_config!r}: a JSON object of the random generator's settings "
+                 f"(docs/scenarios.md, e.g. '{{\"own_speed_mps\": 5}}'): {e}")
     if a.load:
-        with open(a.load, encoding="utf-8") as fh:
-            data = json.load(fh)
-        if not isinstance(data, dict) or not isinstance(data.get("rows"), dict) or key(*PRESET) not in data["rows"]:
-            ap.error(f"--from {a.load!r}: not this program's output (it needs the preset's row {key(*PRESET)})")
+        runs = []
+        for path in a.load.split(","):
+            with open(path, encoding="utf-8") as fh:
+                data = json.load(fh)
+            if not isinstance(data, dict) or not isinstance(data.get("rows"), dict) or key(*PRESET) not in data["rows"]:
+                ap.error(f"--from {path!r}: not this program's output (it needs the preset's row {key(*PRESET)})")
+            runs.append(data)
+        try:
+            data = merge(runs)
+        except ValueError as e:
+            ap.error(f"--from {a.load!r}: {e}; merge only runs of the same --course, --speed and --d-safe")
     else:
         if a.n < 5:
             ap.error(f"--n {a.n}: at least 5 episodes (the chooser's five folds)")
         course, speed, d_safe = floats("course", a.course), floats("speed", a.speed), floats("d-safe", a.d_safe)
         if 1.0 not in course or 1.0 not in speed or 190.0 not in d_safe:
             ap.error("the settings must include the preset's own (course 1, speed 1, d-safe 190)")
-        data = run_settings(a.n, a.start, course, speed, d_safe, a.threads)
+        data = run_settings(a.n, a.start, course, speed, d_safe, a.threads, random_config=random_config)
         if a.out:
             with open(a.out, "w", encoding="utf-8") as fh:
                 json.dump(data, fh)
@@ -242,8 +331,10 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, TypeError, IndexError):
         ap.error(f"--from {a.load!r}: each setting's rows must be the same {len(FIELDS)} numbers ({', '.join(FIELDS)}) "
                  "for the same 5 or more episodes; make the file with --out")
-    print(f"random encounters {data['start']} .. {data['start'] + data['n'] - 1}: {t.n} episodes, "
-          f"{len(t.keys)} settings (c, p, d)\n")
+    for d in data.get("parts", [data]):
+        print(f"random encounters {d['start']} .. {d['start'] + d['n'] - 1}"
+              + (f" with {json.dumps(d['random_config'])}" if d.get("random_config") else "") + f": {d['n']} episodes")
+    print(f"{t.n} episodes, {len(t.keys)} settings (c, p, d)\n")
     print("| setting (c, p, d) | collisions | inside R_col | COLREGs | median largest \\|xt\\| | arrival |")
     print("|---|---|---|---|---|---|")
     for i, k in enumerate(t.keys):
@@ -251,15 +342,15 @@ def main(argv: list[str] | None = None) -> int:
     print(_row(f"oracle, λ {a.lam:g}, μ {a.mu:g}", t.figures(t.utility(a.lam, a.mu).argmax(axis=0))))
     arrives = floats("arrive", a.arrive)
     if a.cv or tests:
-        x = first_observations(scenarios.suite("random", data["n"], data["start"]))
+        x = observations(data, a.at)
     if a.cv:
-        pred = cross_validated_predictions(x, t)
+        pred = cross_validated_predictions(x, t, size=a.ensemble)
         for arrive in arrives:
             print(_row(f"chooser (5-fold CV), λ {a.lam:g}, P(arrive) ≥ {arrive:g}", t.figures(choose(pred, t, a.lam, arrive))))
     if tests:
         from training.evaluate_seeds import suite
 
-        predict = fit(x, t)
+        predicts = [fit_ensemble(x, t, a.ensemble, s * a.ensemble) for s in range(a.seeds)]
         settings = [tuple(float(v) for v in k.split(",")) for k in t.keys]
         for name in tests:
             scs = suite(name, 200)
@@ -275,11 +366,21 @@ def main(argv: list[str] | None = None) -> int:
                     with open(cache, "w", encoding="utf-8") as fh:
                         json.dump(run, fh)
             tt = Table({"rows": {k: run["rows"][k] for k in t.keys}})
-            pred = predict(first_observations(scs))
-            print(f"\n{name} ({tt.n} episodes), the chooser fitted on all {t.n} runs above:\n")
+            xs = first_observations(scs, a.at)
+            print(f"\n{name} ({tt.n} episodes), the chooser fitted on all {t.n} runs above (observation at {a.at}"
+                  + (f", an ensemble of {a.ensemble}" if a.ensemble > 1 else "") + "):\n")
             print(_row("SB-MPC (1,1,190)", tt.figures(np.full(tt.n, t.keys.index(key(*PRESET))))))
-            for arrive in arrives:
-                print(_row(f"chooser, λ {a.lam:g}, P(arrive) ≥ {arrive:g}", tt.figures(choose(pred, tt, a.lam, arrive))))
+            print(_row(f"oracle (hindsight), λ {a.lam:g}, μ {a.mu:g}", tt.figures(tt.utility(a.lam, a.mu).argmax(axis=0))))
+            per_seed: dict[float, list[dict[str, float]]] = {arrive: [] for arrive in arrives}
+            for s, predict in enumerate(predicts):
+                pred = predict(xs)
+                for arrive in arrives:
+                    label = f"chooser{f' seed {s}' if a.seeds > 1 else ''}, λ {a.lam:g}, P(arrive) ≥ {arrive:g}"
+                    per_seed[arrive].append(tt.figures(choose(pred, tt, a.lam, arrive)))
+                    print(_row(label, per_seed[arrive][-1]))
+            if a.seeds > 1:
+                for arrive, fs in per_seed.items():
+                    print(_summary(f"IQM of {a.seeds} choosers [95 % CI], P(arrive) ≥ {arrive:g}", fs))
     return 0
 
 

@@ -67,6 +67,12 @@ def test_the_settings_are_the_presets_weights_scaled():
     (["--course", "1,x"], "--course '1,x'"),
     (["--speed", "0,1"], "--speed '0,1'"),
     (["--course", "4,16"], "the preset's own"),
+    (["--random-config", '{"own_sped_mps": 5}'], "own_sped_mps"),
+    (["--random-config", '{"own_speed_mps": 50}'], "own_speed_mps"),
+    (["--random-config", "[1]"], "a JSON object"),
+    (["--ensemble", "0"], "--ensemble 0"),
+    (["--seeds", "0"], "--seeds 0"),
+    (["--at", "later"], "--at"),
 ])
 def test_bad_arguments_are_refused_before_anything_runs(args, says):
     r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), *args],
@@ -89,3 +95,38 @@ def test_a_saved_file_with_ragged_rows_is_refused(tmp_path):
     r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from", str(bad)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "same 5 numbers" in r.stderr, r.stderr
+
+
+def test_runs_of_different_settings_are_not_merged(tmp_path):
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    row = [[0, 200, 0.5, 10, 1]] * 5
+    a.write_text(json.dumps({"n": 5, "start": 0, "rows": {"1,1,190": row, "4,1,190": row}}))
+    b.write_text(json.dumps({"n": 5, "start": 5, "rows": {"1,1,190": row, "16,1,190": row}}))
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from", f"{a},{b}"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "different settings" in r.stderr, r.stderr
+    # Runs of the same settings merge: their episodes in turn, each part kept for its observations.
+    m = po.merge([json.loads(a.read_text()), {"n": 5, "start": 5, "rows": {"1,1,190": row, "4,1,190": row}}])
+    assert m["n"] == 10 and len(m["rows"]["4,1,190"]) == 10 and [p["start"] for p in m["parts"]] == [0, 5]
+
+
+def test_the_detection_observation_is_the_first_with_the_target_inside_max_range():
+    """A head-on meeting that starts 4,000 m apart at 5 m/s each: the target enters Encounter-v2's
+    observation (max_range_m 2,500, docs/environment.md) after (4,000 - 2,500) / 10 = 150 s."""
+    import gymnasium as gym
+
+    from colregs_gym import _core
+    from colregs_gym.scenarios import Scenario
+
+    sc = Scenario({"name": "far head-on", "dt_s": 0.1, "duration_s": 600,
+                   "own_ship": {"position_m": [0, 0], "heading_deg": 0, "speed_mps": 5,
+                                "waypoints_m": [[0, 0], [6000, 0]], "cruise_speed_mps": 5},
+                   "targets": [{"position_m": [4000, 0], "heading_deg": 180, "speed_mps": 5}]})
+    names = [n for n, *_ in _core.obs_features(dict(gym.spec("colregs_gym/Encounter-v2").kwargs))]
+    first, det = po.first_observations([sc], "first")[0], po.first_observations([sc], "detection")[0]
+    assert first[names.index("target0.present")] == 0 and det[names.index("target0.present")] == 1
+    # Detected at the first step inside 2,500 m: within one env step's closing (0.5 s at 10 m/s).
+    rng = det[names.index("target0.range")] * 2500.0
+    assert 2495.0 <= rng <= 2500.0
+    t = det[names.index("time")] * 600.0
+    assert 149.5 <= t <= 150.5
