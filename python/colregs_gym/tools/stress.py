@@ -54,6 +54,15 @@ the other ships. Such a failure counts as distinct (its number of targets differ
 pair's four numbers are the same, so docs/benchmark.md reports the count with the number of targets
 left out of the key beside it.
 
+``strategy="co-move"`` (``collision`` and ``colregs``) is ``shrink`` with 8 more neighbours for a new
+failure with more than one target: one of the four numbers moved by :data:`PROBE_STEP` the same way for
+every target at once (the course round the circle; another target's number that would leave its range
+is held at the bound, and a move that takes the failing target's out of its range is not made). A
+failure that needs the other ships (it does not happen with fewer targets) lies in a thin region of
+the space: moving its failing target alone breaks the trap, moving the whole picture keeps more of
+it. Such a neighbour's failing pair differs from the failure's by :data:`PROBE_STEP`, so a
+neighbour that fails is distinct, as for the others.
+
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
 failures, situation kinds and clusters are counted the same way for all three (:func:`diversity`).
@@ -94,14 +103,15 @@ BACKENDS = ("local", "ray")
 #: How the search spends its budget (``--strategy``): ``cma-es`` (the default, tuned for the distinct
 #: count) or ``near-miss`` (first uniform draws, then a local descent from each near miss, for breadth;
 #: ``collision`` objective only). docs/benchmark.md has the figures of both.
-STRATEGIES = ("cma-es", "near-miss", "shrink")
+STRATEGIES = ("cma-es", "near-miss", "shrink", "co-move")
 #: ``near-miss``: the share of the budget spent on uniform draws first, the closest approach [m] below
 #: which a draw that did not collide is a near miss, the step of the descent from it (a share of each
 #: of its closest target's four ranges, halved when no neighbour comes closer) and its most rounds
 #: (8 neighbours a round). Chosen on tuning seeds 100-119 (docs/benchmark.md).
 #: ``shrink`` (``collision`` and ``colregs``): ``cma-es`` with two changes (module doc): a CMA-ES point
 #: one of whose targets is within :data:`DISTINCT` of a failure found is told the penalty unrun, and a
-#: new failure's neighbours include the same encounter with fewer targets.
+#: new failure's neighbours include the same encounter with fewer targets. ``co-move``: ``shrink``,
+#: and a multi-target failure's neighbours also move every target's same number at once (module doc).
 NEAR_MISS_SHARE = 0.25
 NEAR_MISS_M = 25.0
 NEAR_MISS_STEP = 0.05
@@ -411,14 +421,18 @@ class _Probes:
     :data:`PROBE_STEP` of its range either way (the course round the circle), the rest of the
     encounter as it was; a neighbour that fails has its own neighbours tried (so a failing region is
     covered at the resolution of :data:`DISTINCT`); with ``shrink``, also the same encounter with each
-    smaller number of targets (the failing target kept). A neighbour that is infeasible, whose pair would be
-    within :data:`DISTINCT` of a failure already found, or within :data:`TRIED` of a neighbour already
-    tried, is dropped unrun."""
+    smaller number of targets (the failing target kept); with ``comove``, for a failure with more than one
+    target, also the 8 points that move one of the four numbers of every target by :data:`PROBE_STEP`
+    the same way (module doc). A neighbour that is infeasible, whose pair would be within
+    :data:`DISTINCT` of a failure already found, or within :data:`TRIED` of a neighbour of its kind
+    (moving one target or all) already tried, is dropped unrun. The queue holds ``(point, failing
+    target, whether it moves all)``."""
 
-    def __init__(self, space: SearchSpace, shrink: bool = False):
-        self.space, self.shrink = space, shrink
-        self.queue: list[tuple[np.ndarray, int]] = []
+    def __init__(self, space: SearchSpace, shrink: bool = False, comove: bool = False):
+        self.space, self.shrink, self.comove = space, shrink, comove
+        self.queue: list[tuple[np.ndarray, int, bool]] = []
         self.tried: list[tuple[tuple[str, int], np.ndarray]] = []
+        self.tried_all: list[tuple[tuple[str, int], np.ndarray]] = []  # the co-moves' (same failing pair as a plain move)
 
     def around(self, x: np.ndarray, target: int) -> None:
         """Queues the neighbours of a failure at ``x`` whose failing target is ``target``."""
@@ -431,10 +445,10 @@ class _Probes:
                     y[c] %= 1.0
                 elif not 0.0 <= y[c] <= 1.0:
                     continue
-                self.queue.append((y, target))
+                self.queue.append((y, target, False))
+        lo = int(self.space.generator["min_targets"])
+        n = lo + min(int(x[0] * (self.space.max_targets - lo + 1)), self.space.max_targets - lo)
         if self.shrink:
-            lo = int(self.space.generator["min_targets"])
-            n = lo + min(int(x[0] * (self.space.max_targets - lo + 1)), self.space.max_targets - lo)
             for m in range(lo, n):
                 y, t = np.array(x, float), target
                 if target >= m:  # the failing target would be dropped: into the first slot, the others after it
@@ -442,22 +456,36 @@ class _Probes:
                         y[1 + 4 * i : 5 + 4 * i] = x[1 + 4 * slot : 5 + 4 * slot]
                     t = 0
                 y[0] = (m - lo + 0.5) / (self.space.max_targets - lo + 1)
-                self.queue.append((y, t))
+                self.queue.append((y, t, False))
+        if self.comove and n > 1:
+            for j in range(4):
+                for sign in (1.0, -1.0):
+                    y = np.array(x, float)
+                    cs = [1 + 4 * k + j for k in range(n)]
+                    y[cs] += sign * PROBE_STEP
+                    if j == 0:
+                        y[cs] %= 1.0
+                    elif not 0.0 <= y[1 + 4 * target + j] <= 1.0:
+                        continue
+                    else:
+                        y[cs] = np.clip(y[cs], 0.0, 1.0)
+                    self.queue.append((y, target, True))
 
     def take(self, n: int, known: Sequence[tuple[tuple[str, int], np.ndarray]]) -> list[np.ndarray]:
         """Up to ``n`` queued neighbours worth running (first in, first out)."""
         out: list[np.ndarray] = []
         while self.queue and len(out) < n:
-            y, target = self.queue.pop(0)
+            y, target, moves_all = self.queue.pop(0)
             sc, _ = self.space.decode(y)
             if sc is None:
                 continue
             sig = self.space.signature(sc, target)
             if _near(sig, known, DISTINCT):
                 continue
-            if _near(sig, self.tried, TRIED):
+            tried = self.tried_all if moves_all else self.tried
+            if _near(sig, tried, TRIED):
                 continue
-            self.tried.append(sig)
+            tried.append(sig)
             out.append(y)
         return out
 
@@ -501,9 +529,9 @@ def _check(policy: Any, budget: Any, seed: Any, objective: Any, threshold: Any, 
         raise _core.invalid_value("threads", repr(threads), "an integer >= 0")
     if strategy not in STRATEGIES:
         raise _core.unknown_name("strategy", str(strategy), ", ".join(STRATEGIES))
-    if strategy == "shrink" and objective == "closest-approach":
-        raise _core.invalid_value("strategy", repr(strategy), "cma-es with objective 'closest-approach' (shrink screens "
-                                  "points near failures found and shrinks them: objective collision or colregs)")
+    if strategy in ("shrink", "co-move") and objective == "closest-approach":
+        raise _core.invalid_value("strategy", repr(strategy), f"cma-es with objective 'closest-approach' ({strategy} screens "
+                                  "points near failures found and runs their neighbours: objective collision or colregs)")
     if strategy == "near-miss" and objective != "collision":
         raise _core.invalid_value("strategy", repr(strategy), f"cma-es with objective {objective!r} "
                                   "(near-miss descends on the closest approach toward a collision: objective collision)")
@@ -648,7 +676,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
     search = _Run("search")
     opt = Optimiser(space.dim, seed)
     known: list[tuple[tuple[str, int], np.ndarray]] = []
-    probes = _Probes(space, shrink=strategy == "shrink") if _TABU[objective] else None
+    probes = _Probes(space, shrink=strategy in ("shrink", "co-move"), comove=strategy == "co-move") if _TABU[objective] else None
     proposals = 0
 
     def run_points(xs: list[np.ndarray]) -> list[tuple[np.ndarray, float, bool, int, Any]]:
@@ -681,7 +709,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
             decoded = [space.decode(x, f"stress/{search.episodes}") for x in xs]
             told = [_INFEASIBLE + short for _, short in decoded]
             screened = set()
-            if strategy == "shrink" and not from_probes:  # a target near a failure found: told the penalty unrun
+            if strategy in ("shrink", "co-move") and not from_probes:  # a target near a failure found: told the penalty unrun
                 for i, (sc, _) in enumerate(decoded):
                     if sc is not None and any(_near(space.signature(sc, t), known, DISTINCT) for t in range(sc.n_targets)):
                         screened.add(i)
