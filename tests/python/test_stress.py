@@ -81,7 +81,7 @@ def test_the_neighbours_of_a_failure_are_distinct_from_it_and_keep_the_rest():
             break
     probes = st._Probes(space)
     probes.around(x, 1)
-    queued = [y for y, _ in probes.queue]
+    queued = [y for y, _, _ in probes.queue]
     assert 1 <= len(queued) <= 8
     ys = probes.take(8, [])
     assert ys and len(ys) <= len(queued)
@@ -216,10 +216,10 @@ def test_the_shrink_neighbours_keep_the_failing_pair_with_fewer_targets():
         plain = st._Probes(space)
         plain.around(x, target)
         extra = probes.queue[len(plain.queue):]
-        assert [(y.tolist(), t) for y, t in probes.queue[: len(plain.queue)]] == [(y.tolist(), t) for y, t in plain.queue]
+        assert [(y.tolist(), t) for y, t, _ in probes.queue[: len(plain.queue)]] == [(y.tolist(), t) for y, t, _ in plain.queue]
         assert len(extra) == 2  # one and two targets
         want = st.target_params(sc.data["own_ship"], sc.data["targets"][target])
-        for (y, t), n in zip(extra, (1, 2), strict=True):
+        for (y, t, _), n in zip(extra, (1, 2), strict=True):
             small, _ = space.decode(y)
             assert small is not None and small.n_targets == n
             got = st.target_params(small.data["own_ship"], small.data["targets"][t])
@@ -274,14 +274,88 @@ def test_the_shrink_strategy_does_not_run_points_near_a_failure_found(monkeypatc
     assert any(x == x_far.tolist() and v < st._TABU["collision"] for x, v in told)
 
 
+def _moved(x, y, n):
+    """``(number, sign)`` when ``y`` moves one of the four numbers of each of the first ``n`` targets of
+    ``x`` the same way by PROBE_STEP (the course round the circle, another number held at its bound),
+    the rest as it was; else None."""
+    for j in range(4):
+        for sign in (1.0, -1.0):
+            want = np.array(x, float)
+            for k in range(n):
+                c = 1 + 4 * k + j
+                want[c] = (want[c] + sign * st.PROBE_STEP) % 1.0 if j == 0 else min(max(want[c] + sign * st.PROBE_STEP, 0.0), 1.0)
+            if np.allclose(want, y, rtol=0, atol=1e-12):
+                return j, sign
+    return None
+
+
+def test_the_co_move_neighbours_move_every_target_the_same_way():
+    # co-move: a failure with n > 1 targets also has the 8 neighbours that move one number of all its
+    # targets at once. A target's placement depends on its own four numbers alone, so on the placed
+    # scenario (target_params) every target's course is 45 deg round from where it was (PROBE_STEP of
+    # the circle) or its TCPA 11.25 s later or earlier (PROBE_STEP of the generator's 60-150 s,
+    # docs/scenarios.md), held at the range's bound.
+    space = st.SearchSpace.from_params()
+    x, sc = _feasible(space, np.random.default_rng(7), 3)
+    shrink = st._Probes(space, shrink=True)
+    shrink.around(x, 1)
+    co = st._Probes(space, shrink=True, comove=True)
+    co.around(x, 1)
+    assert [(y.tolist(), t, a) for y, t, a in co.queue[: len(shrink.queue)]] == [(y.tolist(), t, a) for y, t, a in shrink.queue]
+    extra = co.queue[len(shrink.queue):]
+    assert 6 <= len(extra) <= 8 and all(a and t == 1 for _, t, a in extra)  # at most the TCPA / speed moves out of range
+    before = [st.target_params(sc.data["own_ship"], t) for t in sc.data["targets"]]
+    checked = 0
+    for y, _, _ in extra:
+        j, sign = _moved(x, y, 3)
+        moved, _ = space.decode(y)
+        if moved is None:
+            continue
+        assert moved.n_targets == 3
+        for old, t in zip(before, moved.data["targets"], strict=True):
+            new = st.target_params(moved.data["own_ship"], t)
+            if j == 0:
+                assert st._wrap_deg(new["course_deg"] - old["course_deg"]) == pytest.approx(sign * 45.0, abs=1e-6)
+                checked += 1
+            elif j == 2:
+                assert new["tcpa_s"] == pytest.approx(min(max(old["tcpa_s"] + sign * 11.25, 60.0), 150.0), abs=1e-6)
+                checked += 1
+    assert checked >= 3
+    # They are run though their failing pair is a plain neighbour's (whose own tried list would drop
+    # them), and a failure with one target has none.
+    taken = co.take(100, [])
+    assert sum(1 for y in taken if _moved(x, y, 3)) >= 2
+    one, _ = _feasible(space, np.random.default_rng(3), 1)
+    lone = st._Probes(space, shrink=True, comove=True)
+    lone.around(one, 0)
+    assert lone.queue and not any(a for _, _, a in lone.queue)
+
+
+def test_the_co_move_strategy_runs_them_and_finds_failures_there():
+    # A co-move search on a seed whose first failures have several targets: some of its distinct
+    # failures are co-moves of an earlier failure (none is in the shrink search, which has no such
+    # neighbours), and the same seed gives the same search.
+    runs = {s: st.stress("vo:thesis", 100, seed=25, compare=False, strategy=s)["runs"]["search"] for s in ("shrink", "co-move")}
+
+    def co_moved(run):
+        fs = run["failures"]
+        return [f for i, f in enumerate(fs) if f["distinct"] and any(
+            len(g["targets"]) == len(f["targets"]) > 1 and _moved(g["x"], f["x"], len(g["targets"])) for g in fs[:i])]
+
+    assert len(co_moved(runs["co-move"])) >= 3 and co_moved(runs["shrink"]) == []
+    again = st.stress("vo:thesis", 100, seed=25, compare=False, strategy="co-move")["runs"]["search"]
+    assert [f["x"] for f in again["failures"]] == [f["x"] for f in runs["co-move"]["failures"]]
+
+
 @pytest.mark.parametrize("kwargs, field, allowed", [
     (dict(budget=0), "budget", "an integer > 0"),
     (dict(budget=10, objective="nearest"), "objective", "collision, closest-approach, colregs"),
     (dict(budget=10, seed=-1), "seed", "an integer in [0, 2**31)"),
     (dict(budget=10, threshold=1.5), "threshold", "(0, 1]"),
     (dict(budget=10, backend="dask"), "backend", "local, ray"),
-    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss, shrink"),
+    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss, shrink, co-move"),
     (dict(budget=10, strategy="shrink", objective="closest-approach"), "strategy", "objective collision or colregs"),
+    (dict(budget=10, strategy="co-move", objective="closest-approach"), "strategy", "objective collision or colregs"),
     (dict(budget=10, strategy="near-miss", objective="colregs"), "strategy", "objective collision"),
     (dict(budget=10, suite_params={"speed_ratio": [1.2, 0.4]}), "suite_params.speed_ratio", "low <= high"),
     (dict(budget=10, suite_params={"islands": 2}), "suite_params.islands", "speed_ratio"),
@@ -306,7 +380,7 @@ def test_the_cli_writes_a_suite_and_refuses_bad_arguments(tmp_path, capsys):
         (["--policy", "vo:nope", "--budget", "5", "--out", str(out)], ["policy", "vo:nope", "vo:thesis"]),
         (["--model", str(tmp_path / "none.zip"), "--budget", "5", "--out", str(out)], ["none.zip", "no such model file"]),
         (["--policy", "los", "--budget", "5", "--suite-params", "[1]", "--out", str(out)], ["--suite-params", "a JSON object"]),
-        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss, shrink"]),
+        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss, shrink, co-move"]),
         (["--policy", "los", "--budget", "5", "--out", str(out / "summary.md" / "x")], ["summary.md", "not a directory"]),
     ]:
         assert cli.main(["stress", *argv, "--no-progress"]) == 2

@@ -430,7 +430,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="cma-es (default: the most distinct failures) or near-miss (--objective collision: uniform "
                         "draws first, then a descent from each near miss; more clusters and situation kinds) or "
                         "shrink (cma-es that skips points near failures found and reruns each failure with fewer "
-                        "targets; not with closest-approach)")
+                        "targets; not with closest-approach) or co-move (shrink, and a multi-target failure's "
+                        "neighbours also move every target at once; not with closest-approach)")
     t.add_argument("--suite-params", help="JSON object: the search space's settings, the random generator's "
                                           '(e.g. \'{"min_targets": 2, "situations": ["HO", "CR-GW"]}\') and '
                                           "speed_ratio (default [0.3, 1.6])")
