@@ -305,10 +305,15 @@ def main(argv: list[str] | None = None) -> int:
     if a.load:
         runs = []
         for path in a.load.split(","):
-            with open(path, encoding="utf-8") as fh:
-                data = json.load(fh)
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    data = json.load(fh)
+            except (OSError, ValueError) as e:
+                ap.error(f"--from {path!r}: cannot read it as JSON ({e}); give files made with --out")
             if not isinstance(data, dict) or not isinstance(data.get("rows"), dict) or key(*PRESET) not in data["rows"]:
                 ap.error(f"--from {path!r}: not this program's output (it needs the preset's row {key(*PRESET)})")
+            if not all(isinstance(data.get(k), int) and data[k] >= 0 for k in ("n", "start")):
+                ap.error(f"--from {path!r}: not this program's output (it needs `n` and `start`, the encounters it ran)")
             runs.append(data)
         try:
             data = merge(runs)

@@ -88,6 +88,15 @@ def test_a_saved_file_without_the_presets_row_is_refused(tmp_path):
     assert r.returncode == 2 and "1,1,190" in r.stderr, r.stderr
 
 
+def test_a_missing_or_unreadable_file_is_refused_by_name(tmp_path):
+    (tmp_path / "notjson.json").write_text("{")
+    (tmp_path / "nostart.json").write_text(json.dumps({"rows": {"1,1,190": [[0, 200, 0.5, 10, 1]] * 5}}))
+    for name, says in (("missing.json", "cannot read"), ("notjson.json", "cannot read"), ("nostart.json", "`n` and `start`")):
+        r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from",
+                            str(tmp_path / name)], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and name in r.stderr and says in r.stderr, r.stderr
+
+
 def test_a_saved_file_with_ragged_rows_is_refused(tmp_path):
     bad = tmp_path / "ragged.json"
     bad.write_text(json.dumps({"n": 5, "start": 0, "rows": {"1,1,190": [[0, 200, 0.5, 10, 1]] * 5,
