@@ -51,7 +51,8 @@ DEFAULTS: dict[str, Any] = {
     "vecnormalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0, "gamma": 0.995},
     # Checkpoint selection (train.py): fewest collisions, then COLREGs + arrival on this suite. With
     # `cross_track_limit_m` > 0 the share of its episodes whose largest |cross-track| exceeds that
-    # limit is subtracted too (issue 30's route target is 150 m); 0 leaves it out.
+    # limit is subtracted too (issue 30's route target is 150 m; single-agent runs only, the fleet's
+    # evaluation has no route figure); 0 leaves it out.
     "eval": {"every_steps": 200_000, "suite": "imazu", "n_random": 0, "seed": 1_000_000, "cross_track_limit_m": 0.0},
     "checkpoint_every_steps": 500_000,
     # Hard cases to train on (single-agent): `from` a folder of scenario files (a stress run's

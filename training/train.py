@@ -58,6 +58,9 @@ def main(argv: list[str] | None = None) -> int:
     if isinstance(xt_limit, bool) or not isinstance(xt_limit, (int, float)) or not math.isfinite(xt_limit) or xt_limit < 0:
         raise SystemExit(f"train.py: eval.cross_track_limit_m = {xt_limit!r}: a distance in metres >= 0, e.g. 150 "
                          "(0 leaves the route out of the checkpoint selection)")
+    if xt_limit > 0 and cfg["multiagent"]:
+        raise SystemExit(f"train.py: eval.cross_track_limit_m = {xt_limit!r} with multiagent = true: the fleet's "
+                         "evaluation has no route figure to select by; set it to 0 (the default) for a multi-agent run")
     if cfg["scenarios"]["from"]:
         cfg["env"] = dict(cfg["env"], source=hard_cases_source(cfg))
 

@@ -91,6 +91,12 @@ def test_the_route_enters_the_checkpoint_selection_only_when_asked(tmp_path):
                             "--set", f"eval.cross_track_limit_m={bad}"], capture_output=True, text=True, check=False, timeout=120)
         assert r.returncode != 0 and "eval.cross_track_limit_m" in r.stderr and "metres >= 0" in r.stderr, (bad, r.stderr)
         assert not (tmp_path / "bad" / "config.json").exists()
+    # The fleet's evaluation has no route figure: the limit is refused there rather than ignored.
+    r = subprocess.run([sys.executable, train, "--config", os.path.join(ROOT, "training", "configs", "ppo-multi.toml"),
+                        "--out", str(tmp_path / "multi"), "--quiet", "--set", "eval.cross_track_limit_m=150"],
+                       capture_output=True, text=True, check=False, timeout=120)
+    assert r.returncode != 0 and "multiagent = true" in r.stderr, r.stderr
+    assert not (tmp_path / "multi" / "config.json").exists()
 
 
 def test_smoke_training_with_a_warm_start_clones_then_freezes_the_actor(tmp_path):
