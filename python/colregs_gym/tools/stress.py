@@ -221,10 +221,20 @@ class SearchSpace:
         return {"course_deg": (-180.0, 180.0), "speed_ratio": self.speed_ratio,
                 "tcpa_s": (float(self.generator["tcpa_s"][0]), float(self.generator["tcpa_s"][1])), "dcpa_m": (-d, d)}
 
+    def n_targets(self, x: np.ndarray) -> int:
+        """The number of targets a point of the unit cube sets (its first number, in equal bins from
+        the generator's ``min_targets`` to ``max_targets``)."""
+        lo, hi = int(self.generator["min_targets"]), self.max_targets
+        return lo + min(int(x[0] * (hi - lo + 1)), hi - lo)
+
+    def targets_gene(self, n: int) -> float:
+        """The first number of the unit cube that sets ``n`` targets (the middle of its bin)."""
+        lo = int(self.generator["min_targets"])
+        return (n - lo + 0.5) / (self.max_targets - lo + 1)
+
     def genes(self, x: np.ndarray) -> list[dict[str, float]]:
         """The targets a point of the unit cube sets (before placing them)."""
-        lo, hi = int(self.generator["min_targets"]), self.max_targets
-        n = lo + min(int(x[0] * (hi - lo + 1)), hi - lo)
+        n = self.n_targets(x)
         own_speed = float(self.base["own_ship"]["speed_mps"])
         (r0, r1), (t0, t1) = self.speed_ratio, self.generator["tcpa_s"]
         d0, d1 = self.generator["dcpa_m"]
@@ -446,16 +456,15 @@ class _Probes:
                 elif not 0.0 <= y[c] <= 1.0:
                     continue
                 self.queue.append((y, target, False))
-        lo = int(self.space.generator["min_targets"])
-        n = lo + min(int(x[0] * (self.space.max_targets - lo + 1)), self.space.max_targets - lo)
+        n = self.space.n_targets(x)
         if self.shrink:
-            for m in range(lo, n):
+            for m in range(int(self.space.generator["min_targets"]), n):
                 y, t = np.array(x, float), target
                 if target >= m:  # the failing target would be dropped: into the first slot, the others after it
                     for i, slot in enumerate([target] + [k for k in range(n) if k != target]):
                         y[1 + 4 * i : 5 + 4 * i] = x[1 + 4 * slot : 5 + 4 * slot]
                     t = 0
-                y[0] = (m - lo + 0.5) / (self.space.max_targets - lo + 1)
+                y[0] = self.space.targets_gene(m)
                 self.queue.append((y, t, False))
         if self.comove and n > 1:
             for j in range(4):
