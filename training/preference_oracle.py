@@ -170,6 +170,30 @@ def merge(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "rows": {k: [row for r in runs for row in r["rows"][k]] for k in keys}}
 
 
+def restrict(data: dict[str, Any], course: list[float] | None = None, speed: list[float] | None = None,
+             d_safe: list[float] | None = None) -> dict[str, Any]:
+    """The runs of only the settings ``(c, p, d)`` with ``c`` in ``course``, ``p`` in ``speed`` and ``d``
+    in ``d_safe`` (None: any), in the file's order; every value asked for must be in the file, and the
+    preset's own setting must stay (the chooser's fallback and the comparison)."""
+    keep = {}
+    for k, v in data["rows"].items():
+        try:
+            c, p, d = (float(x) for x in k.split(","))
+        except ValueError:
+            raise ValueError(f"setting {k!r} is not 'c,p,d'; make the file with --out") from None
+        if all(vs is None or x in vs for x, vs in ((c, course), (p, speed), (d, d_safe))):
+            keep[k] = v
+    if key(*PRESET) not in keep:
+        raise ValueError(f"the settings kept leave out the preset's own {key(*PRESET)}; keep course 1, speed 1 and d-safe 190")
+    kept = [tuple(float(x) for x in k.split(",")) for k in keep]
+    for i, (name, vs) in enumerate((("course", course), ("speed", speed), ("d-safe", d_safe))):
+        for x in vs or []:
+            if x not in {s[i] for s in kept}:
+                ran = sorted({float(k.split(",")[i]) for k in data["rows"]})
+                raise ValueError(f"--{name} {x:g} was not run (the file has {', '.join(f'{r:g}' for r in ran)})")
+    return data | {"rows": keep}
+
+
 def fit(x: np.ndarray, t: Table, epochs: int = 400, seed: int = 0) -> Callable[[np.ndarray], np.ndarray]:
     """An MLP from the first observation to each setting's COLREGs, P(xt > limit), P(arrived) and
     P(inside R_col) (least squares on the episodes' outcomes); returns ``predict(x) -> [4, setting,
@@ -253,9 +277,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--start", type=int, default=2_000_000)
-    ap.add_argument("--course", default="0.25,1,4,16", help="course-weight factors c")
-    ap.add_argument("--speed", default="0.25,1,4", help="speed-weight factors p")
-    ap.add_argument("--d-safe", default="130,160,190", help="d_safe_m values [m]")
+    ap.add_argument("--course", help="course-weight factors c (default 0.25,1,4,16); with --from, keep only "
+                    "the loaded settings with these")
+    ap.add_argument("--speed", help="speed-weight factors p (default 0.25,1,4); with --from, the same")
+    ap.add_argument("--d-safe", help="d_safe_m values [m] (default 130,160,190); with --from, the same (e.g. 190: "
+                    "the settings the residual's preference action can set)")
     ap.add_argument("--random-config", default="{}", help="the generator's settings over its defaults for the "
                     "run, a JSON object, e.g. '{\"own_speed_mps\": 5}' (docs/scenarios.md)")
     ap.add_argument("--out", help="save the runs as JSON")
@@ -319,10 +345,17 @@ def main(argv: list[str] | None = None) -> int:
             data = merge(runs)
         except ValueError as e:
             ap.error(f"--from {a.load!r}: {e}; merge only runs of the same --course, --speed and --d-safe")
+        grid = {name: floats(name, v) for name, v in (("course", a.course), ("speed", a.speed), ("d-safe", a.d_safe))
+                if v is not None}
+        try:
+            data = restrict(data, grid.get("course"), grid.get("speed"), grid.get("d-safe"))
+        except ValueError as e:
+            ap.error(f"--from {a.load!r}: {e}")
     else:
         if a.n < 5:
             ap.error(f"--n {a.n}: at least 5 episodes (the chooser's five folds)")
-        course, speed, d_safe = floats("course", a.course), floats("speed", a.speed), floats("d-safe", a.d_safe)
+        course, speed, d_safe = (floats(name, v or default) for name, v, default in (
+            ("course", a.course, "0.25,1,4,16"), ("speed", a.speed, "0.25,1,4"), ("d-safe", a.d_safe, "130,160,190")))
         if 1.0 not in course or 1.0 not in speed or 190.0 not in d_safe:
             ap.error("the settings must include the preset's own (course 1, speed 1, d-safe 190)")
         data = run_settings(a.n, a.start, course, speed, d_safe, a.threads, random_config=random_config)

@@ -139,3 +139,27 @@ def test_the_detection_observation_is_the_first_with_the_target_inside_max_range
     assert 2495.0 <= rng <= 2500.0
     t = det[names.index("time")] * 600.0
     assert 149.5 <= t <= 150.5
+
+
+def test_loaded_runs_are_restricted_to_the_settings_asked_for(tmp_path):
+    # Three d_safe values, two course factors: --d-safe 190 keeps the two settings with d = 190 (the
+    # ones the residual's two-dimensional preference action can set), in the file's order.
+    row = [[0, 200, 0.5, 10, 1]] * 5
+    rows = {f"{c},1,{d}": row for c in (1, 4) for d in (130, 160, 190)}
+    data = {"n": 5, "start": 0, "rows": rows}
+    assert list(po.restrict(data, d_safe=[190.0])["rows"]) == ["1,1,190", "4,1,190"]
+    assert list(po.restrict(data, course=[1.0], d_safe=[160.0, 190.0])["rows"]) == ["1,1,160", "1,1,190"]
+    assert po.restrict(data)["rows"] == rows
+    with pytest.raises(ValueError, match="preset's own 1,1,190"):
+        po.restrict(data, d_safe=[130.0])
+    with pytest.raises(ValueError, match="--speed 4 was not run"):
+        po.restrict(data, speed=[1.0, 4.0])
+    # Through the program: the table has the kept settings only, and a subset without the preset
+    # is refused by name.
+    path = tmp_path / "runs.json"
+    path.write_text(json.dumps(data))
+    prog = [sys.executable, os.path.join(ROOT, "training", "preference_oracle.py"), "--from", str(path)]
+    r = subprocess.run([*prog, "--d-safe", "190"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "5 episodes, 2 settings" in r.stdout and "4,1,130" not in r.stdout, r.stderr
+    r = subprocess.run([*prog, "--d-safe", "130"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "--from" in r.stderr and "1,1,190" in r.stderr, r.stderr
