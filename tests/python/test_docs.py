@@ -109,6 +109,8 @@ NOT_RUN: list[tuple[str, str]] = [
      "tests the scale residual its --keep uses)"),
     (r"^python training/preference_oracle\.py", "runs SB-MPC in 36 settings over 2,000 encounters (40 core-minutes; "
      "test_preference_oracle tests its oracle, chooser rule and arguments)"),
+    (r"^python training/preference_chooser\.py", "branches 12 settings over 1,600 encounters (12.5 core-minutes) or "
+     "runs 5 choosers over the test suites; test_preference_chooser tests its detections, branches, policy and arguments"),
     (r"^python training/examples/", "trains with an RL library (minutes; its smoke test is in test_cleanrl, test_rllib, test_d3rlpy)"),
     (r"^P=|^S=|^#|^python -c", "a shell variable, comment or one-liner the page's Python examples cover"),
     (r"--backend ray", "needs a Ray cluster (test_ray runs the backend)"),
