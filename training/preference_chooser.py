@@ -33,7 +33,8 @@ every training encounter with a j-th detection, the 12 branches at it:
    the setting already held is the prefix's own run, not run again.
 
 Every branch is one episode through :func:`colregs_gym.evaluate`, as a user would run the chooser.
-Round j stops at ``--rounds`` (the later detections of an episode then hold the last choice).
+The labels stop at ``--rounds`` detections (a later one holds the last choice in them); the
+chooser itself chooses at every detection (the index it sees stops at :data:`MAX_INDEX`).
 
 Use training seeds: the default ``--start`` 2 000 000 and the families' 3 000 000 + 10 000·i are
 neither the benchmark's 0-199 nor the configs' validation seeds. The figures of session 15 are in
@@ -71,7 +72,8 @@ PRESET = (1.0, 1.0)
 #: The episode figures kept per branch: preference_oracle.py's five (the Table's), then the route
 #: and effort figures of issue 30's targets.
 FIELDS = (*po.FIELDS, "cross_track_after_clear_m", "effort")
-#: The detection index the features carry is capped here (a fourth detection looks like a third).
+#: The detection index the features carry, over this and capped at it (the index 0 the first; a
+#: fifth detection looks like a fourth; the labels of three rounds reach the third, index 2).
 MAX_INDEX = 3
 #: Issue 30's "back within 50 m of the route at the end" [m].
 BACK_M = 50.0
@@ -271,13 +273,31 @@ def suite_figures(ms: Sequence[Mapping[str, float]]) -> dict[str, float]:
     }
 
 
-def oracle_figures(scs: Sequence[Any], lam: float, mu: float = 1.0) -> dict[str, float]:
-    """:func:`suite_figures` of each episode's best setting in hindsight (the utility of
-    :meth:`training.preference_oracle.Table.utility`), each setting held from the first detection."""
-    runs = [[run(sc, [b])[0] for b in range(len(SETTINGS))] for sc in scs]
-    t = po.Table({"rows": {k: [r[i][:len(po.FIELDS)] for r in runs] for i, k in enumerate(keys())}})
-    best = t.utility(lam, mu).argmax(axis=0)
-    return suite_figures([dict(zip(FIELDS, runs[e][b], strict=True)) for e, b in enumerate(best)])
+def utility(y: Sequence[float], lam: float, mu: float = 1.0) -> float:
+    """preference_oracle.py's utility of one episode's :data:`FIELDS`: ``COLREGs − λ·[largest |xt| >
+    150 m] − μ·[not arrived] − 2·[contact or a pass inside R_col]``."""
+    collision, min_range, colregs, xt, arrived = y[:len(po.FIELDS)]
+    return colregs - lam * (xt > po.XT_LIMIT_M) - mu * (1.0 - arrived) - 2.0 * (collision > 0 or min_range < po.R_COL_M)
+
+
+def oracle_figures(scs: Sequence[Any], lam: float, mu: float = 1.0, rounds: int = 1) -> dict[str, float]:
+    """:func:`suite_figures` of the hindsight oracle: per episode the setting with the best
+    :func:`utility`, held from the first detection; with ``rounds`` > 1 it chooses again in
+    hindsight at each of the next detections (the 12 branches from there, the setting held so far
+    among them, so the utility never falls), up to ``rounds`` detections in all."""
+    out = []
+    for sc in scs:
+        branches = [run(sc, [b]) for b in range(len(SETTINGS))]
+        prefix: list[int] = []
+        for r in range(rounds):
+            best = int(np.argmax([utility(y, lam, mu) for y, _ in branches]))
+            prefix.append(best)
+            held = branches[best]
+            if r + 1 == rounds or len(held[1]) <= r + 1:
+                break
+            branches = [held if b == best else run(sc, [*prefix, b]) for b in range(len(SETTINGS))]
+        out.append(dict(zip(FIELDS, held[0], strict=True)))
+    return suite_figures(out)
 
 
 def _metrics(scs: Sequence[Any], policy: Any) -> list[dict[str, float]]:
@@ -343,7 +363,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--once", action="store_true", help="also each chooser choosing at the first detection only")
     ap.add_argument("--oracle", action="store_true", help="also the hindsight oracle on each test suite: each "
                     "episode's best setting by preference_oracle.py's utility (μ 1), held from the first detection, "
-                    "each run through colregs_gym.evaluate (12 runs an episode)")
+                    "and again at each of the next detections up to --rounds in all; each run through "
+                    "colregs_gym.evaluate (12 runs a detection)")
     a = ap.parse_args(argv)
     from training.evaluate_seeds import SUITE_NAMES, suite
 
@@ -404,8 +425,8 @@ def main(argv: list[str] | None = None) -> int:
         print(_row("sbmpc:improved", suite_figures(sb), vo_effort))
         print(_row("vo:improved", suite_figures(vo), vo_effort))
         if a.oracle:
-            print(_row(f"oracle in hindsight, held from the first detection, λ {a.lam:g}, μ 1",
-                       oracle_figures(scs, a.lam), vo_effort), flush=True)
+            print(_row(f"oracle in hindsight at up to {a.rounds} detection(s), λ {a.lam:g}, μ 1",
+                       oracle_figures(scs, a.lam, rounds=a.rounds), vo_effort), flush=True)
         for once in ((False, True) if a.once else (False,)):
             label = "at the first detection only" if once else "at each detection"
             fs = []

@@ -147,3 +147,13 @@ def test_the_oracle_takes_each_episodes_best_setting_held_from_the_first_detecti
     best = runs[int(np.argmax(u))]
     f = pc.oracle_figures([sc], 0.2)
     assert f["colregs"] == best[2] and f["xt_median_m"] == best[3] and f["arrival"] == best[4]
+    assert pc.utility(best, 0.2) == max(u)
+    # Choosing again at the second detection, in hindsight: the best of the 12 branches from there
+    # (the first choice held among them), recomputed as their own replays.
+    sc = _two_abeam()
+    first = [pc.run(sc, [b])[0] for b in range(len(pc.SETTINGS))]
+    b1 = int(np.argmax([pc.utility(y, 0.2) for y in first]))
+    second = [pc.run(sc, [b1, b])[0] for b in range(len(pc.SETTINGS))]
+    b2 = int(np.argmax([pc.utility(y, 0.2) for y in second]))
+    f = pc.oracle_figures([sc], 0.2, rounds=2)
+    assert f["colregs"] == second[b2][2] and pc.utility(second[b2], 0.2) >= pc.utility(first[b1], 0.2)
