@@ -300,6 +300,25 @@ def oracle_figures(scs: Sequence[Any], lam: float, mu: float = 1.0, rounds: int 
     return suite_figures(out)
 
 
+def cross_validated(samples: Sequence[Mapping[str, Any]], folds: int = 5, size: int = 1) -> np.ndarray:
+    """Out-of-fold predictions ``[4, setting, sample]``: the samples of encounter ``i`` (all its
+    detections) predicted by :func:`fit_samples` on the encounters of the other folds (``i mod folds``)."""
+    x = np.array([s["x"] for s in samples], dtype=np.float64)
+    fold = np.array([s["scenario"] % folds for s in samples])
+    pred = np.zeros((4, len(SETTINGS), len(samples)))
+    for f in range(folds):
+        train = [s for s, g in zip(samples, fold, strict=True) if g != f]
+        if train and np.any(fold == f):
+            pred[:, :, fold == f] = fit_samples(train, size, 0)(x[fold == f])
+    return pred
+
+
+def held_setting(sample: Mapping[str, Any]) -> int:
+    """The setting a sample's detection held (its features' action; SB-MPC's at the first)."""
+    a = np.array(sample["x"][-3:-1])
+    return int(np.argmin([np.abs(a - action(*st)).sum() for st in SETTINGS]))
+
+
 def _metrics(scs: Sequence[Any], policy: Any) -> list[dict[str, float]]:
     out = []
     for sc in scs:
@@ -360,6 +379,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=5, help="choosers on the test suites (fit seeds s*ensemble ..)")
     ap.add_argument("--test", default="", help="suites run through colregs_gym.evaluate with the choosers "
                     "(comma list of random, imazu, imazu-variants, dnv)")
+    ap.add_argument("--cv", default="", help="also the rule's figures, 5-fold cross-validated over the training "
+                    "encounters, at these λ (comma list), per kind of sample (default family, other families, "
+                    "later detections) beside holding and the hindsight best")
     ap.add_argument("--once", action="store_true", help="also each chooser choosing at the first detection only")
     ap.add_argument("--oracle", action="store_true", help="also the hindsight oracle on each test suite: each "
                     "episode's best setting by preference_oracle.py's utility (μ 1), held from the first detection, "
@@ -382,6 +404,12 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"--{name.replace('_', '-')} {getattr(a, name)}: an integer >= 1")
     if not 0.0 <= a.arrive <= 1.0:
         ap.error(f"--arrive {a.arrive}: a probability in [0, 1]")
+    try:
+        cv_lams = [float(v) for v in a.cv.split(",") if v.strip()]
+        if any(not math.isfinite(v) or v < 0 for v in cv_lams):
+            raise ValueError
+    except ValueError:
+        ap.error(f"--cv {a.cv!r}: a comma list of λ >= 0, e.g. 0.2,0.5")
 
     def log(s: str) -> None:
         print(s, file=sys.stderr, flush=True)
@@ -411,6 +439,28 @@ def main(argv: list[str] | None = None) -> int:
     for s in samples:
         by_round[s["round"]] = by_round.get(s["round"], 0) + 1
     print(f"{len(samples)} samples: " + ", ".join(f"detection {r + 1}: {k}" for r, k in sorted(by_round.items())))
+    if cv_lams:
+        pred = cross_validated(samples, size=a.ensemble)
+        family_of = data.get("family_of") or []
+        kinds = {"default family, first detection": lambda s: s["round"] == 0 and family_of[s["scenario"]] == "default",
+                 "other families, first detection": lambda s: s["round"] == 0 and family_of[s["scenario"]] != "default",
+                 "later detections": lambda s: s["round"] > 0}
+        print(f"\n5-fold cross-validated over the training encounters (ensembles of {a.ensemble}), "
+              f"P(arrive) ≥ {a.arrive:g}:\n")
+        print("| samples | choice | collisions | inside R_col | COLREGs | median largest \\|xt\\| | arrival |")
+        print("|---|---|---|---|---|---|---|")
+        for kind, keep in kinds.items():
+            idx = [i for i, s in enumerate(samples) if keep(s)]
+            if not idx:
+                continue
+            t = table([samples[i] for i in idx])
+            rows = [("held (SB-MPC at the first)", np.array([held_setting(samples[i]) for i in idx])),
+                    ("hindsight best, λ 0.2, μ 1", t.utility(0.2, 1.0).argmax(axis=0))]
+            rows += [(f"rule, λ {lam:g}", po.choose(pred[:, :, idx], t, lam, a.arrive)) for lam in cv_lams]
+            for label, choice in rows:
+                f = t.figures(choice)
+                print(f"| {kind} ({t.n}) | {label} | {f['collisions']} | {f['inside_rcol']} | {f['colregs']:.3f} | "
+                      f"{f['xt_median_m']:.0f} m | {100 * f['arrival']:.1f} % |")
     if not tests:
         return 0
     predicts = [fit_samples(samples, a.ensemble, s * a.ensemble) for s in range(a.seeds)]

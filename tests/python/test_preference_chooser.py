@@ -83,7 +83,8 @@ def test_the_branches_replay_the_prefix_and_hold_the_last_choice():
     assert len(s0["y"]) == len(s1["y"]) == 12 and s1["step"] > s0["step"]
     # The second detection's branch of the setting held is the first round's run of that setting:
     # "A at detection 1, A again at 2" is "A held", recomputed here as its own replay.
-    held = int(np.argmin([np.abs(np.array(s1["x"][-3:-1]) - pc.action(*st)).sum() for st in pc.SETTINGS]))
+    held = pc.held_setting(s1)
+    assert pc.held_setting(s0) == pc.SETTINGS.index(pc.PRESET)
     again, _ = pc.run(scs[0], [held, held])
     assert s1["y"][held] == s0["y"][held] == again
     # Another setting from the second detection on is its own replay.
@@ -132,6 +133,7 @@ def test_the_suite_figures_are_the_targets_measures():
     (["--n", "3", "--families", ""], "at least 10"),
     (["--test", "harbour"], "--test 'harbour'"),
     (["--from", "missing.json"], "missing.json"),
+    (["--cv", "0.2,x"], "--cv '0.2,x'"),
 ])
 def test_bad_arguments_are_refused_before_anything_runs(args, says):
     r = subprocess.run([sys.executable, os.path.join(ROOT, "training", "preference_chooser.py"), *args],
@@ -157,3 +159,23 @@ def test_the_oracle_takes_each_episodes_best_setting_held_from_the_first_detecti
     b2 = int(np.argmax([pc.utility(y, 0.2) for y in second]))
     f = pc.oracle_figures([sc], 0.2, rounds=2)
     assert f["colregs"] == second[b2][2] and pc.utility(second[b2], 0.2) >= pc.utility(first[b1], 0.2)
+
+
+def test_the_cross_validated_predictions_of_an_encounter_never_see_its_own_outcomes():
+    rng = np.random.default_rng(0)
+    k = len(pc.SETTINGS)
+
+    def sample(i, r, colregs):
+        return {"x": rng.normal(size=6).tolist(), "scenario": i, "round": r,
+                "y": [[0, 200, colregs, 100, 1, 0, 100]] * k}
+
+    samples = [sample(i, 0, 0.5) for i in range(10)] + [sample(3, 1, 0.5)]
+    pred = pc.cross_validated(samples)
+    # Encounter 3 (fold 3, both its detections) scored 0 instead: the predictions of fold 3 stay,
+    # those of every other fold move.
+    changed = [dict(s, y=[[0, 200, 0.0, 100, 1, 0, 100]] * k) if s["scenario"] == 3 else s for s in samples]
+    again = pc.cross_validated(changed)
+    fold3 = [i for i, s in enumerate(samples) if s["scenario"] % 5 == 3]
+    others = [i for i in range(len(samples)) if i not in fold3]
+    assert np.array_equal(pred[:, :, fold3], again[:, :, fold3])
+    assert not np.allclose(pred[:, :, others], again[:, :, others])
