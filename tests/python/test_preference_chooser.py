@@ -179,3 +179,18 @@ def test_the_cross_validated_predictions_of_an_encounter_never_see_its_own_outco
     others = [i for i in range(len(samples)) if i not in fold3]
     assert np.array_equal(pred[:, :, fold3], again[:, :, fold3])
     assert not np.allclose(pred[:, :, others], again[:, :, others])
+
+
+def test_the_first_preference_reaches_sbmpc_at_its_second_decision():
+    # environment.md: "a factor applies from the planner's next decision". The planner decides at
+    # the reset, before any action, with its own weights, and SB-MPC holds a decision for 5 s. A
+    # random encounter's targets are in sight at the reset, so a setting held from the first step
+    # gives SB-MPC's own episode for those 5 s (50 steps of 0.1 s), and not the episode of the
+    # weights scaled from t = 0.
+    sc = cg.scenarios.suite("random", 1, 2_000_000)[0]
+    held = cg.evaluate(sc, pc.EventPolicy(pc.schedule([pc.SETTINGS.index((16.0, 1.0))])))
+    own = cg.evaluate(sc, "sbmpc:improved")
+    scaled = cg.evaluate(sc, cg.baselines.baseline("sbmpc:improved", **po.overrides(16.0, 1.0, 190.0)))
+    assert held.t[50] == pytest.approx(5.0)
+    assert np.array_equal(held.own[:51], own.own[:51])
+    assert not np.array_equal(held.own[:51], scaled.own[:51])
