@@ -194,3 +194,18 @@ def test_the_first_preference_reaches_sbmpc_at_its_second_decision():
     assert held.t[50] == pytest.approx(5.0)
     assert np.array_equal(held.own[:51], own.own[:51])
     assert not np.array_equal(held.own[:51], scaled.own[:51])
+
+
+def test_a_chooser_fitted_twice_with_its_seeds_is_the_same_policy():
+    rng = np.random.default_rng(1)
+    k = len(pc.SETTINGS)
+    n = len(pc.features(np.zeros(len(cg._core.obs_features(pc.ENV_CONFIG))), None, 0))
+    samples = [{"x": rng.normal(size=n).tolist(), "scenario": i, "round": 0,
+                "y": [[0, 200, float(rng.uniform()), float(rng.uniform(0, 300)), 1, 0, 100] for _ in range(k)]}
+               for i in range(12)]
+    a, b = pc.fit_samples(samples, 2, 5), pc.fit_samples(samples, 2, 5)
+    sc = _two_abeam()
+    ea, eb = cg.evaluate(sc, pc.Chooser(a)), cg.evaluate(sc, pc.Chooser(b))
+    assert np.array_equal(ea.own, eb.own)
+    x = np.array([s["x"] for s in samples])
+    assert np.array_equal(a(x), b(x)) and not np.array_equal(a(x), pc.fit_samples(samples, 2, 7)(x))
