@@ -29,6 +29,20 @@ def test_the_optimiser_finds_a_known_optimum_and_leaves_numpy_alone():
     assert (st.minimise(lambda x: float(x.sum()), 4, 50, seed=3)[0] == st.minimise(lambda x: float(x.sum()), 4, 50, seed=3)[0]).all()
 
 
+def test_the_optimiser_counts_a_gain_below_min_gain_as_a_stall():
+    # Each generation's best is 0.1 below the last: progress for min_gain 0, a stall for min_gain 3.
+    # With patience 8 a stalled run restarts at its 9th generation (the 1st sets the best, 8 stall),
+    # so 27 generations give 3 restarts, and none without the tolerance.
+    def restarts(min_gain):
+        opt = st.Optimiser(13, seed=5, min_gain=min_gain)
+        for k in range(27):
+            xs = opt.ask()
+            opt.tell(xs, [100.0 - 0.1 * k + 0.01 * i for i in range(len(xs))])
+        return opt.restarts
+
+    assert restarts(0.0) == 0 and restarts(3.0) == 3
+
+
 def test_targets_are_placed_where_their_cpa_says_and_labelled_by_the_core():
     space = st.SearchSpace.from_params()
     rng = np.random.default_rng(0)
@@ -347,16 +361,68 @@ def test_the_co_move_strategy_runs_them_and_finds_failures_there():
     assert [f["x"] for f in again["failures"]] == [f["x"] for f in runs["co-move"]["failures"]]
 
 
+def test_the_descend_strategy_descends_from_near_misses_until_the_first_failure(monkeypatch):
+    # descend: until the first failure, a CMA-ES generation that passed within NEAR_MISS_M (25 m) of a
+    # target without contact is followed by a descent from its nearest miss, whose first round moves
+    # the closest target's course by 5 % of the circle (18 deg) or its TCPA by 5 % of the generator's
+    # 60-150 s (4.5 s) either way (NEAR_MISS_STEP, docs/scenarios.md), the rest of the encounter kept.
+    # On seed 111 co-move's CMA-ES creeps through passes of a few metres for over 100 episodes;
+    # the descents reach contact within the budget of 60.
+    ran: list = []  # (scenario, closest approach, collision) of every episode run, in order
+    descents: list = []  # (episodes run before the descent, its start point, its target)
+    real_many, real_descend = st.evaluate_many, st._descend
+
+    def logged(scs, *a, **k):
+        eps = real_many(scs, *a, **k)
+        ran.extend((ep.scenario, float(ep.min_range.min()), ep.collision) for ep in eps)
+        return eps
+
+    def descend(x, value, target, run):
+        descents.append((len(ran), np.array(x), target))
+        return real_descend(x, value, target, run)
+
+    monkeypatch.setattr(st, "evaluate_many", logged)
+    monkeypatch.setattr(st, "_descend", descend)
+    run = st.stress("vo:thesis", 60, seed=111, compare=False, strategy="descend")["runs"]["search"]
+    assert descents and run["failures"]
+    first = run["failures"][0]["episode"]
+    assert all(k < first for k, _, _ in descents)  # none after the first failure
+    space = st.SearchSpace.from_params(None, 111)
+    checked = 0
+    for k, x, target in descents:
+        assert not any(c for _, _, c in ran[:k])
+        start, _ = space.decode(x)
+        assert min(d for sc, d, _ in ran[:k] if sc.data["targets"] == start.data["targets"]) < st.NEAR_MISS_M
+        old = [st.target_params(start.data["own_ship"], t) for t in start.data["targets"]]
+        for sc, _, _ in ran[k : k + 8]:
+            new = [st.target_params(sc.data["own_ship"], t) for t in sc.data["targets"]]
+            for i, (o, n) in enumerate(zip(old, new, strict=True)):
+                if i != target:
+                    assert n == pytest.approx(o, abs=1e-6)
+            dc, dt = st._wrap_deg(new[target]["course_deg"] - old[target]["course_deg"]), new[target]["tcpa_s"] - old[target]["tcpa_s"]
+            if abs(dc) > 1e-6:
+                assert abs(dc) == pytest.approx(18.0, abs=1e-6) and dt == pytest.approx(0.0, abs=1e-6)
+                checked += 1
+            elif abs(dt) > 1e-6:
+                assert abs(dt) == pytest.approx(4.5, abs=1e-6)
+                checked += 1
+    assert checked >= 4
+    # co-move, the same search without the descents, has not reached contact in that budget.
+    assert st.stress("vo:thesis", 60, seed=111, compare=False, strategy="co-move")["runs"]["search"]["failures"] == []
+
+
 @pytest.mark.parametrize("kwargs, field, allowed", [
     (dict(budget=0), "budget", "an integer > 0"),
     (dict(budget=10, objective="nearest"), "objective", "collision, closest-approach, colregs"),
     (dict(budget=10, seed=-1), "seed", "an integer in [0, 2**31)"),
     (dict(budget=10, threshold=1.5), "threshold", "(0, 1]"),
     (dict(budget=10, backend="dask"), "backend", "local, ray"),
-    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss, shrink, co-move"),
+    (dict(budget=10, strategy="sobol"), "strategy", "cma-es, near-miss, shrink, co-move, descend"),
     (dict(budget=10, strategy="shrink", objective="closest-approach"), "strategy", "objective collision or colregs"),
     (dict(budget=10, strategy="co-move", objective="closest-approach"), "strategy", "objective collision or colregs"),
     (dict(budget=10, strategy="near-miss", objective="colregs"), "strategy", "objective collision"),
+    (dict(budget=10, strategy="descend", objective="colregs"), "strategy", "objective collision"),
+    (dict(budget=10, strategy="descend", objective="closest-approach"), "strategy", "objective collision"),
     (dict(budget=10, suite_params={"speed_ratio": [1.2, 0.4]}), "suite_params.speed_ratio", "low <= high"),
     (dict(budget=10, suite_params={"islands": 2}), "suite_params.islands", "speed_ratio"),
     (dict(budget=10, suite_params={"tcpa": [60, 90]}), "tcpa", "tcpa_s"),
@@ -380,7 +446,7 @@ def test_the_cli_writes_a_suite_and_refuses_bad_arguments(tmp_path, capsys):
         (["--policy", "vo:nope", "--budget", "5", "--out", str(out)], ["policy", "vo:nope", "vo:thesis"]),
         (["--model", str(tmp_path / "none.zip"), "--budget", "5", "--out", str(out)], ["none.zip", "no such model file"]),
         (["--policy", "los", "--budget", "5", "--suite-params", "[1]", "--out", str(out)], ["--suite-params", "a JSON object"]),
-        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss, shrink, co-move"]),
+        (["--policy", "los", "--budget", "5", "--strategy", "sobol", "--out", str(out)], ["strategy", "sobol", "cma-es, near-miss, shrink, co-move, descend"]),
         (["--policy", "los", "--budget", "5", "--out", str(out / "summary.md" / "x")], ["summary.md", "not a directory"]),
     ]:
         assert cli.main(["stress", *argv, "--no-progress"]) == 2

@@ -431,7 +431,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "draws first, then a descent from each near miss; more clusters and situation kinds) or "
                         "shrink (cma-es that skips points near failures found and reruns each failure with fewer "
                         "targets; not with closest-approach) or co-move (shrink, and a multi-target failure's "
-                        "neighbours also move every target at once; not with closest-approach)")
+                        "neighbours also move every target at once; not with closest-approach) or descend "
+                        "(--objective collision: co-move, and until the first failure a descent from each "
+                        "generation's near miss; the fewest short runs)")
     t.add_argument("--suite-params", help="JSON object: the search space's settings, the random generator's "
                                           '(e.g. \'{"min_targets": 2, "situations": ["HO", "CR-GW"]}\') and '
                                           "speed_ratio (default [0.3, 1.6])")

@@ -63,6 +63,19 @@ the space: moving its failing target alone breaks the trap, moving the whole pic
 it. Such a neighbour's failing pair differs from the failure's by :data:`PROBE_STEP`, so a
 neighbour that fails is distinct, as for the others.
 
+``strategy="descend"`` (``collision`` only) is ``co-move`` that does not wait for CMA-ES to reach
+contact on its own: until the first failure, each CMA-ES generation that passed within
+:data:`NEAR_MISS_M` of a target without contact has a descent from its nearest miss, the descent of
+``near-miss`` (its closest target's four numbers moved by :data:`NEAR_MISS_STEP` either way, at most
+:data:`NEAR_MISS_ROUNDS` rounds, stopping at a failure), and CMA-ES restarts at once from the
+failure a descent finds. CMA-ES on the closest centre distance can creep for a hundred episodes
+and more through passes a few metres wide without touching a hull, and a run whose first failure
+comes late has little budget left to cover it (the runs with the fewest failures were those).
+For the same reason a generation counts as progress toward the restart rule only when it comes
+:data:`DESCEND_MIN_GAIN_M` closer than the best so far (a CMA-ES that gains centimetres a
+generation never stalls, and one such run found nothing in 400 episodes). After the first failure
+the search is ``co-move``'s, with that restart rule.
+
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
 failures, situation kinds and clusters are counted the same way for all three (:func:`diversity`).
@@ -103,7 +116,7 @@ BACKENDS = ("local", "ray")
 #: How the search spends its budget (``--strategy``): ``cma-es`` (the default, tuned for the distinct
 #: count) or ``near-miss`` (first uniform draws, then a local descent from each near miss, for breadth;
 #: ``collision`` objective only). docs/benchmark.md has the figures of both.
-STRATEGIES = ("cma-es", "near-miss", "shrink", "co-move")
+STRATEGIES = ("cma-es", "near-miss", "shrink", "co-move", "descend")
 #: ``near-miss``: the share of the budget spent on uniform draws first, the closest approach [m] below
 #: which a draw that did not collide is a near miss, the step of the descent from it (a share of each
 #: of its closest target's four ranges, halved when no neighbour comes closer) and its most rounds
@@ -112,10 +125,15 @@ STRATEGIES = ("cma-es", "near-miss", "shrink", "co-move")
 #: one of whose targets is within :data:`DISTINCT` of a failure found is told the penalty unrun, and a
 #: new failure's neighbours include the same encounter with fewer targets. ``co-move``: ``shrink``,
 #: and a multi-target failure's neighbours also move every target's same number at once (module doc).
+#: ``descend`` (``collision``): ``co-move``, and until the first failure a ``near-miss`` descent from each
+#: CMA-ES generation's nearest miss (module doc).
 NEAR_MISS_SHARE = 0.25
 NEAR_MISS_M = 25.0
 NEAR_MISS_STEP = 0.05
 NEAR_MISS_ROUNDS = 3
+#: ``descend``: a CMA-ES generation counts as progress only when its best closest approach is this much
+#: [m] below the run's best so far (else it counts toward the restart after ``patience`` generations).
+DESCEND_MIN_GAIN_M = 3.0
 #: Two failures are the same encounter when their failing pairs have the same situation and number of
 #: targets and each of the pair's four numbers (course, speed ratio, TCPA, DCPA) is within this share
 #: of its range of the other's.
@@ -341,9 +359,11 @@ class Optimiser:
     with step size ``local`` (the neighbourhood of a new failure). ``ask`` and ``tell`` as ``cma``'s;
     the random stream is its own (seeded by ``seed``), and numpy's global generator is left as it was."""
 
-    def __init__(self, dim: int, seed: int, sigma0: float = 0.3, local: float = 0.1, patience: int = 8):
+    def __init__(self, dim: int, seed: int, sigma0: float = 0.3, local: float = 0.1, patience: int = 8,
+                 min_gain: float = 0.0):
         self._cma = _require_cma()
         self.dim, self.sigma0, self.local, self.patience = int(dim), float(sigma0), float(local), int(patience)
+        self.min_gain = float(min_gain)
         self._rng = np.random.RandomState(seed)
         self._seen: list[tuple[float, np.ndarray]] = []
         self.restarts = -1
@@ -375,6 +395,10 @@ class Optimiser:
                 x0, sigma, {"bounds": [0.0, 1.0], "seed": seed, "verbose": -9, "verb_log": 0, "verb_disp": 0})
         self._best, self._stall = math.inf, 0
 
+    def restart_from(self, x: np.ndarray) -> None:
+        """Restarts at once from ``x`` with step size ``local`` (as ``tell(..., near=x)`` does)."""
+        self._restart(x)
+
     @property
     def popsize(self) -> int:
         return int(self._es.popsize)
@@ -391,7 +415,7 @@ class Optimiser:
             stop = self._es.stop()
         self._seen.extend((float(v), np.asarray(x)) for x, v in zip(xs, values, strict=True))
         best = min(values)
-        if best < self._best - 1e-12:
+        if best < self._best - max(self.min_gain, 1e-12):
             self._best, self._stall = best, 0
         else:
             self._stall += 1
@@ -538,12 +562,12 @@ def _check(policy: Any, budget: Any, seed: Any, objective: Any, threshold: Any, 
         raise _core.invalid_value("threads", repr(threads), "an integer >= 0")
     if strategy not in STRATEGIES:
         raise _core.unknown_name("strategy", str(strategy), ", ".join(STRATEGIES))
-    if strategy in ("shrink", "co-move") and objective == "closest-approach":
+    if strategy in ("shrink", "co-move", "descend") and objective == "closest-approach":
         raise _core.invalid_value("strategy", repr(strategy), f"cma-es with objective 'closest-approach' ({strategy} screens "
                                   "points near failures found and runs their neighbours: objective collision or colregs)")
-    if strategy == "near-miss" and objective != "collision":
+    if strategy in ("near-miss", "descend") and objective != "collision":
         raise _core.invalid_value("strategy", repr(strategy), f"cma-es with objective {objective!r} "
-                                  "(near-miss descends on the closest approach toward a collision: objective collision)")
+                                  f"({strategy} descends on the closest approach toward a collision: objective collision)")
     _require_cma()
     return resolve_policy(policy)
 
@@ -628,27 +652,39 @@ def _near_miss(space: SearchSpace, seed: int, budget: int, search: _Run,
             break
         if _near(sig, known, CLUSTER):
             continue  # its cluster holds a failure already
-        step = NEAR_MISS_STEP
-        for _ in range(NEAR_MISS_ROUNDS):
-            moves = []
-            for j in range(4):
-                for sign in (1.0, -1.0):
-                    y = np.array(x, float)
-                    c = 1 + 4 * target + j
-                    y[c] = (y[c] + sign * step) % 1.0 if j == 0 else y[c] + sign * step
-                    if 0.0 <= y[c] <= 1.0:
-                        moves.append(y)
-            done = run(moves)
-            if not done:
-                break
-            if any(f for _, _, f, _, _ in done):
-                break
-            best = min(done, key=lambda d: d[1])
-            if best[1] < value:
-                x, value, target = best[0], best[1], best[3]
-            else:
-                step /= 2.0
+        _descend(x, value, target, run)
         drain()
+
+
+def _descend(x: np.ndarray, value: float, target: int,
+             run: Callable[[list[np.ndarray]], list[tuple[np.ndarray, float, bool, int, Any]]]) -> np.ndarray | None:
+    """A descent toward contact from the near miss ``x`` (closest approach ``value`` to ``target``): at
+    most :data:`NEAR_MISS_ROUNDS` rounds of the 8 points that move one of its closest target's four
+    numbers by the step (:data:`NEAR_MISS_STEP` of the range, halved when no point comes closer)
+    either way, stopping at the first round with a failure; ``run`` runs and records points. Returns
+    the first failing point found, or None."""
+    step = NEAR_MISS_STEP
+    for _ in range(NEAR_MISS_ROUNDS):
+        moves = []
+        for j in range(4):
+            for sign in (1.0, -1.0):
+                y = np.array(x, float)
+                c = 1 + 4 * target + j
+                y[c] = (y[c] + sign * step) % 1.0 if j == 0 else y[c] + sign * step
+                if 0.0 <= y[c] <= 1.0:
+                    moves.append(y)
+        done = run(moves)
+        if not done:
+            break
+        failed = [d[0] for d in done if d[2]]
+        if failed:
+            return failed[0]
+        best = min(done, key=lambda d: d[1])
+        if best[1] < value:
+            x, value, target = best[0], best[1], best[3]
+        else:
+            step /= 2.0
+    return None
 
 
 def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision", *,
@@ -683,9 +719,10 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
     bar = Progress(total, progress)
     t0 = time.monotonic()
     search = _Run("search")
-    opt = Optimiser(space.dim, seed)
+    opt = Optimiser(space.dim, seed, min_gain=DESCEND_MIN_GAIN_M if strategy == "descend" else 0.0)
     known: list[tuple[tuple[str, int], np.ndarray]] = []
-    probes = _Probes(space, shrink=strategy in ("shrink", "co-move"), comove=strategy == "co-move") if _TABU[objective] else None
+    screening = strategy in ("shrink", "co-move", "descend")
+    probes = _Probes(space, shrink=screening, comove=strategy in ("co-move", "descend")) if _TABU[objective] else None
     proposals = 0
 
     def run_points(xs: list[np.ndarray]) -> list[tuple[np.ndarray, float, bool, int, Any]]:
@@ -718,7 +755,7 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
             decoded = [space.decode(x, f"stress/{search.episodes}") for x in xs]
             told = [_INFEASIBLE + short for _, short in decoded]
             screened = set()
-            if strategy in ("shrink", "co-move") and not from_probes:  # a target near a failure found: told the penalty unrun
+            if screening and not from_probes:  # a target near a failure found: told the penalty unrun
                 for i, (sc, _) in enumerate(decoded):
                     if sc is not None and any(_near(space.signature(sc, t), known, DISTINCT) for t in range(sc.n_targets)):
                         screened.add(i)
@@ -738,6 +775,13 @@ def stress(policy: Any, budget: int, seed: int = 0, objective: str = "collision"
             bar.update(len(eps), "search")
             if search.episodes < budget and not from_probes:
                 opt.tell(xs, told, near=new)  # a new failure: CMA-ES searches its neighbourhood next
+            if strategy == "descend" and not known and not from_probes and search.episodes < budget:
+                misses = [(float(told[i]), i, ep) for i, ep in zip(runs, eps, strict=True) if told[i] < NEAR_MISS_M]
+                if misses:  # no failure yet: descend from the generation's nearest miss
+                    value, i, ep = min(misses, key=lambda m: (m[0], m[1]))
+                    found = _descend(xs[i], value, int(judge(ep, objective, threshold)[2]), run_points)
+                    if found is not None:
+                        opt.restart_from(found)
         runs_out = {"search": search}
         if compare:
             uniform = _Run("uniform")
