@@ -73,8 +73,10 @@ and more through passes a few metres wide without touching a hull, and a run who
 comes late has little budget left to cover it (the runs with the fewest failures were those).
 For the same reason a generation counts as progress toward the restart rule only when it comes
 :data:`DESCEND_MIN_GAIN_M` closer than the best so far (a CMA-ES that gains centimetres a
-generation never stalls, and one such run found nothing in 400 episodes). After the first failure
-the search is ``co-move``'s, with that restart rule.
+generation never stalls). After the first failure the search is ``co-move``'s, with that restart
+rule. Its known weakness: the descents from the same pass after every generation cost up to 24
+episodes each, so a run that keeps passing a target closely without contact restarts late (two
+``sbg:improved`` runs in 200 found no failure; docs/benchmark.md).
 
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
