@@ -74,9 +74,9 @@ comes late has little budget left to cover it (the runs with the fewest failures
 For the same reason a generation counts as progress toward the restart rule only when it comes
 :data:`DESCEND_MIN_GAIN_M` closer than the best so far (a CMA-ES that gains centimetres a
 generation never stalls). After the first failure the search is ``co-move``'s, with that restart
-rule. Its known weakness: the descents from the same pass after every generation cost up to 24
-episodes each, so a run that keeps passing a target closely without contact restarts late (two
-``sbg:improved`` runs in 200 found no failure; docs/benchmark.md).
+rule. Its known weakness: a search that passes a target within :data:`NEAR_MISS_M` in nearly
+every generation without contact has a descent (up to 24 episodes) after nearly every generation,
+so it restarts late (two ``sbg:improved`` runs in 200 found no failure; docs/benchmark.md).
 
 ``stress`` compares the search with random sampling at the same budget: the generator's own random
 suite (``random:SEED`` for ``budget`` seeds), and uniform draws from the search space. Distinct
