@@ -354,9 +354,9 @@ def diversity(signatures: Sequence[tuple[tuple[str, int], np.ndarray]]) -> dict[
 
 class Optimiser:
     """CMA-ES over the unit cube ``[0, 1]^dim`` (``cma``'s bounded CMAEvolutionStrategy with its default
-    population size), restarted when ``cma`` stops or the best value has not improved for
-    ``patience`` generations: every other restart from a uniform random mean with step size
-    ``sigma0`` (exploration), the others from the best point of the last run with step size
+    population size), restarted when ``cma`` stops or the best value has not improved (by more than
+    ``min_gain``, 0 by default) for ``patience`` generations: every other restart from a uniform
+    random mean with step size ``sigma0`` (exploration), the others from the best point of the last run with step size
     ``local`` (the neighbourhood of a near miss); ``tell(..., near=x)`` restarts at once from ``x``
     with step size ``local`` (the neighbourhood of a new failure). ``ask`` and ``tell`` as ``cma``'s;
     the random stream is its own (seeded by ``seed``), and numpy's global generator is left as it was."""
