@@ -56,7 +56,7 @@ import numpy as np
 if __package__ in (None, ""):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from colregs_gym import _core, scenarios  # noqa: E402
+from colregs_gym import scenarios  # noqa: E402
 from colregs_gym.evaluation import evaluate  # noqa: E402
 from colregs_gym.metrics import episode_metrics  # noqa: E402
 from training import preference_oracle as po  # noqa: E402
@@ -105,11 +105,6 @@ def action(c: float, p: float) -> np.ndarray:
     return np.array([one(c, *COURSE_RANGE), one(p, *SPEED_RANGE)], dtype=np.float32)
 
 
-def present_slots(config: Mapping[str, Any] | None = None) -> list[int]:
-    """The observation's indices of the targets' ``present`` flags."""
-    return [i for i, (name, *_) in enumerate(_core.obs_features(dict(config or ENV_CONFIG))) if name.endswith(".present")]
-
-
 class EventPolicy:
     """An episode policy (``colregs_gym.policies``) in :data:`ENV_CONFIG` that holds one setting and
     may change it at each detection (module doc): ``decide(obs, held, index)`` returns the setting's
@@ -122,7 +117,7 @@ class EventPolicy:
         self.decide = decide
         self.name = name
         self.env_config = dict(env_config or ENV_CONFIG)
-        self._present = present_slots(self.env_config)
+        self._present = po.present_slots(self.env_config)
         self.events: list[tuple[int, np.ndarray, int | None, int]] = []
         self.start_episode()
 
@@ -273,11 +268,10 @@ def suite_figures(ms: Sequence[Mapping[str, float]]) -> dict[str, float]:
     }
 
 
-def utility(y: Sequence[float], lam: float, mu: float = 1.0) -> float:
-    """preference_oracle.py's utility of one episode's :data:`FIELDS`: ``COLREGs − λ·[largest |xt| >
-    150 m] − μ·[not arrived] − 2·[contact or a pass inside R_col]``."""
-    collision, min_range, colregs, xt, arrived = y[:len(po.FIELDS)]
-    return colregs - lam * (xt > po.XT_LIMIT_M) - mu * (1.0 - arrived) - 2.0 * (collision > 0 or min_range < po.R_COL_M)
+def best_branch(branches: Sequence[tuple[list[float], Any]], lam: float, mu: float = 1.0) -> int:
+    """The branch (one per setting) of the best utility in hindsight: preference_oracle.py's
+    ``Table.utility`` of their :data:`FIELDS`."""
+    return int(table([{"y": [y for y, _ in branches]}]).utility(lam, mu)[:, 0].argmax())
 
 
 def oracle_figures(scs: Sequence[Any], lam: float, mu: float = 1.0, rounds: int = 1) -> dict[str, float]:
@@ -290,7 +284,7 @@ def oracle_figures(scs: Sequence[Any], lam: float, mu: float = 1.0, rounds: int 
         branches = [run(sc, [b]) for b in range(len(SETTINGS))]
         prefix: list[int] = []
         for r in range(rounds):
-            best = int(np.argmax([utility(y, lam, mu) for y, _ in branches]))
+            best = best_branch(branches, lam, mu)
             prefix.append(best)
             held = branches[best]
             if r + 1 == rounds or len(held[1]) <= r + 1:
@@ -334,16 +328,13 @@ def _row(label: str, f: Mapping[str, float], vo_effort: float) -> str:
 
 
 def _summary(label: str, fs: Sequence[Mapping[str, float]], vo_effort: float) -> str:
-    from training.stats import iqm_ci
-
     def cell(field: str, scale: float, fmt: str) -> str:
-        m, lo, hi = (scale * v for v in iqm_ci([f[field] for f in fs], reps=2000))
-        return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+        return po.iqm_cell([f[field] for f in fs], fmt, scale)
 
-    eff = iqm_ci([f["effort_s"] / vo_effort for f in fs], reps=2000)
+    eff = po.iqm_cell([f["effort_s"] / vo_effort for f in fs], ".2f", unit="×")
     return (f"| {label} | {sum(f['collisions'] for f in fs)} | {sum(f['inside_rcol'] for f in fs)} | "
             f"{cell('colregs', 1, '.3f')} | {cell('xt_median_m', 1, '.0f')} m | {cell('arrival', 100, '.1f')} % | "
-            f"{cell('after_clear_median_m', 1, '.2f')} m | {eff[0]:.2f}× [{eff[1]:.2f}, {eff[2]:.2f}] |")
+            f"{cell('after_clear_median_m', 1, '.2f')} m | {eff} |")
 
 
 HEADER = ("| policy | collisions | inside R_col | COLREGs | median largest \\|xt\\| | arrival | "

@@ -125,23 +125,29 @@ class Table:
 AT = ("first", "detection")
 
 
+def present_slots(config: dict[str, Any]) -> list[int]:
+    """The indices of the targets' ``present`` flags in the observation of the env config ``config``."""
+    from colregs_gym import _core
+
+    return [i for i, (name, *_) in enumerate(_core.obs_features(config)) if name.endswith(".present")]
+
+
 def first_observations(scs: list[Any], at: str = "first") -> np.ndarray:
     """The Encounter-v2 observation of each scenario at the reset (``at="first"``) or at its first
     detection (:data:`AT`; a scenario whose targets never enter the observation: its last one)."""
     import gymnasium as gym
 
     import colregs_gym  # noqa: F401  (registers the envs)
-    from colregs_gym import _core
     from colregs_gym.env import ColregsEnv
 
     kwargs: dict[str, Any] = dict(gym.spec("colregs_gym/Encounter-v2").kwargs)
-    present = [i for i, (name, *_) in enumerate(_core.obs_features(kwargs)) if name.endswith(".present")]
+    present = present_slots(kwargs)
     out = []
     for sc in scs:
         cfg: dict[str, Any] = kwargs | {"source": {"type": "fixed", "scenario": sc.data}}
         env = ColregsEnv(**cfg)
         obs, _ = env.reset(seed=0)
-        zero = np.zeros(env.action_space.shape, dtype=np.float32)
+        zero = np.zeros(env.action_space.shape or (), dtype=np.float32)  # a Box: its shape
         done = False
         while at == "detection" and not done and not np.any(obs[present] == 1.0):
             obs, _, term, trunc, _ = env.step(zero)
@@ -260,14 +266,20 @@ def _row(label: str, f: dict[str, float]) -> str:
             f"{100 * f['arrival']:.1f} % |")
 
 
+def iqm_cell(values: list[float], fmt: str, scale: float = 1.0, unit: str = "") -> str:
+    """``IQM<unit> [lo, hi]`` of ``values`` times ``scale``: rliable's IQM with its 95 %
+    stratified-bootstrap interval (``training.stats.iqm_ci``), each number formatted with ``fmt``."""
+    from training.stats import iqm_ci
+
+    m, lo, hi = (scale * v for v in iqm_ci(values, reps=2000))
+    return f"{m:{fmt}}{unit} [{lo:{fmt}}, {hi:{fmt}}]"
+
+
 def _summary(label: str, fs: list[dict[str, float]]) -> str:
     """The IQM over choosers of each figure with rliable's 95 % stratified-bootstrap interval; the
     collisions and passes inside R_col summed."""
-    from training.stats import iqm_ci
-
     def cell(field: str, scale: float, fmt: str) -> str:
-        m, lo, hi = (scale * v for v in iqm_ci([f[field] for f in fs], reps=2000))
-        return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+        return iqm_cell([f[field] for f in fs], fmt, scale)
 
     return (f"| {label} | {sum(f['collisions'] for f in fs)} | {sum(f['inside_rcol'] for f in fs)} | "
             f"{cell('colregs', 1, '.3f')} | {cell('xt_median_m', 1, '.0f')} m | {cell('arrival', 100, '.1f')} % |")

@@ -145,20 +145,21 @@ def test_the_oracle_takes_each_episodes_best_setting_held_from_the_first_detecti
     sc = _far_head_on()
     runs = [pc.run(sc, [b])[0] for b in range(len(pc.SETTINGS))]
     # Recomputed by hand: COLREGs − 0.2·[xt > 150 m] − [not arrived] − 2·[inside R_col].
-    u = [r[2] - 0.2 * (r[3] > 150) - (1 - r[4]) - 2 * (r[0] > 0 or r[1] < 30) for r in runs]
-    best = runs[int(np.argmax(u))]
+    def u(r):
+        return r[2] - 0.2 * (r[3] > 150) - (1 - r[4]) - 2 * (r[0] > 0 or r[1] < 30)
+
+    best = runs[int(np.argmax([u(r) for r in runs]))]
     f = pc.oracle_figures([sc], 0.2)
     assert f["colregs"] == best[2] and f["xt_median_m"] == best[3] and f["arrival"] == best[4]
-    assert pc.utility(best, 0.2) == max(u)
     # Choosing again at the second detection, in hindsight: the best of the 12 branches from there
     # (the first choice held among them), recomputed as their own replays.
     sc = _two_abeam()
     first = [pc.run(sc, [b])[0] for b in range(len(pc.SETTINGS))]
-    b1 = int(np.argmax([pc.utility(y, 0.2) for y in first]))
+    b1 = int(np.argmax([u(y) for y in first]))
     second = [pc.run(sc, [b1, b])[0] for b in range(len(pc.SETTINGS))]
-    b2 = int(np.argmax([pc.utility(y, 0.2) for y in second]))
+    b2 = int(np.argmax([u(y) for y in second]))
     f = pc.oracle_figures([sc], 0.2, rounds=2)
-    assert f["colregs"] == second[b2][2] and pc.utility(second[b2], 0.2) >= pc.utility(first[b1], 0.2)
+    assert f["colregs"] == second[b2][2] and u(second[b2]) >= u(first[b1])
 
 
 def test_the_cross_validated_predictions_of_an_encounter_never_see_its_own_outcomes():
